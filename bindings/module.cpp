@@ -1,0 +1,7 @@
+// The compiled module nrplanar._nrplanar; each area binds itself from its own file.
+#include "bindings.hpp"
+
+PYBIND11_MODULE(_nrplanar, m) {
+  m.doc() = "nrplanar: kinematics, dynamics and simulation of n-R planar manipulators";
+  nrplanar::python::bind_model(m);
+}

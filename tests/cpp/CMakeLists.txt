@@ -1,0 +1,28 @@
+find_package(Catch2 2 CONFIG REQUIRED)
+include(Catch)
+
+# One executable per test file (test_<header>.cpp), each linked with the prebuilt Catch2 main.
+file(GLOB NRPLANAR_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src IN LISTS NRPLANAR_TEST_SOURCES)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE nrplanar::nrplanar Catch2::Catch2WithMain)
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  if(TARGET nrplanar_sim)
+    target_link_libraries(${name} PRIVATE nrplanar::sim)
+  endif()
+  catch_discover_tests(${name} TEST_PREFIX "${name}.")
+endforeach()
+
+# A separate project that finds the installed package, links nrplanar::nrplanar and runs.
+if(NOT NRPLANAR_SANITIZE)
+  set(consumer_prefix ${CMAKE_CURRENT_BINARY_DIR}/consumer-prefix)
+  add_test(NAME install.tree COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${consumer_prefix})
+  add_test(NAME install.consumer
+           COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                   ${CMAKE_CURRENT_BINARY_DIR}/consumer-build --build-generator ${CMAKE_GENERATOR}
+                   --build-options -DCMAKE_PREFIX_PATH=${consumer_prefix} --test-command consumer)
+  set_tests_properties(install.tree PROPERTIES FIXTURES_SETUP installed)
+  set_tests_properties(install.consumer PROPERTIES FIXTURES_REQUIRED installed)
+endif()
