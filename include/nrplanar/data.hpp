@@ -57,6 +57,44 @@ struct Data {
   Vector g;      ///< gravity torques [N m] (eq. 15) (dim n)
   Matrix2N JL;   ///< workspace: linear Jacobian of one centre of mass (eq. 10) (dim 2 x n)
   Matrix2N JLd;  ///< workspace: its time derivative, sum_k dJL/dq_k qd_k (eqs. 13-14) (dim 2 x n)
+
+  // ---------------------------------------------------------------------------------------------------------------
+  // Recursive algorithms (rnea, crba, aba, forward_dynamics, coriolis, kinematics, energy, derivatives).
+  // Planar spatial vectors are columns [omega, vx, vy] (motion) or [n, fx, fy] (force) in the frame of their link
+  // (origin at the joint, x along the link). Sized from n, which is initialised first, so no constructor edits.
+  static constexpr int N3 = (N == Eigen::Dynamic ? Eigen::Dynamic : 3 * N);
+  using Matrix3N = Eigen::Matrix<Scalar, 3, N>;
+  using Matrix33N = Eigen::Matrix<Scalar, 3, N3>;
+
+  Vector cq = Vector::Zero(n);          ///< cos q_i of the joint angles (dim n)
+  Vector sq = Vector::Zero(n);          ///< sin q_i (dim n)
+  Matrix3N v = Matrix3N::Zero(3, n);    ///< link velocities [rad/s, m/s] (dim 3 x n)
+  Matrix3N a = Matrix3N::Zero(3, n);    ///< link accelerations, gravity included as a base acceleration g0 along +y
+                                        ///< [rad/s^2, m/s^2] (dim 3 x n)
+  Matrix3N f = Matrix3N::Zero(3, n);    ///< rnea: force across joint i onto link i [N m, N] (dim 3 x n)
+  Matrix3N c = Matrix3N::Zero(3, n);    ///< aba: velocity-product accelerations [rad/s^2, m/s^2] (dim 3 x n)
+  Matrix3N pA = Matrix3N::Zero(3, n);   ///< aba: articulated bias forces [N m, N] (dim 3 x n)
+  Matrix33N IA = Matrix33N::Zero(3, 3 * n);  ///< aba: articulated inertias, block i = cols 3i..3i+2 (dim 3 x 3n)
+  Vector u = Vector::Zero(n);           ///< aba: tau - B qd - bias, per joint [N m] (dim n)
+  Matrix3N df = Matrix3N::Zero(3, n);   ///< derivatives: tangent of data.f along one direction (dim 3 x n)
+  Matrix2N1 joints_vel = Matrix2N1::Zero(2, n + 1);  ///< velocities of the columns of data.joints [m/s] (dim 2 x (n+1))
+
+  Vector tau = Vector::Zero(n);         ///< rnea: joint torques H qdd + h + B qd + g [N m] (dim n)
+  Vector nle = Vector::Zero(n);         ///< nonlinear_effects: h + B qd + g [N m] (dim n)
+  Vector qdd = Vector::Zero(n);         ///< aba, forward_dynamics: joint accelerations [rad/s^2] (dim n)
+  Matrix Hchol = Matrix::Zero(n, n);    ///< forward_dynamics: Cholesky factor L of H = L L^T, lower triangle (dim n x n)
+  Matrix C = Matrix::Zero(n, n);        ///< coriolis_matrix: C qd = h, Hdot - 2 C skew [kg m^2/s] (dim n x n)
+  Vector2 Jdqd = Vector2::Zero();       ///< fast_kinematics: Jd qd, the tip acceleration at qdd = 0 [m/s^2]
+  Vector2 com_total = Vector2::Zero();  ///< center_of_mass: centre of mass of links and load [m]
+  Matrix2N Jcom = Matrix2N::Zero(2, n); ///< jacobian_com: d com_total / dq [m/rad] (dim 2 x n)
+  Scalar kinetic_energy = Scalar(0);    ///< [J]
+  Scalar potential_energy = Scalar(0);  ///< g0 times the heights of the masses above the base [J]
+  Scalar mechanical_energy = Scalar(0); ///< kinetic + potential [J]
+  Matrix dtau_dq = Matrix::Zero(n, n);  ///< rnea_derivatives: d tau / dq [N m/rad] (dim n x n)
+  Matrix dtau_dqd = Matrix::Zero(n, n); ///< rnea_derivatives: d tau / dqd [N m s/rad] (dim n x n)
+  Matrix dqdd_dq = Matrix::Zero(n, n);  ///< aba_derivatives: d qdd / dq [1/s^2] (dim n x n)
+  Matrix dqdd_dqd = Matrix::Zero(n, n); ///< aba_derivatives: d qdd / dqd [1/s] (dim n x n)
+  Matrix Minv = Matrix::Zero(n, n);     ///< aba_derivatives: d qdd / dtau = H^-1 [1/(kg m^2)] (dim n x n)
 };
 
 /// True when `data` was built for a model of the same size.

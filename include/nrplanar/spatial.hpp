@@ -1,0 +1,152 @@
+/// @file spatial.hpp
+/// Planar spatial (Plücker) algebra shared by the recursive algorithms: motion vectors [omega, vx, vy],
+/// force vectors [n, fx, fy], the joint transforms, the planar cross products and the link inertias.
+///
+/// Link frame i has its origin at joint i and its x axis along link i (absolute angle phi_i); frame -1 is the base.
+/// Featherstone, Rigid Body Dynamics Algorithms (RBDA), ch. 2.15 (planar vectors) and the planar routines of
+/// spatial_v2 (plnr, crmp, crfp, mcI).
+#pragma once
+
+#include "data.hpp"
+
+namespace nrplanar::detail {
+
+template <typename Scalar>
+using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+template <typename Scalar>
+using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+
+/// The Plücker transform X_i from frame i-1 to frame i: a shift by d along the x axis of frame i-1 (d = l_{i-1},
+/// 0 for joint 1) and then a rotation by q_i. As a matrix, X = [1 0 0; s d, c, s; c d, -s, c].
+template <typename Scalar>
+struct PlanarTransform {
+  Scalar c, s, d;  ///< cos q_i, sin q_i, l_{i-1} [m]
+
+  /// X m: a motion vector of frame i-1 expressed in frame i (5 mul, 3 add).
+  Vector3<Scalar> apply(const Vector3<Scalar>& m) const {
+    const Scalar y = m(2) + d * m(0);  // velocity of the new origin: v + omega z x (d, 0)
+    return Vector3<Scalar>(m(0), c * m(1) + s * y, c * y - s * m(1));
+  }
+
+  /// X^T f: a force vector of frame i expressed in frame i-1 (5 mul, 3 add).
+  Vector3<Scalar> apply_transpose(const Vector3<Scalar>& f) const {
+    const Scalar fx = c * f(1) - s * f(2);
+    const Scalar fy = s * f(1) + c * f(2);
+    return Vector3<Scalar>(f(0) + d * fy, fx, fy);  // the moment moves to the old origin: n + (d, 0) x F
+  }
+
+  /// X^T A X for any 3 x 3 A (an inertia of frame i seen from frame i-1): X^T applied to the columns, then the rows.
+  Matrix3<Scalar> congruence(const Matrix3<Scalar>& A) const {
+    Matrix3<Scalar> B;
+    for (int k = 0; k < 3; ++k) B.col(k) = apply_transpose(A.col(k));
+    Matrix3<Scalar> C;
+    for (int k = 0; k < 3; ++k) C.row(k) = apply_transpose(B.row(k).transpose()).transpose();
+    return C;
+  }
+};
+
+/// X_i of joint i from the cached data.cq, data.sq (see update_joint_sincos).
+template <typename Scalar, int N>
+PlanarTransform<Scalar> joint_transform(const Model<Scalar, N>& model, const Data<Scalar, N>& data, int i) {
+  return PlanarTransform<Scalar>{data.cq(i), data.sq(i), i > 0 ? model.L()(i - 1) : Scalar(0)};
+}
+
+/// data.cq, data.sq = cos q, sin q: the only trigonometry of the recursive algorithms (n sin, n cos).
+template <typename Scalar, int N, typename Dq>
+void update_joint_sincos(Data<Scalar, N>& data, const Eigen::MatrixBase<Dq>& q) {
+  using std::cos;
+  using std::sin;
+  for (int i = 0; i < data.n; ++i) {
+    data.cq(i) = cos(q(i));
+    data.sq(i) = sin(q(i));
+  }
+}
+
+/// v x S for the joint axis S = [1, 0, 0] (crm(v) S): the velocity-product term of a revolute joint.
+template <typename Scalar>
+Vector3<Scalar> cross_axis(const Vector3<Scalar>& v) {
+  return Vector3<Scalar>(Scalar(0), v(2), -v(1));
+}
+
+/// S x* f = crf(S) f for S = [1, 0, 0]: how a force vector turns with the joint.
+template <typename Scalar>
+Vector3<Scalar> axis_cross_force(const Vector3<Scalar>& f) {
+  return Vector3<Scalar>(Scalar(0), -f(2), f(1));
+}
+
+/// v x* f = crf(v) f, the planar force cross product (crfp).
+template <typename Scalar>
+Vector3<Scalar> cross_force(const Vector3<Scalar>& v, const Vector3<Scalar>& f) {
+  return Vector3<Scalar>(v(1) * f(2) - v(2) * f(1), -v(0) * f(2), v(0) * f(1));
+}
+
+/// crm(v) = [0 0 0; vy 0 -omega; -vx omega 0], the planar motion cross-product matrix (crmp).
+template <typename Scalar>
+Matrix3<Scalar> crm_matrix(const Vector3<Scalar>& v) {
+  Matrix3<Scalar> X = Matrix3<Scalar>::Zero();
+  X(1, 0) = v(2);
+  X(1, 2) = -v(0);
+  X(2, 0) = -v(1);
+  X(2, 1) = v(0);
+  return X;
+}
+
+/// The inertia of one link about its joint, in its own frame: mass m, first moment h = m c_x and rotational
+/// inertia J about the joint; the centre of mass lies on the link axis, so c_y = 0 and
+/// I = [J 0 h; 0 m 0; h 0 m] (mcI with c = (l_c, 0)).
+template <typename Scalar>
+struct LinkInertia {
+  Scalar m, h, J;  ///< [kg], [kg m], [kg m^2]
+
+  /// I v: the momentum of a motion v (5 mul, 2 add).
+  Vector3<Scalar> operator*(const Vector3<Scalar>& v) const {
+    return Vector3<Scalar>(J * v(0) + h * v(2), m * v(1), h * v(0) + m * v(2));
+  }
+
+  Matrix3<Scalar> matrix() const {
+    Matrix3<Scalar> I = Matrix3<Scalar>::Zero();
+    I(0, 0) = J;
+    I(0, 2) = I(2, 0) = h;
+    I(1, 1) = I(2, 2) = m;
+    return I;
+  }
+
+  /// A += I, touching only the four non-zero entries.
+  template <typename D>
+  void add_to(Eigen::MatrixBase<D>& A) const {
+    A(0, 0) += J;
+    A(0, 2) += h;
+    A(2, 0) += h;
+    A(1, 1) += m;
+    A(2, 2) += m;
+  }
+};
+
+/// The inertia of link i; the tip load m_load is a point mass at (l_n, 0) of the last link, so it joins that link.
+template <typename Scalar, int N>
+LinkInertia<Scalar> link_inertia(const Model<Scalar, N>& model, int i) {
+  const Scalar& m = model.m()(i);
+  const Scalar& lc = model.Lc()(i);
+  LinkInertia<Scalar> I{m, m * lc, model.I()(i) + m * lc * lc};
+  if (i == model.n() - 1) {
+    const Scalar& ml = model.m_load();
+    const Scalar& l = model.L()(i);
+    I.m += ml;
+    I.h += ml * l;
+    I.J += ml * l * l;
+  }
+  return I;
+}
+
+/// out += B qd with plain loops: works for every Scalar and never allocates (n^2 mul-adds for a full B).
+template <typename Scalar, int N, typename Dqd, typename Dout>
+void add_friction(const Model<Scalar, N>& model, const Eigen::MatrixBase<Dqd>& qd, Eigen::MatrixBase<Dout>& out) {
+  const int n = model.n();
+  for (int i = 0; i < n; ++i) {
+    Scalar s(0);
+    for (int j = 0; j < n; ++j) s += model.B()(i, j) * qd(j);
+    out(i) += s;
+  }
+}
+
+}  // namespace nrplanar::detail

@@ -1,0 +1,113 @@
+// rnea, nonlinear_effects and gravity against the paper's Lagrangian route (dynmodel), the closed-form pendulum,
+// fixed N, float and AutoDiff.
+#include <catch2/catch.hpp>
+#include <nrplanar/dynmodel.hpp>
+#include <nrplanar/rnea.hpp>
+
+#include "recursive_common.hpp"
+
+using namespace rectest;
+using nrplanar::Data;
+using nrplanar::Modeld;
+
+TEST_CASE("rnea equals H qdd + h + B qd + g of dynmodel, n = 1..100") {
+  std::mt19937 rng(1);
+  for (int n : sizes) {
+    for (int trial = 0; trial < 3; ++trial) {
+      const Modeld model = random_model(n, rng);
+      Data<double> data(model), ref(model);
+      const VecX q = uniform(n, -3.2, 3.2, rng), qd = uniform(n, -2, 2, rng), qdd = uniform(n, -5, 5, rng);
+      nrplanar::dynmodel(model, ref, q, qd);
+      const VecX tau = ref.H * qdd + ref.h + model.B() * qd + ref.g;
+      INFO("n = " << n);
+      CHECK(close(nrplanar::rnea(model, data, q, qd, qdd), tau, 1e-11, "rnea vs dynmodel"));
+      CHECK(close(nrplanar::nonlinear_effects(model, data, q, qd), VecX(ref.h + model.B() * qd + ref.g), 1e-11,
+                  "nonlinear_effects vs dynmodel"));
+      CHECK(close(nrplanar::gravity(model, data, q), VecX(ref.g), 1e-11, "gravity vs dynmodel", 1e-12));
+    }
+  }
+}
+
+TEST_CASE("nonlinear_effects = rnea(q, qd, 0) and gravity = rnea(q, 0, 0)") {
+  std::mt19937 rng(2);
+  for (int n : sizes) {
+    const Modeld model = random_model(n, rng);
+    Data<double> data(model);
+    const VecX q = uniform(n, -3.2, 3.2, rng), qd = uniform(n, -2, 2, rng), zero = VecX::Zero(n);
+    const VecX tau0 = nrplanar::rnea(model, data, q, qd, zero);
+    CHECK(close(nrplanar::nonlinear_effects(model, data, q, qd), tau0, 1e-15, "nle vs rnea(qdd=0)"));
+    const VecX g0 = nrplanar::rnea(model, data, q, zero, zero);
+    CHECK(close(nrplanar::gravity(model, data, q), g0, 1e-15, "gravity vs rnea(0,0)", 1e-12));
+  }
+}
+
+TEST_CASE("rnea of one link is the pendulum equation") {
+  const Modeld model(Eigen::Matrix<double, 1, 1>(0.7), Eigen::Matrix<double, 1, 1>(0.3),
+                     Eigen::Matrix<double, 1, 1>(2.0), Eigen::Matrix<double, 1, 1>(0.05),
+                     Eigen::Matrix<double, 1, 1>(0.4), 0.5, 9.81);
+  Data<double> data(model);
+  const double q = 0.4, qd = -1.3, qdd = 2.1;
+  const double J = 0.05 + 2.0 * 0.3 * 0.3 + 0.5 * 0.7 * 0.7;
+  const double expected = J * qdd + 0.4 * qd + 9.81 * (2.0 * 0.3 + 0.5 * 0.7) * std::cos(q);
+  const auto v = [](double x) { return Eigen::Matrix<double, 1, 1>(x); };
+  CHECK(nrplanar::rnea(model, data, v(q), v(qd), v(qdd))(0) == Approx(expected).epsilon(1e-14));
+}
+
+template <int K>
+void check_fixed(std::mt19937& rng) {
+  const Modeld model = random_model(K, rng);
+  const auto fmodel = fixed<K>(model);
+  Data<double> data(model);
+  auto fdata = std::make_unique<Data<double, K>>(fmodel);
+  const VecX q = uniform(K, -3, 3, rng), qd = uniform(K, -2, 2, rng), qdd = uniform(K, -5, 5, rng);
+  const Eigen::Matrix<double, K, 1> fq = q, fqd = qd, fqdd = qdd;
+  INFO("N = " << K);
+  CHECK(VecX(nrplanar::rnea(fmodel, *fdata, fq, fqd, fqdd)) == nrplanar::rnea(model, data, q, qd, qdd));
+  CHECK(VecX(nrplanar::nonlinear_effects(fmodel, *fdata, fq, fqd)) == nrplanar::nonlinear_effects(model, data, q, qd));
+  CHECK(VecX(nrplanar::gravity(fmodel, *fdata, fq)) == nrplanar::gravity(model, data, q));
+}
+
+TEST_CASE("fixed N gives the same numbers as dynamic N") {
+  std::mt19937 rng(3);
+  check_fixed<1>(rng);
+  check_fixed<2>(rng);
+  check_fixed<3>(rng);
+  check_fixed<5>(rng);
+  check_fixed<10>(rng);
+}
+
+TEST_CASE("rnea with float and with AutoDiff (its qdd-derivative is a column of H)") {
+  std::mt19937 rng(4);
+  for (int n : {1, 3, 10}) {
+    const Modeld model = random_model(n, rng);
+    Data<double> data(model), ref(model);
+    const VecX q = uniform(n, -3, 3, rng), qd = uniform(n, -2, 2, rng), qdd = uniform(n, -5, 5, rng);
+    const VecX tau = nrplanar::rnea(model, data, q, qd, qdd);
+
+    const auto fmodel = model.cast<float>();
+    Data<float> fdata(fmodel);
+    const VecX ftau = nrplanar::rnea(fmodel, fdata, q.cast<float>(), qd.cast<float>(), qdd.cast<float>()).cast<double>();
+    CHECK(close(ftau, tau, 1e-4, "rnea float vs double"));
+
+    const auto amodel = model.cast<AD1>();
+    Data<AD1> adata(amodel);
+    nrplanar::dynmodel(model, ref, q, qd);
+    for (int j = 0; j < n; ++j) {
+      const auto& atau = nrplanar::rnea(amodel, adata, constant(q), constant(qd), along(qdd, VecX::Unit(n, j)));
+      CHECK(close(values(atau), tau, 1e-15, "rnea AutoDiff value"));
+      CHECK(close(derivatives(atau), MatX(ref.H.col(j)), 1e-11, "rnea AutoDiff d/dqdd vs dynmodel H"));
+    }
+  }
+}
+
+TEST_CASE("rnea rejects arguments of the wrong size") {
+  const Modeld model = Modeld::uniform(3);
+  Data<double> data(model);
+  const VecX ok = VecX::Zero(3), bad = VecX::Zero(4);
+  CHECK_THROWS_AS(nrplanar::rnea(model, data, bad, ok, ok), std::invalid_argument);
+  CHECK_THROWS_AS(nrplanar::rnea(model, data, ok, bad, ok), std::invalid_argument);
+  CHECK_THROWS_AS(nrplanar::rnea(model, data, ok, ok, bad), std::invalid_argument);
+  CHECK_THROWS_AS(nrplanar::gravity(model, data, bad), std::invalid_argument);
+  Data<double> other(Modeld::uniform(4));
+  CHECK_THROWS_AS(nrplanar::rnea(model, other, ok, ok, ok), std::invalid_argument);
+}
