@@ -36,7 +36,7 @@ inline void check_finite(const Array& a, const char* name) {
   const double* p = a.data();
   for (py::ssize_t i = 0; i < a.size(); ++i)
     if (!std::isfinite(p[i]))
-      throw py::value_error(std::string(name) + "[" + std::to_string(i) + "] must be finite, got " + std::to_string(p[i]));
+      throw py::value_error(std::string(name) + "[" + std::to_string(i) + "] must be finite, got " + detail::num(p[i]));
 }
 
 /// A numpy argument as a float64 vector of n entries, all finite; otherwise ValueError naming `name`.

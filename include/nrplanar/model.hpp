@@ -111,9 +111,9 @@ class Model {
   static void check_scalar(const std::string& what, const Scalar& s, bool strictly_positive,
                            bool non_negative = true) {
     const double v = value_of(s);
-    if (!std::isfinite(v)) detail::fail(what, "must be finite, got " + std::to_string(v));
-    if (strictly_positive && !(v > 0)) detail::fail(what, "must be > 0, got " + std::to_string(v));
-    if (non_negative && !(v >= 0)) detail::fail(what, "must be >= 0, got " + std::to_string(v));
+    if (!std::isfinite(v)) detail::fail(what, "must be finite, got " + detail::num(v));
+    if (strictly_positive && !(v > 0)) detail::fail(what, "must be > 0, got " + detail::num(v));
+    if (non_negative && !(v >= 0)) detail::fail(what, "must be >= 0, got " + detail::num(v));
   }
 
   template <typename D>
@@ -140,7 +140,7 @@ class Model {
           detail::fail("B[" + std::to_string(i) + "," + std::to_string(j) + "]", "B must be symmetric");
     const double lmin = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Bv, Eigen::EigenvaluesOnly).eigenvalues()(0);
     if (lmin < -1e-12 * scale)
-      detail::fail("B", "must be positive semidefinite, smallest eigenvalue " + std::to_string(lmin));
+      detail::fail("B", "must be positive semidefinite, smallest eigenvalue " + detail::num(lmin));
   }
 
   Vector L_, Lc_, m_, I_;

@@ -33,6 +33,13 @@ double value_of(const S& x) {
 }
 
 namespace detail {
+/// A number as a short string for messages ("-1", "0.25", "nan").
+inline std::string num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
 /// Throws std::invalid_argument with "<what>: <message>"; kept out of line of the hot paths.
 [[noreturn]] inline void fail(const std::string& what, const std::string& message) {
   throw std::invalid_argument(what + ": " + message);

@@ -1,0 +1,48 @@
+# The two entry points on a fresh machine: `make main` (the paper's examples and timing table) and `make test`.
+# Both install what they need first: Debian packages (apt-get, as root or through sudo) and a Python venv in .venv.
+SHELL := /bin/bash
+.SHELLFLAGS := -euo pipefail -c
+VENV ?= .venv
+PY := $(VENV)/bin/python
+OUT ?= out
+APT_PACKAGES := cmake ninja-build g++ make libeigen3-dev libsundials-dev catch2 libbenchmark-dev
+PY_PACKAGES := numpy pytest hypothesis matplotlib scikit-build-core pybind11
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+
+.PHONY: all deps python main test test-cpp test-asan test-python clean
+all: main
+
+deps:  ## Debian packages, installed only when one is missing
+	@missing=""; for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:$$missing"; $(SUDO) apt-get update -qq; \
+	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends $$missing; fi
+
+$(VENV)/.ready: Makefile
+	python3 -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q $(PY_PACKAGES)
+	touch $@
+
+python: deps $(VENV)/.ready  ## the Python package, built by scikit-build-core from the same CMakeLists.txt
+	$(PY) -m pip install -q --no-build-isolation .
+
+main: deps python  ## the paper's model, examples and timing table
+	cmake --preset dev >/dev/null
+	cmake --build --preset dev
+	build/dev/examples/demo_5r
+	$(PY) examples/demo_5r.py
+
+test-cpp: deps
+	cmake --workflow --preset dev
+
+test-asan: deps
+	cmake --workflow --preset asan
+
+test-python: python
+	cd tests/python && ../../$(PY) -m pytest
+
+test: test-cpp test-asan test-python  ## everything CI runs
+
+clean:
+	rm -rf build $(OUT)
