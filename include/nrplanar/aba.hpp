@@ -1,0 +1,72 @@
+/// @file aba.hpp
+/// Forward dynamics by the articulated-body algorithm in planar spatial vectors, O(n).
+#pragma once
+
+#include "spatial.hpp"
+
+namespace nrplanar {
+
+/// \brief Forward dynamics qdd = H^-1 (tau - h - B qd - g) (paper eq. 7) by the articulated-body algorithm, O(n).
+///
+/// Pass 1, i = 1..n: v_i = X_i v_{i-1} + S qd_i, c_i = qd_i v_i x S, IA_i = I_i, pA_i = v_i x* I_i v_i.
+/// Pass 2, i = n..1: U_i = IA_i S, D_i = S^T U_i, u_i = tau_i - (B qd)_i - S^T pA_i, and the parent receives
+///   IA_{i-1} += X_i^T (IA_i - U_i U_i^T / D_i) X_i, pA_{i-1} += X_i^T (pA_i + Ia_i c_i + U_i u_i / D_i).
+/// Pass 3, i = 1..n: a' = X_i a_{i-1} + c_i, qdd_i = (u_i - U_i^T a') / D_i, a_i = a' + S qdd_i, a_0 = [0, 0, g0].
+///
+/// \param model the arm (n joints); every D_i must be > 0, i.e. H positive definite
+/// \param data  workspace built for model
+/// \param q     joint angles [rad] (dim n)
+/// \param qd    joint velocities [rad/s] (dim n)
+/// \param tau   joint torques [N m] (dim n)
+/// \return data.qdd [rad/s^2] (dim n); also data.v, data.a, data.c, data.pA, data.IA, data.u.
+/// \note aba(q, qd, rnea(q, qd, qdd)) = qdd, and aba = forward_dynamics (Cholesky of H) up to rounding.
+///       About 110 flops and one sin/cos per joint, plus the n^2 mul-adds of a full B qd.
+///       Featherstone, RBDA, ch. 7.3 (Table 7.1), in the planar vectors of ch. 2.15.
+template <typename Scalar, int N, typename Dq, typename Dqd, typename Dtau>
+const typename Data<Scalar, N>::Vector& aba(const Model<Scalar, N>& model, Data<Scalar, N>& data,
+                                            const Eigen::MatrixBase<Dq>& q, const Eigen::MatrixBase<Dqd>& qd,
+                                            const Eigen::MatrixBase<Dtau>& tau) {
+  using Matrix3 = detail::Matrix3<Scalar>;
+  using Vector3 = detail::Vector3<Scalar>;
+  detail::check_joint_vector(model, data, "q", q);
+  detail::check_joint_vector(model, data, "qd", qd);
+  detail::check_joint_vector(model, data, "tau", tau);
+  detail::update_joint_sincos(data, q);
+  const int n = model.n();
+  data.u.setZero();
+  detail::add_friction(model, qd, data.u);
+  data.u = tau - data.u;  // coefficient-wise, so no temporary
+
+  Vector3 v = Vector3::Zero();
+  for (int i = 0; i < n; ++i) {  // pass 1: velocities and the bias terms of each link on its own
+    v = detail::joint_transform(model, data, i).apply(v);
+    v(0) += qd(i);
+    const detail::LinkInertia<Scalar> I = detail::link_inertia(model, i);
+    data.v.col(i) = v;
+    data.c.col(i) = qd(i) * detail::cross_axis(v);
+    data.IA.template middleCols<3>(3 * i) = I.matrix();
+    data.pA.col(i) = detail::cross_force(v, I * v);
+  }
+  for (int i = n - 1; i >= 0; --i) {  // pass 2: articulated inertias and bias forces, tip to base
+    const auto IA = data.IA.template middleCols<3>(3 * i);
+    const Vector3 U = IA.col(0);
+    data.u(i) -= data.pA(0, i);
+    if (i == 0) break;
+    const Matrix3 Ia = IA - U * U.transpose() / U(0);
+    const Vector3 pa = data.pA.col(i) + Ia * data.c.col(i) + U * (data.u(i) / U(0));
+    const detail::PlanarTransform<Scalar> X = detail::joint_transform(model, data, i);
+    data.IA.template middleCols<3>(3 * (i - 1)) += X.congruence(Ia);
+    data.pA.col(i - 1) += X.apply_transpose(pa);
+  }
+  Vector3 a(Scalar(0), Scalar(0), model.g0());  // gravity as an upward acceleration of the base
+  for (int i = 0; i < n; ++i) {                  // pass 3: accelerations, base to tip
+    a = detail::joint_transform(model, data, i).apply(a) + data.c.col(i);
+    const auto U = data.IA.template middleCols<3>(3 * i).col(0);
+    data.qdd(i) = (data.u(i) - U.dot(a)) / U(0);
+    a(0) += data.qdd(i);
+    data.a.col(i) = a;
+  }
+  return data.qdd;
+}
+
+}  // namespace nrplanar

@@ -1,0 +1,111 @@
+// aba against rnea (its inverse), against the Cholesky solve of dynmodel's H, a closed-form pendulum,
+// fixed N, float and AutoDiff.
+#include <catch2/catch.hpp>
+#include <nrplanar/aba.hpp>
+#include <nrplanar/dynmodel.hpp>
+#include <nrplanar/rnea.hpp>
+
+#include "recursive_common.hpp"
+
+using namespace rectest;
+using nrplanar::Data;
+using nrplanar::Modeld;
+
+TEST_CASE("aba(q, qd, rnea(q, qd, qdd)) = qdd, n = 1..100") {
+  std::mt19937 rng(31);
+  for (int n : sizes) {
+    for (int trial = 0; trial < 3; ++trial) {
+      const Modeld model = random_model(n, rng);
+      Data<double> data(model);
+      const VecX q = uniform(n, -3.2, 3.2, rng), qd = uniform(n, -2, 2, rng), qdd = uniform(n, -5, 5, rng);
+      const VecX tau = nrplanar::rnea(model, data, q, qd, qdd);
+      INFO("n = " << n);
+      // the round trip multiplies rounding by cond(H), which grows like n^4 for a chain
+      CHECK(close(nrplanar::aba(model, data, q, qd, tau), qdd, n <= 10 ? 1e-11 : 1e-8,
+                  n <= 10 ? "aba(rnea(qdd)) vs qdd, n <= 10" : "aba(rnea(qdd)) vs qdd, n > 10"));
+    }
+  }
+}
+
+TEST_CASE("aba equals the solve H^-1 (tau - h - B qd - g) with dynmodel's terms") {
+  std::mt19937 rng(32);
+  for (int n : sizes) {
+    const Modeld model = random_model(n, rng);
+    Data<double> data(model), ref(model);
+    const VecX q = uniform(n, -3.2, 3.2, rng), qd = uniform(n, -2, 2, rng), tau = uniform(n, -10, 10, rng);
+    nrplanar::dynmodel(model, ref, q, qd);
+    const VecX rhs = tau - ref.h - model.B() * qd - ref.g;
+    const VecX qdd = ref.H.llt().solve(rhs);
+    INFO("n = " << n);
+    const VecX a = nrplanar::aba(model, data, q, qd, tau);
+    // backward error: the residual of H qdd = rhs, relative to the size of the terms
+    CHECK(close(VecX(ref.H * a), rhs, 1e-11, "aba residual |H qdd - rhs| / |rhs|", 1e-3));
+    CHECK(close(a, qdd, n <= 10 ? 1e-10 : 1e-6, n <= 10 ? "aba vs Cholesky solve, n <= 10" : "aba vs Cholesky solve, n > 10"));
+  }
+}
+
+TEST_CASE("aba of one link is the pendulum equation") {
+  const Modeld model(Eigen::Matrix<double, 1, 1>(0.7), Eigen::Matrix<double, 1, 1>(0.3),
+                     Eigen::Matrix<double, 1, 1>(2.0), Eigen::Matrix<double, 1, 1>(0.05),
+                     Eigen::Matrix<double, 1, 1>(0.4), 0.5, 9.81);
+  Data<double> data(model);
+  const double q = -0.4, qd = 1.3, tau = 0.8;
+  const double J = 0.05 + 2.0 * 0.3 * 0.3 + 0.5 * 0.7 * 0.7;
+  const double expected = (tau - 0.4 * qd - 9.81 * (2.0 * 0.3 + 0.5 * 0.7) * std::cos(q)) / J;
+  const auto v = [](double x) { return Eigen::Matrix<double, 1, 1>(x); };
+  CHECK(nrplanar::aba(model, data, v(q), v(qd), v(tau))(0) == Approx(expected).epsilon(1e-14));
+}
+
+template <int K>
+void check_fixed(std::mt19937& rng) {
+  const Modeld model = random_model(K, rng);
+  const auto fmodel = fixed<K>(model);
+  Data<double> data(model);
+  auto fdata = std::make_unique<Data<double, K>>(fmodel);
+  const VecX q = uniform(K, -3, 3, rng), qd = uniform(K, -2, 2, rng), tau = uniform(K, -5, 5, rng);
+  const Eigen::Matrix<double, K, 1> fq = q, fqd = qd, ftau = tau;
+  INFO("N = " << K);
+  CHECK(VecX(nrplanar::aba(fmodel, *fdata, fq, fqd, ftau)) == nrplanar::aba(model, data, q, qd, tau));
+}
+
+TEST_CASE("aba: fixed N gives the same numbers as dynamic N") {
+  std::mt19937 rng(33);
+  check_fixed<1>(rng);
+  check_fixed<2>(rng);
+  check_fixed<3>(rng);
+  check_fixed<5>(rng);
+  check_fixed<10>(rng);
+}
+
+TEST_CASE("aba with float, and with AutoDiff: d qdd / d tau_j is column j of H^-1") {
+  std::mt19937 rng(34);
+  for (int n : {1, 3, 10}) {
+    const Modeld model = random_model(n, rng);
+    Data<double> data(model), ref(model);
+    const VecX q = uniform(n, -3, 3, rng), qd = uniform(n, -2, 2, rng), tau = uniform(n, -5, 5, rng);
+    const VecX qdd = nrplanar::aba(model, data, q, qd, tau);
+    const auto fmodel = model.cast<float>();
+    Data<float> fdata(fmodel);
+    CHECK(close(VecX(nrplanar::aba(fmodel, fdata, q.cast<float>(), qd.cast<float>(), tau.cast<float>()).cast<double>()),
+                qdd, 1e-3, "aba float vs double"));
+
+    nrplanar::dynmodel(model, ref, q, qd);
+    const MatX Hinv = ref.H.inverse();
+    const auto amodel = model.cast<AD1>();
+    Data<AD1> adata(amodel);
+    for (int j = 0; j < n; ++j) {
+      const auto& aq = nrplanar::aba(amodel, adata, constant(q), constant(qd), along(tau, VecX::Unit(n, j)));
+      CHECK(close(values(aq), qdd, 1e-15, "aba AutoDiff value"));
+      CHECK(close(derivatives(aq), MatX(Hinv.col(j)), 1e-10, "aba AutoDiff d/dtau vs inverse of dynmodel H"));
+    }
+  }
+}
+
+TEST_CASE("aba rejects arguments of the wrong size") {
+  const Modeld model = Modeld::uniform(3);
+  Data<double> data(model);
+  const VecX ok = VecX::Zero(3), bad = VecX::Zero(2);
+  CHECK_THROWS_AS(nrplanar::aba(model, data, bad, ok, ok), std::invalid_argument);
+  CHECK_THROWS_AS(nrplanar::aba(model, data, ok, bad, ok), std::invalid_argument);
+  CHECK_THROWS_AS(nrplanar::aba(model, data, ok, ok, bad), std::invalid_argument);
+}

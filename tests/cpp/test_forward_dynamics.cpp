@@ -1,0 +1,85 @@
+// forward_dynamics (Cholesky of H) against aba, against rnea (its inverse), against Eigen's LLT of dynmodel's H,
+// fixed N, float, AutoDiff, and the error on an inertia matrix that is not positive definite.
+#include <catch2/catch.hpp>
+#include <nrplanar/aba.hpp>
+#include <nrplanar/dynmodel.hpp>
+#include <nrplanar/forward_dynamics.hpp>
+
+#include "recursive_common.hpp"
+
+using namespace rectest;
+using nrplanar::Data;
+using nrplanar::Modeld;
+
+TEST_CASE("forward_dynamics inverts rnea, matches aba and Eigen's LLT solve, n = 1..100") {
+  std::mt19937 rng(41);
+  for (int n : sizes) {
+    const Modeld model = random_model(n, rng);
+    Data<double> data(model), ref(model);
+    const VecX q = uniform(n, -3.2, 3.2, rng), qd = uniform(n, -2, 2, rng), qdd = uniform(n, -5, 5, rng);
+    const VecX tau = nrplanar::rnea(model, data, q, qd, qdd);
+    INFO("n = " << n);
+    const std::string big = n <= 10 ? ", n <= 10" : ", n > 10";
+    const VecX fd = nrplanar::forward_dynamics(model, data, q, qd, tau);
+    CHECK(close(fd, qdd, n <= 10 ? 1e-11 : 1e-7, "forward_dynamics(rnea(qdd)) vs qdd" + big));
+    CHECK(close(MatX(data.Hchol.triangularView<Eigen::Lower>()) * MatX(data.Hchol.triangularView<Eigen::Lower>()).transpose(),
+                MatX(data.H), 1e-14, "Hchol Hchol^T vs H"));
+    CHECK(close(fd, VecX(nrplanar::aba(model, data, q, qd, tau)), n <= 10 ? 1e-11 : 1e-7, "forward_dynamics vs aba" + big));
+    nrplanar::dynmodel(model, ref, q, qd);
+    const VecX qdd_ref = ref.H.llt().solve(tau - ref.h - model.B() * qd - ref.g);
+    CHECK(close(fd, qdd_ref, n <= 10 ? 1e-10 : 1e-6, "forward_dynamics vs Eigen LLT of dynmodel" + big));
+  }
+}
+
+template <int K>
+void check_fixed(std::mt19937& rng) {
+  const Modeld model = random_model(K, rng);
+  const auto fmodel = fixed<K>(model);
+  Data<double> data(model);
+  auto fdata = std::make_unique<Data<double, K>>(fmodel);
+  const VecX q = uniform(K, -3, 3, rng), qd = uniform(K, -2, 2, rng), tau = uniform(K, -5, 5, rng);
+  const Eigen::Matrix<double, K, 1> fq = q, fqd = qd, ftau = tau;
+  INFO("N = " << K);
+  CHECK(VecX(nrplanar::forward_dynamics(fmodel, *fdata, fq, fqd, ftau)) ==
+        nrplanar::forward_dynamics(model, data, q, qd, tau));
+}
+
+TEST_CASE("forward_dynamics: fixed N gives the same numbers as dynamic N") {
+  std::mt19937 rng(42);
+  check_fixed<1>(rng);
+  check_fixed<2>(rng);
+  check_fixed<3>(rng);
+  check_fixed<5>(rng);
+  check_fixed<10>(rng);
+}
+
+TEST_CASE("forward_dynamics with float and AutoDiff agrees with aba") {
+  std::mt19937 rng(43);
+  for (int n : {1, 3, 10}) {
+    const Modeld model = random_model(n, rng);
+    Data<double> data(model);
+    const VecX q = uniform(n, -3, 3, rng), qd = uniform(n, -2, 2, rng), tau = uniform(n, -5, 5, rng);
+    const VecX qdd = nrplanar::forward_dynamics(model, data, q, qd, tau);
+    const auto fmodel = model.cast<float>();
+    Data<float> fdata(fmodel);
+    CHECK(close(VecX(nrplanar::forward_dynamics(fmodel, fdata, q.cast<float>(), qd.cast<float>(), tau.cast<float>())
+                         .cast<double>()),
+                qdd, 1e-3, "forward_dynamics float vs double"));
+    const auto amodel = model.cast<AD1>();
+    Data<AD1> adata(amodel), bdata(amodel);
+    const VecX dir = uniform(n, -1, 1, rng);
+    const auto& fd = nrplanar::forward_dynamics(amodel, adata, along(q, dir), constant(qd), constant(tau));
+    const auto& ab = nrplanar::aba(amodel, bdata, along(q, dir), constant(qd), constant(tau));
+    CHECK(close(values(fd), qdd, 1e-15, "forward_dynamics AutoDiff value"));
+    CHECK(close(derivatives(fd), derivatives(ab), 1e-10, "forward_dynamics vs aba, AutoDiff d/dq"));
+  }
+}
+
+TEST_CASE("forward_dynamics refuses an inertia matrix that is not positive definite") {
+  // a massless, inertia-free last link makes H singular
+  const Modeld model(Eigen::Vector2d(1, 1), Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d(1, 0), Eigen::Vector2d(0.1, 0));
+  Data<double> data(model);
+  CHECK_THROWS_AS(nrplanar::forward_dynamics(model, data, Eigen::Vector2d(0.1, 0.2), Eigen::Vector2d::Zero(),
+                                             Eigen::Vector2d::Zero()),
+                  std::invalid_argument);
+}
