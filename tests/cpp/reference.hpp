@@ -31,7 +31,7 @@ Vec2<S> joint(const M& model, const Q& q, int i) {
   Vec2<S> p = Vec2<S>::Zero();
   for (int k = 0; k < i; ++k) {
     const S phi = angle<S>(q, k);
-    p += S(model.L()(k)) * Vec2<S>(cos(phi), sin(phi));
+    p += model.L()(k) * Vec2<S>(cos(phi), sin(phi));
   }
   return p;
 }
@@ -42,19 +42,19 @@ Vec2<S> com(const M& model, const Q& q, int i) {
   using std::cos;
   using std::sin;
   const S phi = angle<S>(q, i);
-  return joint<S>(model, q, i) + S(model.Lc()(i)) * Vec2<S>(cos(phi), sin(phi));
+  return joint<S>(model, q, i) + model.Lc()(i) * Vec2<S>(cos(phi), sin(phi));
 }
 
 /// Velocity of the point at distance `along` on link i, differentiated by hand: each link k before it turns at
 /// phidot_k and moves the point by phidot_k e_z x (link vector k).
 template <typename S, typename M, typename Q, typename Qd>
-Vec2<S> point_velocity(const M& model, const Q& q, const Qd& qd, int i, const S& along) {
+Vec2<S> point_velocity(const M& model, const Q& q, const Qd& qd, int i, double along) {
   using std::cos;
   using std::sin;
   Vec2<S> v = Vec2<S>::Zero();
   for (int k = 0; k <= i; ++k) {
     const S phi = angle<S>(q, k), phid = angle<S>(qd, k);
-    const S len = (k < i) ? S(model.L()(k)) : along;
+    const double len = (k < i) ? model.L()(k) : along;
     v += phid * len * Vec2<S>(-sin(phi), cos(phi));
   }
   return v;
@@ -66,12 +66,12 @@ S kinetic_energy(const M& model, const Q& q, const Qd& qd) {
   const int n = model.n();
   S T(0);
   for (int i = 0; i < n; ++i) {
-    const Vec2<S> v = point_velocity<S>(model, q, qd, i, S(model.Lc()(i)));
+    const Vec2<S> v = point_velocity<S>(model, q, qd, i, model.Lc()(i));
     const S phid = angle<S>(qd, i);
-    T += S(0.5) * S(model.m()(i)) * v.squaredNorm() + S(0.5) * S(model.I()(i)) * phid * phid;
+    T += 0.5 * model.m()(i) * v.squaredNorm() + 0.5 * model.I()(i) * phid * phid;
   }
-  const Vec2<S> vt = point_velocity<S>(model, q, qd, n - 1, S(model.L()(n - 1)));
-  return T + S(0.5) * S(model.m_load()) * vt.squaredNorm();
+  const Vec2<S> vt = point_velocity<S>(model, q, qd, n - 1, model.L()(n - 1));
+  return T + 0.5 * model.m_load() * vt.squaredNorm();
 }
 
 /// Potential energy with gravity g0 along -y.
@@ -79,8 +79,20 @@ template <typename S, typename M, typename Q>
 S potential_energy(const M& model, const Q& q) {
   const int n = model.n();
   S V(0);
-  for (int i = 0; i < n; ++i) V += S(model.g0()) * S(model.m()(i)) * com<S>(model, q, i)(1);
-  return V + S(model.g0()) * S(model.m_load()) * joint<S>(model, q, n)(1);
+  for (int i = 0; i < n; ++i) V += model.g0() * model.m()(i) * com<S>(model, q, i)(1);
+  return V + model.g0() * model.m_load() * joint<S>(model, q, n)(1);
+}
+
+/// The model on AutoDiffScalar<VectorXd> with every parameter's derivative a zero vector of `nvars` entries:
+/// Eigen's AutoDiff needs derivative vectors of one size throughout (an empty one mixed into an expression with a
+/// sized one trips its size assertion), and a plain cast leaves them empty.
+template <typename AD>
+nrplanar::Model<AD> coherent_cast(const nrplanar::Modeld& m, int nvars) {
+  const auto lift = [&](double v) { return AD(v, Eigen::VectorXd::Zero(nvars)); };
+  const Vec<AD> L = m.L().unaryExpr(lift), Lc = m.Lc().unaryExpr(lift), mass = m.m().unaryExpr(lift),
+                I = m.I().unaryExpr(lift);
+  const Eigen::Matrix<AD, Eigen::Dynamic, Eigen::Dynamic> B = m.B().unaryExpr(lift);
+  return nrplanar::Model<AD>(L, Lc, mass, I, B, lift(m.m_load()), lift(m.g0()));
 }
 
 /// A random arm with every parameter exercised: friction (symmetric positive definite), load, gravity.

@@ -51,7 +51,7 @@ TEST_CASE("dynmodel: h equals the Christoffel form of eq. (12) with dH/dq by Aut
     Data<double> data(model);
     const Eigen::VectorXd q = ref::random_vector(n, rng), qd = ref::random_vector(n, rng);
     nrplanar::dynmodel(model, data, q, qd);
-    const auto ma = model.cast<AD>();
+    const auto ma = ref::coherent_cast<AD>(model, n);
     Data<AD> da(ma);
     nrplanar::dynmodel(ma, da, seeded(q, 0, n), seeded(qd, -1, n));
     Eigen::VectorXd h = Eigen::VectorXd::Zero(n);

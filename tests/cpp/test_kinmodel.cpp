@@ -109,7 +109,7 @@ TEST_CASE("kinmodel: fixed N and dynamic N give identical results; float and Aut
   nrplanar::kinmodel(mf, dfl, q.cast<float>(), qd.cast<float>());
   CHECK(ref::close(dfl.J.cast<double>(), dd.J, 1e-5));
 
-  const auto ma = model.cast<AD>();
+  const auto ma = ref::coherent_cast<AD>(model, 5);
   Data<AD> da(ma);
   ref::Vec<AD> qa(5), qda(5);
   for (int i = 0; i < 5; ++i) {
