@@ -11,7 +11,8 @@ install(TARGETS _nrplanar DESTINATION nrplanar)
 # Outside a wheel build, assemble an importable package in the build tree: PYTHONPATH=<build>/python.
 if(NOT SKBUILD)
   set_target_properties(_nrplanar PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/nrplanar)
-  add_custom_command(TARGET _nrplanar PRE_LINK
-                     COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/python/nrplanar
-                             ${PROJECT_BINARY_DIR}/python/nrplanar)
+  add_custom_target(nrplanar_python_sources ALL
+                    COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/python/nrplanar
+                            ${PROJECT_BINARY_DIR}/python/nrplanar)
+  add_dependencies(_nrplanar nrplanar_python_sources)
 endif()

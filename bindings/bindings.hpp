@@ -8,6 +8,8 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nrplanar/nrplanar.hpp>
 
@@ -31,12 +33,16 @@ inline std::string shape_of(const Array& a) {
   return s + (a.ndim() == 1 ? ",)" : ")");
 }
 
-/// Throws ValueError unless every entry of `a` is finite, naming `name` and the flat index.
+/// Throws ValueError unless every entry of `a` is finite, naming `name` and the index ("q[1]", "Q[4, 2]").
 inline void check_finite(const Array& a, const char* name) {
   const double* p = a.data();
   for (py::ssize_t i = 0; i < a.size(); ++i)
-    if (!std::isfinite(p[i]))
-      throw py::value_error(std::string(name) + "[" + std::to_string(i) + "] must be finite, got " + detail::num(p[i]));
+    if (!std::isfinite(p[i])) {
+      std::string index;
+      for (py::ssize_t d = a.ndim() - 1, rest = i; d >= 0; rest /= a.shape(d), --d)
+        index = std::to_string(rest % a.shape(d)) + (index.empty() ? "" : ", ") + index;
+      throw py::value_error(std::string(name) + "[" + index + "] must be finite, got " + detail::num(p[i]));
+    }
 }
 
 /// A numpy argument as a float64 vector of n entries, all finite; otherwise ValueError naming `name`.
@@ -45,6 +51,75 @@ inline Eigen::Map<const Eigen::VectorXd> vector_arg(const Array& a, const char* 
     throw py::value_error(std::string(name) + ": expected shape (" + std::to_string(n) + ",), got " + shape_of(a));
   check_finite(a, name);
   return Eigen::Map<const Eigen::VectorXd>(a.data(), n);
+}
+
+/// State arguments of one call, each of shape (n,) or (k, n): the model functions evaluate a batch of k states
+/// when any argument has two dimensions (1-D arguments then apply to every row).
+class States {
+ public:
+  /// Checks shapes and finiteness; ValueError names the argument. `batch` is -1 when all arguments are 1-D.
+  States(std::initializer_list<std::pair<const Array*, const char*>> args, long n) : n_(n) {
+    for (const auto& [a, name] : args) {
+      if (a->ndim() == 2) {
+        if (batch_ >= 0 && a->shape(0) != batch_)
+          throw py::value_error(std::string(name) + ": expected " + std::to_string(batch_) + " rows like the other "
+                                "arguments, got " + shape_of(*a));
+        batch_ = a->shape(0);
+      }
+    }
+    for (const auto& [a, name] : args) {
+      const bool ok = (a->ndim() == 1 && a->shape(0) == n) || (a->ndim() == 2 && a->shape(1) == n);
+      if (!ok)
+        throw py::value_error(std::string(name) + ": expected shape (" + std::to_string(n) + ",) or (k, " +
+                              std::to_string(n) + "), got " + shape_of(*a));
+      check_finite(*a, name);
+      args_.push_back({a->data(), a->ndim() == 2});
+    }
+  }
+  long batch() const { return batch_; }
+  /// Argument `j` of row `i` (row 0 of a single call).
+  Eigen::Map<const Eigen::VectorXd> operator()(std::size_t j, long i) const {
+    return Eigen::Map<const Eigen::VectorXd>(args_[j].first + (args_[j].second ? i * n_ : 0), n_);
+  }
+
+ private:
+  long n_;
+  long batch_ = -1;
+  std::vector<std::pair<const double*, bool>> args_;
+};
+
+/// A float64 output: shape `shape` for a single call, (k, *shape) for a batch of k (batch < 0: single).
+class Output {
+ public:
+  Output(long batch, std::vector<py::ssize_t> shape) : size_(1) {
+    for (auto s : shape) size_ *= s;
+    if (batch >= 0) shape.insert(shape.begin(), batch);
+    array_ = py::array_t<double>(shape);
+    data_ = array_.mutable_data();
+  }
+  /// Writes an Eigen matrix as row `i` (row-major, numpy's layout); safe without the GIL.
+  template <typename D>
+  void set(long i, const Eigen::MatrixBase<D>& value) {
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(data_ + i * size_, value.rows(),
+                                                                                      value.cols()) = value;
+  }
+  void set(long i, double value) { data_[i * size_] = value; }
+  py::array_t<double> array() const { return array_; }
+
+ private:
+  py::ssize_t size_;
+  py::array_t<double> array_;
+  double* data_;
+};
+
+/// Runs `row(data, i)` for every state of the call, with the GIL released for a batch (which then uses a Data of
+/// its own, so other Python threads may use the model meanwhile).
+template <typename F>
+void for_each_state(PyModel& p, const States& states, F&& row) {
+  if (states.batch() < 0) return row(p.data, 0L);  // a single call reuses the model's workspace
+  py::gil_scoped_release release;
+  Data<double> data(p.model);
+  for (long i = 0; i < states.batch(); ++i) row(data, i);
 }
 
 void bind_model(py::module_& m);

@@ -91,30 +91,64 @@ friction b [N m s/rad] at every joint (B = b I).)doc",
       "kinmodel",
       [](PyModel& p, const Array& q, const Array& qd) {
         const long n = p.model.n();
-        kinmodel(p.model, p.data, vector_arg(q, "q", n), vector_arg(qd, "qd", n));
-        return py::make_tuple(Eigen::Vector2d(p.data.x), Eigen::MatrixXd(p.data.J), Eigen::MatrixXd(p.data.Jd));
+        const States s({{&q, "q"}, {&qd, "qd"}}, n);
+        Output x(s.batch(), {2}), J(s.batch(), {2, n}), Jd(s.batch(), {2, n});
+        for_each_state(p, s, [&](Data<double>& d, long i) {
+          kinmodel(p.model, d, s(0, i), s(1, i));
+          x.set(i, d.x);
+          J.set(i, d.J);
+          Jd.set(i, d.Jd);
+        });
+        return py::make_tuple(x.array(), J.array(), Jd.array());
       },
       R"doc(Direct kinematics of the paper's eqs. (2)-(6): returns (x, J, Jd).
 
 x (2,) tip position [m]; J (2, n) Jacobian [m/rad]; Jd (2, n) its time derivative [m/(rad s)].
-q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s].)doc",
+q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s].
+Batch: q and/or qd of shape (k, n) give x (k, 2), J (k, 2, n), Jd (k, 2, n), computed in C++ without the GIL.)doc",
       py::arg("model"), py::arg("q"), py::arg("qd"));
 
   m.def(
       "dynmodel",
       [](PyModel& p, const Array& q, const Array& qd) {
         const long n = p.model.n();
-        dynmodel(p.model, p.data, vector_arg(q, "q", n), vector_arg(qd, "qd", n));
-        const auto& d = p.data;
-        return py::make_tuple(Eigen::Vector2d(d.x), Eigen::MatrixXd(d.J), Eigen::MatrixXd(d.Jd), Eigen::MatrixXd(d.H),
-                              Eigen::VectorXd(d.h), Eigen::VectorXd(d.g));
+        const States s({{&q, "q"}, {&qd, "qd"}}, n);
+        Output x(s.batch(), {2}), J(s.batch(), {2, n}), Jd(s.batch(), {2, n}), H(s.batch(), {n, n}),
+            h(s.batch(), {n}), g(s.batch(), {n});
+        for_each_state(p, s, [&](Data<double>& d, long i) {
+          dynmodel(p.model, d, s(0, i), s(1, i));
+          x.set(i, d.x);
+          J.set(i, d.J);
+          Jd.set(i, d.Jd);
+          H.set(i, d.H);
+          h.set(i, d.h.transpose());
+          g.set(i, d.g.transpose());
+        });
+        return py::make_tuple(x.array(), J.array(), Jd.array(), H.array(), h.array(), g.array());
       },
       R"doc(The complete model of the paper's eqs. (2)-(15): returns (x, J, Jd, H, h, g) of
 tau = H qdd + h + B qd + g (eq. 7).
 
 H (n, n) inertia [kg m^2]; h (n,) Coriolis and centrifugal torques [N m]; g (n,) gravity torques [N m].
-q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s].)doc",
+q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s].
+Batch: q and/or qd of shape (k, n) give every output with a leading axis of k, computed in C++ without the GIL.)doc",
       py::arg("model"), py::arg("q"), py::arg("qd"));
+
+  m.def(
+      "joint_positions",
+      [](PyModel& p, const Array& q) {
+        const long n = p.model.n();
+        const States s({{&q, "q"}}, n);
+        Output P(s.batch(), {2, n + 1});
+        const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+        for_each_state(p, s, [&](Data<double>& d, long i) {
+          kinmodel(p.model, d, s(0, i), zero);
+          P.set(i, d.joints);
+        });
+        return P.array();
+      },
+      R"doc(Base, joints 2..n and tip in the base frame [m]: shape (2, n+1), or (k, 2, n+1) for q of shape (k, n).)doc",
+      py::arg("model"), py::arg("q"));
 }
 
 }  // namespace nrplanar::python

@@ -7,7 +7,7 @@
 array([3., 0.])
 """
 
-from ._nrplanar import Model, dynmodel, kinmodel
+from ._nrplanar import Model, dynmodel, joint_positions, kinmodel
 
-__all__ = ["Model", "kinmodel", "dynmodel"]
+__all__ = ["Model", "kinmodel", "dynmodel", "joint_positions"]
 __version__ = "0.1.0"
