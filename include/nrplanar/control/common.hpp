@@ -1,0 +1,94 @@
+/// @file control/common.hpp
+/// Pieces shared by the controllers: the singularity error, 2 x 2 algebra in closed form, task-space gains.
+#pragma once
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "../dynmodel.hpp"
+#include "../task/reference.hpp"
+
+namespace nrplanar {
+
+/// Thrown by a controller that needs (J J^T)^{-1} at a configuration where J loses rank.
+class SingularityError : public std::runtime_error {
+ public:
+  SingularityError(const std::string& controller, double sigma_min, double sigma_max)
+      : std::runtime_error(message(controller, sigma_min, sigma_max)), sigma_min_(sigma_min), sigma_max_(sigma_max) {}
+  double sigma_min() const { return sigma_min_; }
+  double sigma_max() const { return sigma_max_; }
+
+ private:
+  static std::string message(const std::string& controller, double smin, double smax) {
+    std::ostringstream os;
+    os << controller << ": singular configuration, the Jacobian's singular values are " << smax << " and " << smin
+       << " (ratio below the singularity tolerance); use the damped least-squares controller near singularities";
+    return os.str();
+  }
+  double sigma_min_, sigma_max_;
+};
+
+namespace detail {
+
+template <typename Scalar>
+using Matrix2 = Eigen::Matrix<Scalar, 2, 2>;
+
+/// Eigenvalues lmin <= lmax of a symmetric 2 x 2 matrix, in closed form.
+template <typename Scalar>
+void eig2(const Matrix2<Scalar>& A, Scalar& lmin, Scalar& lmax) {
+  using std::sqrt;
+  const Scalar m = (A(0, 0) + A(1, 1)) / Scalar(2);
+  const Scalar d = (A(0, 0) - A(1, 1)) / Scalar(2);
+  const Scalar r = sqrt(d * d + A(0, 1) * A(1, 0));
+  lmin = m - r;
+  lmax = m + r;
+}
+
+/// Inverse of a 2 x 2 matrix by its adjugate; the caller has checked that it is regular.
+template <typename Scalar>
+Matrix2<Scalar> inverse2(const Matrix2<Scalar>& A) {
+  const Scalar det = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0);
+  Matrix2<Scalar> inv;
+  inv << A(1, 1) / det, -A(0, 1) / det, -A(1, 0) / det, A(0, 0) / det;
+  return inv;
+}
+
+/// Inverse of A = J J^T (symmetric positive semidefinite 2 x 2); throws SingularityError when
+/// lambda_min(A) <= tol^2 lambda_max(A), i.e. sigma_min/sigma_max <= tol.
+template <typename Scalar>
+Matrix2<Scalar> checked_inverse2(const Matrix2<Scalar>& A, double tol, const char* controller) {
+  Scalar lmin, lmax;
+  eig2(A, lmin, lmax);
+  const double lo = value_of(lmin), hi = value_of(lmax);
+  if (!(lo > tol * tol * hi))
+    throw SingularityError(controller, std::sqrt(std::max(lo, 0.0)), std::sqrt(std::max(hi, 0.0)));
+  return inverse2(A);
+}
+
+}  // namespace detail
+
+/// Task-space gains of the closed loop e_dd + Kv e_d + Kp e = 0 (diagonal 2 x 2 matrices when given as numbers).
+template <typename Scalar>
+struct TaskGains {
+  detail::Matrix2<Scalar> Kp = detail::Matrix2<Scalar>::Identity() * Scalar(100);
+  detail::Matrix2<Scalar> Kv = detail::Matrix2<Scalar>::Identity() * Scalar(20);
+  TaskGains() = default;
+  TaskGains(const Scalar& kp, const Scalar& kv)
+      : Kp(detail::Matrix2<Scalar>::Identity() * kp), Kv(detail::Matrix2<Scalar>::Identity() * kv) {}
+  TaskGains(const detail::Matrix2<Scalar>& kp, const detail::Matrix2<Scalar>& kv) : Kp(kp), Kv(kv) {}
+};
+
+namespace detail {
+/// The commanded task acceleration of eq. (16) minus the drift: xdd_r + Kv (xd_r - xd) + Kp (x_r - x) - Jd qd,
+/// from data.x, data.J, data.Jd (kinmodel or dynmodel must have run).
+template <typename Scalar, int N, typename Dqd>
+Eigen::Matrix<Scalar, 2, 1> task_acceleration(const Data<Scalar, N>& data, const Eigen::MatrixBase<Dqd>& qd,
+                                              const TaskReference<Scalar>& ref, const TaskGains<Scalar>& gains) {
+  const Eigen::Matrix<Scalar, 2, 1> xd = data.J * qd;
+  return ref.xdd + gains.Kv * (ref.xd - xd) + gains.Kp * (ref.x - data.x) - data.Jd * qd;
+}
+}  // namespace detail
+
+}  // namespace nrplanar

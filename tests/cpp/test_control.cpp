@@ -1,0 +1,226 @@
+// Controllers: each one checked against the law it claims, through an independent forward-dynamics route
+// (the torque applied to the arm, qdd = H^{-1}(tau - h - B qd - g) by a full-pivot LU) and, where the controller
+// solves an optimisation, against the KKT system of that optimisation.
+#include <catch2/catch.hpp>
+
+#include <random>
+
+#include <nrplanar/control.hpp>
+#include <nrplanar/criteria.hpp>
+
+#include "reference.hpp"
+
+using namespace nrplanar;
+using Eigen::MatrixXd;
+using Eigen::Vector2d;
+using Eigen::VectorXd;
+
+namespace {
+
+struct State {
+  VectorXd q, qd;
+  TaskReference<double> ref;
+};
+
+State random_state(int n, std::mt19937& rng) {
+  State s{ref::random_vector(n, rng, 1.5), ref::random_vector(n, rng, 1.0), {}};
+  s.ref.x = ref::random_vector(2, rng, 1.0);
+  s.ref.xd = ref::random_vector(2, rng, 1.0);
+  s.ref.xdd = ref::random_vector(2, rng, 1.0);
+  return s;
+}
+
+/// The arm's answer to tau.
+VectorXd arm_qdd(const Modeld& model, const State& s, const VectorXd& tau) {
+  Data<double> d(model);
+  dynmodel(model, d, s.q, s.qd);
+  return d.H.fullPivLu().solve(tau - d.h - model.B() * s.qd - d.g);
+}
+
+/// The bracket of eq. (16), from the reference routes: x by summing links, J and Jd by kinmodel.
+Vector2d task_accel(const Modeld& model, const State& s, double kp, double kv) {
+  Data<double> d(model);
+  kinmodel(model, d, s.q, s.qd);
+  const Vector2d x = ref::joint<double>(model, s.q, model.n());
+  return s.ref.xdd + kv * (s.ref.xd - d.J * s.qd) + kp * (s.ref.x - x) - d.Jd * s.qd;
+}
+
+MatrixXd jacobian(const Modeld& model, const VectorXd& q) {
+  Data<double> d(model);
+  kinmodel(model, d, q, VectorXd::Zero(model.n()));
+  return d.J;
+}
+
+}  // namespace
+
+TEST_CASE("control (16) realises the commanded task acceleration; the null-space term does not disturb it") {
+  std::mt19937 rng(1);
+  for (int n : {2, 3, 5, 8}) {
+    const Modeld model = ref::random_model(n, rng);
+    const State s = random_state(n, rng);
+    const Vector2d a = task_accel(model, s, 64, 16);
+    const MatrixXd J = jacobian(model, s.q);
+    VectorXd tau(n);
+    PseudoinverseControl<double> c(model, TaskGains<double>(64, 16));
+    c.compute(0.0, s.q, s.qd, s.ref, tau);
+    const VectorXd qdd = arm_qdd(model, s, tau);
+    CHECK((J * qdd - a).norm() <= 1e-9 * (1 + a.norm()));
+    // The pseudoinverse solution is the least-norm one: it lies in the row space of J.
+    const MatrixXd Jpinv = J.completeOrthogonalDecomposition().pseudoInverse();
+    CHECK((qdd - Jpinv * a).norm() <= 1e-8 * (1 + qdd.norm()));
+
+    NullSpaceTerm<double> ns;
+    ns.damping = 3.0;
+    ns.gain = 0.7;
+    ns.gradient = gradient_of(Manipulability<double>(model));
+    PseudoinverseControl<double> cn(model, TaskGains<double>(64, 16), ns);
+    cn.compute(0.0, s.q, s.qd, s.ref, tau);
+    const VectorXd qdd_n = arm_qdd(model, s, tau);
+    CHECK((J * qdd_n - a).norm() <= 1e-9 * (1 + a.norm()));
+    if (n > 2) {  // the self-motion changed by (I - J^+ J) xi
+      VectorXd grad(n);
+      Manipulability<double>(model).gradient(s.q, grad);
+      const VectorXd xi = -3.0 * s.qd + 0.7 * grad;
+      const VectorXd expected = qdd + (MatrixXd::Identity(n, n) - Jpinv * J) * xi;
+      CHECK((qdd_n - expected).norm() <= 1e-8 * (1 + expected.norm()));
+    }
+  }
+}
+
+TEST_CASE("damped least squares equals (16) away from singularities and stays finite at one") {
+  std::mt19937 rng(2);
+  const Modeld model = ref::random_model(4, rng);
+  State s = random_state(4, rng);
+  s.q << 0.3, 0.8, 0.9, 0.7;  // well away from a singularity
+  VectorXd t1(4), t2(4);
+  PseudoinverseControl<double>(model).compute(0.0, s.q, s.qd, s.ref, t1);
+  DampedLeastSquaresControl<double> dls(model);
+  dls.compute(0.0, s.q, s.qd, s.ref, t2);
+  CHECK(dls.lambda2() == 0.0);
+  CHECK((t1 - t2).norm() <= 1e-12 * (1 + t1.norm()));
+
+  s.q.setZero();  // stretched
+  CHECK_THROWS_AS(PseudoinverseControl<double>(model).compute(0.0, s.q, s.qd, s.ref, t1), SingularityError);
+  CHECK_THROWS_WITH(PseudoinverseControl<double>(model).compute(0.0, s.q, s.qd, s.ref, t1),
+                    Catch::Contains("singular configuration"));
+  dls.compute(0.0, s.q, s.qd, s.ref, t2);
+  CHECK(dls.lambda2() == Approx(0.01));
+  CHECK(t2.allFinite());
+}
+
+TEST_CASE("operational-space control: the task is exact and qdd is the inertia-weighted least-norm solution") {
+  std::mt19937 rng(3);
+  for (int n : {3, 6}) {
+    const Modeld model = ref::random_model(n, rng);
+    const State s = random_state(n, rng);
+    const Vector2d a = task_accel(model, s, 50, 14);
+    const MatrixXd J = jacobian(model, s.q);
+    Data<double> d(model);
+    dynmodel(model, d, s.q, s.qd);
+    VectorXd tau(n);
+    OperationalSpaceControl<double>(model, TaskGains<double>(50, 14)).compute(0.0, s.q, s.qd, s.ref, tau);
+    const VectorXd qdd = arm_qdd(model, s, tau);
+    // KKT of min 1/2 qdd^T H qdd subject to J qdd = a.
+    MatrixXd K = MatrixXd::Zero(n + 2, n + 2);
+    K.topLeftCorner(n, n) = d.H;
+    K.topRightCorner(n, 2) = J.transpose();
+    K.bottomLeftCorner(2, n) = J;
+    VectorXd rhs = VectorXd::Zero(n + 2);
+    rhs.tail(2) = a;
+    const VectorXd sol = K.fullPivLu().solve(rhs);
+    CHECK((qdd - sol.head(n)).norm() <= 1e-8 * (1 + qdd.norm()));
+
+    NullSpaceTerm<double> ns;
+    ns.damping = 2.0;
+    VectorXd tau_n(n);
+    OperationalSpaceControl<double>(model, TaskGains<double>(50, 14), ns).compute(0.0, s.q, s.qd, s.ref, tau_n);
+    CHECK((J * arm_qdd(model, s, tau_n) - a).norm() <= 1e-9 * (1 + a.norm()));
+    CHECK((tau_n - tau).norm() > 1e-6);
+  }
+}
+
+TEST_CASE("minimum-torque control gives the least-norm torque that realises the task acceleration") {
+  std::mt19937 rng(4);
+  for (int n : {3, 5}) {
+    const Modeld model = ref::random_model(n, rng);
+    const State s = random_state(n, rng);
+    const Vector2d a = task_accel(model, s, 30, 11);
+    const MatrixXd J = jacobian(model, s.q);
+    Data<double> d(model);
+    dynmodel(model, d, s.q, s.qd);
+    VectorXd tau(n);
+    MinimumTorqueControl<double>(model, TaskGains<double>(30, 11)).compute(0.0, s.q, s.qd, s.ref, tau);
+    CHECK((J * arm_qdd(model, s, tau) - a).norm() <= 1e-9 * (1 + a.norm()));
+    // KKT of min 1/2 |tau|^2 subject to W tau = c, W = J H^{-1}, c = a + W (h + B qd + g).
+    const MatrixXd W = J * d.H.inverse();
+    const VectorXd c = a + W * (d.h + model.B() * s.qd + d.g);
+    MatrixXd K = MatrixXd::Zero(n + 2, n + 2);
+    K.topLeftCorner(n, n).setIdentity();
+    K.topRightCorner(n, 2) = W.transpose();
+    K.bottomLeftCorner(2, n) = W;
+    VectorXd rhs = VectorXd::Zero(n + 2);
+    rhs.tail(2) = c;
+    const VectorXd sol = K.fullPivLu().solve(rhs);
+    CHECK((tau - sol.head(n)).norm() <= 1e-8 * (1 + tau.norm()));
+    // The damped variant keeps the task.
+    MinimumTorqueControl<double>(model, TaskGains<double>(30, 11), 2.0).compute(0.0, s.q, s.qd, s.ref, tau);
+    CHECK((J * arm_qdd(model, s, tau) - a).norm() <= 1e-9 * (1 + a.norm()));
+  }
+}
+
+TEST_CASE("computed torque and PD + gravity in joint space") {
+  std::mt19937 rng(5);
+  const Modeld model = ref::random_model(4, rng);
+  const State s = random_state(4, rng);
+  const VectorXd q_r = ref::random_vector(4, rng), qd_r = ref::random_vector(4, rng), qdd_r = ref::random_vector(4, rng);
+  ComputedTorqueControl<double> ct(model, q_r, 25.0, 10.0);
+  ct.set_reference(q_r, qd_r, qdd_r);
+  VectorXd tau(4);
+  ct.compute(0.0, s.q, s.qd, s.ref, tau);
+  const VectorXd expected = qdd_r + 10.0 * (qd_r - s.qd) + 25.0 * (q_r - s.q);
+  CHECK((arm_qdd(model, s, tau) - expected).norm() <= 1e-9 * (1 + expected.norm()));
+
+  // At rest on the set point PD + gravity holds the arm: the torque is the gravity torque, so qdd = 0.
+  PdGravityControl<double> pd(model, s.q, 40.0, 5.0);
+  State rest = s;
+  rest.qd.setZero();
+  pd.compute(0.0, rest.q, rest.qd, rest.ref, tau);
+  CHECK(arm_qdd(model, rest, tau).norm() <= 1e-10);
+  Data<double> d(model);
+  dynmodel(model, d, rest.q, rest.qd);
+  CHECK((tau - d.g).norm() <= 1e-12 * (1 + d.g.norm()));
+}
+
+TEST_CASE("closed-loop inverse kinematics commands J qd = xd_r + K e") {
+  std::mt19937 rng(6);
+  const Modeld model = ref::random_model(5, rng);
+  const State s = random_state(5, rng);
+  const MatrixXd J = jacobian(model, s.q);
+  const Vector2d e = s.ref.x - ref::joint<double>(model, s.q, 5);
+  VectorXd qd(5);
+  NullSpaceTerm<double> ns;
+  ns.gain = -1.0;
+  ns.gradient = gradient_of(JointLimitDistance<double>(VectorXd::Constant(5, -2.0), VectorXd::Constant(5, 2.0)));
+  ClikControl<double> clik(model, 7.0, ns);
+  clik.compute(0.0, s.q, s.ref, qd);
+  CHECK((J * qd - (s.ref.xd + 7.0 * e)).norm() <= 1e-10);
+  ClikControl<double> damped(model, 7.0, {}, 0.05);
+  damped.compute(0.0, s.q, s.ref, qd);
+  const MatrixXd Jd = J.transpose() * (J * J.transpose() + 0.0025 * MatrixXd::Identity(2, 2)).inverse();
+  CHECK((qd - Jd * (s.ref.xd + 7.0 * e)).norm() <= 1e-10);
+}
+
+TEST_CASE("fixed-size controllers agree with the dynamic-size ones") {
+  std::mt19937 rng(8);
+  const Modeld model = ref::random_model(3, rng);
+  const Model<double, 3> fixed(model.L(), model.Lc(), model.m(), model.I(), model.B(), model.m_load(), model.g0());
+  const State s = random_state(3, rng);
+  VectorXd tau(3);
+  Eigen::Vector3d tau3;
+  PseudoinverseControl<double>(model).compute(0.0, s.q, s.qd, s.ref, tau);
+  PseudoinverseControl<double, 3>(fixed).compute(0.0, s.q, s.qd, s.ref, tau3);
+  CHECK((tau - tau3).norm() <= 1e-12 * (1 + tau.norm()));
+  OperationalSpaceControl<double>(model).compute(0.0, s.q, s.qd, s.ref, tau);
+  OperationalSpaceControl<double, 3>(fixed).compute(0.0, s.q, s.qd, s.ref, tau3);
+  CHECK((tau - tau3).norm() <= 1e-12 * (1 + tau.norm()));
+}
