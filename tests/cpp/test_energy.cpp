@@ -1,0 +1,99 @@
+// Energies and centre of mass against dynmodel (H, g, com), AutoDiff gradients, the power balance along a motion
+// of the full model, fixed N and float.
+#include <catch2/catch.hpp>
+#include <nrplanar/aba.hpp>
+#include <nrplanar/dynmodel.hpp>
+#include <nrplanar/energy.hpp>
+
+#include "recursive_common.hpp"
+
+using namespace rectest;
+using nrplanar::Data;
+using nrplanar::Modeld;
+
+TEST_CASE("kinetic energy is 1/2 qd' H qd, potential energy has gradient g, n = 1..100") {
+  std::mt19937 rng(71);
+  for (int n : sizes) {
+    const Modeld model = random_model(n, rng);
+    Data<double> data(model), ref(model);
+    const VecX q = uniform(n, -3.2, 3.2, rng), qd = uniform(n, -2, 2, rng);
+    nrplanar::dynmodel(model, ref, q, qd);
+    INFO("n = " << n);
+    const double T = nrplanar::kinetic_energy(model, data, q, qd);
+    CHECK(T == Approx(0.5 * qd.dot(ref.H * qd)).epsilon(1e-12));
+    const double V = nrplanar::potential_energy(model, data, q);
+    double Vref = model.m_load() * ref.x(1);
+    for (int i = 0; i < n; ++i) Vref += model.m()(i) * ref.com(1, i);
+    CHECK(V == Approx(model.g0() * Vref).epsilon(1e-12).margin(1e-12));
+    CHECK(nrplanar::energy(model, data, q, qd) == Approx(T + V).epsilon(1e-15));
+    CHECK(data.kinetic_energy == T);
+    CHECK(data.potential_energy == V);
+
+    const auto amodel = model.cast<AD1>();
+    Data<AD1> adata(amodel);
+    VecX grad(n);
+    for (int j = 0; j < n; ++j)
+      grad(j) = nrplanar::potential_energy(amodel, adata, along(q, VecX::Unit(n, j))).derivatives()(0);
+    CHECK(close(grad, VecX(ref.g), 1e-11, "dV/dq (AutoDiff) vs dynmodel g", 1e-12));
+  }
+}
+
+TEST_CASE("power balance: dE/dt = qd' (tau - B qd) along the motion of the full model") {
+  std::mt19937 rng(72);
+  for (int n : {1, 2, 5, 30, 100}) {
+    const Modeld model = random_model(n, rng);
+    Data<double> data(model);
+    const VecX q = uniform(n, -3.2, 3.2, rng), qd = uniform(n, -2, 2, rng), tau = uniform(n, -5, 5, rng);
+    const VecX qdd = nrplanar::aba(model, data, q, qd, tau);
+    const auto amodel = model.cast<AD1>();
+    Data<AD1> adata(amodel);
+    const double Edot = nrplanar::energy(amodel, adata, along(q, qd), along(qd, qdd)).derivatives()(0);
+    const double power = qd.dot(tau - model.B() * qd);
+    INFO("n = " << n);
+    CHECK(close(Eigen::Matrix<double, 1, 1>(Edot), Eigen::Matrix<double, 1, 1>(power), 1e-10, "dE/dt vs power",
+                qd.cwiseAbs().dot(tau.cwiseAbs())));
+  }
+}
+
+TEST_CASE("center_of_mass and jacobian_com against dynmodel's centres of mass and AutoDiff; g = g0 M Jcom(y)") {
+  std::mt19937 rng(73);
+  for (int n : sizes) {
+    const Modeld model = random_model(n, rng);
+    Data<double> data(model), ref(model);
+    const VecX q = uniform(n, -3.2, 3.2, rng);
+    nrplanar::dynmodel(model, ref, q, VecX::Zero(n));
+    const double M = model.m().sum() + model.m_load();
+    const Eigen::Vector2d c = (ref.com * model.m() + model.m_load() * ref.x) / M;
+    INFO("n = " << n);
+    CHECK(close(nrplanar::center_of_mass(model, data, q), c, 1e-13, "com_total vs dynmodel", 1.0));
+    const MatX Jc = nrplanar::jacobian_com(model, data, q);
+    CHECK(close(data.com_total, c, 1e-13, "com_total from jacobian_com vs dynmodel", 1.0));
+    CHECK(close(VecX(model.g0() * M * Jc.row(1).transpose()), VecX(ref.g), 1e-11, "g0 M Jcom(y) vs dynmodel g", 1e-12));
+    const auto amodel = model.cast<AD1>();
+    Data<AD1> adata(amodel);
+    for (int j = 0; j < std::min(n, 10); ++j) {
+      const auto& ac = nrplanar::center_of_mass(amodel, adata, along(q, VecX::Unit(n, j)));
+      CHECK(close(derivatives(ac), MatX(Jc.col(j)), 1e-12, "Jcom vs AutoDiff of com_total", 1.0));
+    }
+  }
+}
+
+TEST_CASE("energy: fixed N equals dynamic N, float is close, a massless arm has no centre of mass") {
+  std::mt19937 rng(74);
+  const Modeld model = random_model(5, rng);
+  const auto fmodel = fixed<5>(model);
+  Data<double> data(model);
+  Data<double, 5> fdata(fmodel);
+  const VecX q = uniform(5, -3, 3, rng), qd = uniform(5, -2, 2, rng);
+  const Eigen::Matrix<double, 5, 1> fq = q, fqd = qd;
+  CHECK(nrplanar::energy(fmodel, fdata, fq, fqd) == nrplanar::energy(model, data, q, qd));
+  CHECK(MatX(nrplanar::jacobian_com(fmodel, fdata, fq)) == nrplanar::jacobian_com(model, data, q));
+  const auto flmodel = model.cast<float>();
+  Data<float> fldata(flmodel);
+  CHECK(nrplanar::energy(flmodel, fldata, q.cast<float>(), qd.cast<float>()) ==
+        Approx(nrplanar::energy(model, data, q, qd)).epsilon(1e-5));
+  const Modeld empty(Eigen::Vector2d(1, 1), Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero());
+  Data<double> edata(empty);
+  CHECK_THROWS_AS(nrplanar::center_of_mass(empty, edata, Eigen::Vector2d::Zero()), std::invalid_argument);
+  CHECK_THROWS_AS(nrplanar::jacobian_com(empty, edata, Eigen::Vector2d::Zero()), std::invalid_argument);
+}
