@@ -5,6 +5,8 @@
 // driver rethrows it (inside a SimulationError that carries the partial result) once CVode has returned.
 #include <nrplanar/sim/simulator.hpp>
 
+#include <nrplanar/aba.hpp>
+
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -141,7 +143,8 @@ void check_output(const VectorXd& v, const char* what, double t) {
 class DynamicSystem final : public System {
  public:
   DynamicSystem(const Modeld& model, const ControllerFunction& c, const TaskFunction& task)
-      : n_(model.n()), controller_(c), task_(task), fd_(model), q_(n_), qd_(n_), tau_(VectorXd::Zero(n_)), qdd_(n_) {}
+      : model_(model), kin_(model_), n_(model.n()), controller_(c), task_(task), fd_(model), q_(n_), qd_(n_),
+        tau_(VectorXd::Zero(n_)), qdd_(n_) {}
 
   long dim() const override { return 2 * n_; }
 
@@ -167,10 +170,11 @@ class DynamicSystem final : public System {
       if (sampled) reference_at(task_, t, ref_);
       else control(t);
       fd_(q_, qd_, tau_, qdd_);
+      kinmodel(model_, kin_, q_, qd_);
       r.tau.row(row) = tau_.transpose();
       r.qdd.row(row) = qdd_.transpose();
-      r.x.row(row) = fd_.data().x.transpose();
-      r.xd.row(row) = (fd_.data().J * qd_).transpose();
+      r.x.row(row) = kin_.x.transpose();
+      r.xd.row(row) = (kin_.J * qd_).transpose();
       store_task(task_, ref_, r, row);
     } catch (...) {
       if (!tolerant) throw;
@@ -198,6 +202,8 @@ class DynamicSystem final : public System {
     check_output(tau_, "torque tau", t);
   }
 
+  Modeld model_;
+  Data<double> kin_;  // x and J of the output samples
   long n_;
   const ControllerFunction& controller_;
   const TaskFunction& task_;
@@ -506,15 +512,10 @@ Result run(System& sys, VectorXd y, const Options& o, long& controller_calls) {
 
 }  // namespace
 
-ForwardDynamics::ForwardDynamics(const Modeld& model) : model_(model), data_(model_), llt_(model.n()) {}
+ForwardDynamics::ForwardDynamics(const Modeld& model) : model_(model), data_(model_) {}
 
 void ForwardDynamics::operator()(const VectorXd& q, const VectorXd& qd, const VectorXd& tau, VectorXd& qdd) {
-  dynmodel(model_, data_, q, qd);
-  llt_.compute(data_.H);
-  if (llt_.info() != Eigen::Success) throw std::runtime_error("forward dynamics: H is not positive definite");
-  qdd = tau - data_.h - data_.g;
-  qdd.noalias() -= model_.B() * qd;
-  llt_.solveInPlace(qdd);
+  qdd = aba(model_, data_, q, qd, tau);
 }
 
 Result simulate(const Modeld& model, const ControllerFunction& controller, const TaskFunction& task,

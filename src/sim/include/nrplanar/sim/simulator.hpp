@@ -100,8 +100,8 @@ class SimulationError : public std::runtime_error {
   std::exception_ptr cause_;
 };
 
-/// \brief The forward dynamics of the simulator: qdd = H^{-1} (tau - h - B qd - g) for one (q, qd, tau).
-/// Owns its workspace; allocation-free after construction.
+/// \brief The forward dynamics of the simulator: qdd = H^{-1} (tau - h - B qd - g) for one (q, qd, tau), by the
+/// O(n) articulated-body algorithm (nrplanar::aba). Owns its workspace; allocation-free after construction.
 class ForwardDynamics {
  public:
   explicit ForwardDynamics(const Modeld& model);
@@ -112,7 +112,6 @@ class ForwardDynamics {
  private:
   Modeld model_;
   Data<double> data_;
-  Eigen::LLT<MatrixXd> llt_;
 };
 
 /// \brief Dynamic closed-loop simulation: qdd = forward dynamics(q, qd, tau), tau from `controller`.
