@@ -20,13 +20,12 @@ namespace nrplanar {
 /// \param tau   joint torques [N m] (dim n)
 /// \return data.qdd [rad/s^2] (dim n); also data.v, data.a, data.c, data.pA, data.IA, data.u.
 /// \note aba(q, qd, rnea(q, qd, qdd)) = qdd, and aba = forward_dynamics (Cholesky of H) up to rounding.
-///       About 110 flops and one sin/cos per joint, plus the n^2 mul-adds of a full B qd.
+///       Cost (counted with OpCounter): 110 flops and one sin and cos per joint, plus 2n^2 + 2n flops for tau - B qd.
 ///       Featherstone, RBDA, ch. 7.3 (Table 7.1), in the planar vectors of ch. 2.15.
 template <typename Scalar, int N, typename Dq, typename Dqd, typename Dtau>
 const typename Data<Scalar, N>::Vector& aba(const Model<Scalar, N>& model, Data<Scalar, N>& data,
                                             const Eigen::MatrixBase<Dq>& q, const Eigen::MatrixBase<Dqd>& qd,
                                             const Eigen::MatrixBase<Dtau>& tau) {
-  using Matrix3 = detail::Matrix3<Scalar>;
   using Vector3 = detail::Vector3<Scalar>;
   detail::check_joint_vector(model, data, "q", q);
   detail::check_joint_vector(model, data, "qd", qd);
@@ -49,13 +48,17 @@ const typename Data<Scalar, N>::Vector& aba(const Model<Scalar, N>& model, Data<
   }
   for (int i = n - 1; i >= 0; --i) {  // pass 2: articulated inertias and bias forces, tip to base
     const auto IA = data.IA.template middleCols<3>(3 * i);
-    const Vector3 U = IA.col(0);
     data.u(i) -= data.pA(0, i);
     if (i == 0) break;
-    const Matrix3 Ia = IA - U * U.transpose() / U(0);
-    const Vector3 pa = data.pA.col(i) + Ia * data.c.col(i) + U * (data.u(i) / U(0));
+    // Ia = IA - U U^T / D has a zero first row and column (S^T Ia = 0), so only its 2 x 2 block [a b; b e] is
+    // formed; c_i = [0, c1, c2] and U_0 / D = 1 shorten pa = pA + Ia c + U u / D the same way.
+    const Scalar u1 = IA(1, 0) / IA(0, 0), u2 = IA(2, 0) / IA(0, 0);
+    const Scalar a = IA(1, 1) - u1 * IA(1, 0), b = IA(2, 1) - u1 * IA(2, 0), e = IA(2, 2) - u2 * IA(2, 0);
+    const Scalar c1 = data.c(1, i), c2 = data.c(2, i), ui = data.u(i);
+    const Vector3 pa(data.pA(0, i) + ui, data.pA(1, i) + a * c1 + b * c2 + u1 * ui,
+                     data.pA(2, i) + b * c1 + e * c2 + u2 * ui);
     const detail::PlanarTransform<Scalar> X = detail::joint_transform(model, data, i);
-    data.IA.template middleCols<3>(3 * (i - 1)) += X.congruence(Ia);
+    data.IA.template middleCols<3>(3 * (i - 1)) += X.congruence_projected(a, b, e);
     data.pA.col(i - 1) += X.apply_transpose(pa);
   }
   Vector3 a(Scalar(0), Scalar(0), model.g0());  // gravity as an upward acceleration of the base

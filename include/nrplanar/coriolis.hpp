@@ -22,7 +22,8 @@ namespace nrplanar {
 /// \param qd    joint velocities [rad/s] (dim n)
 /// \return data.C [kg m^2/s] (dim n x n); also data.v.
 /// \note C qd = nonlinear_effects(q, qd) - B qd - gravity(q) = dynmodel's h; Hdot - 2C is skew-symmetric, i.e.
-///       Hdot = C + C^T, and C is linear in qd (these are the Christoffel-symbol C). Featherstone, RBDA, ch. 6
+///       Hdot = C + C^T, and C is linear in qd (these are the Christoffel-symbol C). Cost: about 250 flops per joint
+///       plus 31 per entry below the diagonal (OpCounter). Featherstone, RBDA, ch. 6
 ///       (composite inertias); S. Echeandia and P. M. Wensing, "Numerical methods to compute the Coriolis matrix and
 ///       Christoffel symbols for rigid-body systems", J. Comput. Nonlinear Dyn. 16(9), 2021.
 template <typename Scalar, int N, typename Dq, typename Dqd>

@@ -18,8 +18,8 @@ namespace nrplanar {
 /// \param q     joint angles [rad] (dim n)
 /// \return data.H [kg m^2] (dim n x n), full and symmetric (both triangles are written).
 /// \note Equal to dynmodel's H (paper eqs. 8-11) and to the columns rnea(q, 0, e_j) - rnea(q, 0, 0) without
-///       friction. H is positive definite when every joint carries some inertia. About 50 flops per joint
-///       plus 8 per entry below the diagonal. Featherstone, RBDA, ch. 6.2 (Table 6.2).
+///       friction. H is positive definite when every joint carries some inertia. Cost (counted with OpCounter):
+///       about 47 flops and one sin and cos per joint plus 8 per entry below the diagonal. Featherstone, RBDA, ch. 6.2 (Table 6.2).
 template <typename Scalar, int N, typename Dq>
 const typename Data<Scalar, N>::Matrix& crba(const Model<Scalar, N>& model, Data<Scalar, N>& data,
                                              const Eigen::MatrixBase<Dq>& q) {

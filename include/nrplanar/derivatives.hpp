@@ -54,7 +54,8 @@ void rnea_tangent(const Model<Scalar, N>& model, Data<Scalar, N>& data, const Ei
 /// \param qd    joint velocities [rad/s] (dim n)
 /// \param qdd   joint accelerations [rad/s^2] (dim n)
 /// \return data.dtau_dq [N m/rad] (dim n x n); also data.dtau_dqd [N m s/rad] (dim n x n) and data.tau = rnea.
-/// \note d tau / dqdd = crba(q). Carpentier and Mansard, "Analytical derivatives of rigid body dynamics
+/// \note d tau / dqdd = crba(q). Cost: about 85 n^2 flops (OpCounter).
+///       Carpentier and Mansard, "Analytical derivatives of rigid body dynamics
 ///       algorithms", RSS 2018; Featherstone, RBDA, ch. 5.3.
 template <typename Scalar, int N, typename Dq, typename Dqd, typename Dqdd>
 const typename Data<Scalar, N>::Matrix& rnea_derivatives(const Model<Scalar, N>& model, Data<Scalar, N>& data,

@@ -21,7 +21,7 @@ namespace nrplanar {
 /// \return data, with data.x (2) [m], data.J (2 x n) [m/rad], data.Jd (2 x n) [m/(rad s)], data.Jdqd (2) [m/s^2],
 ///         data.joints (2 x (n+1)) [m] (base, joints 2..n, tip), data.joints_vel (2 x (n+1)) [m/s],
 ///         data.com (2 x n) [m], data.r (2 x n) [m] and data.phi, data.cphi, data.sphi: everything kinmodel fills.
-/// \note The same results as kinmodel (eqs. 2-6) and Jdqd = Jd qd. About 25 flops and one sin/cos per joint.
+/// \note The same results as kinmodel (eqs. 2-6) and Jdqd = Jd qd. 23 flops and one sin and cos per joint.
 ///       Featherstone, RBDA, ch. 4 (kinematics of a chain, planar case).
 template <typename Scalar, int N, typename Dq, typename Dqd>
 const Data<Scalar, N>& fast_kinematics(const Model<Scalar, N>& model, Data<Scalar, N>& data,

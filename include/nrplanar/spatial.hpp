@@ -43,6 +43,20 @@ struct PlanarTransform {
     for (int k = 0; k < 3; ++k) C.row(k) = apply_transpose(B.row(k).transpose()).transpose();
     return C;
   }
+
+  /// X^T A X for A = [0 0 0; 0 a b; 0 b e], the shape of an articulated inertia once its own joint axis is
+  /// projected out (aba): the 2 x 2 block turns by q with cos 2q = c^2 - s^2, sin 2q = 2 c s, then the shift by d
+  /// fills the first row and column. 20 flops instead of the 48 of congruence().
+  Matrix3<Scalar> congruence_projected(const Scalar& a, const Scalar& b, const Scalar& e) const {
+    const Scalar c2 = c * c - s * s, s2 = Scalar(2) * c * s;
+    const Scalar mean = Scalar(0.5) * (a + e), half = Scalar(0.5) * (a - e);
+    const Scalar t = half * c2 - b * s2;
+    const Scalar m11 = mean + t, m22 = mean - t, m12 = half * s2 + b * c2;
+    const Scalar dm12 = d * m12, dm22 = d * m22;
+    Matrix3<Scalar> C;
+    C << d * dm22, dm12, dm22, dm12, m11, m12, dm22, m12, m22;
+    return C;
+  }
 };
 
 /// X_i of joint i from the cached data.cq, data.sq (see update_joint_sincos).
