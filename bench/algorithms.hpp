@@ -30,6 +30,14 @@
 #include <nrplanar/derivatives.hpp>
 #define NRPLANAR_BENCH_HAVE_DERIVATIVES 1
 #endif
+#if __has_include(<nrplanar/coriolis.hpp>)
+#include <nrplanar/coriolis.hpp>
+#define NRPLANAR_BENCH_HAVE_CORIOLIS 1
+#endif
+#if __has_include(<nrplanar/forward_dynamics.hpp>)
+#include <nrplanar/forward_dynamics.hpp>
+#define NRPLANAR_BENCH_HAVE_FORWARD_DYNAMICS 1
+#endif
 
 namespace bench {
 
@@ -72,6 +80,19 @@ NRPLANAR_BENCH_ALGO(Crba, "crba", 2, nrplanar::crba(model, data, q))
 #ifdef NRPLANAR_BENCH_HAVE_ABA
 NRPLANAR_BENCH_ALGO(Aba, "aba", 1, nrplanar::aba(model, data, q, qd, tau))
 #endif
+#ifdef NRPLANAR_BENCH_HAVE_KINEMATICS
+NRPLANAR_BENCH_ALGO(FastKinematics, "fast_kinematics", 1, nrplanar::fast_kinematics(model, data, q, qd))
+#endif
+#ifdef NRPLANAR_BENCH_HAVE_FORWARD_DYNAMICS
+NRPLANAR_BENCH_ALGO(ForwardDynamics, "forward_dynamics", 3, nrplanar::forward_dynamics(model, data, q, qd, tau))
+#endif
+#ifdef NRPLANAR_BENCH_HAVE_CORIOLIS
+NRPLANAR_BENCH_ALGO(Coriolis, "coriolis_matrix", 2, nrplanar::coriolis_matrix(model, data, q, qd))
+#endif
+#ifdef NRPLANAR_BENCH_HAVE_DERIVATIVES
+NRPLANAR_BENCH_ALGO(RneaDerivatives, "rnea_derivatives", 2, nrplanar::rnea_derivatives(model, data, q, qd, qdd))
+NRPLANAR_BENCH_ALGO(AbaDerivatives, "aba_derivatives", 3, nrplanar::aba_derivatives(model, data, q, qd, tau))
+#endif
 
 /// The algorithms of this build, in table order.
 using Algorithms = std::tuple<Kinmodel, Dynmodel
@@ -83,6 +104,18 @@ using Algorithms = std::tuple<Kinmodel, Dynmodel
 #endif
 #ifdef NRPLANAR_BENCH_HAVE_ABA
                               , Aba
+#endif
+#ifdef NRPLANAR_BENCH_HAVE_KINEMATICS
+                              , FastKinematics
+#endif
+#ifdef NRPLANAR_BENCH_HAVE_FORWARD_DYNAMICS
+                              , ForwardDynamics
+#endif
+#ifdef NRPLANAR_BENCH_HAVE_CORIOLIS
+                              , Coriolis
+#endif
+#ifdef NRPLANAR_BENCH_HAVE_DERIVATIVES
+                              , RneaDerivatives, AbaDerivatives
 #endif
                               >;
 

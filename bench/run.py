@@ -139,44 +139,54 @@ def instructions_per_joint(bindir, algorithms, n=100, k1=20, k2=220):
 
 
 def plot(table1, compare, png, python):
-    """Log-log time vs n: every nrplanar algorithm (dynamic N solid, fixed N dotted) and every library."""
-    series = []
-    for a in table1["algorithms"]:
+    """Log-log time vs n. Left: every nrplanar algorithm (dynamic N solid, fixed N dotted, same colour). Right: the
+    compared operations, one colour per operation, one line style per library."""
+    left, right = [], []
+    for i, a in enumerate(table1["algorithms"]):
         rows = a["rows"]
-        series.append(("nrplanar " + a["name"], [r["n"] for r in rows], [r["dynamic_ns"] for r in rows], "-"))
+        left.append({"label": a["name"], "x": [r["n"] for r in rows], "y": [r["dynamic_ns"] for r in rows],
+                     "style": "-", "color": (2 * i) % 20 + (2 * i) // 20})
         fixed = [r for r in rows if r.get("fixed_ns") is not None]
         if fixed:
-            series.append(("nrplanar %s (fixed N)" % a["name"], [r["n"] for r in fixed], [r["fixed_ns"] for r in fixed],
-                           ":"))
+            left.append({"label": None, "x": [r["n"] for r in fixed], "y": [r["fixed_ns"] for r in fixed],
+                         "style": ":", "color": (2 * i) % 20 + (2 * i) // 20})
     if compare:
-        libs = {}
+        pts = {}
         for t in compare["times"]:
             lib, op, n = t["name"].split("/")
-            if lib == "nrplanar":
-                continue
-            libs.setdefault((lib, op), []).append((int(n), t["ns"]))
-        for (lib, op), pts in sorted(libs.items()):
-            pts.sort()
-            series.append(("%s %s" % (lib, op), [p[0] for p in pts], [p[1] for p in pts], "--"))
-    spec = {"series": series, "png": png, "title": "nrplanar bench: time per call vs n (%s)" % cpu_name()}
+            pts.setdefault((lib, op), []).append((int(n), t["ns"]))
+        ops = ["rnea", "crba", "aba", "nle", "all"]
+        styles = {"nrplanar": "-", "pinocchio": "--", "mujoco": ":"}
+        for (lib, op), p in sorted(pts.items()):
+            p.sort()
+            right.append({"label": "%s %s" % (lib, op), "x": [q[0] for q in p], "y": [q[1] for q in p],
+                          "style": styles.get(lib, "-."), "color": 2 * ops.index(op) if op in ops else 19})
+    spec = {"left": left, "right": right, "png": png, "cpu": cpu_name()}
     code = r'''
 import json, sys
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 spec = json.loads(sys.stdin.read())
-fig, ax = plt.subplots(figsize=(10, 7))
-for label, x, y, style in spec["series"]:
-    pts = [(a, b) for a, b in zip(x, y) if b is not None and b > 0]
-    if pts:
-        ax.loglog([p[0] for p in pts], [p[1] for p in pts], style, marker="o", ms=3, label=label)
-ax.set_xlabel("n (joints)")
-ax.set_ylabel("time per call [ns]")
-ax.set_title(spec["title"])
-ax.grid(True, which="both", alpha=0.3)
-ax.legend(fontsize=7, ncol=2)
+panels = [("nrplanar algorithms (solid: dynamic N, dotted: fixed N)", spec["left"])]
+if spec["right"]:
+    panels.append(("vs Pinocchio (dashed) and MuJoCo (dotted)", spec["right"]))
+fig, axes = plt.subplots(1, len(panels), figsize=(7 * len(panels), 6.5), squeeze=False)
+cmap = plt.get_cmap("tab20")
+for ax, (title, series) in zip(axes[0], panels):
+    for s in series:
+        pts = [(a, b) for a, b in zip(s["x"], s["y"]) if b is not None and b > 0]
+        if pts:
+            ax.loglog([p[0] for p in pts], [p[1] for p in pts], s["style"], marker="o", ms=3,
+                      color=cmap(s["color"] % 20), label=s["label"])
+    ax.set_xlabel("n (joints)")
+    ax.set_ylabel("CPU time per call [ns]")
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+fig.suptitle("nrplanar bench, time per call vs n (%s)" % spec["cpu"])
 fig.tight_layout()
-fig.savefig(spec["png"], dpi=120)
+fig.savefig(spec["png"], dpi=110)
 '''
     p = subprocess.run([python, "-c", code], input=json.dumps(spec), text=True)
     return p.returncode == 0
@@ -244,8 +254,6 @@ def main():
     else:
         lines.append(why)
     lines.append("")
-    if not os.path.basename(png_path):
-        pass
     lines += ["![time vs n](%s)" % os.path.basename(png_path), ""]
     md = "\n".join(lines)
 

@@ -110,6 +110,7 @@ struct AlgoResult {
   double expected = 0;
   std::map<int, Row> rows;
   double time_exponent = 0, ops_exponent = 0, fixed_time_exponent = 0;
+  double time_slope_top = 0, ops_slope_top = 0;  ///< the local slope between n = 50 and n = 100
 };
 
 std::string cpu_name() {
@@ -159,11 +160,14 @@ std::string markdown(const std::vector<AlgoResult>& all) {
     pkf.push_back(r.kin_fpo);
   }
   os << "\n### Growth exponents (log-log least-squares slope over n >= 5)\n\n"
-     << "| algorithm | expected | time, dynamic N (n = 5..100) | time, fixed N (n = 5..20) | flops (n = 5..100) |"
-     << " paper time (n = 5..20) | paper FPO (n = 5..20) |\n|---|---:|---:|---:|---:|---:|---:|\n";
+     << "| algorithm | expected | time, dynamic N (n = 5..100) | within 0.3 | time, fixed N (n = 5..20) | "
+     << "flops (n = 5..100) | time, slope 50 -> 100 | flops, slope 50 -> 100 | paper time (n = 5..20) | "
+     << "paper FPO (n = 5..20) |\n|---|---:|---:|---|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& a : all) {
     os << "| " << a.name << " | " << a.expected << " | " << bench::cell(a.time_exponent, 3) << " | "
-       << bench::cell(a.fixed_time_exponent, 3) << " | " << bench::cell(a.ops_exponent, 3) << " | ";
+       << (std::abs(a.time_exponent - a.expected) <= 0.3 ? "yes" : "no") << " | "
+       << bench::cell(a.fixed_time_exponent, 3) << " | " << bench::cell(a.ops_exponent, 3) << " | "
+       << bench::cell(a.time_slope_top, 3) << " | " << bench::cell(a.ops_slope_top, 3) << " | ";
     if (a.name == "dynmodel")
       os << bench::cell(bench::loglog_slope(pn, pd), 3) << " | " << bench::cell(bench::loglog_slope(pn, pdf), 3);
     else if (a.name == "kinmodel")
@@ -173,24 +177,34 @@ std::string markdown(const std::vector<AlgoResult>& all) {
     os << " |\n";
   }
   if (all.size() > 2) {
-    os << "\n### All algorithms: ns per call (fixed N / dynamic N) and flops\n\n| n |";
-    for (const auto& a : all) os << " " << a.name << " (ns) | " << a.name << " flops |";
-    os << "\n|---:|";
-    for (size_t i = 0; i < all.size(); ++i) os << "---:|---:|";
-    os << "\n";
+    auto header = [&](const char* title) {
+      os << "\n### " << title << "\n\n| n |";
+      for (const auto& a : all) os << " " << a.name << " |";
+      os << "\n|---:|";
+      for (size_t i = 0; i < all.size(); ++i) os << "---:|";
+      os << "\n";
+    };
+    header("All algorithms: CPU ns per call, fixed N / dynamic N");
     for (int n : bench::sizes()) {
       os << "| " << n << " |";
       for (const auto& a : all) {
         const Row& r = a.rows.at(n);
         os << " " << (r.fixed_ns > 0 ? bench::cell(r.fixed_ns) + " / " : std::string()) << bench::cell(r.dynamic_ns)
-           << " | " << r.ops.flops() << " |";
+           << " |";
       }
       os << "\n";
     }
-    os << "\nsin and cos per call (n = 100): ";
+    header("All algorithms: flops (+, -, *, / counted on OpCounter; each also takes n sin and n cos)");
+    for (int n : bench::sizes()) {
+      os << "| " << n << " |";
+      for (const auto& a : all) os << " " << a.rows.at(n).ops.flops() << " |";
+      os << "\n";
+    }
+    os << "\nOther operations at n = 100 (sin, cos, sqrt, other functions): ";
     for (const auto& a : all) {
       const auto& o = a.rows.at(100).ops;
-      os << a.name << " " << o.sin << "+" << o.cos << (o.sqrt ? " sqrt " + std::to_string(o.sqrt) : "") << "; ";
+      os << a.name << " " << o.sin << ", " << o.cos << ", " << o.sqrt << ", " << (o.functions() - o.sin - o.cos - o.sqrt)
+         << "; ";
     }
     os << "\n";
   }
@@ -209,7 +223,8 @@ std::string json(const std::vector<AlgoResult>& all) {
   for (const auto& a : all) {
     j.open(nullptr, '{').str("name", a.name).num("expected_exponent", a.expected);
     j.num("time_exponent", a.time_exponent).num("fixed_time_exponent", a.fixed_time_exponent);
-    j.num("ops_exponent", a.ops_exponent).open("rows", '[');
+    j.num("ops_exponent", a.ops_exponent).num("time_slope_50_100", a.time_slope_top);
+    j.num("ops_slope_50_100", a.ops_slope_top).open("rows", '[');
     for (const auto& [n, r] : a.rows) {
       j.open(nullptr, '{').num("n", n).num("fixed_ns", r.fixed_ns > 0 ? r.fixed_ns : std::nan(""));
       j.num("dynamic_ns", r.dynamic_ns > 0 ? r.dynamic_ns : std::nan("")).num("flops", double(r.ops.flops()));
@@ -266,6 +281,9 @@ int main(int argc, char** argv) {
     a.time_exponent = bench::loglog_slope(ns, t);
     a.fixed_time_exponent = bench::loglog_slope(nf, tf);
     a.ops_exponent = bench::loglog_slope(ns, ops);
+    const std::vector<double> top_n{50, 100};
+    a.time_slope_top = bench::loglog_slope(top_n, {a.rows[50].dynamic_ns, a.rows[100].dynamic_ns});
+    a.ops_slope_top = bench::loglog_slope(top_n, {double(a.rows[50].ops.flops()), double(a.rows[100].ops.flops())});
   }
   const std::string md = markdown(all);
   std::cout << "\n" << md << std::flush;
