@@ -22,7 +22,7 @@ namespace nrplanar {
 /// \param qd    joint velocities [rad/s] (dim n)
 /// \return data.C [kg m^2/s] (dim n x n); also data.v.
 /// \note C qd = nonlinear_effects(q, qd) - B qd - gravity(q) = dynmodel's h; Hdot - 2C is skew-symmetric, i.e.
-///       Hdot = C + C^T, and C is linear in qd (these are the Christoffel-symbol C). Cost: about 250 flops per joint
+///       Hdot = C + C^T, and C is linear in qd (these are the Christoffel-symbol C). Cost: about 235 flops per joint
 ///       plus 31 per entry below the diagonal (OpCounter). Featherstone, RBDA, ch. 6
 ///       (composite inertias); S. Echeandia and P. M. Wensing, "Numerical methods to compute the Coriolis matrix and
 ///       Christoffel symbols for rigid-body systems", J. Comput. Nonlinear Dyn. 16(9), 2021.
@@ -46,7 +46,7 @@ const typename Data<Scalar, N>::Matrix& coriolis_matrix(const Model<Scalar, N>& 
   for (int i = n - 1; i >= 0; --i) {  // backward: composites, then row and column i of C
     if (i + 1 < n) {
       const detail::PlanarTransform<Scalar> X = detail::joint_transform(model, data, i + 1);
-      Ic = X.congruence(Ic);
+      Ic = X.congruence_symmetric(Ic);
       Bc = X.congruence(Bc);
     }
     const Matrix3 I = detail::link_inertia(model, i).matrix();

@@ -19,7 +19,7 @@ namespace nrplanar {
 /// \return data.H [kg m^2] (dim n x n), full and symmetric (both triangles are written).
 /// \note Equal to dynmodel's H (paper eqs. 8-11) and to the columns rnea(q, 0, e_j) - rnea(q, 0, 0) without
 ///       friction. H is positive definite when every joint carries some inertia. Cost (counted with OpCounter):
-///       about 47 flops and one sin and cos per joint plus 8 per entry below the diagonal. Featherstone, RBDA, ch. 6.2 (Table 6.2).
+///       about 35 flops and one sin and cos per joint plus 8 per entry below the diagonal. Featherstone, RBDA, ch. 6.2 (Table 6.2).
 template <typename Scalar, int N, typename Dq>
 const typename Data<Scalar, N>::Matrix& crba(const Model<Scalar, N>& model, Data<Scalar, N>& data,
                                              const Eigen::MatrixBase<Dq>& q) {
@@ -30,7 +30,7 @@ const typename Data<Scalar, N>::Matrix& crba(const Model<Scalar, N>& model, Data
   const int n = model.n();
   Matrix3 Ic = Matrix3::Zero();
   for (int i = n - 1; i >= 0; --i) {
-    if (i + 1 < n) Ic = detail::joint_transform(model, data, i + 1).congruence(Ic);
+    if (i + 1 < n) Ic = detail::joint_transform(model, data, i + 1).congruence_symmetric(Ic);
     detail::link_inertia(model, i).add_to(Ic);
     Vector3 F = Ic.col(0);
     data.H(i, i) = F(0);

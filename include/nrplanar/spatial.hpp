@@ -44,6 +44,21 @@ struct PlanarTransform {
     return C;
   }
 
+  /// X^T A X for a symmetric A (a composite inertia): the first row and the 2 x 2 block turn by q (with
+  /// cos 2q = c^2 - s^2, sin 2q = 2 c s), then the shift by d updates the first row. 30 flops instead of 48.
+  Matrix3<Scalar> congruence_symmetric(const Matrix3<Scalar>& A) const {
+    const Scalar c2 = c * c - s * s, s2 = Scalar(2) * c * s;
+    const Scalar mean = Scalar(0.5) * (A(1, 1) + A(2, 2)), half = Scalar(0.5) * (A(1, 1) - A(2, 2));
+    const Scalar t = half * c2 - A(2, 1) * s2;
+    const Scalar m11 = mean + t, m22 = mean - t, m12 = half * s2 + A(2, 1) * c2;
+    const Scalar r1 = c * A(0, 1) - s * A(0, 2), r2 = s * A(0, 1) + c * A(0, 2);
+    const Scalar m02 = r2 + d * m22, m01 = r1 + d * m12;
+    const Scalar m00 = A(0, 0) + d * (r2 + m02);  // A00 + 2 d r2 + d^2 m22
+    Matrix3<Scalar> C;
+    C << m00, m01, m02, m01, m11, m12, m02, m12, m22;
+    return C;
+  }
+
   /// X^T A X for A = [0 0 0; 0 a b; 0 b e], the shape of an articulated inertia once its own joint axis is
   /// projected out (aba): the 2 x 2 block turns by q with cos 2q = c^2 - s^2, sin 2q = 2 c s, then the shift by d
   /// fills the first row and column. 20 flops instead of the 48 of congruence().
