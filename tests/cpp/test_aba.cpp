@@ -4,6 +4,7 @@
 #include <nrplanar/aba.hpp>
 #include <nrplanar/dynmodel.hpp>
 #include <nrplanar/rnea.hpp>
+#include <nrplanar/scalar/op_counter.hpp>
 
 #include "recursive_common.hpp"
 
@@ -108,4 +109,22 @@ TEST_CASE("aba rejects arguments of the wrong size") {
   CHECK_THROWS_AS(nrplanar::aba(model, data, bad, ok, ok), std::invalid_argument);
   CHECK_THROWS_AS(nrplanar::aba(model, data, ok, bad, ok), std::invalid_argument);
   CHECK_THROWS_AS(nrplanar::aba(model, data, ok, ok, bad), std::invalid_argument);
+}
+
+TEST_CASE("aba is O(n): at most 110 flops and one sin and cos per joint besides tau - B qd") {
+  using C = nrplanar::OpCounter;
+  const auto flops = [](int n) {
+    const auto model = Modeld::uniform(n, 0.9, 1.3, 0.2, 0.4).cast<C>();
+    Data<C> data(model);
+    const Eigen::Matrix<C, Eigen::Dynamic, 1> q = VecX::LinSpaced(n, -1, 1).cast<C>();
+    nrplanar::OpCounts::reset();
+    nrplanar::aba(model, data, q, q, q);
+    const nrplanar::OpCounts all = nrplanar::OpCounts::snapshot();
+    CHECK(all.sin == std::uint64_t(n));
+    CHECK(all.cos == std::uint64_t(n));
+    return double(all.flops()) - (2.0 * n * n + 2 * n);  // tau - B qd: n^2 mul, n^2 + n add, n sub
+  };
+  const double f10 = flops(10), f20 = flops(20), f40 = flops(40);
+  CHECK((f20 - f10) / 10 <= 110);
+  CHECK(f40 - f20 == Approx(2 * (f20 - f10)));  // linear in n
 }

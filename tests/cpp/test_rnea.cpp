@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <nrplanar/dynmodel.hpp>
 #include <nrplanar/rnea.hpp>
+#include <nrplanar/scalar/op_counter.hpp>
 
 #include "recursive_common.hpp"
 
@@ -110,4 +111,22 @@ TEST_CASE("rnea rejects arguments of the wrong size") {
   CHECK_THROWS_AS(nrplanar::gravity(model, data, bad), std::invalid_argument);
   Data<double> other(Modeld::uniform(4));
   CHECK_THROWS_AS(nrplanar::rnea(model, other, ok, ok, ok), std::invalid_argument);
+}
+
+TEST_CASE("rnea is O(n): at most 61 flops and one sin and cos per joint besides B qd") {
+  using C = nrplanar::OpCounter;
+  const auto flops = [](int n) {
+    const auto model = Modeld::uniform(n, 0.9, 1.3, 0.2, 0.4).cast<C>();
+    Data<C> data(model);
+    const Eigen::Matrix<C, Eigen::Dynamic, 1> q = VecX::LinSpaced(n, -1, 1).cast<C>();
+    nrplanar::OpCounts::reset();
+    nrplanar::rnea(model, data, q, q, q);
+    const nrplanar::OpCounts all = nrplanar::OpCounts::snapshot();
+    CHECK(all.sin == std::uint64_t(n));
+    CHECK(all.cos == std::uint64_t(n));
+    return double(all.flops()) - (2.0 * n * n + n);  // B qd: n^2 mul, n^2 + n add
+  };
+  const double f10 = flops(10), f20 = flops(20), f40 = flops(40);
+  CHECK((f20 - f10) / 10 <= 61);
+  CHECK(f40 - f20 == Approx(2 * (f20 - f10)));  // linear in n
 }
