@@ -6,6 +6,7 @@
 //
 // Exit code 2 when the libraries disagree by more than the tolerance (nothing is timed then).
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <limits>
 #include <iostream>
 #include <memory>
@@ -79,6 +80,14 @@ Values recursive_values(const Chain& c, const States& s, int k) {
   v.qdd = vec(nrplanar::aba(f.model, f.data, f.q.col(k), f.qd.col(k), f.tau.col(k)));
   v.nle = vec(nrplanar::nonlinear_effects(f.model, f.data, f.q.col(k), f.qd.col(k)));
   v.g = vec(nrplanar::gravity(f.model, f.data, f.q.col(k)));
+#ifdef NRPLANAR_BENCH_HAVE_DERIVATIVES
+  nrplanar::rnea_derivatives(f.model, f.data, f.q.col(k), f.qd.col(k), f.qdd.col(k));
+  v.dtau_dq = mat(f.data.dtau_dq);
+  v.dtau_dqd = mat(f.data.dtau_dqd);
+  nrplanar::aba_derivatives(f.model, f.data, f.q.col(k), f.qd.col(k), f.tau.col(k));
+  v.dqdd_dq = mat(f.data.dqdd_dq);
+  v.dqdd_dqd = mat(f.data.dqdd_dqd);
+#endif
   return v;
 }
 
@@ -92,6 +101,14 @@ NRPLANAR_BENCH_NOINLINE void run_aba(Fixture& f, int k) {
 NRPLANAR_BENCH_NOINLINE void run_nle(Fixture& f, int k) {
   nrplanar::nonlinear_effects(f.model, f.data, f.q.col(k), f.qd.col(k));
 }
+#ifdef NRPLANAR_BENCH_HAVE_DERIVATIVES
+NRPLANAR_BENCH_NOINLINE void run_rnea_derivatives(Fixture& f, int k) {
+  nrplanar::rnea_derivatives(f.model, f.data, f.q.col(k), f.qd.col(k), f.qdd.col(k));
+}
+NRPLANAR_BENCH_NOINLINE void run_aba_derivatives(Fixture& f, int k) {
+  nrplanar::aba_derivatives(f.model, f.data, f.q.col(k), f.qd.col(k), f.tau.col(k));
+}
+#endif
 // All the terms of eq. (7): H by crba, h + g by the RNEA with qdd = 0.
 NRPLANAR_BENCH_NOINLINE void run_all(Fixture& f, int k) {
   nrplanar::crba(f.model, f.data, f.q.col(k));
@@ -126,6 +143,10 @@ void register_nrplanar(const Chain& c, const States& s) {
   reg<run_aba>("aba", f);
   reg<run_nle>("nle", f);
   reg<run_all>("all", f);
+#ifdef NRPLANAR_BENCH_HAVE_DERIVATIVES
+  reg<run_rnea_derivatives>("rnea_derivatives", f);
+  reg<run_aba_derivatives>("aba_derivatives", f);
+#endif
 #else
   reg<run_dynmodel>("all", f);
 #endif
@@ -154,6 +175,7 @@ double target(const std::string& lib, const std::string& op, int n) {
     if (op == "crba") return 0.33;
     return std::nan("");
   }
+  if (op == "rnea_derivatives" || op == "aba_derivatives") return std::nan("");  // no target
   return 1.0;  // faster than MuJoCo everywhere
 }
 
@@ -181,18 +203,30 @@ int main(int argc, char** argv) {
 #endif
   opinions.push_back({"nrplanar dynmodel", dynmodel_values});
   for (const auto& b : others) opinions.push_back({b.name, b.values});
-  // qdd is checked by its residual with the reference's H and nle, ||H qdd - (tau - nle)|| / max(1, ||tau - nle||):
-  // H is ill-conditioned at large n, so two correct solvers (ABA, Cholesky, LDL') differ in qdd by cond(H) eps;
-  // the forward difference of qdd is printed as information and not held to the tolerance.
-  const char* quantities[] = {"rnea tau", "crba M", "aba qdd residual", "nle", "gravity", "aba qdd (info only)"};
-  constexpr int kGated = 5, kQuantities = 6;
+  // Forward dynamics and its derivatives solve with H, which is ill-conditioned at large n: two correct solvers
+  // (ABA, Cholesky, LDL') differ there by about cond(H) eps. So qdd is held to the tolerance through its residual
+  // |H qdd - (tau - nle)| with the reference's H and nle, and the plain differences of qdd, dqdd/dq and dqdd/dqd
+  // to max(tolerance, 100 cond(H) eps).
+  enum Gate { kTol, kCond };
+  struct Quantity {
+    const char* name;
+    std::vector<double> Values::*field;  // nullptr: the residual of qdd
+    Gate gate;
+  };
+  const Quantity quantities[] = {{"rnea tau", &Values::tau, kTol},          {"crba M", &Values::M, kTol},
+                                 {"aba qdd residual", nullptr, kTol},        {"aba qdd", &Values::qdd, kCond},
+                                 {"nle", &Values::nle, kTol},                {"gravity", &Values::g, kTol},
+                                 {"rnea dtau/dq", &Values::dtau_dq, kTol},   {"rnea dtau/dqd", &Values::dtau_dqd, kTol},
+                                 {"aba dqdd/dq", &Values::dqdd_dq, kCond},   {"aba dqdd/dqd", &Values::dqdd_dqd, kCond}};
+  constexpr int kQuantities = sizeof(quantities) / sizeof(quantities[0]);
   std::ostringstream check;
   check << "### Agreement check (max |a - b| / max(1, |b|), worst over 3 random states; tolerance " << tol << ")\n\n"
-        << "Reference: " << opinions.front().name << ". The qdd of forward dynamics is checked by its residual "
-        << "|H qdd - (tau - nle)| with the reference's H and nle; its plain difference (last row) grows with "
-        << "cond(H) and is not held to the tolerance.\n\n| n | quantity |";
+        << "Reference: " << opinions.front().name << ". Forward dynamics solves with H, whose condition number grows "
+        << "fast with n, so qdd is held to the tolerance by its residual |H qdd - (tau - nle)| (reference H, nle), "
+        << "and the plain differences of qdd, dqdd/dq, dqdd/dqd to max(tolerance, 100 cond(H) eps) (column cond(H)). "
+        << "'-': not offered by that library.\n\n| n | cond(H) | quantity |";
   for (size_t o = 1; o < opinions.size(); ++o) check << " " << opinions[o].name << " |";
-  check << "\n|---:|---|";
+  check << "\n|---:|---:|---|";
   for (size_t o = 1; o < opinions.size(); ++o) check << "---:|";
   check << "\n";
   bool agree = true;
@@ -202,34 +236,52 @@ int main(int argc, char** argv) {
   for (int n : bench::sizes()) {
     const Chain c = bench::make_chain(n);
     const States s = bench::make_states(n);
-    std::vector<std::vector<double>> err(opinions.size(), std::vector<double>(kQuantities, 0.0));
+    std::vector<std::vector<double>> err(opinions.size(), std::vector<double>(kQuantities, -1.0));
+    double cond = 1;
     for (int k = 0; k < 3; ++k) {
       const Values ref = opinions.front().values(c, s, k);
       const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> H(ref.M.data(), n, n);
+      const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(H, Eigen::EigenvaluesOnly).eigenvalues();
+      cond = std::max(cond, ev(n - 1) / ev(0));
       const Eigen::Map<const Vec> nle(ref.nle.data(), n), tau(s.tau_at(k), n);
       const Vec rhs = tau - nle;
       for (size_t o = 1; o < opinions.size(); ++o) {
         const Values v = opinions[o].values(c, s, k);
-        const Vec residual = H * Eigen::Map<const Vec>(v.qdd.data(), n) - rhs;
-        const double e[kQuantities] = {rel_err(v.tau, ref.tau), rel_err(v.M, ref.M),
-                                       residual.lpNorm<Eigen::Infinity>() / std::max(1.0, rhs.lpNorm<Eigen::Infinity>()),
-                                       rel_err(v.nle, ref.nle), rel_err(v.g, ref.g), rel_err(v.qdd, ref.qdd)};
-        for (int q = 0; q < kQuantities; ++q) err[o][q] = std::max(err[o][q], e[q]);
+        for (int q = 0; q < kQuantities; ++q) {
+          double e;
+          if (!quantities[q].field) {
+            const Vec residual = H * Eigen::Map<const Vec>(v.qdd.data(), n) - rhs;
+            e = residual.lpNorm<Eigen::Infinity>() / std::max(1.0, rhs.lpNorm<Eigen::Infinity>());
+          } else {
+            const auto& a = v.*(quantities[q].field);
+            const auto& b = ref.*(quantities[q].field);
+            if (a.empty() || b.empty()) continue;  // not offered
+            e = rel_err(a, b);
+          }
+          err[o][q] = std::max(err[o][q], e);
+        }
       }
     }
+    const double cond_tol = std::max(tol, 100 * cond * std::numeric_limits<double>::epsilon());
     for (int q = 0; q < kQuantities; ++q) {
-      check << "| " << n << " | " << quantities[q] << " |";
+      char cbuf[32];
+      std::snprintf(cbuf, sizeof cbuf, "%.1e", cond);
+      check << "| " << n << " | " << cbuf << " | " << quantities[q].name << " |";
       for (size_t o = 1; o < opinions.size(); ++o) {
+        if (err[o][q] < 0) {
+          check << " - |";
+          continue;
+        }
         char buf[32];
         std::snprintf(buf, sizeof buf, "%.1e", err[o][q]);
-        const bool ok = q >= kGated || err[o][q] <= tol;
+        const double allowed = quantities[q].gate == kTol ? tol : cond_tol;
+        const bool ok = err[o][q] <= allowed;
         check << " " << buf << (ok ? "" : " FAIL") << " |";
-        if (q < kGated) {
-          agree = agree && ok;
-          worst = std::max(worst, err[o][q]);
-        }
-        jcheck.open(nullptr, '{').num("n", n).str("quantity", quantities[q]).str("reference", opinions.front().name);
-        jcheck.str("other", opinions[o].name).num("rel_err", err[o][q]).boolean("gated", q < kGated).close('}');
+        agree = agree && ok;
+        if (quantities[q].gate == kTol) worst = std::max(worst, err[o][q]);
+        jcheck.open(nullptr, '{').num("n", n).str("quantity", quantities[q].name).str("reference", opinions.front().name);
+        jcheck.str("other", opinions[o].name).num("rel_err", err[o][q]).num("allowed", allowed).num("cond_H", cond);
+        jcheck.close('}');
       }
       check << "\n";
     }
@@ -237,7 +289,8 @@ int main(int argc, char** argv) {
   jcheck.close(']');
   char wbuf[32];
   std::snprintf(wbuf, sizeof wbuf, "%.1e", worst);
-  check << "\n" << (agree ? "All agree" : "DISAGREEMENT") << ": worst relative difference " << wbuf << ".\n";
+  check << "\n" << (agree ? "All agree" : "DISAGREEMENT") << ": worst relative difference " << wbuf
+        << " over the quantities held to the tolerance itself.\n";
   std::cout << check.str() << std::endl;
   if (!agree) {
     std::cerr << "compare: the libraries disagree; not timing.\n";
@@ -267,33 +320,40 @@ int main(int argc, char** argv) {
      << NRPLANAR_BENCH_FLAGS << ", CPU ns per call (minimum over repetitions of the mean).\n"
      << "all = nrplanar " << kAllTerms;
   for (const auto& b : others) md << "; " << b.name << " " << b.all_terms;
-  md << ".\n\n| n |";
+  // the (op, library) pairs that were timed at all
+  std::vector<std::pair<std::string, const bench::Backend*>> pairs;
   for (const auto& op : bench::compared_ops())
-    for (const auto& b : others) md << " " << op << " / " << b.name << " |";
+    for (const auto& b : others)
+      for (int n : bench::sizes())
+        if (std::isfinite(t(b.name, op, n)) && std::isfinite(t("nrplanar", op, n))) {
+          pairs.emplace_back(op, &b);
+          break;
+        }
+  md << ".\n\n| n |";
+  for (const auto& [op, b] : pairs) md << " " << op << " / " << b->name << " |";
   md << "\n|---:|";
-  for (size_t i = 0; i < bench::compared_ops().size() * others.size(); ++i) md << "---:|";
+  for (size_t i = 0; i < pairs.size(); ++i) md << "---:|";
   md << "\n";
   int met = 0, missed = 0;
   std::ostringstream misses;
   for (int n : bench::sizes()) {
     md << "| " << n << " |";
-    for (const auto& op : bench::compared_ops())
-      for (const auto& b : others) {
-        const double r = t("nrplanar", op, n) / t(b.name, op, n);
-        const double goal = target(b.name, op, n);
-        std::string mark;
-        if (std::isfinite(goal) && std::isfinite(r)) {
-          if (r <= goal) {
-            ++met;
-          } else {
-            ++missed;
-            mark = " (!)";
-            misses << "  " << op << " vs " << b.name << " at n = " << n << ": " << bench::cell(r, 3) << " > "
-                   << goal << "\n";
-          }
+    for (const auto& [op, b] : pairs) {
+      const double r = t("nrplanar", op, n) / t(b->name, op, n);
+      const double goal = target(b->name, op, n);
+      std::string mark;
+      if (std::isfinite(goal) && std::isfinite(r)) {
+        if (r <= goal) {
+          ++met;
+        } else {
+          ++missed;
+          mark = " (!)";
+          misses << "  " << op << " vs " << b->name << " at n = " << n << ": " << bench::cell(r, 3) << " > " << goal
+                 << "\n";
         }
-        md << " " << bench::cell(r, 3) << mark << " |";
       }
+      md << " " << bench::cell(r, 3) << mark << " |";
+    }
     md << "\n";
   }
   md << "\n(!) misses the issue's target (rnea, aba <= 0.2 x Pinocchio for n >= 5 and <= 0.33 x for n <= 4; crba "

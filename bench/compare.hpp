@@ -13,9 +13,11 @@
 
 namespace bench {
 
-/// The operations compared; every backend registers "<library>/<op>/<n>" for each of them.
+/// The operations compared; a backend registers "<library>/<op>/<n>" for those it has (MuJoCo has no analytical
+/// derivatives).
 inline const std::vector<std::string>& compared_ops() {
-  static const std::vector<std::string> ops{"rnea", "crba", "aba", "nle", "all"};
+  static const std::vector<std::string> ops{"rnea", "crba", "aba", "nle", "all", "rnea_derivatives",
+                                            "aba_derivatives"};
   return ops;
 }
 
@@ -26,6 +28,8 @@ struct Values {
   std::vector<double> qdd;  ///< forward dynamics at (q, qd, tau)
   std::vector<double> nle;  ///< nonlinear effects (Coriolis, centrifugal, gravity) at (q, qd)
   std::vector<double> g;    ///< gravity torques at q
+  std::vector<double> dtau_dq, dtau_dqd;  ///< derivatives of tau at (q, qd, qdd), row-major; empty if not offered
+  std::vector<double> dqdd_dq, dqdd_dqd;  ///< derivatives of qdd at (q, qd, tau), row-major; empty if not offered
 };
 
 struct Backend {

@@ -1,8 +1,10 @@
 // Pinocchio on the bench's planar chain: revolute joints about z (JointModelRZ) placed along x, gravity along -y.
 // Header-only use of Pinocchio, compiled with the same flags as nrplanar.
+#include <pinocchio/algorithm/aba-derivatives.hpp>
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/compute-all-terms.hpp>
 #include <pinocchio/algorithm/crba.hpp>
+#include <pinocchio/algorithm/rnea-derivatives.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/multibody.hpp>
 
@@ -45,6 +47,12 @@ struct Fixture {
 };
 
 std::vector<double> vec(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+std::vector<double> mat(const Eigen::MatrixXd& M) {
+  std::vector<double> out;
+  for (int i = 0; i < M.rows(); ++i)
+    for (int j = 0; j < M.cols(); ++j) out.push_back(M(i, j));
+  return out;
+}
 
 // One call per operation, out of line as in Pinocchio's own benchmark/timings.cpp.
 NRPLANAR_BENCH_NOINLINE void run_rnea(Fixture& f, int k) {
@@ -59,6 +67,12 @@ NRPLANAR_BENCH_NOINLINE void run_nle(Fixture& f, int k) {
 }
 NRPLANAR_BENCH_NOINLINE void run_all(Fixture& f, int k) {
   pinocchio::computeAllTerms(f.model, f.data, f.q.col(k), f.qd.col(k));
+}
+NRPLANAR_BENCH_NOINLINE void run_rnea_derivatives(Fixture& f, int k) {
+  pinocchio::computeRNEADerivatives(f.model, f.data, f.q.col(k), f.qd.col(k), f.qdd.col(k));
+}
+NRPLANAR_BENCH_NOINLINE void run_aba_derivatives(Fixture& f, int k) {
+  pinocchio::computeABADerivatives(f.model, f.data, f.q.col(k), f.qd.col(k), f.tau.col(k));
 }
 
 template <void (*Fn)(Fixture&, int)>
@@ -93,6 +107,12 @@ Backend pinocchio_backend() {
     v.qdd = vec(pinocchio::aba(f.model, f.data, f.q.col(k), f.qd.col(k), f.tau.col(k)));
     v.nle = vec(pinocchio::nonLinearEffects(f.model, f.data, f.q.col(k), f.qd.col(k)));
     v.g = vec(pinocchio::computeGeneralizedGravity(f.model, f.data, f.q.col(k)));
+    run_rnea_derivatives(f, k);
+    v.dtau_dq = mat(f.data.dtau_dq);
+    v.dtau_dqd = mat(f.data.dtau_dv);
+    run_aba_derivatives(f, k);
+    v.dqdd_dq = mat(f.data.ddq_dq);
+    v.dqdd_dqd = mat(f.data.ddq_dv);
     return v;
   };
   b.register_benchmarks = [](const Chain& c, const States& s) {
@@ -102,6 +122,8 @@ Backend pinocchio_backend() {
     reg<run_aba>("aba", f);
     reg<run_nle>("nle", f);
     reg<run_all>("all", f);
+    reg<run_rnea_derivatives>("rnea_derivatives", f);
+    reg<run_aba_derivatives>("aba_derivatives", f);
   };
   return b;
 }
