@@ -138,6 +138,45 @@ def instructions_per_joint(bindir, algorithms, n=100, k1=20, k2=220):
     return out, None
 
 
+def profile(bindir, algo, n=100, k=200, top=8):
+    """The hottest source lines (self cost, callgrind) of `algo` at size n, as text lines, or None."""
+    valgrind, annotate = shutil.which("valgrind"), shutil.which("callgrind_annotate")
+    if not valgrind or not annotate:
+        return None
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "cg.out")
+        p = subprocess.run([valgrind, "--tool=callgrind", "--callgrind-out-file=" + out,
+                            os.path.join(bindir, "callgrind_driver"), algo, str(n), str(k)], capture_output=True)
+        if p.returncode != 0 or not os.path.exists(out):
+            return None
+        text = subprocess.run([annotate, "--auto=yes", "--inclusive=no", out], capture_output=True,
+                              text=True).stdout
+    total = None
+    lines, current = [], None
+    for line in text.splitlines():
+        m = re.match(r"^\s*([\d,]+) \(\s*[\d.]+%\)\s+PROGRAM TOTALS", line)
+        if m:
+            total = int(m.group(1).replace(",", ""))
+        m = re.match(r"^-- Auto-annotated source: (.*)$", line)
+        if m:
+            current = m.group(1).strip()
+            continue
+        m = re.match(r"^\s*([\d,]+) \(\s*([\d.]+)%\)\s{2,}(.*)$", line)
+        if m and current and not m.group(3).startswith("=>") and "events annotated" not in m.group(3):
+            lines.append((int(m.group(1).replace(",", "")), current, m.group(3).strip()))
+    # libm's sin and cos are functions of their own, not source lines of ours
+    funcs = re.findall(r"^\s*([\d,]+) \(\s*[\d.]+%\)\s+\S*s_sin\.c:(__\w+)", text, re.M)
+    rows = [(c, os.path.basename(f), code) for c, f, code in lines]
+    rows += [(int(c.replace(",", "")), "libm", name) for c, name in funcs]
+    rows.sort(reverse=True)
+    if not total:
+        return None
+    out = ["%s, n = %d, %d calls, %d instructions in all (set-up included):" % (algo, n, k, total)]
+    for c, f, code in rows[:top]:
+        out.append("  %5.1f%%  %6.0f per joint  %-22s %s" % (100.0 * c / total, c / k / n, f, code[:90]))
+    return out
+
+
 def plot(table1, compare, png, python):
     """Log-log time vs n. Left: every nrplanar algorithm (dynamic N solid, fixed N dotted, same colour). Right: the
     compared operations, one colour per operation, one line style per library."""
@@ -226,10 +265,15 @@ def main():
         if site:
             log("running compare")
             c_md, c_js = run_compare(bindir, tmp, args)
-    ipj, why = (None, "skipped (--no-callgrind)")
+    ipj, why, profiles = (None, "skipped (--no-callgrind)", [])
     if not args.no_callgrind:
         log("counting instructions with callgrind")
-        ipj, why = instructions_per_joint(bindir, ["rnea", "aba", "crba", "nle"])
+        ipj, why = instructions_per_joint(bindir, ["rnea", "aba", "crba", "nle", "fast_kinematics"])
+        if ipj:
+            for algo in ("rnea", "aba"):
+                prof = profile(bindir, algo)
+                if prof:
+                    profiles += prof + [""]
 
     stamp = datetime.datetime.utcnow()
     base = "%s-%s" % (stamp.strftime("%Y-%m-%d"), slug(cpu_name()))
@@ -254,6 +298,9 @@ def main():
     else:
         lines.append(why)
     lines.append("")
+    if profiles:
+        lines += ["Where the instructions go (callgrind self cost by source line, hottest first):", "", "```"]
+        lines += profiles + ["```", ""]
     lines += ["![time vs n](%s)" % os.path.basename(png_path), ""]
     md = "\n".join(lines)
 
