@@ -138,42 +138,48 @@ def instructions_per_joint(bindir, algorithms, n=100, k1=20, k2=220):
     return out, None
 
 
-def profile(bindir, algo, n=100, k=200, top=8):
-    """The hottest source lines (self cost, callgrind) of `algo` at size n, as text lines, or None."""
-    valgrind, annotate = shutil.which("valgrind"), shutil.which("callgrind_annotate")
-    if not valgrind or not annotate:
-        return None
+def _annotate(valgrind, annotate, exe, algo, n, k):
+    """{(file, source line or function): instructions} of one callgrind run (self cost)."""
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "cg.out")
-        p = subprocess.run([valgrind, "--tool=callgrind", "--callgrind-out-file=" + out,
-                            os.path.join(bindir, "callgrind_driver"), algo, str(n), str(k)], capture_output=True)
+        p = subprocess.run([valgrind, "--tool=callgrind", "--callgrind-out-file=" + out, exe, algo, str(n), str(k)],
+                           capture_output=True)
         if p.returncode != 0 or not os.path.exists(out):
             return None
         text = subprocess.run([annotate, "--auto=yes", "--inclusive=no", out], capture_output=True,
                               text=True).stdout
-    total = None
-    lines, current = [], None
+    cost, current = {}, None
     for line in text.splitlines():
-        m = re.match(r"^\s*([\d,]+) \(\s*[\d.]+%\)\s+PROGRAM TOTALS", line)
-        if m:
-            total = int(m.group(1).replace(",", ""))
         m = re.match(r"^-- Auto-annotated source: (.*)$", line)
         if m:
-            current = m.group(1).strip()
+            current = os.path.basename(m.group(1).strip())
             continue
-        m = re.match(r"^\s*([\d,]+) \(\s*([\d.]+)%\)\s{2,}(.*)$", line)
-        if m and current and not m.group(3).startswith("=>") and "events annotated" not in m.group(3):
-            lines.append((int(m.group(1).replace(",", "")), current, m.group(3).strip()))
-    # libm's sin and cos are functions of their own, not source lines of ours
-    funcs = re.findall(r"^\s*([\d,]+) \(\s*[\d.]+%\)\s+\S*s_sin\.c:(__\w+)", text, re.M)
-    rows = [(c, os.path.basename(f), code) for c, f, code in lines]
-    rows += [(int(c.replace(",", "")), "libm", name) for c, name in funcs]
-    rows.sort(reverse=True)
-    if not total:
+        m = re.match(r"^\s*([\d,]+) \(\s*[\d.]+%\)\s{2,}(.*)$", line)
+        if m and current and not m.group(2).startswith("=>") and "events annotated" not in m.group(2):
+            key = (current, m.group(2).strip())
+            cost[key] = cost.get(key, 0) + int(m.group(1).replace(",", ""))
+    # libm's sin and cos are functions without our source lines
+    for c, name in re.findall(r"^\s*([\d,]+) \(\s*[\d.]+%\)\s+\S*s_sin\.c:(__\w+)", text, re.M):
+        cost[("libm", name)] = cost.get(("libm", name), 0) + int(c.replace(",", ""))
+    return cost
+
+
+def profile(bindir, algo, n=100, k1=20, k2=220, top=8):
+    """The hottest source lines of one call of `algo` at size n (callgrind self cost of K2 calls minus K1 calls,
+    so the set-up drops out), as text lines, or None."""
+    valgrind, annotate = shutil.which("valgrind"), shutil.which("callgrind_annotate")
+    if not valgrind or not annotate:
         return None
-    out = ["%s, n = %d, %d calls, %d instructions in all (set-up included):" % (algo, n, k, total)]
-    for c, f, code in rows[:top]:
-        out.append("  %5.1f%%  %6.0f per joint  %-22s %s" % (100.0 * c / total, c / k / n, f, code[:90]))
+    exe = os.path.join(bindir, "callgrind_driver")
+    a, b = _annotate(valgrind, annotate, exe, algo, n, k1), _annotate(valgrind, annotate, exe, algo, n, k2)
+    if not a or not b:
+        return None
+    diff = sorted(((v - a.get(key, 0)) / (k2 - k1), key) for key, v in b.items())
+    diff.reverse()
+    total = sum(c for c, _ in diff if c > 0)
+    out = ["%s, n = %d: %.0f instructions per call (%.0f per joint), by source line:" % (algo, n, total, total / n)]
+    for c, (f, code) in diff[:top]:
+        out.append("  %5.1f%%  %6.1f per joint  %-16s %s" % (100.0 * c / total, c / n, f, code[:90]))
     return out
 
 
