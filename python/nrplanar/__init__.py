@@ -11,17 +11,19 @@ from ._nrplanar import Model, dynmodel, joint_positions, kinmodel
 from ._nrplanar import (ClikControl, CircleTask, ComputedTorqueControl, ConditionNumber, Controller, Criterion,
                         DampedLeastSquaresControl, DynamicManipulability, JointLimitDistance, LineTask,
                         Manipulability, MinimumTorqueControl, OperationalSpaceControl, PdGravityControl, PointTask,
-                        PseudoinverseControl, SimulationError, SimulationResult, SplinePathTask, Task, simulate,
-                        simulate_kinematic)
+                        PseudoinverseControl, SimulationError, SimulationResult, SplinePathTask, Task)
 from ._nrplanar import (aba, aba_derivatives, center_of_mass, coriolis_matrix, crba, energy, forward_dynamics,
                         gravity, jacobian_com, kinematics, kinetic_energy, nonlinear_effects, potential_energy, rnea,
                         rnea_derivatives)
+
+from .result import Result
+from .simulation import simulate, simulate_kinematic, simulate_many
 
 __all__ = ["Model", "kinmodel", "dynmodel", "joint_positions",
            "rnea", "nonlinear_effects", "gravity", "crba", "aba", "forward_dynamics", "coriolis_matrix", "kinematics",
            "kinetic_energy", "potential_energy", "energy", "center_of_mass", "jacobian_com", "rnea_derivatives",
            "aba_derivatives",
-           "simulate", "simulate_kinematic", "SimulationResult", "SimulationError", "Controller", "Task", "Criterion",
+           "simulate", "simulate_kinematic", "simulate_many", "Result", "SimulationResult", "SimulationError", "Controller", "Task", "Criterion",
            "PdGravityControl", "ComputedTorqueControl", "PseudoinverseControl", "DampedLeastSquaresControl",
            "OperationalSpaceControl", "MinimumTorqueControl", "ClikControl", "PointTask", "LineTask", "CircleTask",
            "SplinePathTask", "Manipulability", "ConditionNumber", "DynamicManipulability", "JointLimitDistance"]

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 import re
 import tomllib
 from importlib import resources
@@ -23,12 +24,13 @@ from typing import Any
 # Key -> (kind, default). Kinds: float, +float (> 0), 0+float (>= 0), int+, str:<a|b>, bool, vec2, vecn, points,
 # friction (number, list or matrix), list:<a|b>.
 COMMON = {
-    "arm": {"preset": ("str:uniform|line5r|path4r", None), "n": ("int+", None), "length": ("+float", 1.0),
-            "mass": ("0+float", 1.0), "friction": ("0+float", 0.0), "L": ("vecn", None), "Lc": ("vecn", None),
-            "m": ("vecn", None), "I": ("vecn", None), "B": ("friction", None), "m_load": ("0+float", 0.0),
+    "arm": {"preset": ("str:uniform|line5r|path4r", None), "n": ("int+", None), "length": ("+float", None),
+            "mass": ("0+float", None), "friction": ("0+float", None), "L": ("vecn", None), "Lc": ("vecn", None),
+            "m": ("vecn", None), "I": ("vecn", None), "B": ("friction", None), "m_load": ("0+float", None),
             "g0": ("float", 9.81)},
-    "initial": {"q": ("vecn", None), "qd": ("vecn", None)},
-    "solver": {"method": ("str:adams|bdf", "adams"), "t_end": ("+float", 2.0), "dt": ("+float", 0.01),
+    # x: start with the tip there, q then being the seed of a Newton iteration
+    "initial": {"q": ("vecn", None), "qd": ("vecn", None), "x": ("vec2", None)},
+    "solver": {"method": ("str:adams|bdf", "adams"), "t_end": ("+float", None), "dt": ("+float", 0.01),
                "rtol": ("+float", 1e-8), "atol": ("+float", 1e-10), "max_step": ("0+float", 0.0),
                "max_steps": ("int+", 100000), "control_period": ("0+float", 0.0)},
     "output": {"dir": ("str", "out"), "name": ("str", "run"), "formats": ("list:npz|csv", ["npz"]),
@@ -37,21 +39,29 @@ COMMON = {
 TASKS = {
     "none": {},
     "point": {"position": ("vec2", None)},
-    "line": {"start": ("vec2", None), "end": ("vec2", None), "duration": ("+float", 1.0), "t_start": ("float", 0.0)},
-    "circle": {"center": ("vec2", None), "radius": ("+float", None), "period": ("+float", 2.0),
-               "phase": ("float", 0.0)},
-    "path": {"points": ("points", None), "velocity": ("+float", 0.5), "ramp": ("0+float", 0.2)},
+    # start defaults to the tip at the initial configuration, so the arm starts on the line
+    "line": {"start": ("vec2", None), "end": ("vec2", None), "duration": ("+float", 1.0), "t_start": ("0+float", 0.0)},
+    "circle": {"center": ("vec2", None), "radius": ("+float", None), "omega": ("float", 3.141592653589793),
+               "phase": ("float", 0.0), "t_start": ("0+float", 0.0)},
+    "path": {"points": ("points", None), "velocity": ("+float", 0.5), "ramp": ("+float", 0.2),
+             "t_start": ("0+float", 0.0)},
 }
+TASK_REQUIRED = {"point": ("position",), "line": ("end",), "circle": ("center", "radius"), "path": ("points",)}
+_NULL = {"null_damping": ("0+float", 0.0), "criterion": ("str:none|manipulability|condition_number|"
+                                                        "dynamic_manipulability|joint_limits", "none"),
+         "criterion_gain": ("float", 0.0), "q_min": ("vecn", None), "q_max": ("vecn", None)}
 CONTROLLERS = {
     "pd_gravity": {"Kp": ("+float", 100.0), "Kd": ("+float", 20.0), "q_ref": ("vecn", None)},
-    "computed_torque": {"Kp": ("+float", 100.0), "Kd": ("+float", 20.0), "q_ref": ("vecn", None)},
-    "pseudoinverse": {"Kp": ("+float", 400.0), "Kv": ("+float", 40.0), "null_damping": ("0+float", 0.0)},
-    "damped_least_squares": {"Kp": ("+float", 400.0), "Kv": ("+float", 40.0), "damping": ("+float", 0.05),
-                             "null_damping": ("0+float", 0.0)},
-    "operational_space": {"Kp": ("+float", 400.0), "Kv": ("+float", 40.0), "null_damping": ("0+float", 0.0)},
-    "minimum_torque": {"Kp": ("+float", 400.0), "Kv": ("+float", 40.0)},
-    "clik": {"K": ("+float", 50.0), "null_damping": ("0+float", 0.0)},
+    "computed_torque": {"Kp": ("+float", 100.0), "Kv": ("+float", 20.0), "q_ref": ("vecn", None)},
+    "pseudoinverse": {"Kp": ("+float", 400.0), "Kv": ("+float", 40.0), **_NULL},
+    "damped_least_squares": {"Kp": ("+float", 400.0), "Kv": ("+float", 40.0), "epsilon": ("+float", 0.05),
+                             "lambda_max": ("+float", 0.1), **_NULL},
+    "operational_space": {"Kp": ("+float", 400.0), "Kv": ("+float", 40.0), **_NULL},
+    "minimum_torque": {"Kp": ("+float", 400.0), "Kv": ("+float", 40.0), "damping": ("0+float", 0.0)},
+    "clik": {"K": ("+float", 20.0), "damping": ("0+float", 0.0),
+             **{k: v for k, v in _NULL.items() if k != "null_damping"}},
 }
+CONTROLLER_REQUIRED = {"pd_gravity": ("q_ref",), "computed_torque": ("q_ref",)}
 SECTIONS = ("arm", "task", "controller", "initial", "solver", "output")
 
 
@@ -212,14 +222,19 @@ def loads(text: str, source: str = "<run>") -> Run:
     task_raw = raw.get("task", {"kind": "none"})
     kind = check.value("task", "kind", "str:" + "|".join(TASKS), task_raw.get("kind", "none"), n)
     task = {"kind": kind, **check.section("task", task_raw, TASKS[kind], n, skip=("kind",))}
-    for key, (_, default) in TASKS[kind].items():
-        if default is None and key not in task:
+    for key in TASK_REQUIRED.get(kind, ()):
+        if key not in task:
             check.fail("task", None, f"a {kind} task needs {key}")
 
     ctrl_raw = raw.get("controller", {"kind": "pseudoinverse"})
     ckind = check.value("controller", "kind", "str:" + "|".join(CONTROLLERS), ctrl_raw.get("kind", "pseudoinverse"),
                         n)
     controller = {"kind": ckind, **check.section("controller", ctrl_raw, CONTROLLERS[ckind], n, skip=("kind",))}
+    for key in CONTROLLER_REQUIRED.get(ckind, ()):
+        if key not in controller:
+            check.fail("controller", None, f"the {ckind} controller needs {key}")
+    if controller.get("criterion") == "joint_limits" and not ("q_min" in controller and "q_max" in controller):
+        check.fail("controller", "criterion", "joint_limits needs q_min and q_max")
     if ckind not in ("pd_gravity", "computed_torque") and kind == "none":
         check.fail("controller", "kind", f"{ckind} follows a task; give a [task] (kind = point, line, circle, path)")
 
@@ -265,3 +280,125 @@ def dumps(run: Run) -> str:
         lines += [f"{k} = {_toml_value(v)}" for k, v in getattr(run, s).items()]
         lines.append("")
     return "\n".join(lines)
+
+
+# From a checked run to a simulation -----------------------------------------------------------------------------
+PRESETS = {
+    "uniform": dict(length=1.0, mass=1.0, friction=0.0, m_load=0.0),
+    # the paper's Fig. 2 arm: five 0.4 m, 2 kg links, friction 0.1 N m s/rad, a 0.5 kg load
+    "line5r": dict(length=0.4, mass=2.0, friction=0.1, m_load=0.5),
+    # the paper's Fig. 3 arm: four 0.45 m, 1 kg links
+    "path4r": dict(length=0.45, mass=1.0, friction=0.0, m_load=0.0),
+}
+CONTROLLER_CLASSES = {"pd_gravity": "PdGravityControl", "computed_torque": "ComputedTorqueControl",
+                      "pseudoinverse": "PseudoinverseControl", "damped_least_squares": "DampedLeastSquaresControl",
+                      "operational_space": "OperationalSpaceControl", "minimum_torque": "MinimumTorqueControl",
+                      "clik": "ClikControl"}
+CRITERIA = {"manipulability": "Manipulability", "condition_number": "ConditionNumber",
+            "dynamic_manipulability": "DynamicManipulability"}
+
+
+def build_model(arm: dict):
+    """The nrplanar.Model of an [arm] section."""
+    from . import _nrplanar
+
+    if "L" in arm:
+        return _nrplanar.Model(arm["L"], arm["Lc"], arm["m"], arm["I"], B=arm.get("B"),
+                               m_load=arm.get("m_load", 0.0), g0=arm["g0"])
+    params = {**PRESETS[arm.get("preset", "uniform")], **{k: arm[k] for k in PRESETS["uniform"] if k in arm}}
+    return _nrplanar.Model.uniform(arm["n"], g0=arm["g0"], **params)
+
+
+def build_task(task: dict, model, q0):
+    """The built-in task of a [task] section (None for kind = "none")."""
+    from . import _nrplanar
+
+    kind = task["kind"]
+    if kind == "point":
+        return _nrplanar.PointTask(task["position"])
+    if kind == "line":
+        start = task.get("start")
+        if start is None:
+            start = _nrplanar.kinmodel(model, q0, [0.0] * model.n)[0]
+        return _nrplanar.LineTask(start, task["end"], T=task["duration"], t0=task["t_start"])
+    if kind == "circle":
+        return _nrplanar.CircleTask(task["center"], task["radius"], omega=task["omega"], theta0=task["phase"],
+                                    t0=task["t_start"])
+    if kind == "path":
+        return _nrplanar.SplinePathTask(task["points"], v=task["velocity"], t_ramp=task["ramp"], t0=task["t_start"])
+    return None
+
+
+def build_controller(controller: dict, model):
+    """The built-in controller of a [controller] section."""
+    from . import _nrplanar
+
+    keys = {k: v for k, v in controller.items() if k not in ("kind", "criterion", "q_min", "q_max")}
+    criterion = controller.get("criterion", "none")
+    if criterion == "joint_limits":
+        keys["criterion"] = _nrplanar.JointLimitDistance(controller["q_min"], controller["q_max"])
+    elif criterion != "none":
+        keys["criterion"] = getattr(_nrplanar, CRITERIA[criterion])(model)
+    return getattr(_nrplanar, CONTROLLER_CLASSES[controller["kind"]])(model, **keys)
+
+
+def initial_configuration(model, initial: dict):
+    """q of the [initial] section; with x given, Newton steps from q move the tip onto x (to 1e-13 m)."""
+    import numpy as np
+
+    from . import _nrplanar
+
+    q = np.array(initial["q"], dtype=float)
+    if "x" not in initial:
+        return q
+    target = np.array(initial["x"])
+    for _ in range(100):
+        x, J, _ = _nrplanar.kinmodel(model, q, np.zeros(model.n))
+        if np.linalg.norm(target - x) < 1e-13:
+            return q
+        q = q + np.linalg.pinv(J) @ (target - x)
+    raise RunFileError(f"[initial] x: the arm cannot reach {initial['x']} from q = {initial['q']}")
+
+
+def simulate_run(run: Run):
+    """Build the arm, task and controller of a run and simulate it; returns a Result whose metadata holds the run.
+
+    Without t_end the run lasts as long as the task's motion. A kinematic controller (clik) integrates q only."""
+    from .simulation import simulate
+
+    model = build_model(run.arm)
+    q0 = initial_configuration(model, run.initial)
+    task = build_task(run.task, model, q0)
+    controller = build_controller(run.controller, model)
+    s = run.solver
+    t_end = s.get("t_end") or (task.duration if task is not None else 0.0)
+    if not t_end > 0:
+        raise RunFileError(f"{run.source}: [solver] t_end: needed, since the task has no end of its own")
+    options = {k: s[k] for k in ("method", "rtol", "atol", "dt", "max_step", "max_steps", "control_period")}
+    kinematic = controller.kinematic
+    result = simulate(model, controller, task, t_end, q0, None if kinematic else run.initial["qd"], **options)
+    result.meta["run"] = run.as_dict()
+    return result
+
+
+def write_outputs(run: Run, result, out_dir=None) -> list:
+    """Write what the [output] section asks for (results, the figure, the animation) into `out_dir` (default: the
+    section's dir); every file goes through a temporary name, so a failure leaves no half-written file."""
+    out = run.output
+    folder = os.fspath(out_dir if out_dir is not None else out["dir"])
+    base = os.path.join(folder, out["name"])
+    written = [result.save(f"{base}.{fmt}") for fmt in out["formats"]]
+    if out["figure"]:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        if run.task["kind"] == "path":
+            result.plot_trajectory(f"{base}.png", points=run.task["points"])
+        else:
+            result.plot(f"{base}.png")
+        written.append(f"{base}.png")
+    if out["animation"] != "none":
+        path = f"{base}.{out['animation']}"
+        result.animate(path, fps=out["fps"])
+        written.append(path)
+    return written

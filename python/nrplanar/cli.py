@@ -1,0 +1,97 @@
+"""The nrplanar command line: simulate run files, print the embedded examples, benchmark, open the window."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+import numpy as np
+
+EPILOG = """examples:
+  nrplanar run --example line5r            the paper's Fig. 2: 5-R arm, straight line, control (16)
+  nrplanar run --example path4r --out res  the paper's Fig. 3: 4-R arm, splined path, constant path velocity
+  nrplanar example line5r > my.toml        start a run file of your own from an embedded one
+  nrplanar run my.toml                     simulate it; results, figure and animation go to [output] dir
+  nrplanar bench                           per-call cost from Python, beside Pinocchio and the Robotics Toolbox
+  nrplanar gui                             the simulation window
+"""
+
+
+def _run(args) -> int:
+    from . import runfile
+
+    if (args.file is None) == (args.example is None):
+        raise runfile.RunFileError("run: give a run file or --example NAME (one of the two)")
+    run = runfile.example(args.example) if args.example else runfile.load(args.file)
+    if args.animation is not None:
+        run.output["animation"] = args.animation
+    if args.no_figure:
+        run.output["figure"] = False
+    wall = time.perf_counter()
+    result = runfile.simulate_run(run)
+    wall = time.perf_counter() - wall
+    written = runfile.write_outputs(run, result, args.out)
+    s = result.stats
+    error = np.linalg.norm(result.error, axis=1)
+    accuracy = f"max task error {np.max(error):.3g} m" if np.isfinite(error).all() else "no task"
+    print(f"{run.source}: {result.t[-1]:g} s simulated in {wall * 1e3:.1f} ms ({s['steps']} steps, "
+          f"{s['rhs_evals']} right-hand sides); {accuracy}")
+    for path in written:
+        print(f"wrote {path}")
+    return 0
+
+
+def _example(args) -> int:
+    from importlib import resources
+
+    from . import runfile
+
+    runfile.example(args.name)  # checks the name
+    sys.stdout.write(resources.files("nrplanar.runs").joinpath(args.name + ".toml").read_text())
+    return 0
+
+
+def _bench(args) -> int:
+    from . import benchmark
+
+    benchmark.main(["--quick"] if args.quick else [])
+    return 0
+
+
+def _gui(args) -> int:
+    from .gui import main
+
+    return main([args.file] if args.file else [])
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="nrplanar", description="Simulation of n-R planar manipulators.",
+                                     epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("run", help="simulate a run file (TOML) and write its results, figure and animation")
+    p.add_argument("file", nargs="?", help="the run file")
+    p.add_argument("--example", choices=["line5r", "path4r"], help="an embedded run instead of a file")
+    p.add_argument("--out", help="output folder (default: the run file's [output] dir)")
+    p.add_argument("--animation", choices=["none", "gif", "mp4"], help="override [output] animation")
+    p.add_argument("--no-figure", action="store_true", help="skip the figure")
+    p.set_defaults(func=_run)
+    p = sub.add_parser("example", help="print an embedded run file")
+    p.add_argument("name", choices=["line5r", "path4r"])
+    p.set_defaults(func=_example)
+    p = sub.add_parser("bench", help="per-call cost from Python beside Pinocchio and the Robotics Toolbox")
+    p.add_argument("--quick", action="store_true", help="fewer repetitions")
+    p.set_defaults(func=_bench)
+    p = sub.add_parser("gui", help="open the simulation window")
+    p.add_argument("file", nargs="?", help="a run file to load")
+    p.set_defaults(func=_gui)
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except (ValueError, RuntimeError, OSError) as e:
+        print(f"nrplanar: error: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
