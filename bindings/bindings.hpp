@@ -6,6 +6,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <array>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -54,9 +55,11 @@ inline Eigen::Map<const Eigen::VectorXd> vector_arg(const Array& a, const char* 
 }
 
 /// State arguments of one call, each of shape (n,) or (k, n): the model functions evaluate a batch of k states
-/// when any argument has two dimensions (1-D arguments then apply to every row).
+/// when any argument has two dimensions (1-D arguments then apply to every row). Fixed storage, no allocation:
+/// this is on the path of every single call.
 class States {
  public:
+  static constexpr std::size_t max_args = 4;
   /// Checks shapes and finiteness; ValueError names the argument. `batch` is -1 when all arguments are 1-D.
   States(std::initializer_list<std::pair<const Array*, const char*>> args, long n) : n_(n) {
     for (const auto& [a, name] : args) {
@@ -73,7 +76,7 @@ class States {
         throw py::value_error(std::string(name) + ": expected shape (" + std::to_string(n) + ",) or (k, " +
                               std::to_string(n) + "), got " + shape_of(*a));
       check_finite(*a, name);
-      args_.push_back({a->data(), a->ndim() == 2});
+      args_[count_++] = {a->data(), a->ndim() == 2};
     }
   }
   long batch() const { return batch_; }
@@ -85,7 +88,8 @@ class States {
  private:
   long n_;
   long batch_ = -1;
-  std::vector<std::pair<const double*, bool>> args_;
+  std::size_t count_ = 0;
+  std::array<std::pair<const double*, bool>, max_args> args_{};
 };
 
 /// A float64 output: shape `shape` for a single call, (k, *shape) for a batch of k (batch < 0: single).
@@ -94,7 +98,7 @@ class Output {
   Output(long batch, std::vector<py::ssize_t> shape) : size_(1) {
     for (auto s : shape) size_ *= s;
     if (batch >= 0) shape.insert(shape.begin(), batch);
-    array_ = py::array_t<double>(shape);
+    array_ = py::array_t<double>(std::move(shape));
     data_ = array_.mutable_data();
   }
   /// Writes an Eigen matrix as row `i` (row-major, numpy's layout); safe without the GIL.
