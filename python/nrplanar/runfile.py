@@ -66,7 +66,14 @@ SECTIONS = ("arm", "task", "controller", "initial", "solver", "output")
 
 
 class RunFileError(ValueError):
-    """A run file that cannot be used: the message names the file, the line, the key and what is allowed."""
+    """A run file that cannot be used: the message names the file, the line, the key and what is allowed.
+
+    ``section`` and ``key`` say where (None when the error is not about one key), so that a form can mark the
+    field; ``line`` is the line in the file, when known."""
+
+    def __init__(self, message, section=None, key=None, line=None):
+        super().__init__(message)
+        self.section, self.key, self.line = section, key, line
 
 
 @dataclasses.dataclass
@@ -111,7 +118,7 @@ class _Checker:
         line = _line_of(self.text, section, key)
         where = f"{self.source}:{line}" if line else self.source
         name = f"[{section}] {key}" if key else f"[{section}]"
-        raise RunFileError(f"{where}: {name}: {message}")
+        raise RunFileError(f"{where}: {name}: {message}", section, key, line)
 
     def value(self, section, key, kind, v, n):
         def number(x):
