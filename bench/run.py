@@ -200,7 +200,7 @@ def plot(table1, compare, png, python):
         for t in compare["times"]:
             lib, op, n = t["name"].split("/")
             pts.setdefault((lib, op), []).append((int(n), t["ns"]))
-        ops = ["rnea", "crba", "aba", "nle", "all"]
+        ops = ["rnea", "crba", "aba", "nle", "all", "rnea_derivatives", "aba_derivatives"]
         styles = {"nrplanar": "-", "pinocchio": "--", "mujoco": ":"}
         for (lib, op), p in sorted(pts.items()):
             p.sort()
