@@ -233,7 +233,7 @@ fig.suptitle("nrplanar bench, time per call vs n (%s)" % spec["cpu"])
 fig.tight_layout()
 fig.savefig(spec["png"], dpi=110)
 '''
-    p = subprocess.run([python, "-c", code], input=json.dumps(spec), text=True)
+    p = subprocess.run([python, "-c", code], input=json.dumps(spec), text=True, capture_output=True)
     return p.returncode == 0
 
 
@@ -307,7 +307,12 @@ def main():
     if profiles:
         lines += ["Where the instructions go (callgrind self cost by source line, hottest first):", "", "```"]
         lines += profiles + ["```", ""]
-    lines += ["![time vs n](%s)" % os.path.basename(png_path), ""]
+    py = venv_python(args.venv) if site else sys.executable
+    plotted = plot(t_js, c_js, png_path, py)
+    if plotted:
+        lines += ["![time vs n](%s)" % os.path.basename(png_path), ""]
+    else:
+        log("no plot (matplotlib missing in %s)" % py)
     md = "\n".join(lines)
 
     with open(md_path, "w") as f:
@@ -316,11 +321,8 @@ def main():
         json.dump({"date": stamp.isoformat() + "Z", "cpu": cpu_name(), "command": sys.argv,
                    "min_time": args.min_time, "repetitions": args.repetitions, "table1": t_js, "compare": c_js,
                    "instructions": ipj, "instructions_note": why}, f, indent=1)
-    py = venv_python(args.venv) if site else sys.executable
-    if not plot(t_js, c_js, png_path, py):
-        log("no plot (matplotlib missing in %s)" % py)
     print(md)
-    log("wrote", md_path, js_path, png_path)
+    log("wrote", md_path, js_path, *([png_path] if plotted else []))
 
 
 if __name__ == "__main__":
