@@ -320,7 +320,7 @@ def main():
     with open(js_path, "w") as f:
         json.dump({"date": stamp.isoformat() + "Z", "cpu": cpu_name(), "command": sys.argv,
                    "min_time": args.min_time, "repetitions": args.repetitions, "table1": t_js, "compare": c_js,
-                   "instructions": ipj, "instructions_note": why}, f, indent=1)
+                   "instructions": ipj, "instructions_note": why, "profiles": profiles}, f, indent=1)
     print(md)
     log("wrote", md_path, js_path, *([png_path] if plotted else []))
 
