@@ -127,7 +127,8 @@ class DynamicManipulability {
   using Matrix = Eigen::Matrix<Scalar, N, N>;
   using Matrix2N = Eigen::Matrix<Scalar, 2, N>;
   explicit DynamicManipulability(const Model<Scalar, N>& model)
-      : model_(model), data_(model_), zero_(Vector::Zero(model.n())), llt_(model.n()),
+      : model_(model), data_(model_), zero_(Vector::Zero(model.n())),
+        llt_(Matrix::Identity(model.n(), model.n())),
         Hinv_(Matrix::Zero(model.n(), model.n())), S_(Matrix::Zero(model.n(), model.n())),
         W_(Matrix2N::Zero(2, model.n())), F_(Matrix2N::Zero(2, model.n())), T_(Matrix2N::Zero(2, model.n())),
         JL_(Matrix2N::Zero(2, model.n())), dH_(Vector::Zero(model.n())) {}
@@ -182,7 +183,7 @@ class DynamicManipulability {
   Model<Scalar, N> model_;
   Data<Scalar, N> data_;
   Vector zero_;
-  Eigen::LLT<Matrix> llt_;
+  Eigen::LLT<Matrix> llt_;  // factorised from I at construction: one sized only has no valid info() to copy
   Matrix Hinv_, S_;
   Matrix2N W_, F_, T_, JL_;
   Vector dH_;

@@ -22,7 +22,8 @@ class MinimumTorqueControl {
   /// \param damping self-motion damping torque gain [N m s/rad] >= 0
   MinimumTorqueControl(const Model<Scalar, N>& model, const TaskGains<Scalar>& gains = {},
                        const Scalar& damping = Scalar(0), double singular_tolerance = 1e-6)
-      : model_(model), data_(model_), gains_(gains), damping_(damping), tol_(singular_tolerance), llt_(model.n()),
+      : model_(model), data_(model_), gains_(gains), damping_(damping), tol_(singular_tolerance),
+        llt_(Matrix::Identity(model.n(), model.n())),
         Wt_(MatrixN2::Zero(model.n(), 2)), Wp_(MatrixN2::Zero(model.n(), 2)), nl_(Vector::Zero(model.n())),
         tau0_(Vector::Zero(model.n())) {}
 
@@ -54,7 +55,7 @@ class MinimumTorqueControl {
   TaskGains<Scalar> gains_;
   Scalar damping_;
   double tol_;
-  Eigen::LLT<Matrix> llt_;
+  Eigen::LLT<Matrix> llt_;  // factorised from I at construction: one sized only has no valid info() to copy
   MatrixN2 Wt_, Wp_;
   Vector nl_, tau0_;
 };

@@ -22,7 +22,8 @@ class OperationalSpaceControl {
 
   OperationalSpaceControl(const Model<Scalar, N>& model, const TaskGains<Scalar>& gains = {},
                           const NullSpaceTerm<Scalar, N>& null_space = {}, double singular_tolerance = 1e-6)
-      : model_(model), data_(model_), gains_(gains), null_(null_space), tol_(singular_tolerance), llt_(model.n()),
+      : model_(model), data_(model_), gains_(gains), null_(null_space), tol_(singular_tolerance),
+        llt_(Matrix::Identity(model.n(), model.n())),
         HinvJt_(MatrixN2::Zero(model.n(), 2)), xi_(Vector::Zero(model.n())), grad_(Vector::Zero(model.n())),
         tau0_(Vector::Zero(model.n())) {}
 
@@ -56,7 +57,7 @@ class OperationalSpaceControl {
   TaskGains<Scalar> gains_;
   NullSpaceTerm<Scalar, N> null_;
   double tol_;
-  Eigen::LLT<Matrix> llt_;
+  Eigen::LLT<Matrix> llt_;  // factorised from I at construction: one sized only has no valid info() to copy
   MatrixN2 HinvJt_;
   detail::Matrix2<Scalar> Lambda_ = detail::Matrix2<Scalar>::Zero();
   Vector xi_, grad_, tau0_;
