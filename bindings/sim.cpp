@@ -112,6 +112,23 @@ VectorXd call_python(const py::function& f, long n, double t, const VectorXd& q,
   return Eigen::Map<const VectorXd>(a.data(), n);
 }
 
+/// observer(t, q, x, steps) -> False to stop, called after every output sample. The simulation may run without
+/// the GIL, so the call takes it, and so does the release of the Python object, wherever the last copy dies.
+sim::Observer observer_from(const py::object& f) {
+  if (!PyCallable_Check(f.ptr())) throw py::type_error("observer: expected a callable (t, q, x, steps) -> bool");
+  const std::shared_ptr<py::object> fn(new py::object(f), [](py::object* p) {
+    py::gil_scoped_acquire gil;
+    delete p;
+  });
+  return [fn](const sim::Result& r, long rows) {
+    py::gil_scoped_acquire gil;
+    const long k = rows - 1;
+    const py::object go = (*fn)(r.t(k), VectorXd(r.q.row(k).transpose()), Vector2d(r.x.row(k).transpose()),
+                                r.stats.steps);
+    return go.is_none() || py::cast<bool>(go);
+  };
+}
+
 sim::Options options_from(double t_end, const py::kwargs& kw) {
   sim::Options o;
   o.t_end = t_end;
@@ -130,11 +147,14 @@ sim::Options options_from(double t_end, const py::kwargs& kw) {
     else if (key == "dt") o.dt = py::cast<double>(v);
     else if (key == "output_times") {
       if (!v.is_none()) o.output_times = py::cast<std::vector<double>>(v);
+    } else if (key == "observer") {
+      if (!v.is_none()) o.observer = observer_from(py::reinterpret_borrow<py::object>(v));
     } else if (key == "max_steps") o.max_steps = py::cast<long>(v);
     else if (key == "control_period") o.control_period = py::cast<double>(v);
     else
       throw py::type_error("simulate() got an unexpected option '" + key +
-                           "'; options: method, t0, rtol, atol, max_step, dt, output_times, max_steps, control_period");
+                           "'; options: method, t0, rtol, atol, max_step, dt, output_times, max_steps, control_period, "
+                           "observer");
   }
   return o;
 }
@@ -357,7 +377,28 @@ void bind_sim(py::module_& m) {
 
   // Controllers
   py::class_<PyController>(m, "Controller", "A built-in controller; it runs in C++, without Python in the loop.")
-      .def_property_readonly("kinematic", [](const PyController& c) { return c.kinematic; })
+      .def_property_readonly("kinematic", [](const PyController& c) { return c.kinematic; },
+                             "True for ClikControl (its output is qd, for simulate_kinematic)")
+      .def(
+          "__call__",
+          [](const PyController& c, double t, const Array& q, const py::object& qd, const py::object& task) {
+            bool python_task = false;
+            const sim::TaskFunction task_fn = task_from(task, python_task);
+            sim::Reference ref;
+            if (task_fn) task_fn(t, ref);
+            const VectorXd qv = vector_arg(q, "q", c.n);
+            VectorXd out = VectorXd::Zero(c.n);
+            if (c.kinematic) {
+              c.make_velocity()(t, qv, ref, out);
+            } else {
+              if (qd.is_none()) throw py::value_error("qd: a dynamic controller needs the joint velocities");
+              c.make()(t, qv, VectorXd(vector_arg(py::cast<Array>(qd), "qd", c.n)), ref, out);
+            }
+            return out;
+          },
+          R"doc(The controller's output for one state: tau [N m] (dynamic) or qd [rad/s] (kinematic; qd unused),
+with the reference of `task` at t (None: zero reference). A fresh copy of the controller is used.)doc",
+          py::arg("t"), py::arg("q"), py::arg("qd") = py::none(), py::arg("task") = py::none())
       .def("__repr__", [](const PyController& c) { return c.description; });
   m.def("PdGravityControl", [](const PyModel& p, const Array& q_ref, double kp, double kd) {
     const long n = p.model.n();
@@ -429,7 +470,8 @@ z = criterion_gain grad criterion; damping > 0 uses the damped least-squares inv
 model, controller (a built-in controller, or a callable (t, q, qd) -> tau), task (None, a built-in task, or a
 callable t -> (x, xd, xdd)), t_end [s], q0 [rad] (n,), qd0 [rad/s] (n,).
 Options: method ('adams' or 'bdf'), t0, rtol, atol, max_step, dt (output interval), output_times, max_steps,
-control_period (> 0: sampled controller with zero-order hold).
+control_period (> 0: sampled controller with zero-order hold), observer (a callable (t, q, x, steps) called after
+every output sample; returning False stops the run with SimulationError and the partial result).
 A Python controller's exception propagates as itself with .partial_result; a solver failure raises
 nrplanar.SimulationError with .partial_result, .time, .flag, .solver_message.)doc",
         py::arg("model"), py::arg("controller"), py::arg("task"), py::arg("t_end"), py::arg("q0"), py::arg("qd0"));

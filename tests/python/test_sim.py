@@ -168,3 +168,16 @@ def test_python_task_callable():
     task = lambda t: (x0, np.zeros(2), np.zeros(2))  # noqa: E731
     r = nr.simulate(m, nr.PseudoinverseControl(m), task, 0.5, Q0, np.zeros(5), rtol=1e-11, atol=1e-11)
     assert np.max(np.abs(r.error)) <= 1e-8
+
+
+def test_controller_call_for_one_state_matches_the_law():
+    m = arm5()
+    q, qd = Q0, np.linspace(-0.3, 0.3, 5)
+    task = nr.PointTask(tip(m, Q0) + [0.01, 0.02])
+    tau = nr.PseudoinverseControl(m, Kp=100, Kv=20)(0.0, q, qd, task)
+    x, J, Jd, H, h, g = nr.dynmodel(m, q, qd)
+    qdd = np.linalg.solve(H, tau - h - m.B @ qd - g)
+    a = 20 * (0 - J @ qd) + 100 * (task(0.0)[0] - x) - Jd @ qd
+    np.testing.assert_allclose(J @ qdd, a, atol=1e-10)
+    qd_cmd = nr.ClikControl(m, K=5)(0.0, q, task=task)
+    np.testing.assert_allclose(J @ qd_cmd, 5 * (task(0.0)[0] - x), atol=1e-12)
