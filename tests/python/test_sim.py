@@ -181,3 +181,37 @@ def test_controller_call_for_one_state_matches_the_law():
     np.testing.assert_allclose(J @ qdd, a, atol=1e-10)
     qd_cmd = nr.ClikControl(m, K=5)(0.0, q, task=task)
     np.testing.assert_allclose(J @ qd_cmd, 5 * (task(0.0)[0] - x), atol=1e-12)
+
+
+def test_passive_arm_conserves_energy_and_friction_dissipates_it():
+    q0, qd0 = np.array([0.5, -0.3, 0.8]), np.array([1.0, -1.0, 0.5])
+    zero = lambda t, q, qd: np.zeros(3)  # noqa: E731
+    free = nr.Model.uniform(3, length=0.8, mass=1.5)
+    r = nr.simulate(free, zero, None, 5.0, q0, qd0, rtol=1e-12, atol=1e-12, dt=0.05)
+    E = nr.energy(free, r.q, r.qd)
+    assert np.max(np.abs(E - E[0])) <= 1e-8 * abs(E[0])
+    B = np.diag([0.4, 0.3, 0.2])
+    damped = nr.Model(L=free.L, Lc=free.Lc, m=free.m, I=free.I, B=B)
+    r = nr.simulate(damped, nr.PdGravityControl(damped, q0, Kp=0.0, Kd=0.0), None, 2.0, q0, qd0,
+                    rtol=1e-12, atol=1e-12, dt=1e-3, method="bdf")
+    # the PD with zero gains leaves only gravity compensation: d/dt (T + V) = -qd^T B qd + qd^T g(q)
+    E = nr.energy(damped, r.q, r.qd)
+    _, _, _, _, _, g = nr.dynmodel(damped, r.q, r.qd)
+    power = np.einsum("ki,ki->k", r.qd, g) - np.einsum("ki,ij,kj->k", r.qd, B, r.qd)
+    w = np.ones(len(r.t))  # composite Simpson weights
+    w[1:-1:2], w[2:-1:2] = 4, 2
+    np.testing.assert_allclose(E[-1] - E[0], 1e-3 / 3 * w @ power, rtol=1e-8)
+
+
+@pytest.mark.parametrize("script", ["line5r", "path4r"])
+def test_paper_examples_write_their_figures(tmp_path, script):
+    import importlib.util
+    import pathlib
+
+    path = pathlib.Path(__file__).resolve().parents[2] / "examples" / f"{script}.py"
+    spec = importlib.util.spec_from_file_location(script, path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    result = module.main(["--out", str(tmp_path)])
+    assert (tmp_path / f"{script}.png").stat().st_size > 10_000
+    assert np.max(np.linalg.norm(result.error, axis=1)) <= 1e-7
