@@ -39,7 +39,8 @@ def simulate(model, controller, task=None, t_end: float = 1.0, q0=None, qd0=None
                 callable ``t -> (x_r, xd_r, xdd_r)`` [m, m/s, m/s^2]
     q0, qd0     initial joint angles [rad] and velocities [rad/s], shape (n,); zeros by default
     options     method ('adams' | 'bdf'), rtol, atol, dt (output interval [s]), output_times, max_step,
-                max_steps, control_period ([s], > 0 for a sampled controller with zero-order hold), t0
+                max_steps, control_period ([s], > 0 for a sampled controller with zero-order hold), t0,
+                observer (``(t, q, x, steps) -> bool``, after every output sample; False stops the run)
 
     A controller's own exception propagates as itself, and a solver failure as :class:`SimulationError`; both
     carry ``partial_result``, the Result up to the failure.
@@ -49,7 +50,7 @@ def simulate(model, controller, task=None, t_end: float = 1.0, q0=None, qd0=None
     if kinematic is None:
         kinematic = getattr(controller, "kinematic", False)
     meta = {"model": model_meta(model), "controller": _describe(controller), "task": _describe(task),
-            "kinematic": bool(kinematic), "options": {k: v for k, v in options.items() if k != "output_times"}}
+            "kinematic": bool(kinematic), "options": {k: v for k, v in options.items() if k not in ("output_times", "observer")}}
     try:
         if kinematic:
             if qd0 is not None:

@@ -503,6 +503,13 @@ Result run(System& sys, VectorXd y, const Options& o, long& controller_calls) {
     }
     guarded([&] { sys.record(tout, y.data(), r, row, false); });
     ++row;
+    if (o.observer) {
+      r.stats = cv->stats();
+      r.stats.controller_calls = controller_calls;
+      bool go = true;
+      guarded([&] { go = o.observer(r, row); });
+      if (!go) fail("stopped by the observer", 0, nullptr);
+    }
   }
   shrink(r, row);
   r.stats = cv->stats();

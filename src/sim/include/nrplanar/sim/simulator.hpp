@@ -31,6 +31,13 @@ using VelocityFunction = std::function<void(double t, const VectorXd& q, const R
 /// CVODE's linear multistep families: Adams-Moulton (orders 1-12) for non-stiff, BDF (1-5) for stiff problems.
 enum class Method { adams, bdf };
 
+struct Result;
+
+/// Called on the simulating thread after every output sample with the result so far (rows 0 .. rows-1 filled,
+/// stats up to date); returning false stops the run there with a SimulationError (flag 0) that carries the partial
+/// result. For live displays, progress bars and Stop buttons; it may block (a Pause button) or throw.
+using Observer = std::function<bool(const Result& partial, long rows)>;
+
 /// Solver and output settings; every field has a usable default. simulate() checks them and throws
 /// std::invalid_argument naming the offending field.
 struct Options {
@@ -47,6 +54,7 @@ struct Options {
   /// controller at this period [s] with zero-order hold: the integration stops at every tick t0 + k period, the
   /// controller runs once on the state there, and CVODE is re-initialised with the new, constant input.
   double control_period = 0.0;
+  Observer observer;  ///< optional, see Observer
 };
 
 /// CVODE's counters, summed over all re-initialisations.
