@@ -367,10 +367,11 @@ def initial_configuration(model, initial: dict):
     raise RunFileError(f"[initial] x: the arm cannot reach {initial['x']} from q = {initial['q']}")
 
 
-def simulate_run(run: Run):
+def simulate_run(run: Run, observer=None):
     """Build the arm, task and controller of a run and simulate it; returns a Result whose metadata holds the run.
 
-    Without t_end the run lasts as long as the task's motion. A kinematic controller (clik) integrates q only."""
+    Without t_end the run lasts as long as the task's motion. A kinematic controller (clik) integrates q only.
+    `observer` is passed on to :func:`nrplanar.simulate` (live displays, Pause and Stop)."""
     from .simulation import simulate
 
     model = build_model(run.arm)
@@ -383,7 +384,8 @@ def simulate_run(run: Run):
         raise RunFileError(f"{run.source}: [solver] t_end: needed, since the task has no end of its own")
     options = {k: s[k] for k in ("method", "rtol", "atol", "dt", "max_step", "max_steps", "control_period")}
     kinematic = controller.kinematic
-    result = simulate(model, controller, task, t_end, q0, None if kinematic else run.initial["qd"], **options)
+    result = simulate(model, controller, task, t_end, q0, None if kinematic else run.initial["qd"], observer=observer,
+                      **options)
     result.meta["run"] = run.as_dict()
     return result
 
