@@ -5,8 +5,9 @@ SHELL := /bin/bash
 VENV ?= .venv
 PY := $(VENV)/bin/python
 OUT ?= out
-APT_PACKAGES := cmake ninja-build g++ make libeigen3-dev libsundials-dev catch2 libbenchmark-dev
-PY_PACKAGES := numpy pytest hypothesis matplotlib scikit-build-core pybind11
+APT_PACKAGES := cmake ninja-build g++ make libeigen3-dev libsundials-dev catch2 libbenchmark-dev \
+  xvfb xauth imagemagick
+PY_PACKAGES := numpy pytest hypothesis matplotlib scikit-build-core pybind11 "dask[distributed]" tqdm
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: all deps python main test test-cpp test-asan test-python clean
@@ -39,8 +40,8 @@ test-cpp: deps
 test-asan: deps
 	cmake --workflow --preset asan
 
-test-python: python
-	cd tests/python && ../../$(PY) -m pytest
+test-python: python  ## under a virtual display, so that the window test runs too
+	cd tests/python && xvfb-run -a -s "-screen 0 1280x800x24" ../../$(PY) -m pytest
 
 test: test-cpp test-asan test-python  ## everything CI runs
 
