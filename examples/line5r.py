@@ -16,7 +16,6 @@ matplotlib.use("Agg")
 import numpy as np
 
 import nrplanar as nr
-from nrplanar.result import Result, model_meta
 
 
 def arm():
@@ -43,10 +42,8 @@ def main(argv=None):
     control = nr.PseudoinverseControl(model, Kp=400.0, Kv=40.0, null_damping=2.0)
 
     wall = time.perf_counter()
-    native = nr.simulate(model, control, line, args.t_end, q0, np.zeros(5), rtol=1e-8, atol=1e-10, dt=0.005)
+    result = nr.simulate(model, control, line, args.t_end, q0, np.zeros(5), rtol=1e-8, atol=1e-10, dt=0.005)
     wall = time.perf_counter() - wall
-    result = Result.from_native(native, meta={"model": model_meta(model), "task": {"kind": "line"},
-                                              "controller": repr(control)})
     os.makedirs(args.out, exist_ok=True)
     png = os.path.join(args.out, "line5r.png")
     fig = result.plot(snapshots=8)

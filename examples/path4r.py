@@ -17,7 +17,6 @@ matplotlib.use("Agg")
 import numpy as np
 
 import nrplanar as nr
-from nrplanar.result import Result, model_meta
 
 POINTS = np.array([[1.2, 0.2], [1.0, 0.8], [0.4, 1.1], [-0.1, 0.8], [0.2, 0.4], [0.7, 0.5]])
 
@@ -39,10 +38,8 @@ def main(argv=None):
     clik = nr.ClikControl(model, K=20.0, criterion=nr.Manipulability(model), criterion_gain=0.5)
 
     wall = time.perf_counter()
-    native = nr.simulate_kinematic(model, clik, path, path.duration, q0, rtol=1e-9, atol=1e-11, dt=0.01)
+    result = nr.simulate_kinematic(model, clik, path, path.duration, q0, rtol=1e-9, atol=1e-11, dt=0.01)
     wall = time.perf_counter() - wall
-    result = Result.from_native(native, meta={"model": model_meta(model), "task": {"kind": "spline path"},
-                                              "controller": repr(clik)})
     os.makedirs(args.out, exist_ok=True)
     png = os.path.join(args.out, "path4r.png")
     fig = result.plot_trajectory(points=POINTS, snapshots=10)
