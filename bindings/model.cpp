@@ -85,7 +85,19 @@ friction b [N m s/rad] at every joint (B = b I).)doc",
                              "viscous friction matrix [N m s/rad] (n, n)")
       .def_property_readonly("m_load", [](const PyModel& p) { return p.model.m_load(); }, "tip load [kg]")
       .def_property_readonly("g0", [](const PyModel& p) { return p.model.g0(); }, "gravity along -y [m/s^2]")
-      .def("__repr__", [](const PyModel& p) { return repr(p.model); });
+      .def("__repr__", [](const PyModel& p) { return repr(p.model); })
+      .def(py::pickle(  // so that models travel to process pools and cluster workers
+          [](const PyModel& p) {
+            const Modeld& d = p.model;
+            return py::make_tuple(Eigen::VectorXd(d.L()), Eigen::VectorXd(d.Lc()), Eigen::VectorXd(d.m()),
+                                  Eigen::VectorXd(d.I()), Eigen::MatrixXd(d.B()), d.m_load(), d.g0());
+          },
+          [](const py::tuple& t) {
+            if (t.size() != 7) throw py::value_error("Model: invalid pickled state");
+            return PyModel(Modeld(t[0].cast<Eigen::VectorXd>(), t[1].cast<Eigen::VectorXd>(),
+                                  t[2].cast<Eigen::VectorXd>(), t[3].cast<Eigen::VectorXd>(),
+                                  t[4].cast<Eigen::MatrixXd>(), t[5].cast<double>(), t[6].cast<double>()));
+          }));
 
   m.def(
       "kinmodel",

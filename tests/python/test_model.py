@@ -20,6 +20,15 @@ def test_model_attributes_and_repr():
     assert "n=2" in text and "0.05" in text and "m_load=0.7" in text
 
 
+def test_pickle_round_trip(rng):
+    import pickle
+
+    arm = nrplanar.Model(**random_model_args(4, rng))
+    back = pickle.loads(pickle.dumps(arm))
+    for k in ("L", "Lc", "m", "I", "B", "m_load", "g0"):
+        np.testing.assert_array_equal(getattr(back, k), getattr(arm, k))
+
+
 def test_friction_forms():
     args = ([1.0, 1.0], [0.5, 0.5], [1.0, 1.0], [0.1, 0.1])
     np.testing.assert_array_equal(nrplanar.Model(*args).B, np.zeros((2, 2)))
