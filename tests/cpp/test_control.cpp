@@ -224,3 +224,28 @@ TEST_CASE("fixed-size controllers agree with the dynamic-size ones") {
   OperationalSpaceControl<double, 3>(fixed).compute(0.0, s.q, s.qd, s.ref, tau3);
   CHECK((tau - tau3).norm() <= 1e-12 * (1 + tau.norm()));
 }
+
+TEST_CASE("the controllers and criteria run on float as well") {
+  std::mt19937 rng(9);
+  const Modeld model = ref::random_model(3, rng);
+  const Model<float> mf = model.cast<float>();
+  const State s = random_state(3, rng);
+  TaskReference<float> rf;
+  rf.x = s.ref.x.cast<float>();
+  rf.xd = s.ref.xd.cast<float>();
+  rf.xdd = s.ref.xdd.cast<float>();
+  const Eigen::VectorXf q = s.q.cast<float>(), qd = s.qd.cast<float>();
+  VectorXd tau(3);
+  Eigen::VectorXf tauf(3);
+  PseudoinverseControl<double>(model).compute(0.0, s.q, s.qd, s.ref, tau);
+  PseudoinverseControl<float>(mf).compute(0.0f, q, qd, rf, tauf);
+  CHECK((tauf.cast<double>() - tau).norm() <= 1e-3 * (1 + tau.norm()));
+  OperationalSpaceControl<double>(model).compute(0.0, s.q, s.qd, s.ref, tau);
+  OperationalSpaceControl<float>(mf).compute(0.0f, q, qd, rf, tauf);
+  CHECK((tauf.cast<double>() - tau).norm() <= 1e-3 * (1 + tau.norm()));
+  VectorXd g(3);
+  Eigen::VectorXf gf(3);
+  Manipulability<double>(model).gradient(s.q, g);
+  Manipulability<float>(mf).gradient(q, gf);
+  CHECK((gf.cast<double>() - g).norm() <= 1e-3 * (1 + g.norm()));
+}
