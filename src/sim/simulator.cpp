@@ -485,20 +485,26 @@ Result run(System& sys, VectorXd y, const Options& o, long& controller_calls) {
     ++tick;
   }
   cv = std::make_unique<Cvode>(sys, y, o, o.t0);
+  // Output times and ticks computed differently (k dt and k period) can differ by an ulp where they should
+  // coincide; CVODE cannot integrate over such a gap right after a re-init (CV_TOO_CLOSE), so times this close
+  // count as one.
+  auto same = [](double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(1.0, std::abs(b)); };
   for (double tout : outs) {
-    while (t < tout) {
+    for (;;) {
+      if (sampled && (t >= next_tick() || same(t, next_tick()))) {
+        guarded([&] { sys.tick(t, y.data()); });
+        cv->reinit(t);
+        ++tick;
+        continue;
+      }
+      if (t >= tout || same(t, tout)) break;
       const double stop = std::min(next_tick(), o.t_end);
-      const double target = std::min(tout, stop);
+      const double target = same(tout, stop) ? stop : std::min(tout, stop);
       sys.error = nullptr;
       sys.error_what.clear();
       const int flag = cv->advance(target, stop, t);
       if (flag < 0) {
         fail(!sys.error_what.empty() ? sys.error_what : flag_name(flag), flag, sys.error);
-      }
-      if (sampled && t >= next_tick()) {
-        guarded([&] { sys.tick(t, y.data()); });
-        cv->reinit(t);
-        ++tick;
       }
     }
     guarded([&] { sys.record(tout, y.data(), r, row, false); });

@@ -430,3 +430,17 @@ TEST_CASE("forward dynamics satisfies the equation of motion") {
     CHECK((data.H * qdd + data.h + model.B() * qd + data.g - tau).norm() <= 1e-10 * (1 + tau.norm()));
   }
 }
+
+TEST_CASE("output times and controller ticks an ulp apart count as one") {
+  const Modeld model = Modeld::uniform(3);
+  const auto ctrl = wrap(PdGravityControl<double>(model, VectorXd::Constant(3, 0.3), 30.0, 6.0));
+  for (double dt : {0.1, 0.05, 0.07}) {
+    Options o;
+    o.t_end = 3.0;
+    o.dt = dt;  // 3 * 0.1 = 0.30000000000000004, one ulp after the tick at 0.3
+    o.control_period = 0.3;
+    const Result r = sim::simulate(model, ctrl, {}, VectorXd::Zero(3), VectorXd::Zero(3), o);
+    CHECK(r.t(r.size() - 1) == 3.0);
+    CHECK(r.stats.reinits == 10);
+  }
+}
