@@ -1,0 +1,775 @@
+"""The simulation window (the paper's Fig. 1): manipulator, task and control panels, the task plane animated while
+the run simulates, and the plots and exports of its result.
+
+The widgets only mirror a :class:`~nrplanar.gui.form.Form`: each entry writes its string into the form, which
+checks it and builds the run; the window marks what the form rejects. The simulation runs on a worker thread
+(:class:`~nrplanar.gui.runner.Runner`), and Tk's thread polls its queue with ``after()``.
+"""
+
+from __future__ import annotations
+
+import collections
+import math
+import queue
+import re
+import sys
+import time
+import tkinter as tk
+import traceback
+from tkinter import filedialog, ttk
+from tkinter import font as tkfont
+
+import numpy as np
+from matplotlib.backends.backend_tkagg import FigureCanvasTkAgg
+from matplotlib.figure import Figure
+
+from .. import runfile
+from .._nrplanar import joint_positions
+from .form import ARM_PRESETS, CONTROLLER_KINDS, EXAMPLES, LINK_KEYS, TASK_KINDS, Form, FieldError
+from .runner import Runner
+
+POLL_MS = 30
+VALIDATE_MS = 150  # typing pauses this long before the form is checked and the arm redrawn
+RTF_WINDOW = 1.0  # [s] of wall time over which the real-time factor is measured
+BAD = "#ffb0b0"
+WIDTH, HEIGHT = 1280, 800
+FONT_SIZE = 9  # small enough for all panels to fit a 1280 x 800 screen
+LABELS = {"position": "position [m]", "start": "start [m] (blank: tip)", "end": "end [m]", "duration": "duration [s]",
+          "t_start": "t start [s]", "center": "centre [m]", "radius": "radius [m]", "omega": "omega [rad/s]",
+          "phase": "phase [rad]", "velocity": "path velocity [m/s]", "ramp": "ramp [s]", "t_end": "t end [s]",
+          "dt": "output dt [s]", "max_step": "max step [s]", "max_steps": "max steps",
+          "control_period": "control period [s]", "q_ref": "q ref [rad]", "q_min": "q min [rad]",
+          "q_max": "q max [rad]", "criterion_gain": "criterion gain", "null_damping": "null damping",
+          "lambda_max": "lambda max"}
+CHOICES = {"criterion": runfile.CONTROLLERS["pseudoinverse"]["criterion"][0][4:].split("|"),
+           "method": runfile.COMMON["solver"]["method"][0][4:].split("|")}
+
+
+def describe(field: str) -> str:
+    """A field id as the user sees it: "arm.L.2" -> "L (link 2)"."""
+    parts = field.split(".")
+    if len(parts) == 3 and parts[0] == "arm" and parts[2].isdigit():
+        return f"{parts[1]} (link {parts[2]})"
+    if parts[:3] == ["task", "path", "points"]:
+        return "path point " + " ".join(parts[3:]) if len(parts) > 3 else "path points"
+    return LABELS.get(parts[-1], parts[-1]).split(" [")[0] + ("" if len(parts) < 3 else f" ({parts[1]})")
+
+
+class App:
+    """The window on a Tk root. ``path`` is a run file to open (default: the line5r example)."""
+
+    def __init__(self, root: tk.Tk, *, path=None):
+        self.root = root
+        self.form = Form.example("line5r")
+        self.runner = Runner()
+        self.vars: dict[str, tk.StringVar] = {}
+        self.widgets: dict[str, tk.Widget] = {}
+        self.errors: dict[str, str] = {}
+        self.result = None  # the last run's Result (partial if it failed or was stopped)
+        self.result_run = None  # the Run it came from
+        self.frames = 0  # task-plane redraws during runs
+        self._model = None
+        self._trace: list = []
+        self._rtf: collections.deque = collections.deque()
+        self._last_sample = None
+        self._pending = None
+        self._quiet = False  # set while the window writes fields itself
+        self.busy = False  # from Run until the run's end has been shown
+        self.duration = None  # the path task's duration label, when shown
+        root.title("nrplanar: dynamic simulation of n-R planar manipulators")
+        # the figures ask for little room, so the window's size is set here and they fill what is left
+        # (less the menu bar, which lies outside the geometry when no window manager frames the window)
+        root.geometry(f"{min(WIDTH, root.winfo_screenwidth())}x{min(HEIGHT, root.winfo_screenheight() - 30)}+0+0")
+        root.report_callback_exception = self._report
+        self._style()
+        self._menu()
+        self._layout()
+        if path is not None:
+            self.open_setup(path)
+        else:
+            self._rebuild()
+        root.protocol("WM_DELETE_WINDOW", self.close)
+        root.after(POLL_MS, self._poll)
+
+    # building the window ------------------------------------------------------------------------------------
+    def _style(self):
+        for name in ("TkDefaultFont", "TkTextFont", "TkMenuFont", "TkHeadingFont"):
+            tkfont.nametofont(name).configure(size=FONT_SIZE)
+        style = ttk.Style(self.root)
+        style.theme_use("clam")  # the theme whose entries take a background colour
+        style.configure("Bad.TEntry", fieldbackground=BAD)
+        style.map("Bad.TCombobox", fieldbackground=[("readonly", BAD)])
+        style.configure("Bad.TLabel", foreground="#b00000")
+        style.configure("Error.TLabel", foreground="#b00000")
+        style.configure("Head.TLabel", font=("TkDefaultFont", FONT_SIZE, "bold"))
+
+    def _menu(self):
+        bar = tk.Menu(self.root)
+        file = tk.Menu(bar, tearoff=False)
+        file.add_command(label="Open setup...", command=self.open_setup)
+        file.add_command(label="Save setup...", command=self.save_setup)
+        file.add_separator()
+        file.add_command(label="Export figure...", command=self.export_figure)
+        file.add_command(label="Export animation...", command=self.export_animation)
+        file.add_command(label="Export results...", command=self.export_results)
+        file.add_separator()
+        file.add_command(label="Quit", command=self.close)
+        bar.add_cascade(label="File", menu=file)
+        examples = tk.Menu(bar, tearoff=False)
+        for name in (*EXAMPLES, "uniform"):
+            label = {"line5r": "5-R arm along a line (Fig. 2)", "path4r": "4-R arm along a path (Fig. 3)",
+                     "uniform": "uniform 3-R arm on a circle"}[name]
+            examples.add_command(label=label, command=lambda name=name: self.load_example(name))
+        bar.add_cascade(label="Examples", menu=examples)
+        self.root.config(menu=bar)
+
+    def _layout(self):
+        root = self.root
+        root.columnconfigure(1, weight=1)
+        root.rowconfigure(0, weight=1)
+        left = ttk.Frame(root, padding=4)
+        left.grid(row=0, column=0, sticky="ns")
+        right = ttk.Frame(root, padding=4)
+        right.grid(row=0, column=1, sticky="nsew")
+        right.columnconfigure(0, weight=1)
+        right.rowconfigure(0, weight=1)
+
+        # Manipulator panel
+        arm = ttk.LabelFrame(left, text="Manipulator", padding=4)
+        arm.pack(fill="x")
+        top = ttk.Frame(arm)
+        top.pack(fill="x")
+        ttk.Label(top, text="preset").pack(side="left")
+        self.preset = tk.StringVar(value="line5r")
+        ttk.Combobox(top, textvariable=self.preset, values=ARM_PRESETS, width=8, state="readonly").pack(side="left")
+        ttk.Button(top, text="Apply", width=6, command=self.apply_preset).pack(side="left", padx=2)
+        ttk.Label(top, text="   links n").pack(side="left")
+        self.n_var = tk.StringVar()
+        self.n_box = ttk.Spinbox(top, from_=1, to=12, width=4, textvariable=self.n_var, state="readonly",
+                                 command=self._n_changed)
+        self.n_box.pack(side="left")
+        self.links = ttk.Frame(arm)
+        self.links.pack(fill="x", pady=2)
+        rest = ttk.Frame(arm)
+        rest.pack(fill="x")
+        self._field(rest, "arm.friction", "friction B [N m s]", 0, 0, width=10)
+        self._field(rest, "arm.m_load", "load [kg]", 0, 2, width=6)
+        self._field(rest, "arm.g0", "gravity [m/s²]", 1, 0, width=10)
+        self._field(rest, "initial.q", "q0 [rad]", 2, 0, width=32, span=3)
+        self._field(rest, "initial.qd", "qd0 [rad/s]", 3, 0, width=32, span=3)
+        self._field(rest, "initial.x", "tip x0 [m] (opt.)", 4, 0, width=32, span=3)
+
+        # Task panel
+        task = ttk.LabelFrame(left, text="Task", padding=4)
+        task.pack(fill="both", expand=True, pady=(4, 0))
+        kinds = ttk.Frame(task)
+        kinds.pack(fill="x")
+        self.vars["task.kind"] = tk.StringVar()
+        for kind in TASK_KINDS:
+            ttk.Radiobutton(kinds, text=kind, value=kind, variable=self.vars["task.kind"],
+                            command=self._task_kind_changed).pack(side="left")
+        self.task_fields = ttk.Frame(task)
+        self.task_fields.pack(fill="both", expand=True, pady=2)
+
+        # task plane and result plots
+        figures = ttk.Frame(right)
+        figures.grid(row=0, column=0, sticky="nsew")
+        figures.columnconfigure(0, weight=5)
+        figures.columnconfigure(1, weight=4)
+        figures.rowconfigure(0, weight=1)
+        self.plane_fig = Figure(figsize=(3, 3), dpi=100)
+        self.plane_fig.subplots_adjust(left=0.12, right=0.97, bottom=0.1, top=0.95)
+        self.ax = self.plane_fig.add_subplot()
+        self.ax.set_aspect("equal", adjustable="datalim")  # the plane fills its part of the window
+        self.ax.set_xlabel("x [m]")
+        self.ax.set_ylabel("y [m]")
+        self.ax.grid(True, color="0.9")
+        (self.ref_line,) = self.ax.plot([], [], "-", color="0.75", linewidth=4, label="reference")
+        (self.points_line,) = self.ax.plot([], [], "s", color="k", markersize=5, label="path points")
+        (self.trace_line,) = self.ax.plot([], [], "-", color="C3", linewidth=1.3, label="tip trace")
+        (self.arm_line,) = self.ax.plot([], [], "-o", color="C0", linewidth=3, markersize=6,
+                                        markerfacecolor="white", label="arm")
+        self.ax.plot([0.0], [0.0], marker=(3, 0, 0), color="0.3", markersize=12)
+        self.time_text = self.ax.text(0.02, 0.97, "", transform=self.ax.transAxes, va="top")
+        self.ax.legend(loc="lower left", fontsize="small")
+        self.plane = FigureCanvasTkAgg(self.plane_fig, master=figures)
+        self.plane.get_tk_widget().grid(row=0, column=0, sticky="nsew")
+        self.plane.mpl_connect("button_press_event", self._clicked)
+        self.plots_fig = Figure(figsize=(2.5, 3), dpi=100)
+        self.plots_fig.subplots_adjust(left=0.17, right=0.97, bottom=0.09, top=0.9, hspace=0.45)
+        self.plots = FigureCanvasTkAgg(self.plots_fig, master=figures)
+        self.plots.get_tk_widget().grid(row=0, column=1, sticky="nsew")
+        self._plot_result()
+
+        # Control panel
+        control = ttk.LabelFrame(right, text="Control", padding=4)
+        control.grid(row=1, column=0, sticky="ew", pady=(4, 0))
+        scheme = ttk.Frame(control)
+        scheme.grid(row=0, column=0, sticky="nw")
+        ttk.Label(scheme, text="scheme").grid(row=0, column=0, sticky="w")
+        self.vars["controller.kind"] = tk.StringVar()
+        box = ttk.Combobox(scheme, textvariable=self.vars["controller.kind"], values=CONTROLLER_KINDS, width=20,
+                           state="readonly")
+        box.grid(row=0, column=1, columnspan=3, sticky="w")
+        box.bind("<<ComboboxSelected>>", lambda e: self._controller_kind_changed())
+        self.widgets["controller.kind"] = box
+        self.gains = ttk.Frame(scheme)
+        self.gains.grid(row=1, column=0, columnspan=4, sticky="nw")
+        ttk.Separator(control, orient="vertical").grid(row=0, column=1, sticky="ns", padx=8)
+        solver = ttk.Frame(control)
+        solver.grid(row=0, column=2, sticky="nw")
+        ttk.Label(solver, text="solver", style="Head.TLabel").grid(row=0, column=0, sticky="w")
+        for i, key in enumerate(runfile.COMMON["solver"]):
+            label = {"rtol": "rtol", "atol": "atol"}.get(key, LABELS.get(key, key))
+            self._field(solver, f"solver.{key}", label, 1 + i // 2, 2 * (i % 2), width=7)
+
+        # buttons and status
+        bar = ttk.Frame(right)
+        bar.grid(row=2, column=0, sticky="ew", pady=(4, 0))
+        self.run_button = ttk.Button(bar, text="Run", command=self.run)
+        self.pause_button = ttk.Button(bar, text="Pause", command=self.pause, state="disabled")
+        self.stop_button = ttk.Button(bar, text="Stop", command=self.stop, state="disabled")
+        self.reset_button = ttk.Button(bar, text="Reset", command=self.reset)
+        for b in (self.run_button, self.pause_button, self.stop_button, self.reset_button):
+            b.pack(side="left", padx=2)
+        ttk.Label(bar, text="   playback speed x").pack(side="left")
+        self._entry(bar, "playback.speed", width=6).pack(side="left")
+        self.message = ttk.Label(bar, text="", style="Error.TLabel")
+        self.message.pack(side="left", padx=8)
+        self.status = ttk.Label(root, text="ready", relief="sunken", anchor="w", padding=(4, 1))
+        self.status.grid(row=1, column=0, columnspan=2, sticky="ew")
+
+        # one tooltip, shown over a field marked invalid
+        self.tip = tk.Label(root, bg="#ffffe0", relief="solid", borderwidth=1, justify="left", wraplength=360)
+
+    def _entry(self, parent, field: str, *, width: int = 8) -> ttk.Entry:
+        """An entry bound to the form's field: typing writes the form and schedules a check."""
+        var = self.vars.setdefault(field, tk.StringVar())
+        var.set(self._value(field))
+        var.trace_add("write", lambda *a, field=field: self._changed(field))
+        entry = ttk.Entry(parent, textvariable=var, width=width)
+        self._bind_tip(entry, field)
+        self.widgets[field] = entry
+        return entry
+
+    def _field(self, parent, field, label, row, column, *, width=8, span=1):
+        ttk.Label(parent, text=label).grid(row=row, column=column, sticky="w", padx=(0, 3))
+        if field.split(".")[-1] in CHOICES:
+            var = self.vars.setdefault(field, tk.StringVar())
+            var.set(self._value(field))
+            var.trace_add("write", lambda *a, field=field: self._changed(field))
+            widget = ttk.Combobox(parent, textvariable=var, values=CHOICES[field.split(".")[-1]], width=width + 3,
+                                  state="readonly")
+            self._bind_tip(widget, field)
+            self.widgets[field] = widget
+        else:
+            widget = self._entry(parent, field, width=width)
+        widget.grid(row=row, column=column + 1, columnspan=span, sticky="w", padx=(0, 6), pady=1)
+
+    def _value(self, field: str) -> str:
+        m = re.match(r"task\.path\.points\.(\d+)\.([xy])$", field)
+        if m:
+            return self.form.points[int(m.group(1)) - 1]["xy".index(m.group(2))]
+        return self.form.values.get(field, "")
+
+    def _rebuild(self):
+        """Re-create the parts that depend on n, the task kind and the controller, from the form."""
+        self._quiet = True
+        try:
+            for field in [f for f in self.widgets if re.match(r"(arm\.(L|Lc|m|I)\.|task\.\w+\.|controller\.\w+\.)",
+                                                              f)]:
+                del self.widgets[field]
+                self.vars.pop(field, None)
+            self.duration = None
+            for frame in (self.links, self.task_fields, self.gains):
+                for child in frame.winfo_children():
+                    child.destroy()
+            self._build_links()
+            self._build_task()
+            self._build_gains()
+            for field, var in self.vars.items():
+                if var.get() != self._value(field):
+                    var.set(self._value(field))
+            self.n_var.set(str(self.form.n))
+        finally:
+            self._quiet = False
+        self._revalidate()
+
+    def _build_links(self):
+        heads = ("link", "L [m]", "Lc [m]", "m [kg]", "I [kg m²]")
+        for j, head in enumerate(heads):
+            ttk.Label(self.links, text=head, style="Head.TLabel").grid(row=0, column=j, sticky="w")
+        for i in range(1, self.form.n + 1):
+            ttk.Label(self.links, text=str(i)).grid(row=i, column=0)
+            for j, key in enumerate(LINK_KEYS, 1):
+                self._entry(self.links, f"arm.{key}.{i}", width=19 if key == "I" else 8).grid(
+                    row=i, column=j, padx=1, pady=1)
+
+    def _build_task(self):
+        kind = self.form.values["task.kind"]
+        frame = self.task_fields
+        keys = [k for k in runfile.TASKS[kind] if k != "points"]
+        for i, key in enumerate(keys):
+            self._field(frame, f"task.{kind}.{key}", LABELS.get(key, key), i // 2, 2 * (i % 2),
+                        width=12 if runfile.TASKS[kind][key][0] == "vec2" else 7)
+        if kind == "none":
+            ttk.Label(frame, text="no task: the joint-space controllers hold q ref").grid(row=0, column=0)
+        if kind != "path":
+            if kind in ("point", "line", "circle"):
+                ttk.Label(frame, text="click on the task plane to place the "
+                          + {"point": "point", "line": "line's end", "circle": "circle's centre"}[kind],
+                          foreground="#666666").grid(row=9, column=0, columnspan=4, sticky="w")
+            return
+        self.duration = ttk.Label(frame, text="")
+        self.duration.grid(row=2, column=0, columnspan=4, sticky="w")
+        head = ttk.Label(frame, text="path points [m]  (type, or click on the task plane)", style="Head.TLabel")
+        head.grid(row=3, column=0, columnspan=4, sticky="w")
+        self.widgets["task.path.points"] = head
+        self._bind_tip(head, "task.path.points")
+        # the table scrolls: a path may have many points
+        box = ttk.Frame(frame)
+        box.grid(row=4, column=0, columnspan=4, sticky="nsew")
+        frame.rowconfigure(4, weight=1)
+        canvas = tk.Canvas(box, height=150, width=300, highlightthickness=0)
+        scroll = ttk.Scrollbar(box, orient="vertical", command=canvas.yview)
+        table = ttk.Frame(canvas)
+        table.bind("<Configure>", lambda e: canvas.configure(scrollregion=canvas.bbox("all")))
+        canvas.create_window((0, 0), window=table, anchor="nw")
+        canvas.configure(yscrollcommand=scroll.set)
+        canvas.pack(side="left", fill="both", expand=True)
+        scroll.pack(side="right", fill="y")
+        for j, h in enumerate(("#", "x", "y")):
+            ttk.Label(table, text=h, style="Head.TLabel").grid(row=0, column=j)
+        for i in range(1, len(self.form.points) + 1):
+            ttk.Label(table, text=str(i)).grid(row=i, column=0, padx=2)
+            for j, c in enumerate("xy", 1):
+                self._entry(table, f"task.path.points.{i}.{c}", width=9).grid(row=i, column=j, padx=1, pady=1)
+            ttk.Button(table, text="✕", width=2, command=lambda i=i: self._remove_point(i)).grid(row=i, column=3)
+        buttons = ttk.Frame(frame)
+        buttons.grid(row=5, column=0, columnspan=4, sticky="w")
+        ttk.Button(buttons, text="Add point", command=self._add_point).pack(side="left")
+        ttk.Button(buttons, text="Clear", command=self._clear_points).pack(side="left", padx=2)
+
+    def _build_gains(self):
+        kind = self.form.values["controller.kind"]
+        for i, key in enumerate(runfile.CONTROLLERS[kind]):
+            vector = runfile.CONTROLLERS[kind][key][0] == "vecn"
+            self._field(self.gains, f"controller.{kind}.{key}", LABELS.get(key, key), 1 + i // 2, 2 * (i % 2),
+                        width=14 if vector else 7)
+
+    # reacting to the user ----------------------------------------------------------------------------------------
+    def _changed(self, field: str):
+        if self._quiet:
+            return
+        text = self.vars[field].get()
+        m = re.match(r"task\.path\.points\.(\d+)\.([xy])$", field)
+        if m:
+            self.form.points[int(m.group(1)) - 1]["xy".index(m.group(2))] = text
+        else:
+            self.form.values[field] = text
+        if field == "playback.speed" and self.runner.running:
+            try:
+                self.runner.speed = self.form.speed
+            except ValueError:
+                pass  # marked by the check below
+        if self._pending is not None:
+            self.root.after_cancel(self._pending)
+        self._pending = self.root.after(VALIDATE_MS, self._revalidate)
+
+    def _n_changed(self):
+        self.form.set_n(int(self.n_var.get()))
+        self._rebuild()
+
+    def _task_kind_changed(self):
+        self.form.values["task.kind"] = self.vars["task.kind"].get()
+        self._rebuild()
+
+    def _controller_kind_changed(self):
+        self.form.values["controller.kind"] = self.vars["controller.kind"].get()
+        self._rebuild()
+
+    def apply_preset(self):
+        """Put the chosen preset arm into the table (the task and controller stay)."""
+        self.form.apply_arm_preset(self.preset.get())
+        self._rebuild()
+
+    def load_example(self, name: str):
+        """Load a whole example setup ("line5r", "path4r", "uniform")."""
+        if self.runner.running:
+            self.status_text("stop the run first", error=True)
+            return
+        speed = self.form.values["playback.speed"]
+        self.form = Form.example(name)
+        self.form.values["playback.speed"] = speed
+        if name in ARM_PRESETS:
+            self.preset.set(name)
+        self.reset()
+        self._rebuild()
+
+    def _add_point(self):
+        x, y = (self.form.points[-1] if self.form.points else ("0.0", "0.0"))
+        self.form.add_point(x, y)
+        self._rebuild()
+
+    def _remove_point(self, index):
+        self.form.remove_point(index)
+        self._rebuild()
+
+    def _clear_points(self):
+        self.form.points.clear()
+        self._rebuild()
+
+    def _clicked(self, event):
+        """A left click on the task plane places the task (path points, the point, the line's end, the centre)."""
+        if event.inaxes is not self.ax or event.button != 1 or self.runner.running:
+            return
+        if self.plane.toolbar is not None and self.plane.toolbar.mode:
+            return
+        try:
+            field = self.form.click(event.xdata, event.ydata)
+        except ValueError as e:
+            self.status_text(str(e))
+            return
+        self._rebuild()
+        self.status_text(f"{describe(field)} set to ({event.xdata:.3f}, {event.ydata:.3f})")
+
+    def _revalidate(self) -> dict:
+        """Check the form, mark its invalid fields, redraw the arm at its initial configuration."""
+        self._pending = None
+        self.errors = self.form.validate()
+        for field, widget in self.widgets.items():
+            bad = self._error_of(field) is not None
+            if isinstance(widget, ttk.Combobox):
+                widget.configure(style="Bad.TCombobox" if bad else "TCombobox")
+            elif isinstance(widget, ttk.Entry):
+                widget.configure(style="Bad.TEntry" if bad else "TEntry")
+            elif isinstance(widget, ttk.Label):
+                widget.configure(style="Bad.TLabel" if bad else "Head.TLabel")
+        if self.errors:
+            field, reason = next(iter(self.errors.items()))
+            more = f"  (+{len(self.errors) - 1} more)" if len(self.errors) > 1 else ""
+            self.message.configure(text=f"{describe(field)}: {reason}{more}")
+        else:
+            self.message.configure(text="")
+        if not self.runner.running:
+            self.run_button.configure(state="disabled" if self.errors else "normal")
+            if self.result is None:
+                self._draw_preview()
+        return self.errors
+
+    def _error_of(self, field):
+        """The reason a field is marked: its own error, or that of the widget standing for it (a table)."""
+        if field in self.errors:
+            return self.errors[field]
+        unshown = [f for f in self.errors if f not in self.widgets and f.startswith(field + ".")]
+        return self.errors[unshown[0]] if unshown else None
+
+    def _bind_tip(self, widget, field):
+        widget.bind("<Enter>", lambda e: self._show_tip(widget, field), add="+")
+        widget.bind("<Leave>", lambda e: self.tip.place_forget(), add="+")
+
+    def _show_tip(self, widget, field):
+        reason = self._error_of(field)
+        if reason is None:
+            return
+        self.tip.configure(text=f"{describe(field)}: {reason}")
+        x = widget.winfo_rootx() - self.root.winfo_rootx()
+        y = widget.winfo_rooty() - self.root.winfo_rooty() + widget.winfo_height() + 2
+        self.tip.place(x=x, y=y)
+        self.tip.lift()
+
+    # drawing ----------------------------------------------------------------------------------------------------
+    def _draw_preview(self):
+        """The arm at its initial configuration, the reference and the path points, as the form stands."""
+        model, q0, task = self.form.preview()
+        self._trace = []
+        self.trace_line.set_data([], [])
+        self.time_text.set_text("")
+        if model is not None:
+            self._set_limits(model)
+            P = joint_positions(model, q0)
+            self.arm_line.set_data(P[0], P[1])
+        self._draw_reference(task)
+        self.plane.draw_idle()
+
+    def _draw_reference(self, task):
+        kind = self.form.values["task.kind"]
+        self.ref_line.set_marker("x" if kind == "point" else "")
+        self.ref_line.set_markersize(10)
+        if task is None:
+            self.ref_line.set_data([], [])
+        else:
+            horizon = task.duration
+            if not horizon > 0:
+                try:
+                    omega = abs(float(self.form.values.get("task.circle.omega", "")))
+                    horizon = 2 * math.pi / omega if kind == "circle" and omega > 0 else 1.0
+                except ValueError:
+                    horizon = 1.0
+            X = np.array([task(t)[0] for t in np.linspace(0.0, horizon, 300)])
+            self.ref_line.set_data(X[:, 0], X[:, 1])
+        points = []
+        if kind == "path":
+            for x, y in self.form.points:
+                try:
+                    points.append((float(x), float(y)))
+                except ValueError:
+                    continue
+        P = np.array(points).reshape(-1, 2)
+        self.points_line.set_data(P[:, 0], P[:, 1])
+        if task is not None and self.duration is not None:
+            self.duration.configure(text=f"path duration {task.duration:.3f} s (length / velocity, with ramps)")
+
+    def _set_limits(self, model):
+        # the data limits, not fixed view limits: the equal aspect then widens whichever side the window allows
+        reach = float(np.sum(model.L)) * 1.04
+        self.ax.dataLim.set_points(np.array([[-reach, -0.45 * reach], [reach, reach]]))
+        self.ax.autoscale_view()
+
+    def _plot_result(self):
+        """tau(t), q(t) and the task error of the last result (empty axes before a run)."""
+        fig = self.plots_fig
+        fig.clear()
+        axes = fig.subplots(3, 1, sharex=True)
+        r = self.result
+        titles = ("control signals tau [N m]", "joint angles q [rad]", "task error [mm]")
+        for ax, title in zip(axes, titles):
+            ax.set_title(title, fontsize="small", loc="right")  # the axis' scale factor goes on the left
+            ax.tick_params(labelsize="small")
+            ax.grid(True, color="0.9")
+        axes[-1].set_xlabel("t [s]", fontsize="small")
+        if r is not None and len(r.t):
+            lines = axes[0].plot(r.t, r.tau, linewidth=1)
+            axes[1].plot(r.t, r.q, linewidth=1)
+            if np.isfinite(r.error).all():
+                axes[2].plot(r.t, r.error * 1e3, linewidth=1)
+                axes[2].legend(["e_x", "e_y"], fontsize="x-small", loc="upper right")
+            # one legend of the joints, above the plots, so that it hides no curve
+            fig.legend(lines, [f"joint {i + 1}" for i in range(r.n)], loc="upper center", ncol=min(r.n, 6),
+                       fontsize="x-small", frameon=False)
+        else:
+            axes[1].text(0.5, 0.5, "plots appear after a run", ha="center", va="center",
+                         transform=axes[1].transAxes, color="0.5")
+        self.plots.draw_idle()
+
+    # running ----------------------------------------------------------------------------------------------------
+    def run(self):
+        """Start the simulation of the form's setup on a worker thread (Run)."""
+        if self.runner.running:
+            return
+        if self._revalidate():
+            self.status_text("fix the marked fields first", error=True)
+            return
+        run = self.form.to_run()
+        self._model = runfile.build_model(run.arm)
+        self.result, self.result_run = None, run
+        self._plot_result()
+        self._draw_preview()
+        self._rtf.clear()
+        self._last_sample = None
+        self.runner.start(run, speed=self.form.speed)
+        self.busy = True
+        self.run_button.configure(state="disabled")
+        self.pause_button.configure(state="normal", text="Pause")
+        self.stop_button.configure(state="normal")
+        self.status_text("running")
+
+    def pause(self):
+        """Pause or resume the run."""
+        if self.runner.paused:
+            self._rtf.clear()
+            self.runner.resume()
+            self.pause_button.configure(text="Pause")
+            self.status_text("running")
+        elif self.runner.running:
+            self.runner.pause()
+            self.pause_button.configure(text="Resume")
+            self.status_text("paused" + self._progress())
+
+    def stop(self):
+        """Stop the run; its result so far is kept."""
+        self.runner.stop()
+
+    def reset(self):
+        """Stop a run, drop the result and show the arm at its initial configuration again."""
+        if self.runner.running:
+            self.runner.stop()
+            self.runner.join(timeout=5)
+            self._drain()
+        self.result = self.result_run = None
+        self._plot_result()
+        self._revalidate()
+        self._draw_preview()
+        self.status_text("ready")
+
+    def _poll(self):
+        try:
+            self._drain()
+        finally:
+            self.root.after(POLL_MS, self._poll)
+
+    def _drain(self):
+        """Take what the worker sent: move the arm to the newest sample, extend the trace, finish a run."""
+        moved = False
+        while True:
+            try:
+                item = self.runner.samples.get_nowait()
+            except queue.Empty:
+                break
+            if item[0] == "sample":
+                _, t, q, x, steps, wall = item
+                self._trace.append(x)
+                self._last_sample = (t, q, steps)
+                self._rtf.append((wall, t))
+                while self._rtf and wall - self._rtf[0][0] > RTF_WINDOW:
+                    self._rtf.popleft()
+                moved = True
+            elif item[0] == "done":
+                self._finished(item[1], None)
+            else:
+                self._finished(item[2], item[1])
+        if moved:
+            t, q, steps = self._last_sample
+            P = joint_positions(self._model, q)
+            self.arm_line.set_data(P[0], P[1])
+            T = np.array(self._trace)
+            self.trace_line.set_data(T[:, 0], T[:, 1])
+            self.time_text.set_text(f"t = {t:.3f} s")
+            self.plane.draw_idle()
+            self.frames += 1
+            if self.runner.running and not self.runner.paused:
+                self.status_text("running" + self._progress())
+
+    def _progress(self) -> str:
+        if self._last_sample is None:
+            return ""
+        t, _, steps = self._last_sample
+        rtf = ""
+        if len(self._rtf) > 1 and self._rtf[-1][0] > self._rtf[0][0]:
+            rtf = f"   real-time factor {(self._rtf[-1][1] - self._rtf[0][1]) / (self._rtf[-1][0] - self._rtf[0][0]):.2f}"
+        return f":   t = {t:.3f} s{rtf}   solver steps {steps}"
+
+    def _finished(self, result, error):
+        self.runner.join(timeout=5)
+        self.busy = False
+        self.result = result
+        self._plot_result()
+        self.run_button.configure(state="normal")
+        self.pause_button.configure(state="disabled", text="Pause")
+        self.stop_button.configure(state="disabled")
+        self._revalidate()
+        if error is None:
+            self.status_text(f"finished{self._progress()}   max task error "
+                             f"{np.nanmax(np.linalg.norm(result.error, axis=1)) * 1e3:.3g} mm"
+                             if np.isfinite(result.error).any() else f"finished{self._progress()}")
+        elif self.runner.stopped:
+            self.status_text("stopped" + self._progress() + "   (the result so far is kept)")
+        else:
+            self.status_text(f"simulation failed: {error}" + ("   (the result so far is kept)" if result else ""),
+                             error=True)
+
+    # files ------------------------------------------------------------------------------------------------------
+    def open_setup(self, path=None):
+        """Read a run file into the form."""
+        path = path or filedialog.askopenfilename(parent=self.root, title="Open setup",
+                                                  filetypes=[("run files", "*.toml"), ("all files", "*")])
+        if not path:
+            return
+        try:
+            run = runfile.load(path)
+        except (OSError, runfile.RunFileError) as e:
+            self.status_text(f"cannot open {path}: {e}", error=True)
+            self._rebuild()
+            return
+        self.reset()
+        self.form.from_run(run)
+        self._rebuild()
+        self.status_text(f"opened {path}")
+
+    def save_setup(self, path=None):
+        """Write the form as a run file (the same TOML as the command line reads)."""
+        try:
+            text = self.form.dumps()
+        except FieldError as e:
+            self.status_text(f"cannot save: {describe(e.field)}: {e.reason}", error=True)
+            return
+        path = path or filedialog.asksaveasfilename(parent=self.root, title="Save setup", defaultextension=".toml",
+                                                    filetypes=[("run files", "*.toml")])
+        if path:
+            self._write(path, lambda: open(path, "w", encoding="utf-8").write(text))
+
+    def export_figure(self, path=None):
+        """The result as the paper's figure: Fig. 3's layout for a path, Fig. 2's otherwise."""
+        if not self._have_result():
+            return
+        path = path or filedialog.asksaveasfilename(parent=self.root, title="Export figure", defaultextension=".png",
+                                                    filetypes=[("PNG", "*.png"), ("PDF", "*.pdf"), ("SVG", "*.svg")])
+        if not path:
+            return
+        task = self.result_run.task
+        if task["kind"] == "path":
+            self._write(path, lambda: self.result.plot_trajectory(path, points=task["points"]))
+        else:
+            self._write(path, lambda: self.result.plot(path))
+
+    def export_animation(self, path=None):
+        """The motion as a GIF (or MP4 with ffmpeg)."""
+        if not self._have_result():
+            return
+        path = path or filedialog.asksaveasfilename(parent=self.root, title="Export animation",
+                                                    defaultextension=".gif",
+                                                    filetypes=[("GIF", "*.gif"), ("MP4 (ffmpeg)", "*.mp4")])
+        if path:
+            self._write(path, lambda: self.result.animate(path, fps=self.result_run.output["fps"]))
+
+    def export_results(self, path=None):
+        """The arrays of the result as .npz or .csv."""
+        if not self._have_result():
+            return
+        path = path or filedialog.asksaveasfilename(parent=self.root, title="Export results", defaultextension=".npz",
+                                                    filetypes=[("numpy", "*.npz"), ("CSV", "*.csv")])
+        if path:
+            self._write(path, lambda: self.result.save(path))
+
+    def _have_result(self) -> bool:
+        if self.result is None or not len(self.result.t):
+            self.status_text("nothing to export: run a simulation first", error=True)
+            return False
+        return True
+
+    def _write(self, path, write):
+        self.status_text(f"writing {path} ...")
+        self.root.configure(cursor="watch")
+        self.root.update_idletasks()
+        try:
+            write()
+        except Exception as e:  # a bad name, a full disk, no ffmpeg: the window stays
+            self.status_text(f"cannot write {path}: {e}", error=True)
+        else:
+            self.status_text(f"wrote {path}")
+        finally:
+            self.root.configure(cursor="")
+
+    # the rest ---------------------------------------------------------------------------------------------------
+    def status_text(self, text: str, *, error: bool = False):
+        self.status.configure(text=text, foreground="#b00000" if error else "black")
+
+    def _report(self, kind, value, tb):
+        """Tk's handler of an exception in a callback: shown in the status line, the window goes on."""
+        traceback.print_exception(kind, value, tb, file=sys.stderr)
+        self.status_text(f"error: {kind.__name__}: {value}", error=True)
+
+    def close(self):
+        if self.runner.running:
+            self.runner.stop()
+            self.runner.join(timeout=5)
+        self.root.destroy()
+
+    def wait(self, *, timeout: float = 30.0) -> bool:
+        """Pump Tk's events until the run ends (for scripts and tests); False on timeout."""
+        end = time.monotonic() + timeout
+        while self.busy and time.monotonic() < end:
+            self.root.update()
+            time.sleep(0.005)
+        self.root.update()
+        return not self.busy
