@@ -76,6 +76,7 @@ TEST_CASE("aba: fixed N gives the same numbers as dynamic N") {
   check_fixed<3>(rng);
   check_fixed<5>(rng);
   check_fixed<10>(rng);
+  check_fixed<30>(rng);
 }
 
 TEST_CASE("aba with float, and with AutoDiff: d qdd / d tau_j is column j of H^-1") {

@@ -75,6 +75,7 @@ TEST_CASE("fixed N gives the same numbers as dynamic N") {
   check_fixed<3>(rng);
   check_fixed<5>(rng);
   check_fixed<10>(rng);
+  check_fixed<30>(rng);
 }
 
 TEST_CASE("rnea with float and with AutoDiff (its qdd-derivative is a column of H)") {
