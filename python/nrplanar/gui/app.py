@@ -25,6 +25,7 @@ from matplotlib.figure import Figure
 
 from .. import runfile
 from .._nrplanar import joint_positions
+from ..result import _atomic_write
 from .form import ARM_PRESETS, CONTROLLER_KINDS, EXAMPLES, LINK_KEYS, TASK_KINDS, Form, FieldError
 from .runner import Runner
 
@@ -76,6 +77,7 @@ class App:
         self._quiet = False  # set while the window writes fields itself
         self.busy = False  # from Run until the run's end has been shown
         self.duration = None  # the path task's duration label, when shown
+        self.reported: list = []  # exceptions raised in callbacks (shown in the status line), oldest first
         root.title("nrplanar: dynamic simulation of n-R planar manipulators")
         # the figures ask for little room, so the window's size is set here and they fill what is left
         # (less the menu bar, which lies outside the geometry when no window manager frames the window)
@@ -178,7 +180,7 @@ class App:
         figures.columnconfigure(1, weight=4)
         figures.rowconfigure(0, weight=1)
         self.plane_fig = Figure(figsize=(3, 3), dpi=100)
-        self.plane_fig.subplots_adjust(left=0.12, right=0.97, bottom=0.1, top=0.95)
+        self.plane_fig.subplots_adjust(left=0.14, right=0.97, bottom=0.1, top=0.95)
         self.ax = self.plane_fig.add_subplot()
         self.ax.set_aspect("equal", adjustable="datalim")  # the plane fills its part of the window
         self.ax.set_xlabel("x [m]")
@@ -192,11 +194,18 @@ class App:
         self.ax.plot([0.0], [0.0], marker=(3, 0, 0), color="0.3", markersize=12)
         self.time_text = self.ax.text(0.02, 0.97, "", transform=self.ax.transAxes, va="top")
         self.ax.legend(loc="lower left", fontsize="small")
+        # The moving parts are blitted over a saved background during a run: redrawing the whole figure at
+        # every frame would hold the animation to a few frames per second.
+        self._moving = (self.trace_line, self.arm_line, self.time_text)
+        for artist in self._moving:
+            artist.set_animated(True)
+        self._background = None
         self.plane = FigureCanvasTkAgg(self.plane_fig, master=figures)
+        self.plane.mpl_connect("draw_event", self._drawn)
         self.plane.get_tk_widget().grid(row=0, column=0, sticky="nsew")
         self.plane.mpl_connect("button_press_event", self._clicked)
         self.plots_fig = Figure(figsize=(2.5, 3), dpi=100)
-        self.plots_fig.subplots_adjust(left=0.17, right=0.97, bottom=0.09, top=0.9, hspace=0.45)
+        self.plots_fig.subplots_adjust(left=0.17, right=0.97, bottom=0.09, top=0.87, hspace=0.45)
         self.plots = FigureCanvasTkAgg(self.plots_fig, master=figures)
         self.plots.get_tk_widget().grid(row=0, column=1, sticky="nsew")
         self._plot_result()
@@ -485,11 +494,12 @@ class App:
         self._trace = []
         self.trace_line.set_data([], [])
         self.time_text.set_text("")
+        self._draw_reference(task)
         if model is not None:
-            self._set_limits(model)
+            reference = np.column_stack([self.ref_line.get_data(), self.points_line.get_data()]).T
+            self._set_limits(model, q0, reference)
             P = joint_positions(model, q0)
             self.arm_line.set_data(P[0], P[1])
-        self._draw_reference(task)
         self.plane.draw_idle()
 
     def _draw_reference(self, task):
@@ -520,10 +530,24 @@ class App:
         if task is not None and self.duration is not None:
             self.duration.configure(text=f"path duration {task.duration:.3f} s (length / velocity, with ramps)")
 
-    def _set_limits(self, model):
-        # the data limits, not fixed view limits: the equal aspect then widens whichever side the window allows
-        reach = float(np.sum(model.L)) * 1.04
-        self.ax.dataLim.set_points(np.array([[-reach, -0.45 * reach], [reach, reach]]))
+    def _drawn(self, event):
+        """After a full redraw: keep the figure without its moving parts, then draw them on top."""
+        self._background = self.plane.copy_from_bbox(self.plane_fig.bbox)
+        self._draw_moving()
+
+    def _draw_moving(self):
+        for artist in self._moving:
+            self.plane_fig.draw_artist(artist)
+
+    def _set_limits(self, model, q0, task_points):
+        """Frame the base, the arm at q0 and the reference, with room for the arm to move; the data limits, not
+        fixed view limits, so that the equal aspect widens whichever side the window allows."""
+        reach = float(np.sum(model.L))
+        P = np.column_stack([joint_positions(model, q0), np.zeros((2, 1)), np.asarray(task_points).reshape(-1, 2).T])
+        pad = 0.25 * reach
+        low = np.maximum(P.min(axis=1) - pad, -1.05 * reach)
+        high = np.minimum(P.max(axis=1) + pad, 1.05 * reach)
+        self.ax.dataLim.set_points(np.array([low, high]))
         self.ax.autoscale_view()
 
     def _plot_result(self):
@@ -539,13 +563,17 @@ class App:
             ax.grid(True, color="0.9")
         axes[-1].set_xlabel("t [s]", fontsize="small")
         if r is not None and len(r.t):
-            lines = axes[0].plot(r.t, r.tau, linewidth=1)
-            axes[1].plot(r.t, r.q, linewidth=1)
+            if r.tau.shape[1]:
+                axes[0].plot(r.t, r.tau, linewidth=1)
+            else:
+                axes[0].text(0.5, 0.5, "kinematic run: no torques", ha="center", va="center",
+                             transform=axes[0].transAxes, color="0.5")
+            lines = axes[1].plot(r.t, r.q, linewidth=1)
             if np.isfinite(r.error).all():
                 axes[2].plot(r.t, r.error * 1e3, linewidth=1)
                 axes[2].legend(["e_x", "e_y"], fontsize="x-small", loc="upper right")
             # one legend of the joints, above the plots, so that it hides no curve
-            fig.legend(lines, [f"joint {i + 1}" for i in range(r.n)], loc="upper center", ncol=min(r.n, 6),
+            fig.legend(lines, [f"joint {i + 1}" for i in range(r.n)], loc="upper center", ncol=min(r.n, 4),
                        fontsize="x-small", frameon=False)
         else:
             axes[1].text(0.5, 0.5, "plots appear after a run", ha="center", va="center",
@@ -567,6 +595,7 @@ class App:
         self._draw_preview()
         self._rtf.clear()
         self._last_sample = None
+        self.root.update_idletasks()  # draw the cleared plots now, not while the first frames come in
         self.runner.start(run, speed=self.form.speed)
         self.busy = True
         self.run_button.configure(state="disabled")
@@ -635,7 +664,12 @@ class App:
             T = np.array(self._trace)
             self.trace_line.set_data(T[:, 0], T[:, 1])
             self.time_text.set_text(f"t = {t:.3f} s")
-            self.plane.draw_idle()
+            if self._background is None:
+                self.plane.draw_idle()
+            else:
+                self.plane.restore_region(self._background)
+                self._draw_moving()
+                self.plane.blit(self.plane_fig.bbox)
             self.frames += 1
             if self.runner.running and not self.runner.paused:
                 self.status_text("running" + self._progress())
@@ -696,7 +730,7 @@ class App:
         path = path or filedialog.asksaveasfilename(parent=self.root, title="Save setup", defaultextension=".toml",
                                                     filetypes=[("run files", "*.toml")])
         if path:
-            self._write(path, lambda: open(path, "w", encoding="utf-8").write(text))
+            self._write(path, lambda: _atomic_write(path, lambda f: f.write(text.encode("utf-8"))))
 
     def export_figure(self, path=None):
         """The result as the paper's figure: Fig. 3's layout for a path, Fig. 2's otherwise."""
@@ -757,6 +791,7 @@ class App:
     def _report(self, kind, value, tb):
         """Tk's handler of an exception in a callback: shown in the status line, the window goes on."""
         traceback.print_exception(kind, value, tb, file=sys.stderr)
+        self.reported.append(value)
         self.status_text(f"error: {kind.__name__}: {value}", error=True)
 
     def close(self):
