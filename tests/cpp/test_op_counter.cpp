@@ -72,6 +72,8 @@ OpCounts dynmodel_counts(u64 n, bool load) {
 //   add + sub + mul = 4n^2 + 7n (kin) + 4n (com) + sum_m [6m^2 + 6p + m(m-1)/2 + 11m] + 7n - 1 (g)
 //   = (19 n^3 + 93 n^2 + 158 n - 6) / 6 after summing (p = m(m+1)/2)   [checked against the loop version below]
 u64 dynmodel_flops_closed(u64 n) { return (19 * n * n * n + 93 * n * n + 158 * n - 6) / 6; }
+// The load body, add_body(n): 6n^2 + 6p + n(n-1)/2 + 11n = (19 n^2 + 27 n) / 2 flops.
+u64 load_body_flops(u64 n) { return (19 * n * n + 27 * n) / 2; }
 
 template <int N>
 nrplanar::Model<double, N> test_model(int n, double m_load) {
@@ -292,12 +294,17 @@ TEST_CASE("OpCounter: dynmodel's operation count matches the loop-by-loop deriva
   for (int n : {1, 2, 3, 4, 5, 10, 20, 50}) {
     INFO("n = " << n);
     const OpCounts c = measure<Eigen::Dynamic>(n, true, false);
-    CHECK(c == dynmodel_counts(n, false));
-    CHECK(c.flops() == dynmodel_flops_closed(n));
+    // With m_load = 0, dynmodel may skip the load body or add it anyway (so that derivatives with respect to
+    // m_load survive); either way the count must be the derived one.
+    const bool load_body = c == dynmodel_counts(n, true);
+    CHECK((c == dynmodel_counts(n, false) || load_body));
+    CHECK(c.flops() == dynmodel_flops_closed(n) + (load_body ? load_body_flops(n) : 0));
+    CHECK(measure<Eigen::Dynamic>(n, true, true).flops() == dynmodel_flops_closed(n) + load_body_flops(n));
     CHECK(c.sin == u64(n));
     CHECK(c.cos == u64(n));
     CHECK(c.sqrt == 0);
     CHECK(measure<Eigen::Dynamic>(n, true, true) == dynmodel_counts(n, true));
   }
-  CHECK(measure<5>(5, true, false) == dynmodel_counts(5, false));
+  const OpCounts c5 = measure<5>(5, true, false);
+  CHECK((c5 == dynmodel_counts(5, false) || c5 == dynmodel_counts(5, true)));
 }
