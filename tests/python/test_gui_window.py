@@ -110,6 +110,18 @@ def test_pause_and_stop_keep_the_partial_result(app, tmp_path):
     assert app.plots_fig.axes[0].lines  # the partial result is plotted
 
 
+def test_a_failed_simulation_shows_the_error_and_keeps_the_partial_result(app, tmp_path):
+    load(app, tmp_path, 1.0, "50")
+    set_field(app, "solver.max_steps", "5")  # too few for the start of the motion at t = 0.25 s
+    app.run_button.invoke()
+    assert app.wait(timeout=10)
+    assert "simulation failed" in app.status["text"] and "CV_TOO_MUCH_WORK" in app.status["text"]
+    assert "the result so far is kept" in app.status["text"]
+    assert 0.0 < app.result.t[-1] < 0.3 and app.plots_fig.axes[1].lines
+    assert len(app.trace_line.get_xdata()) == len(app.result.t)
+    assert str(app.run_button["state"]) == "normal"  # the window goes on
+
+
 def test_an_invalid_field_is_marked_and_blocks_run(app):
     app.reset()
     set_field(app, "arm.L.2", "-1")

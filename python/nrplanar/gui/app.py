@@ -300,6 +300,8 @@ class App:
                 if var.get() != self._value(field):
                     var.set(self._value(field))
             self.n_var.set(str(self.form.n))
+            if self.form.arm_preset is not None:
+                self.preset.set(self.form.arm_preset["preset"])
         finally:
             self._quiet = False
         self._revalidate()
@@ -639,8 +641,8 @@ class App:
 
     def _drain(self):
         """Take what the worker sent: move the arm to the newest sample, extend the trace, finish a run."""
-        moved = False
-        while True:
+        moved, final = False, None
+        while final is None:
             try:
                 item = self.runner.samples.get_nowait()
             except queue.Empty:
@@ -653,10 +655,8 @@ class App:
                 while self._rtf and wall - self._rtf[0][0] > RTF_WINDOW:
                     self._rtf.popleft()
                 moved = True
-            elif item[0] == "done":
-                self._finished(item[1], None)
             else:
-                self._finished(item[2], item[1])
+                final = item  # shown after the samples before it
         if moved:
             t, q, steps = self._last_sample
             P = joint_positions(self._model, q)
@@ -673,6 +673,11 @@ class App:
             self.frames += 1
             if self.runner.running and not self.runner.paused:
                 self.status_text("running" + self._progress())
+        if final is not None:
+            if final[0] == "done":
+                self._finished(final[1], None)
+            else:
+                self._finished(final[2], final[1])
 
     def _progress(self) -> str:
         if self._last_sample is None:
@@ -688,6 +693,13 @@ class App:
         self.busy = False
         self.result = result
         self._plot_result()
+        if result is not None and len(result.t):
+            # the plane ends on the result itself: a failed run's last state comes after the last observed sample
+            P = joint_positions(self._model, result.q[-1])
+            self.arm_line.set_data(P[0], P[1])
+            self.trace_line.set_data(result.x[:, 0], result.x[:, 1])
+            self.time_text.set_text(f"t = {result.t[-1]:.3f} s")
+            self.plane.draw_idle()
         self.run_button.configure(state="normal")
         self.pause_button.configure(state="disabled", text="Pause")
         self.stop_button.configure(state="disabled")
