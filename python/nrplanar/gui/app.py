@@ -76,6 +76,7 @@ class App:
         self._pending = None
         self._quiet = False  # set while the window writes fields itself
         self.busy = False  # from Run until the run's end has been shown
+        self._dirty = False  # the setup changed since the plane last showed it (a result stays until then)
         self.duration = None  # the path task's duration label, when shown
         self.reported: list = []  # exceptions raised in callbacks (shown in the status line), oldest first
         root.title("nrplanar: dynamic simulation of n-R planar manipulators")
@@ -283,6 +284,7 @@ class App:
 
     def _rebuild(self):
         """Re-create the parts that depend on n, the task kind and the controller, from the form."""
+        self._dirty = not self.runner.running
         self._quiet = True
         try:
             for field in [f for f in self.widgets if re.match(r"(arm\.(L|Lc|m|I)\.|task\.\w+\.|controller\.\w+\.)",
@@ -378,6 +380,8 @@ class App:
             self.form.points[int(m.group(1)) - 1]["xy".index(m.group(2))] = text
         else:
             self.form.values[field] = text
+        if field != "playback.speed" and not self.runner.running:
+            self._dirty = True
         if field == "playback.speed" and self.runner.running:
             try:
                 self.runner.speed = self.form.speed
@@ -464,8 +468,9 @@ class App:
             self.message.configure(text="")
         if not self.runner.running:
             self.run_button.configure(state="disabled" if self.errors else "normal")
-            if self.result is None:
+            if self.result is None or self._dirty:
                 self._draw_preview()
+            self._dirty = False
         return self.errors
 
     def _error_of(self, field):
@@ -634,6 +639,7 @@ class App:
         self.status_text("ready")
 
     def _poll(self):
+        """Every POLL_MS: show what the worker sent."""
         try:
             self._drain()
         finally:
@@ -680,15 +686,19 @@ class App:
                 self._finished(final[2], final[1])
 
     def _progress(self) -> str:
+        """Simulated time, real-time factor (over the last RTF_WINDOW of wall time) and solver steps."""
         if self._last_sample is None:
             return ""
         t, _, steps = self._last_sample
         rtf = ""
-        if len(self._rtf) > 1 and self._rtf[-1][0] > self._rtf[0][0]:
-            rtf = f"   real-time factor {(self._rtf[-1][1] - self._rtf[0][1]) / (self._rtf[-1][0] - self._rtf[0][0]):.2f}"
+        if len(self._rtf) > 1:
+            (wall0, t0), (wall1, t1) = self._rtf[0], self._rtf[-1]
+            if wall1 > wall0:
+                rtf = f"   real-time factor {(t1 - t0) / (wall1 - wall0):.2f}"
         return f":   t = {t:.3f} s{rtf}   solver steps {steps}"
 
     def _finished(self, result, error):
+        """The end of a run: keep its result (partial if it failed or was stopped), plot it, say how it ended."""
         self.runner.join(timeout=5)
         self.busy = False
         self.result = result
@@ -798,6 +808,7 @@ class App:
 
     # the rest ---------------------------------------------------------------------------------------------------
     def status_text(self, text: str, *, error: bool = False):
+        """Show `text` in the status line (red for an error)."""
         self.status.configure(text=text, foreground="#b00000" if error else "black")
 
     def _report(self, kind, value, tb):
@@ -807,6 +818,7 @@ class App:
         self.status_text(f"error: {kind.__name__}: {value}", error=True)
 
     def close(self):
+        """Stop a run and close the window."""
         if self.runner.running:
             self.runner.stop()
             self.runner.join(timeout=5)

@@ -66,6 +66,7 @@ def fmt(x) -> str:
 
 
 def fmt_vector(v) -> str:
+    """Numbers as the field of a vector: "1.4, -0.5"."""
     return ", ".join(fmt(x) for x in v)
 
 
@@ -81,6 +82,7 @@ def fmt_friction(B) -> str:
 
 
 def parse_number(text: str) -> float:
+    """A finite number from a field; ValueError with the reason otherwise."""
     try:
         value = float(text)
     except ValueError:
