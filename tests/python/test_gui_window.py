@@ -128,6 +128,12 @@ def test_an_invalid_field_is_marked_and_blocks_run(app):
     assert str(app.run_button["state"]) == "disabled"
     assert str(app.widgets["arm.L.2"]["style"]) == "Bad.TEntry"
     assert "L (link 2): must be > 0" in app.message["text"]
+    app.widgets["arm.L.2"].event_generate("<Enter>", x=2, y=2)  # the pointer over the field shows why
+    pump(app, 0.05)
+    assert app.tip.winfo_ismapped() and "must be > 0" in app.tip["text"]
+    app.widgets["arm.L.2"].event_generate("<Leave>")
+    pump(app, 0.05)
+    assert not app.tip.winfo_ismapped()
     app.run()
     assert not app.busy and "fix the marked fields" in app.status["text"]
     set_field(app, "solver.rtol", "abc")
