@@ -438,8 +438,6 @@ class App:
         """A left click on the task plane places the task (path points, the point, the line's end, the centre)."""
         if event.inaxes is not self.ax or event.button != 1 or self.runner.running:
             return
-        if self.plane.toolbar is not None and self.plane.toolbar.mode:
-            return
         try:
             field = self.form.click(event.xdata, event.ydata)
         except ValueError as e:
