@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include <nrplanar/nrplanar.hpp>
 #include <nrplanar/aba.hpp>
 #include <nrplanar/control/pseudoinverse.hpp>
 #include <nrplanar/task/line.hpp>

@@ -54,7 +54,7 @@ class Manipulability {
 
   Scalar value(const Vector& q) {
     using std::sqrt;
-    kinmodel(model_, data_, q, zero_);
+    fast_kinematics(model_, data_, q, zero_);
     const detail::Matrix2<Scalar> A = data_.J * data_.J.transpose();
     return sqrt(A.determinant());
   }
@@ -89,7 +89,7 @@ class ConditionNumber {
 
   Scalar value(const Vector& q) {
     using std::sqrt;
-    kinmodel(model_, data_, q, zero_);
+    fast_kinematics(model_, data_, q, zero_);
     A_ = data_.J * data_.J.transpose();
     detail::eig2(A_, lmin_, lmax_);
     return sqrt(lmax_ / lmin_);
@@ -135,7 +135,8 @@ class DynamicManipulability {
 
   Scalar value(const Vector& q) {
     using std::sqrt;
-    dynmodel(model_, data_, q, zero_);
+    fast_kinematics(model_, data_, q, zero_);
+    crba(model_, data_, q);
     llt_.compute(data_.H);
     Hinv_.setIdentity();
     llt_.solveInPlace(Hinv_);

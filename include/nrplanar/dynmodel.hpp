@@ -70,7 +70,8 @@ void dynmodel(const Model<Scalar, N>& model, Data<Scalar, N>& data, const Eigen:
     data.com(1, l) = data.joints(1, l) + Lc(l) * data.sphi(l);
     detail::add_body(data, qd, l, Eigen::Matrix<Scalar, 2, 1>(data.com.col(l)), model.m()(l), model.I()(l));
   }
-  if (value_of(model.m_load()) != 0) detail::add_body(data, qd, n - 1, data.x, model.m_load(), Scalar(0));
+  // always, even for m_load = 0: a branch on the value would drop the derivatives with respect to m_load
+  detail::add_body(data, qd, n - 1, data.x, model.m_load(), Scalar(0));
 
   Scalar outboard = model.m_load();  // mass beyond joint i: sum_{k>i} m_k + m_load
   for (int i = n - 1; i >= 0; --i) {  // eq. (15), corrected sum

@@ -17,6 +17,10 @@ namespace nrplanar {
 /// Immutable after construction, so one Model can be shared by many threads, each with its own Data.
 /// \tparam Scalar double, float, Eigen::AutoDiffScalar, or any type that behaves like a real number.
 /// \tparam N      number of joints at compile time, or Eigen::Dynamic.
+/// How the viscous friction matrix is structured, found once at construction so that the O(n) algorithms stay
+/// O(n): no friction costs nothing, a diagonal B costs n multiply-adds, a full B n^2.
+enum class Friction { none, diagonal, full };
+
 template <typename Scalar_, int N_ = Eigen::Dynamic>
 class Model {
  public:
@@ -67,6 +71,8 @@ class Model {
   const Matrix& B() const { return B_; }
   const Scalar& m_load() const { return m_load_; }
   const Scalar& g0() const { return g0_; }
+  /// The structure of B: entries that are exactly zero at construction are skipped by the algorithms.
+  Friction friction() const { return friction_; }
 
   /// The same model on another scalar type (for AutoDiff, float, operation counting).
   template <typename NewScalar>
@@ -104,6 +110,7 @@ class Model {
     m_ = m;
     I_ = I;
     B_ = B;
+    friction_ = friction_structure(B);
     m_load_ = m_load;
     g0_ = g0;
   }
@@ -143,8 +150,21 @@ class Model {
       detail::fail("B", "must be positive semidefinite, smallest eigenvalue " + detail::num(lmin));
   }
 
+  template <typename DB>
+  static Friction friction_structure(const Eigen::MatrixBase<DB>& B) {
+    bool diagonal_only = true, any = false;
+    for (Eigen::Index i = 0; i < B.rows(); ++i)
+      for (Eigen::Index j = 0; j < B.cols(); ++j)
+        if (value_of(B(i, j)) != 0) {
+          any = true;
+          diagonal_only = diagonal_only && i == j;
+        }
+    return !any ? Friction::none : diagonal_only ? Friction::diagonal : Friction::full;
+  }
+
   Vector L_, Lc_, m_, I_;
   Matrix B_;
+  Friction friction_ = Friction::none;
   Scalar m_load_, g0_;
 };
 

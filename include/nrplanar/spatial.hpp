@@ -167,14 +167,23 @@ LinkInertia<Scalar> link_inertia(const Model<Scalar, N>& model, int i) {
   return I;
 }
 
-/// out += B qd with plain loops: works for every Scalar and never allocates (n^2 mul-adds for a full B).
+/// out += B qd with plain loops, skipping what the structure of B (Model::friction) leaves out; works for every
+/// Scalar and never allocates (0, n or n^2 mul-adds).
 template <typename Scalar, int N, typename Dqd, typename Dout>
 void add_friction(const Model<Scalar, N>& model, const Eigen::MatrixBase<Dqd>& qd, Eigen::MatrixBase<Dout>& out) {
   const int n = model.n();
-  for (int i = 0; i < n; ++i) {
-    Scalar s(0);
-    for (int j = 0; j < n; ++j) s += model.B()(i, j) * qd(j);
-    out(i) += s;
+  switch (model.friction()) {
+    case Friction::none:
+      return;
+    case Friction::diagonal:
+      for (int i = 0; i < n; ++i) out(i) += model.B()(i, i) * qd(i);
+      return;
+    case Friction::full:
+      for (int i = 0; i < n; ++i) {
+        Scalar s(0);
+        for (int j = 0; j < n; ++j) s += model.B()(i, j) * qd(j);
+        out(i) += s;
+      }
   }
 }
 

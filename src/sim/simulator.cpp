@@ -6,6 +6,7 @@
 #include <nrplanar/sim/simulator.hpp>
 
 #include <nrplanar/aba.hpp>
+#include <nrplanar/kinematics.hpp>
 
 #include <cmath>
 #include <cstdlib>
@@ -170,7 +171,7 @@ class DynamicSystem final : public System {
       if (sampled) reference_at(task_, t, ref_);
       else control(t);
       fd_(q_, qd_, tau_, qdd_);
-      kinmodel(model_, kin_, q_, qd_);
+      fast_kinematics(model_, kin_, q_, qd_);
       r.tau.row(row) = tau_.transpose();
       r.qdd.row(row) = qdd_.transpose();
       r.x.row(row) = kin_.x.transpose();
@@ -237,7 +238,7 @@ class KinematicSystem final : public System {
     try {
       if (sampled) reference_at(task_, t, ref_);
       else control(t);
-      kinmodel(model_, data_, q_, qd_);
+      fast_kinematics(model_, data_, q_, qd_);
       r.qd.row(row) = qd_.transpose();
       r.x.row(row) = data_.x.transpose();
       r.xd.row(row) = (data_.J * qd_).transpose();

@@ -123,7 +123,7 @@ TEST_CASE("aba is O(n): at most 110 flops and one sin and cos per joint besides 
     const nrplanar::OpCounts all = nrplanar::OpCounts::snapshot();
     CHECK(all.sin == std::uint64_t(n));
     CHECK(all.cos == std::uint64_t(n));
-    return double(all.flops()) - (2.0 * n * n + 2 * n);  // tau - B qd: n^2 mul, n^2 + n add, n sub
+    return double(all.flops()) - 3.0 * n;  // tau - B qd with the diagonal B of uniform(): n mul, n add, n sub
   };
   const double f10 = flops(10), f20 = flops(20), f40 = flops(40);
   CHECK((f20 - f10) / 10 <= 110);

@@ -5,6 +5,7 @@
 
 #include <random>
 
+#include <nrplanar/nrplanar.hpp>
 #include <nrplanar/control.hpp>
 #include <nrplanar/criteria.hpp>
 

@@ -10,6 +10,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <nrplanar/nrplanar.hpp>
 #include <nrplanar/control.hpp>
 #include <nrplanar/criteria.hpp>
 #include <nrplanar/task.hpp>

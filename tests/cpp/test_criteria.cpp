@@ -6,6 +6,7 @@
 #include <iostream>
 #include <random>
 
+#include <nrplanar/nrplanar.hpp>
 #include <nrplanar/criteria.hpp>
 
 #include "reference.hpp"

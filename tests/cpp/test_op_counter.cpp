@@ -48,9 +48,9 @@ OpCounts add_body_counts(u64 m) {
   return counts(2 * m * m + 3 * p + m * (m - 1) / 2 + 4 * m, 2 * m + 2 * m * m, 2 * m * m + 3 * p + 5 * m, 0, 2 * m);
 }
 
-// dynmodel = kinmodel + per link (com: 2 mul, 2 add; add_body(l + 1)) [+ add_body(n) for a load]
+// dynmodel = kinmodel + per link (com: 2 mul, 2 add; add_body(l + 1)) + add_body(n) for the load
 //   + eq. (15): g_i = g0 (m_i lc_i + M_i l_i) c_i: 4 mul, 1 add per link; += g_{i+1}: n - 1 add; M += m_i: n add
-OpCounts dynmodel_counts(u64 n, bool load) {
+OpCounts dynmodel_counts(u64 n) {
   OpCounts c = kinmodel_counts(n);
   auto plus = [&c](const OpCounts& b) {
     c.add += b.add;
@@ -63,7 +63,7 @@ OpCounts dynmodel_counts(u64 n, bool load) {
     plus(counts(2, 0, 2, 0));
     plus(add_body_counts(m));
   }
-  if (load) plus(add_body_counts(n));
+  plus(add_body_counts(n));
   plus(counts(3 * n - 1, 0, 4 * n, 0));
   return c;
 }
@@ -294,17 +294,14 @@ TEST_CASE("OpCounter: dynmodel's operation count matches the loop-by-loop deriva
   for (int n : {1, 2, 3, 4, 5, 10, 20, 50}) {
     INFO("n = " << n);
     const OpCounts c = measure<Eigen::Dynamic>(n, true, false);
-    // With m_load = 0, dynmodel may skip the load body or add it anyway (so that derivatives with respect to
-    // m_load survive); either way the count must be the derived one.
-    const bool load_body = c == dynmodel_counts(n, true);
-    CHECK((c == dynmodel_counts(n, false) || load_body));
-    CHECK(c.flops() == dynmodel_flops_closed(n) + (load_body ? load_body_flops(n) : 0));
+    // dynmodel adds the load body even for m_load = 0, so that derivatives with respect to m_load survive
+    CHECK(c == dynmodel_counts(n));
+    CHECK(c.flops() == dynmodel_flops_closed(n) + load_body_flops(n));
     CHECK(measure<Eigen::Dynamic>(n, true, true).flops() == dynmodel_flops_closed(n) + load_body_flops(n));
     CHECK(c.sin == u64(n));
     CHECK(c.cos == u64(n));
     CHECK(c.sqrt == 0);
-    CHECK(measure<Eigen::Dynamic>(n, true, true) == dynmodel_counts(n, true));
+    CHECK(measure<Eigen::Dynamic>(n, true, true) == dynmodel_counts(n));
   }
-  const OpCounts c5 = measure<5>(5, true, false);
-  CHECK((c5 == dynmodel_counts(5, false) || c5 == dynmodel_counts(5, true)));
+  CHECK(measure<5>(5, true, false) == dynmodel_counts(5));
 }

@@ -125,7 +125,7 @@ TEST_CASE("rnea is O(n): at most 61 flops and one sin and cos per joint besides 
     const nrplanar::OpCounts all = nrplanar::OpCounts::snapshot();
     CHECK(all.sin == std::uint64_t(n));
     CHECK(all.cos == std::uint64_t(n));
-    return double(all.flops()) - (2.0 * n * n + n);  // B qd: n^2 mul, n^2 + n add
+    return double(all.flops()) - 2.0 * n;  // B qd with the diagonal B of uniform(): n mul, n add
   };
   const double f10 = flops(10), f20 = flops(20), f40 = flops(40);
   CHECK((f20 - f10) / 10 <= 61);

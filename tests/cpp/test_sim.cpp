@@ -7,6 +7,7 @@
 #include <random>
 
 #include <cvode/cvode.h>
+#include <nrplanar/nrplanar.hpp>
 #include <nrplanar/control.hpp>
 #include <nrplanar/criteria.hpp>
 #include <nrplanar/sim/simulator.hpp>

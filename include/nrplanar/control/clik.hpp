@@ -27,7 +27,7 @@ class ClikControl {
 
   /// Writes the joint velocity qd [rad/s] for the joint angles q at time t.
   void compute(const Scalar& /*t*/, const Vector& q, const TaskReference<Scalar>& ref, Vector& qd) {
-    kinmodel(model_, data_, q, zero_);
+    fast_kinematics(model_, data_, q, zero_);
     detail::Matrix2<Scalar> A = data_.J * data_.J.transpose();
     if (lambda_ != Scalar(0)) {
       A(0, 0) += lambda_ * lambda_;

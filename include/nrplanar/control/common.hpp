@@ -7,7 +7,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "../dynmodel.hpp"
+#include "../crba.hpp"
+#include "../kinematics.hpp"
+#include "../rnea.hpp"
 #include "../task/reference.hpp"
 
 namespace nrplanar {
@@ -81,8 +83,19 @@ struct TaskGains {
 };
 
 namespace detail {
+/// The model terms of the task-space controllers by the recursive algorithms: x, J, Jd (fast_kinematics, O(n)),
+/// H (crba, O(n^2)) and data.nle = h + B qd + g (nonlinear_effects, O(n)); the paper's dynmodel gives the same
+/// in O(n^3).
+template <typename Scalar, int N, typename Dq, typename Dqd>
+void controller_terms(const Model<Scalar, N>& model, Data<Scalar, N>& data, const Eigen::MatrixBase<Dq>& q,
+                      const Eigen::MatrixBase<Dqd>& qd) {
+  fast_kinematics(model, data, q, qd);
+  crba(model, data, q);
+  nonlinear_effects(model, data, q, qd);
+}
+
 /// The commanded task acceleration of eq. (16) minus the drift: xdd_r + Kv (xd_r - xd) + Kp (x_r - x) - Jd qd,
-/// from data.x, data.J, data.Jd (kinmodel or dynmodel must have run).
+/// from data.x, data.J, data.Jd (controller_terms, fast_kinematics or kinmodel must have run).
 template <typename Scalar, int N, typename Dqd>
 Eigen::Matrix<Scalar, 2, 1> task_acceleration(const Data<Scalar, N>& data, const Eigen::MatrixBase<Dqd>& qd,
                                               const TaskReference<Scalar>& ref, const TaskGains<Scalar>& gains) {

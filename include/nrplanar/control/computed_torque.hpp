@@ -20,11 +20,10 @@ class ComputedTorqueControl {
 
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& /*ref*/,
                Vector& tau) {
-    dynmodel(model_, data_, q, qd);
+    detail::controller_terms(model_, data_, q, qd);
     a_ = qdd_ref_ + kv_ * (qd_ref_ - qd) + kp_ * (q_ref_ - q);
     tau.noalias() = data_.H * a_;
-    tau += data_.h + data_.g;
-    tau.noalias() += model_.B() * qd;
+    tau += data_.nle;
   }
 
   /// Joint reference [rad], [rad/s], [rad/s^2] (dim n each).

@@ -34,7 +34,7 @@ class DampedLeastSquaresControl {
 
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
     using std::sqrt;
-    dynmodel(model_, data_, q, qd);
+    detail::controller_terms(model_, data_, q, qd);
     detail::Matrix2<Scalar> A = data_.J * data_.J.transpose();
     Scalar lmin, lmax;
     detail::eig2(A, lmin, lmax);
@@ -52,8 +52,7 @@ class DampedLeastSquaresControl {
       qdd_.noalias() -= Jp_ * Jxi;
     }
     tau.noalias() = data_.H * qdd_;
-    tau += data_.h + data_.g;
-    tau.noalias() += model_.B() * qd;
+    tau += data_.nle;
   }
 
   const Scalar& lambda2() const { return lambda2_; }  ///< damping lambda^2 of the last call

@@ -28,14 +28,13 @@ class MinimumTorqueControl {
         tau0_(Vector::Zero(model.n())) {}
 
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
-    dynmodel(model_, data_, q, qd);
+    detail::controller_terms(model_, data_, q, qd);
     llt_.compute(data_.H);
     Wt_ = data_.J.transpose();
     llt_.solveInPlace(Wt_);  // W^T = H^{-1} J^T (H symmetric)
     const detail::Matrix2<Scalar> A = Wt_.transpose() * Wt_;
     Wp_.noalias() = Wt_ * detail::checked_inverse2(A, tol_, "minimum-torque control");
-    nl_ = data_.h + data_.g;
-    nl_.noalias() += model_.B() * qd;
+    nl_ = data_.nle;
     const Eigen::Matrix<Scalar, 2, 1> c =
         detail::task_acceleration(data_, qd, ref, gains_) + Wt_.transpose() * nl_;
     tau.noalias() = Wp_ * c;

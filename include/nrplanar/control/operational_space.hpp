@@ -28,7 +28,7 @@ class OperationalSpaceControl {
         tau0_(Vector::Zero(model.n())) {}
 
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
-    dynmodel(model_, data_, q, qd);
+    detail::controller_terms(model_, data_, q, qd);
     llt_.compute(data_.H);
     HinvJt_ = data_.J.transpose();
     llt_.solveInPlace(HinvJt_);
@@ -36,8 +36,7 @@ class OperationalSpaceControl {
     Lambda_ = detail::checked_inverse2(A, tol_, "operational-space control");
     const Eigen::Matrix<Scalar, 2, 1> F = Lambda_ * detail::task_acceleration(data_, qd, ref, gains_);
     tau.noalias() = data_.J.transpose() * F;
-    tau += data_.h + data_.g;
-    tau.noalias() += model_.B() * qd;
+    tau += data_.nle;
     if (null_.active()) {
       null_.evaluate(q, qd, xi_, grad_);
       tau0_.noalias() = data_.H * xi_;

@@ -15,13 +15,13 @@ class PdGravityControl {
   /// \param q_ref set point [rad] (dim n); \param kp [N m/rad] > 0; \param kd [N m s/rad] > 0 (same for all joints)
   PdGravityControl(const Model<Scalar, N>& model, const Vector& q_ref, const Scalar& kp, const Scalar& kd)
       : model_(model), data_(model_), q_ref_(q_ref), kp_(Vector::Constant(model.n(), kp)),
-        kd_(Vector::Constant(model.n(), kd)), zero_(Vector::Zero(model.n())) {
+        kd_(Vector::Constant(model.n(), kd)) {
     detail::check_size("q_ref", q_ref.size(), model.n());
   }
 
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& /*ref*/,
                Vector& tau) {
-    dynmodel(model_, data_, q, zero_);  // g(q) only: the velocity terms are not used
+    gravity(model_, data_, q);
     tau = kp_.cwiseProduct(q_ref_ - q) - kd_.cwiseProduct(qd) + data_.g;
   }
 
@@ -33,7 +33,7 @@ class PdGravityControl {
  private:
   Model<Scalar, N> model_;
   Data<Scalar, N> data_;
-  Vector q_ref_, kp_, kd_, zero_;
+  Vector q_ref_, kp_, kd_;
 };
 
 }  // namespace nrplanar

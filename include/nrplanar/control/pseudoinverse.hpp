@@ -27,7 +27,7 @@ class PseudoinverseControl {
         grad_(Vector::Zero(model.n())) {}
 
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
-    dynmodel(model_, data_, q, qd);
+    detail::controller_terms(model_, data_, q, qd);
     const detail::Matrix2<Scalar> A = data_.J * data_.J.transpose();
     Jp_.noalias() = data_.J.transpose() * detail::checked_inverse2(A, tol_, "pseudoinverse control (16)");
     const Eigen::Matrix<Scalar, 2, 1> a = detail::task_acceleration(data_, qd, ref, gains_);
@@ -39,8 +39,7 @@ class PseudoinverseControl {
       qdd_.noalias() -= Jp_ * Jxi;
     }
     tau.noalias() = data_.H * qdd_;
-    tau += data_.h + data_.g;
-    tau.noalias() += model_.B() * qd;
+    tau += data_.nle;
   }
 
   const Vector& qdd() const { return qdd_; }  ///< the commanded joint acceleration of the last call
