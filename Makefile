@@ -10,7 +10,7 @@ APT_PACKAGES := cmake ninja-build g++ make libeigen3-dev libsundials-dev catch2 
 PY_PACKAGES := numpy pytest hypothesis matplotlib scikit-build-core pybind11 "dask[distributed]" tqdm
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps python main test test-cpp test-asan test-python clean
+.PHONY: all deps python main bench bench-python test test-cpp test-asan test-python clean
 all: main
 
 deps:  ## Debian packages, installed only when one is missing
@@ -28,11 +28,25 @@ $(VENV)/.ready: Makefile
 python: deps $(VENV)/.ready  ## the Python package, built by scikit-build-core from the same CMakeLists.txt
 	$(PY) -m pip install -q --no-build-isolation .
 
-main: deps python  ## the paper's model, examples and timing table
+main: deps python  ## the paper's model, its two examples and the timing table (Table 1), into $(OUT)/
 	cmake --preset dev >/dev/null
-	cmake --build --preset dev
+	cmake --build --preset dev --target demo_5r controller_loop
 	build/dev/examples/demo_5r
 	$(PY) examples/demo_5r.py
+	$(VENV)/bin/nrplanar run --example line5r --out $(OUT)
+	$(VENV)/bin/nrplanar run --example path4r --out $(OUT)
+	build/dev/examples/controller_loop
+	$(PY) bench/run.py --no-compare --no-callgrind --min-time 0.05 --repetitions 1 --out $(OUT)/bench
+
+bench: deps $(VENV)/.ready  ## the full bench: Table 1, Pinocchio and MuJoCo side by side, callgrind -> bench/results/
+	$(SUDO) apt-get install -y -qq --no-install-recommends valgrind
+	$(PY) bench/run.py
+
+bench-python: deps  ## per-call cost from Python beside Pinocchio's bindings and the Robotics Toolbox
+	python3 -m venv build/pybench-venv
+	build/pybench-venv/bin/pip install -q pin roboticstoolbox-python scikit-build-core pybind11
+	build/pybench-venv/bin/pip install -q --no-build-isolation .
+	build/pybench-venv/bin/nrplanar bench
 
 test-cpp: deps
 	cmake --workflow --preset dev
