@@ -10,7 +10,7 @@ APT_PACKAGES := cmake ninja-build g++ make libeigen3-dev libsundials-dev catch2 
 PY_PACKAGES := numpy pytest hypothesis matplotlib scikit-build-core pybind11 "dask[distributed]" tqdm
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps python main bench bench-python test test-cpp test-asan test-python clean
+.PHONY: all deps python stubs main bench bench-python test test-cpp test-asan test-python clean
 all: main
 
 deps:  ## Debian packages, installed only when one is missing
@@ -58,6 +58,11 @@ test-python: python  ## under a virtual display, so that the window test runs to
 	cd tests/python && xvfb-run -a -s "-screen 0 1280x800x24" ../../$(PY) -m pytest
 
 test: test-cpp test-asan test-python  ## everything CI runs
+
+stubs: python  ## regenerate the type stubs of the compiled module
+	$(PY) -m pip install -q pybind11-stubgen
+	$(VENV)/bin/pybind11-stubgen nrplanar._nrplanar -o build/stubs
+	cp build/stubs/nrplanar/_nrplanar.pyi python/nrplanar/_nrplanar.pyi
 
 clean:
 	rm -rf build $(OUT)
