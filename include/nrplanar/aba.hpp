@@ -19,8 +19,11 @@ namespace nrplanar {
 /// \param qd    joint velocities [rad/s] (dim n)
 /// \param tau   joint torques [N m] (dim n)
 /// \return data.qdd [rad/s^2] (dim n); also data.v, data.a, data.c, data.pA, data.IA, data.u.
+/// \throws std::invalid_argument when a joint carries no inertia (nothing beyond it has mass off its axis or a
+///         moment of inertia): H is singular there and qdd undefined.
 /// \note aba(q, qd, rnea(q, qd, qdd)) = qdd, and aba = forward_dynamics (Cholesky of H) up to rounding.
-///       Cost (counted with OpCounter): 110 flops and one sin and cos per joint, plus 2n^2 + 2n flops for tau - B qd.
+///       Cost (counted with OpCounter): 110 flops and one sin and cos per joint, plus n, 3n or 2n^2 + 2n flops for
+///       tau - B qd (no, diagonal or full friction).
 ///       Featherstone, RBDA, ch. 7.3 (Table 7.1), in the planar vectors of ch. 2.15.
 template <typename Scalar, int N, typename Dq, typename Dqd, typename Dtau>
 const typename Data<Scalar, N>::Vector& aba(const Model<Scalar, N>& model, Data<Scalar, N>& data,
@@ -48,6 +51,9 @@ const typename Data<Scalar, N>::Vector& aba(const Model<Scalar, N>& model, Data<
   }
   for (int i = n - 1; i >= 0; --i) {  // pass 2: articulated inertias and bias forces, tip to base
     const auto IA = data.IA.template middleCols<3>(3 * i);
+    if (!(value_of(IA(0, 0)) > 0))  // nothing to accelerate: H is singular, qdd undefined
+      detail::fail("aba", "joint " + std::to_string(i + 1) + " carries no inertia (the links beyond it have no mass "
+                   "off its axis and no moment of inertia), so H is singular");
     data.u(i) -= data.pA(0, i);
     if (i == 0) break;
     // Ia = IA - U U^T / D has a zero first row and column (S^T Ia = 0), so only its 2 x 2 block [a b; b e] is
