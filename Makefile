@@ -41,6 +41,9 @@ main: deps python  ## the paper's model, its two examples and the timing table (
 bench: deps $(VENV)/.ready  ## the full bench: Table 1, Pinocchio and MuJoCo side by side, callgrind -> bench/results/
 	$(SUDO) apt-get install -y -qq --no-install-recommends valgrind
 	$(PY) bench/run.py
+	$(MAKE) python
+	$(PY) -m pip install -q scipy
+	$(PY) bench/sim_compare.py
 
 bench-python: deps  ## per-call cost from Python beside Pinocchio's bindings and the Robotics Toolbox
 	python3 -m venv build/pybench-venv
