@@ -17,13 +17,14 @@ from ._nrplanar import (aba, aba_derivatives, center_of_mass, coriolis_matrix, c
                         rnea_derivatives)
 
 from .result import Result
+from .runfile import example_arm
 from .simulation import simulate, simulate_kinematic, simulate_many
 
 __all__ = ["Model", "kinmodel", "dynmodel", "joint_positions",
            "rnea", "nonlinear_effects", "gravity", "crba", "aba", "forward_dynamics", "coriolis_matrix", "kinematics",
            "kinetic_energy", "potential_energy", "energy", "center_of_mass", "jacobian_com", "rnea_derivatives",
            "aba_derivatives",
-           "simulate", "simulate_kinematic", "simulate_many", "Result", "SimulationResult", "SimulationError", "Controller", "Task", "Criterion",
+           "simulate", "simulate_kinematic", "simulate_many", "Result", "example_arm", "SimulationResult", "SimulationError", "Controller", "Task", "Criterion",
            "PdGravityControl", "ComputedTorqueControl", "PseudoinverseControl", "DampedLeastSquaresControl",
            "OperationalSpaceControl", "MinimumTorqueControl", "ClikControl", "PointTask", "LineTask", "CircleTask",
            "SplinePathTask", "Manipulability", "ConditionNumber", "DynamicManipulability", "JointLimitDistance"]

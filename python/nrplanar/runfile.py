@@ -305,6 +305,15 @@ CRITERIA = {"manipulability": "Manipulability", "condition_number": "ConditionNu
             "dynamic_manipulability": "DynamicManipulability"}
 
 
+def example_arm(name: str):
+    """The arm of one of the paper's examples: 'line5r' (Fig. 2: five 0.4 m, 2 kg rods, B = 0.1 N m s/rad, 0.5 kg
+    load) or 'path4r' (Fig. 3: four 0.45 m, 1 kg rods)."""
+    sizes = {"line5r": 5, "path4r": 4}
+    if name not in sizes:
+        raise ValueError(f"example_arm: got {name!r}; allowed values: {', '.join(sizes)}")
+    return build_model({"preset": name, "n": sizes[name], "g0": 9.81})
+
+
 def build_model(arm: dict):
     """The nrplanar.Model of an [arm] section."""
     from . import _nrplanar

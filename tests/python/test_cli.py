@@ -25,6 +25,15 @@ def test_run_example_writes_everything(tmp_path, capsys):
     assert npz.meta["run"] == runfile.example(name).as_dict()
 
 
+def test_example_arms():
+    arm = nrplanar.example_arm("line5r")
+    np.testing.assert_array_equal(arm.L, np.full(5, 0.4))
+    np.testing.assert_array_equal(arm.B, 0.1 * np.eye(5))
+    assert arm.m_load == 0.5 and nrplanar.example_arm("path4r").n == 4
+    with pytest.raises(ValueError, match="allowed values: line5r, path4r"):
+        nrplanar.example_arm("line6r")
+
+
 def test_line5r_run_equals_the_same_simulation_by_hand():
     r = runfile.simulate_run(runfile.example("line5r"))
     arm = nrplanar.Model.uniform(5, length=0.4, mass=2.0, friction=0.1, m_load=0.5)
