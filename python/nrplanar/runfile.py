@@ -376,11 +376,11 @@ def initial_configuration(model, initial: dict):
     raise RunFileError(f"[initial] x: the arm cannot reach {initial['x']} from q = {initial['q']}")
 
 
-def simulate_run(run: Run, observer=None):
+def simulate_run(run: Run, observer=None, progress=None):
     """Build the arm, task and controller of a run and simulate it; returns a Result whose metadata holds the run.
 
     Without t_end the run lasts as long as the task's motion. A kinematic controller (clik) integrates q only.
-    `observer` is passed on to :func:`nrplanar.simulate` (live displays, Pause and Stop)."""
+    `observer` and `progress` are passed on to :func:`nrplanar.simulate` (live displays, Pause and Stop; a bar)."""
     from .simulation import simulate
 
     model = build_model(run.arm)
@@ -394,7 +394,7 @@ def simulate_run(run: Run, observer=None):
     options = {k: s[k] for k in ("method", "rtol", "atol", "dt", "max_step", "max_steps", "control_period")}
     kinematic = controller.kinematic
     result = simulate(model, controller, task, t_end, q0, None if kinematic else run.initial["qd"], observer=observer,
-                      **options)
+                      progress=progress, **options)
     result.meta["run"] = run.as_dict()
     return result
 

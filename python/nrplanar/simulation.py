@@ -28,8 +28,31 @@ def _convert_partial(exc: BaseException, meta: dict) -> None:
         exc.partial_result = Result.from_native(partial, meta)
 
 
+def _with_progress(options: dict, t_end: float, progress):
+    """Chain a tqdm bar of simulated time into the observer, when `progress` asks for one (default: stderr is a
+    terminal). The bar appears only for runs that last longer than a second of wall time. Returns the bar or None."""
+    if progress is None:
+        progress = sys.stderr.isatty()
+    if not progress:
+        return None
+    try:
+        from tqdm.auto import tqdm
+    except ImportError:
+        return None
+    t0 = options.get("t0", 0.0)
+    bar = tqdm(total=round(t_end - t0, 6), unit="s", unit_scale=True, delay=1.0, desc="simulated")
+    user = options.get("observer")
+
+    def observer(t, q, x, steps):
+        bar.update(round(t - t0, 6) - bar.n)
+        return True if user is None else user(t, q, x, steps)
+
+    options["observer"] = observer
+    return bar
+
+
 def simulate(model, controller, task=None, t_end: float = 1.0, q0=None, qd0=None, *,
-             kinematic: bool | None = None, **options) -> Result:
+             kinematic: bool | None = None, progress: bool | None = None, **options) -> Result:
     """Simulate the closed loop from t0 (default 0) to `t_end` [s] and return a :class:`Result`.
 
     model       nrplanar.Model
@@ -41,6 +64,7 @@ def simulate(model, controller, task=None, t_end: float = 1.0, q0=None, qd0=None
     options     method ('adams' | 'bdf'), rtol, atol, dt (output interval [s]), output_times, max_step,
                 max_steps, control_period ([s], > 0 for a sampled controller with zero-order hold), t0,
                 observer (``(t, q, x, steps) -> bool``, after every output sample; False stops the run)
+    progress    a tqdm bar of simulated time for runs longer than a second; default: on when stderr is a terminal
 
     A controller's own exception propagates as itself, and a solver failure as :class:`SimulationError`; both
     carry ``partial_result``, the Result up to the failure.
@@ -51,6 +75,7 @@ def simulate(model, controller, task=None, t_end: float = 1.0, q0=None, qd0=None
         kinematic = getattr(controller, "kinematic", False)
     meta = {"model": model_meta(model), "controller": _describe(controller), "task": _describe(task),
             "kinematic": bool(kinematic), "options": {k: v for k, v in options.items() if k not in ("output_times", "observer")}}
+    bar = _with_progress(options, t_end, progress)
     try:
         if kinematic:
             if qd0 is not None:
@@ -62,6 +87,9 @@ def simulate(model, controller, task=None, t_end: float = 1.0, q0=None, qd0=None
     except Exception as exc:
         _convert_partial(exc, meta)
         raise
+    finally:
+        if bar is not None:
+            bar.close()
     return Result.from_native(native, meta)
 
 
@@ -85,8 +113,8 @@ def run_one(run):
     from .runfile import Run, simulate_run
 
     if isinstance(run, Run):
-        return simulate_run(run)
-    return simulate(**run)
+        return simulate_run(run, progress=False)
+    return simulate(**{"progress": False, **run})
 
 
 def simulate_many(runs, *, workers: int | None = None, executor: concurrent.futures.Executor | None = None,

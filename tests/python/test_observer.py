@@ -64,3 +64,16 @@ def test_a_blocking_observer_pauses_the_run_while_other_threads_go_on():
     go.set()
     worker.join(timeout=10)
     assert len(out["r"]) == 11
+
+
+def test_progress_bar_leaves_the_numbers_alone_and_chains_the_observer(capsys):
+    arm = nrplanar.Model.uniform(3)
+    seen = []
+    plain = nrplanar.simulate(arm, pd(arm), None, 0.5, np.zeros(3), dt=0.05, progress=False)
+    with_bar = nrplanar.simulate(arm, pd(arm), None, 0.5, np.zeros(3), dt=0.05, progress=True,
+                                 observer=lambda t, q, x, steps: seen.append(t))
+    np.testing.assert_array_equal(with_bar.q, plain.q)
+    assert seen == list(plain.t)
+    with pytest.raises(nrplanar.SimulationError, match="stopped by the observer"):
+        nrplanar.simulate(arm, pd(arm), None, 0.5, np.zeros(3), dt=0.05, progress=True,
+                          observer=lambda t, q, x, steps: t < 0.2)
