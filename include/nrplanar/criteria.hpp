@@ -155,7 +155,7 @@ class DynamicManipulability {
     dH_.setZero();
     const int n = model_.n();
     for (int i = 0; i < n; ++i) add_body(i, Eigen::Matrix<Scalar, 2, 1>(data_.com.col(i)), model_.m()(i));
-    if (value_of(model_.m_load()) != 0) add_body(n - 1, data_.x, model_.m_load());
+    add_body(n - 1, data_.x, model_.m_load());  // always, as dynmodel: no branch on the value of m_load
     grad -= dH_;
     grad *= w;
     return w;
