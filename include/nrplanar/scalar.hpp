@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -32,6 +33,21 @@ double value_of(const S& x) {
   }
 }
 
+/// A parameter that fails its check: std::invalid_argument whose message names the parameter and the entry
+/// ("L[2]: must be > 0, got -1"), with the parameter's name and the entry's index kept apart, so that a form or a
+/// run file can mark the right field without reading the message.
+class ParameterError : public std::invalid_argument {
+ public:
+  ParameterError(std::string field, const std::string& message, long index = -1)
+      : std::invalid_argument(message), field_(std::move(field)), index_(index) {}
+  const std::string& field() const { return field_; }  ///< the parameter's name, as in the catalog ("L")
+  long index() const { return index_; }                ///< the entry (link, point), -1 for the whole parameter
+
+ private:
+  std::string field_;
+  long index_;
+};
+
 namespace detail {
 /// A number as a short string for messages ("-1", "0.25", "nan").
 inline std::string num(double v) {
@@ -40,9 +56,13 @@ inline std::string num(double v) {
   return os.str();
 }
 
-/// Throws std::invalid_argument with "<what>: <message>"; kept out of line of the hot paths.
+/// Throws ParameterError with "<what>: <message>"; `what` is a name, or a name and an entry ("L[2]").
 [[noreturn]] inline void fail(const std::string& what, const std::string& message) {
-  throw std::invalid_argument(what + ": " + message);
+  const std::size_t bracket = what.find('[');
+  long index = -1;
+  if (bracket != std::string::npos && what.find(',', bracket) == std::string::npos)
+    index = std::strtol(what.c_str() + bracket + 1, nullptr, 10);
+  throw ParameterError(what.substr(0, bracket), what + ": " + message, index);
 }
 
 /// Checks a runtime size; the message names the argument, the expected and the actual size.

@@ -1,0 +1,338 @@
+/// @file catalog.hpp
+/// One declaration per kind: every controller, task, criterion, obstacle and option set is a plain parameter
+/// struct with its defaults and a field table (name, unit, meaning, allowed range). The checks, the Python
+/// keywords, the run-file schema, the window's fields and the README's table are all derived from that table.
+///
+/// A kind declares, next to its C++ code:
+///
+///     template <typename Scalar> struct LineParams {
+///       static constexpr catalog::Kind kind{"line", "LineTask", "A straight line from x0 to x1 ..."};
+///       Vector2 x0, x1;         // no default: required
+///       Scalar T = 1, t0 = 0;
+///       static auto fields() {
+///         return std::make_tuple(NRPLANAR_FIELD(x0, "m", "start point", catalog::any(), catalog::from_tip),
+///                                NRPLANAR_FIELD(x1, "m", "end point"), ...);
+///       }
+///     };
+///
+/// and `catalog::check(params, n)` checks every field against its table entry (then `params.check(n)` for the
+/// rules between fields, when the struct has one), throwing ParameterError naming the field and the index.
+#pragma once
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
+#include <tuple>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "scalar.hpp"
+
+namespace nrplanar::catalog {
+
+/// What a kind is: its run-file name, its C++/Python class name and a one-paragraph summary.
+struct Kind {
+  const char* name;     ///< run-file name, snake_case ("pseudoinverse")
+  const char* title;    ///< class name in C++ and Python ("PseudoinverseControl")
+  const char* summary;  ///< what it does, with the equation
+};
+
+/// The value type of a field, deduced from the C++ member (see type_of).
+enum class Type {
+  number,     ///< a real number (the Scalar)
+  integer,    ///< a whole number
+  flag,       ///< true or false
+  choice,     ///< one of `choices` (an enum member, or a string)
+  point,      ///< a point or vector of the plane, 2 numbers
+  joints,     ///< one number per joint (n)
+  points,     ///< a list of points of the plane (m x 2)
+  matrix,     ///< an n x n matrix; a number or n numbers stand for a multiple of I or a diagonal
+  numbers,    ///< a list of numbers of any length
+  criterion,  ///< a performance criterion (by name, or a C++ gradient function)
+};
+
+inline const char* type_name(Type t) {
+  switch (t) {
+    case Type::number: return "number";
+    case Type::integer: return "integer";
+    case Type::flag: return "flag";
+    case Type::choice: return "choice";
+    case Type::point: return "point";
+    case Type::joints: return "joints";
+    case Type::points: return "points";
+    case Type::matrix: return "matrix";
+    case Type::numbers: return "numbers";
+    case Type::criterion: return "criterion";
+  }
+  return "?";
+}
+
+/// The allowed values of a number (or of every entry of a vector): lo <(=) v <(=) hi, always finite.
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false, hi_open = false;
+
+  bool contains(double v) const {
+    return std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+  }
+  /// "> 0", ">= 0", "in (0, 1]", "" for any finite number.
+  std::string text() const {
+    const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
+    if (has_lo && has_hi)
+      return std::string("in ") + (lo_open ? "(" : "[") + detail::num(lo) + ", " + detail::num(hi) + (hi_open ? ")" : "]");
+    if (has_lo) return std::string(lo_open ? "> " : ">= ") + detail::num(lo);
+    if (has_hi) return std::string(hi_open ? "< " : "<= ") + detail::num(hi);
+    return "";
+  }
+};
+
+constexpr Range any() { return {}; }
+constexpr Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
+constexpr Range nonnegative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
+constexpr Range at_least(double lo) { return {lo, std::numeric_limits<double>::infinity(), false, false}; }
+constexpr Range between(double lo, double hi, bool lo_open = false, bool hi_open = false) {
+  return {lo, hi, lo_open, hi_open};
+}
+
+/// Field flags.
+enum Flags : unsigned {
+  none = 0,
+  required = 1u << 0,  ///< no default: must be given (a dynamic vector left empty is "not given")
+  from_tip = 1u << 1,  ///< a point that a run file may leave out: the tip at the initial configuration
+};
+
+/// One row of a kind's table. `get` is a generic accessor, `[](auto& p) -> auto& { return p.member; }`, so that a
+/// table of shared fields (gains, null-space terms) serves every struct that inherits them.
+template <typename Get>
+struct Field {
+  const char* name;
+  const char* unit;     ///< SI unit, "" when dimensionless
+  const char* doc;      ///< meaning, one sentence
+  Range range;          ///< for numbers and for every entry of vectors
+  unsigned flags;
+  const char* choices;  ///< "adams|bdf" for a choice, in the order of the enum
+  Get get;
+};
+
+template <typename Get>
+constexpr Field<Get> field(const char* name, Get get, const char* unit, const char* doc, Range range = any(),
+                           unsigned flags = none, const char* choices = "") {
+  return {name, unit, doc, range, flags, choices, get};
+}
+
+}  // namespace nrplanar::catalog
+
+/// A table row for member `member`: its name in the table is the C++ name, so that a run-file key, a Python
+/// keyword and the C++ field can never differ. Arguments after the member: unit, doc[, range[, flags[, choices]]].
+#define NRPLANAR_FIELD(member, ...) \
+  ::nrplanar::catalog::field(#member, [](auto& p) -> auto& { return p.member; }, __VA_ARGS__)
+
+namespace nrplanar::catalog {
+
+namespace detail {
+template <typename T, typename = void>
+struct is_eigen : std::false_type {};
+template <typename T>
+struct is_eigen<T, std::void_t<typename T::Scalar, decltype(T::RowsAtCompileTime)>> : std::true_type {};
+template <typename T>
+struct is_function : std::false_type {};
+template <typename R, typename... A>
+struct is_function<std::function<R(A...)>> : std::true_type {};
+template <typename T, typename = void>
+struct has_check : std::false_type {};
+template <typename T>
+struct has_check<T, std::void_t<decltype(std::declval<const T&>().check(0L))>> : std::true_type {};
+}  // namespace detail
+
+/// The catalog type of a C++ member type.
+template <typename T>
+constexpr Type type_of() {
+  if constexpr (std::is_same_v<T, bool>) {
+    return Type::flag;
+  } else if constexpr (std::is_enum_v<T> || std::is_same_v<T, std::string>) {
+    return Type::choice;
+  } else if constexpr (std::is_integral_v<T>) {
+    return Type::integer;
+  } else if constexpr (detail::is_function<T>::value) {
+    return Type::criterion;
+  } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+    return Type::numbers;
+  } else if constexpr (detail::is_eigen<T>::value) {
+    if constexpr (T::ColsAtCompileTime == 1) {
+      return T::RowsAtCompileTime == 2 ? Type::point : Type::joints;
+    } else if constexpr (T::RowsAtCompileTime == 2) {
+      return Type::points;  // 2 x m: the points are columns
+    } else {
+      return Type::matrix;
+    }
+  } else {
+    return Type::number;  // any scalar: double, float, AutoDiff, OpCounter
+  }
+}
+
+/// The member type a field refers to in the parameter struct P.
+template <typename P, typename Get>
+using member_t = std::decay_t<decltype(std::declval<Get>()(std::declval<P&>()))>;
+
+/// Calls f(field, member) for every row of P's table, in table order, with the member of `p`.
+template <typename P, typename F>
+void for_each_field(P& p, F&& f) {
+  std::apply([&](const auto&... row) { (f(row, row.get(p)), ...); }, P::fields());
+}
+
+/// Calls f(field, type) for every row of P's table without an instance (for tables and docs).
+template <typename P, typename F>
+void for_each_row(F&& f) {
+  std::apply([&](const auto&... row) { (f(row, type_of<member_t<P, std::decay_t<decltype(row.get)>>>()), ...); },
+             P::fields());
+}
+
+namespace detail {
+inline std::string choice_name(const char* choices, long index) {
+  std::string all = choices;
+  long k = 0;
+  std::size_t start = 0;
+  for (std::size_t i = 0; i <= all.size(); ++i)
+    if (i == all.size() || all[i] == '|') {
+      if (k++ == index) return all.substr(start, i - start);
+      start = i + 1;
+    }
+  return "?";
+}
+
+inline bool has_choice(const char* choices, const std::string& v) {
+  std::string all = std::string("|") + choices + "|";
+  return all.find("|" + v + "|") != std::string::npos;
+}
+
+template <typename Row, typename M>
+void check_entries(const Row& row, const M& m, bool is_matrix) {
+  for (Eigen::Index i = 0; i < m.rows(); ++i)
+    for (Eigen::Index j = 0; j < m.cols(); ++j) {
+      const double v = value_of(m(i, j));
+      if (!row.range.contains(v)) {
+        // a point list (2 x m) is named by point then coordinate, as the user writes it
+        const long a = m.rows() == 2 && m.cols() != 1 ? j : i, b = m.rows() == 2 && m.cols() != 1 ? i : j;
+        const bool two = is_matrix || (m.rows() == 2 && m.cols() != 1);
+        const std::string where = two ? std::to_string(a) + "," + std::to_string(b) : std::to_string(a);
+        const std::string rule = row.range.text();
+        throw ParameterError(row.name, std::string(row.name) + "[" + where + "]: must be " +
+                                           (std::isfinite(v) && !rule.empty() ? rule : "finite") + ", got " +
+                                           ::nrplanar::detail::num(v),
+                             two ? -1 : a);
+      }
+    }
+}
+}  // namespace detail
+
+/// Checks one field's value against its row: finite, in range, n entries for joint vectors and n x n for
+/// matrices, present when required. Throws ParameterError naming the field (and the entry).
+template <typename Row, typename T>
+void check_field(const Row& row, const T& v, long n) {
+  constexpr Type type = type_of<T>();
+  const std::string name = row.name;
+  if constexpr (type == Type::number) {
+    const double x = value_of(v);
+    if (!row.range.contains(x)) {
+      const std::string rule = row.range.text();
+      throw ParameterError(name, name + ": must be " + (std::isfinite(x) && !rule.empty() ? rule : "finite") +
+                                     ", got " + ::nrplanar::detail::num(x));
+    }
+  } else if constexpr (type == Type::integer) {
+    if (!row.range.contains(static_cast<double>(v)))
+      throw ParameterError(name, name + ": must be " + row.range.text() + ", got " + std::to_string(v));
+  } else if constexpr (type == Type::choice) {
+    if constexpr (std::is_same_v<T, std::string>) {
+      if (!detail::has_choice(row.choices, v))
+        throw ParameterError(name, name + ": got '" + v + "'; allowed values: " + row.choices);
+    }
+  } else if constexpr (type == Type::numbers) {
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (!row.range.contains(v[i]))
+        throw ParameterError(name, name + "[" + std::to_string(i) + "]: must be " +
+                                       (std::isfinite(v[i]) && !row.range.text().empty() ? row.range.text() : "finite") +
+                                       ", got " + ::nrplanar::detail::num(v[i]),
+                             static_cast<long>(i));
+  } else if constexpr (type == Type::point || type == Type::joints || type == Type::points || type == Type::matrix) {
+    if (v.size() == 0) {  // only dynamic vectors can be empty: not given
+      if (row.flags & required) throw ParameterError(name, name + ": needed");
+      return;  // an optional vector left empty
+    }
+    if constexpr (type == Type::joints) {
+      if (n >= 0 && v.size() != n)
+        throw ParameterError(name, name + ": expected " + std::to_string(n) + " entries (one per joint), got " +
+                                       std::to_string(v.size()));
+    } else if constexpr (type == Type::matrix) {
+      if (n >= 0 && (v.rows() != n || v.cols() != n))
+        throw ParameterError(name, name + ": expected shape (" + std::to_string(n) + ", " + std::to_string(n) +
+                                       "), got (" + std::to_string(v.rows()) + ", " + std::to_string(v.cols()) + ")");
+    }
+    detail::check_entries(row, v, type == Type::matrix);
+  } else if constexpr (type == Type::criterion) {
+    (void)v;
+  }
+}
+
+/// Checks every field of `p` (n: the number of joints, or -1 when the kind has no joint vectors), then the
+/// struct's own rules between fields (`p.check(n)`, if it has one).
+template <typename P>
+void check(const P& p, long n = -1) {
+  std::apply([&](const auto&... row) { (check_field(row, row.get(p), n), ...); }, P::fields());
+  if constexpr (detail::has_check<P>::value) p.check(n);
+}
+
+/// The value of a choice member as its name.
+template <typename Row, typename T>
+std::string choice_text(const Row& row, const T& v) {
+  if constexpr (std::is_enum_v<T>) return detail::choice_name(row.choices, static_cast<long>(v));
+  else return v;
+}
+
+/// Sets a choice member from its name; ParameterError listing the allowed names otherwise.
+template <typename Row, typename T>
+void set_choice(const Row& row, T& member, const std::string& name) {
+  if (!detail::has_choice(row.choices, name))
+    throw ParameterError(row.name, std::string(row.name) + ": got '" + name + "'; allowed values: " + row.choices);
+  if constexpr (std::is_enum_v<T>) {
+    for (long k = 0;; ++k)
+      if (detail::choice_name(row.choices, k) == name) {
+        member = static_cast<T>(k);
+        return;
+      }
+  } else {
+    member = name;
+  }
+}
+
+/// A row as plain data, for tables, docs and other languages.
+struct FieldInfo {
+  std::string name, unit, doc, choices;
+  Type type;
+  Range range;
+  unsigned flags;
+  bool has_default;  ///< false: required (an optional vector's default is "not given", an empty vector)
+};
+
+/// The rows of P's table as plain data.
+template <typename P>
+std::vector<FieldInfo> describe() {
+  std::vector<FieldInfo> out;
+  std::apply(
+      [&](const auto&... row) {
+        auto one = [&](const auto& r) {
+          using T = member_t<P, std::decay_t<decltype(r.get)>>;
+          constexpr Type type = type_of<T>();
+          out.push_back({r.name, r.unit, r.doc, r.choices, type, r.range, r.flags, !(r.flags & required)});
+        };
+        (one(row), ...);
+      },
+      P::fields());
+  return out;
+}
+
+}  // namespace nrplanar::catalog
