@@ -62,10 +62,15 @@ test-python: python  ## under a virtual display, so that the window test runs to
 
 test: test-cpp test-asan test-python  ## everything CI runs
 
-stubs: python  ## regenerate the type stubs of the compiled module
+stubs: python  ## regenerate the type stubs and the README's catalog table from the compiled module
 	$(PY) -m pip install -q pybind11-stubgen
 	$(VENV)/bin/pybind11-stubgen nrplanar._nrplanar -o build/stubs
-	cp build/stubs/nrplanar/_nrplanar.pyi python/nrplanar/_nrplanar.pyi
+	$(VENV)/bin/nrplanar catalog --module-stub < build/stubs/nrplanar/_nrplanar.pyi > python/nrplanar/_nrplanar.pyi
+	$(VENV)/bin/nrplanar catalog --stub > python/nrplanar/kinds.pyi
+	$(VENV)/bin/nrplanar catalog --markdown > build/catalog.md
+	$(PY) -c "import re, pathlib; p = pathlib.Path('README.md'); t = pathlib.Path('build/catalog.md').read_text(); \
+	  p.write_text(re.sub(r'(<!-- catalog -->\n).*?(<!-- /catalog -->)', lambda m: m.group(1) + t + m.group(2), \
+	  p.read_text(), flags=re.S))"
 
 clean:
 	rm -rf build $(OUT)

@@ -1,5 +1,8 @@
 find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
-find_package(pybind11 CONFIG REQUIRED)
+# pybind11 from the Python environment that builds the module (pip's pybind11 ships its CMake config inside it).
+execute_process(COMMAND ${Python_EXECUTABLE} -m pybind11 --cmakedir OUTPUT_VARIABLE pybind11_cmakedir
+                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+find_package(pybind11 CONFIG REQUIRED HINTS ${pybind11_cmakedir})
 file(GLOB NRPLANAR_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 pybind11_add_module(_nrplanar MODULE ${NRPLANAR_BINDING_SOURCES})
 target_link_libraries(_nrplanar PRIVATE nrplanar::nrplanar)

@@ -14,6 +14,8 @@
 
 #include <nrplanar/nrplanar.hpp>
 
+#include "convert.hpp"
+
 namespace nrplanar::python {
 
 namespace py = pybind11;
@@ -127,6 +129,7 @@ void for_each_state(PyModel& p, const States& states, F&& row) {
 }
 
 void bind_model(py::module_& m);
+void bind_catalog(py::module_& m);
 void bind_algorithms(py::module_& m);
 void bind_sim(py::module_& m);
 

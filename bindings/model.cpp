@@ -1,5 +1,6 @@
 // nrplanar.Model and the paper's two M-files, kinmodel and dynmodel.
 #include "bindings.hpp"
+#include "kinds.hpp"
 
 #include <iomanip>
 #include <sstream>
@@ -8,23 +9,44 @@ namespace nrplanar::python {
 
 namespace {
 
-/// B given as None (no friction), a number (b I), a vector (diagonal) or an n x n matrix.
-Eigen::MatrixXd friction_arg(const py::object& B, long n) {
-  if (B.is_none()) return Eigen::MatrixXd::Zero(n, n);
-  const Array a = py::cast<Array>(B);
-  check_finite(a, "B");
-  if (a.ndim() == 0) return a.data()[0] * Eigen::MatrixXd::Identity(n, n);
-  if (a.ndim() == 1 && a.shape(0) == n) return Eigen::Map<const Eigen::VectorXd>(a.data(), n).asDiagonal();
-  if (a.ndim() == 2 && a.shape(0) == n && a.shape(1) == n)
-    return Eigen::Map<const Eigen::Matrix<double, -1, -1, Eigen::RowMajor>>(a.data(), n, n);
-  throw py::value_error("B: expected a number, shape (" + std::to_string(n) + ",) or (" + std::to_string(n) + ", " +
-                        std::to_string(n) + "), got " + shape_of(a));
+/// The arm's size from the keywords of a link-by-link arm: that of L (so that B may be a number or a diagonal).
+long arm_size(const py::dict& kw) {
+  if (!kw.contains("L") || kw["L"].is_none()) return -1;
+  const py::array_t<double> L = real_array(kw["L"], "L");
+  if (L.ndim() != 1 || L.shape(0) < 1) throw py::value_error("L: expected a non-empty vector, got shape " + shape_text(L));
+  return L.shape(0);
 }
 
-Eigen::VectorXd parameter_arg(const Array& a, const char* name) {
-  if (a.ndim() != 1 || a.shape(0) < 1)
-    throw py::value_error(std::string(name) + ": expected a non-empty vector, got shape " + shape_of(a));
-  return Eigen::Map<const Eigen::VectorXd>(a.data(), a.shape(0));  // finiteness is checked by Model
+PyModel model_from(const py::dict& kw) {
+  Context ctx;
+  ctx.n = arm_size(kw);
+  py::dict specs;
+  const ArmParams<double> p = params_from<ArmParams<double>>(kw, ctx, specs);
+  try {
+    return PyModel(Modeld(p));
+  } catch (const ParameterError& e) {
+    raise_parameter_error("Model", e);
+  }
+}
+
+PyModel uniform_from(const py::dict& kw) {
+  py::dict specs;
+  const UniformArmParams<double> u = params_from<UniformArmParams<double>>(kw, Context{}, specs);
+  return PyModel(Modeld::uniform(u));
+}
+
+/// A docstring from a kind's table: the summary, then a line per parameter with its unit, range and default.
+template <typename P>
+std::string doc_of() {
+  std::ostringstream os;
+  os << P::kind.summary << "\n\nParameters\n----------\n";
+  for (const auto& f : catalog::describe<P>()) {
+    os << f.name << " : " << catalog::type_name(f.type);
+    if (!f.unit.empty()) os << " [" << f.unit << "]";
+    if (!f.range.text().empty()) os << ", " << f.range.text();
+    os << (f.has_default ? "" : ", required") << "\n    " << f.doc << "\n";
+  }
+  return os.str();
 }
 
 std::string repr(const Modeld& m) {
@@ -43,37 +65,29 @@ std::string repr(const Modeld& m) {
 }  // namespace
 
 void bind_model(py::module_& m) {
-  py::class_<PyModel>(m, "Model", R"doc(Parameters of an n-R planar arm moving in the vertical x-y plane (gravity along -y).
+  Entry links = entry<ArmParams<double>>("arm");
+  links.build = [](const py::object&, const py::dict& kw) { return py::cast(model_from(kw)); };
+  links.check = [](long, const py::dict& kw) {
+    Context ctx;
+    ctx.n = arm_size(kw);
+    py::dict specs;
+    return params_to_python(params_from<ArmParams<double>>(kw, ctx, specs), specs);
+  };
+  registry().push_back(std::move(links));
+  Entry uniform = entry<UniformArmParams<double>>("arm");
+  uniform.build = [](const py::object&, const py::dict& kw) { return py::cast(uniform_from(kw)); };
+  registry().push_back(std::move(uniform));
 
-Parameters
-----------
-L : array (n,)      link lengths [m], > 0
-Lc : array (n,)     distance from joint i to the centre of mass of link i [m]
-m : array (n,)      link masses [kg], >= 0
-I : array (n,)      moments of inertia about the centres of mass [kg m^2], >= 0
-B : None, float, array (n,) or (n, n)
-                    viscous friction [N m s/rad], symmetric positive semidefinite (None: no friction)
-m_load : float      point mass at the tip [kg], >= 0
-g0 : float          gravity along -y [m/s^2]; 0 gives a horizontal plane
-
-Invalid values raise ValueError naming the parameter and the index.)doc")
-      .def(py::init([](const Array& L, const Array& Lc, const Array& mass, const Array& I, const py::object& B,
-                       double m_load, double g0) {
-             const Eigen::VectorXd l = parameter_arg(L, "L");
-             return PyModel(Modeld(l, parameter_arg(Lc, "Lc"), parameter_arg(mass, "m"), parameter_arg(I, "I"),
-                                   friction_arg(B, l.size()), m_load, g0));
-           }),
-           py::arg("L"), py::arg("Lc"), py::arg("m"), py::arg("I"), py::arg("B") = py::none(),
-           py::arg("m_load") = 0.0, py::arg("g0") = 9.81)
-      .def_static(
-          "uniform",
-          [](int n, double length, double mass, double friction, double m_load, double g0) {
-            return PyModel(Modeld::uniform(n, length, mass, friction, m_load, g0));
-          },
-          R"doc(n identical slender rods: length [m], mass [kg], centre of mass at mid-length, I = mass length^2 / 12,
-friction b [N m s/rad] at every joint (B = b I).)doc",
-          py::arg("n"), py::arg("length") = 1.0, py::arg("mass") = 1.0, py::arg("friction") = 0.0,
-          py::arg("m_load") = 0.0, py::arg("g0") = 9.81)
+  static const std::string model_doc = doc_of<ArmParams<double>>() + "\nInvalid values raise nrplanar.ParameterError "
+                                        "(a ValueError) naming the parameter and the index.";
+  static const std::string uniform_doc = doc_of<UniformArmParams<double>>();
+  py::class_<PyModel>(m, "Model", model_doc.c_str())
+      .def(py::init([](const py::args& args, const py::kwargs& kw) {
+        return model_from(keywords_of<ArmParams<double>>(args, kw));
+      }))
+      .def_static("uniform", [](const py::args& args, const py::kwargs& kw) {
+        return uniform_from(keywords_of<UniformArmParams<double>>(args, kw));
+      }, uniform_doc.c_str())
       .def_property_readonly("n", [](const PyModel& p) { return p.model.n(); }, "number of joints")
       .def_property_readonly("L", [](const PyModel& p) { return Eigen::VectorXd(p.model.L()); }, "link lengths [m] (n,)")
       .def_property_readonly("Lc", [](const PyModel& p) { return Eigen::VectorXd(p.model.Lc()); },
@@ -86,18 +100,12 @@ friction b [N m s/rad] at every joint (B = b I).)doc",
       .def_property_readonly("m_load", [](const PyModel& p) { return p.model.m_load(); }, "tip load [kg]")
       .def_property_readonly("g0", [](const PyModel& p) { return p.model.g0(); }, "gravity along -y [m/s^2]")
       .def("__repr__", [](const PyModel& p) { return repr(p.model); })
-      .def(py::pickle(  // so that models travel to process pools and cluster workers
-          [](const PyModel& p) {
-            const Modeld& d = p.model;
-            return py::make_tuple(Eigen::VectorXd(d.L()), Eigen::VectorXd(d.Lc()), Eigen::VectorXd(d.m()),
-                                  Eigen::VectorXd(d.I()), Eigen::MatrixXd(d.B()), d.m_load(), d.g0());
-          },
-          [](const py::tuple& t) {
-            if (t.size() != 7) throw py::value_error("Model: invalid pickled state");
-            return PyModel(Modeld(t[0].cast<Eigen::VectorXd>(), t[1].cast<Eigen::VectorXd>(),
-                                  t[2].cast<Eigen::VectorXd>(), t[3].cast<Eigen::VectorXd>(),
-                                  t[4].cast<Eigen::MatrixXd>(), t[5].cast<double>(), t[6].cast<double>()));
-          }));
+      .def("params", [](const PyModel& p) { return params_to_python(p.model.params(), py::dict()); },
+           "the link-by-link parameters as a dict of plain values (Model(**params) rebuilds the arm)")
+      .def("__reduce__", [](const PyModel& p) {  // pickles at every protocol: process pools, cluster workers
+        return py::make_tuple(py::module_::import("nrplanar._nrplanar").attr("_build"),
+                              py::make_tuple("arm", "links", py::none(), params_to_python(p.model.params(), py::dict())));
+      });
 
   m.def(
       "kinmodel",

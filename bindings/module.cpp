@@ -5,5 +5,6 @@ PYBIND11_MODULE(_nrplanar, m) {
   m.doc() = "nrplanar: kinematics, dynamics and simulation of n-R planar manipulators";
   nrplanar::python::bind_model(m);
   nrplanar::python::bind_algorithms(m);
+  nrplanar::python::bind_catalog(m);
   nrplanar::python::bind_sim(m);
 }

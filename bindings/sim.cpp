@@ -1,17 +1,14 @@
-// nrplanar.simulate / simulate_kinematic, the built-in controllers, tasks and criteria, Result and SimulationError.
+// nrplanar._nrplanar.simulate / simulate_kinematic, the simulation record and SimulationError.
 //
-// A built-in controller or task is a factory of C++ closures: every simulation gets a fresh copy of the C++
-// object (its own workspace), so simulations on other threads never share one; with built-ins only, the GIL is
-// released for the whole run. A Python callable is called with the GIL held (the GIL then stays held).
+// A built-in controller or task is a factory of C++ closures (bindings/catalog.cpp): every simulation gets a fresh
+// copy of the C++ object (its own workspace), so simulations on other threads never share one; with built-ins
+// only, the GIL is released for the whole run. A Python callable is called with the GIL held (which then stays
+// held). The Python package's nrplanar.simulate() fills in defaults and turns keywords into SolverOptions.
 #include "bindings.hpp"
+#include "objects.hpp"
 
 #include <memory>
 #include <sstream>
-
-#include <nrplanar/control.hpp>
-#include <nrplanar/criteria.hpp>
-#include <nrplanar/sim/simulator.hpp>
-#include <nrplanar/task.hpp>
 
 namespace nrplanar::python {
 
@@ -19,103 +16,17 @@ namespace {
 
 using Eigen::Vector2d;
 using Eigen::VectorXd;
-using Gradient = std::function<void(const VectorXd&, VectorXd&)>;
 
-/// A criterion: value and gradient from Python, and fresh gradient closures for the null-space terms.
-struct PyCriterion {
-  std::string name;
-  long n;
-  std::function<Gradient()> make_gradient;
-  std::function<double(const VectorXd&, VectorXd*)> evaluate;  // value, and the gradient when asked
-};
-
-template <typename C>
-PyCriterion make_criterion(std::string name, long n, C prototype) {
-  auto shared = std::make_shared<C>(prototype);
-  PyCriterion c;
-  c.name = std::move(name);
-  c.n = n;
-  c.make_gradient = [prototype]() -> Gradient { return gradient_of(prototype); };
-  c.evaluate = [shared](const VectorXd& q, VectorXd* grad) { return grad ? shared->gradient(q, *grad) : shared->value(q); };
-  return c;
-}
-
-struct PyController {
-  std::string description;
-  long n;
-  bool kinematic = false;
-  std::function<sim::ControllerFunction()> make;      // dynamic controllers
-  std::function<sim::VelocityFunction()> make_velocity;  // kinematic (ClikControl)
-};
-
-template <typename C>
-PyController dynamic_controller(std::string description, long n, C prototype) {
-  PyController p;
-  p.description = std::move(description);
-  p.n = n;
-  p.make = [prototype]() -> sim::ControllerFunction {
-    auto c = std::make_shared<C>(prototype);
-    return [c](double t, const VectorXd& q, const VectorXd& qd, const sim::Reference& r, VectorXd& tau) {
-      c->compute(t, q, qd, r, tau);
-    };
-  };
-  return p;
-}
-
-struct PyTask {
-  std::string description;
-  sim::TaskFunction fn;
-  double duration = 0;
-};
-
-template <typename T>
-PyTask make_task(std::string description, T task, double duration) {
-  auto shared = std::make_shared<const T>(std::move(task));  // const operator(): safe to share between runs
-  return PyTask{std::move(description), [shared](double t, sim::Reference& r) { (*shared)(t, r); }, duration};
-}
-
-Vector2d point_arg(const Array& a, const char* name) {
-  return Vector2d(vector_arg(a, name, 2));
-}
-
-NullSpaceTerm<double> null_term(double damping, const py::object& criterion, double gain, long n) {
-  NullSpaceTerm<double> ns;
-  ns.damping = damping;
-  ns.gain = gain;
-  if (!criterion.is_none()) {
-    const auto& c = criterion.cast<const PyCriterion&>();
-    if (c.n != n)
-      throw py::value_error("criterion: built for " + std::to_string(c.n) + " joints, the controller has " +
-                            std::to_string(n));
-    ns.gradient = c.make_gradient();
-  }
-  return ns;
-}
-
-void check_gain(double v, const char* name) {
-  if (!std::isfinite(v)) throw py::value_error(std::string(name) + " must be finite, got " + std::to_string(v));
-}
-
-TaskGains<double> gains(double kp, double kv) {
-  check_gain(kp, "Kp");
-  check_gain(kv, "Kv");
-  return TaskGains<double>(kp, kv);
-}
-
-/// A Python callable controller(t, q, qd) -> tau (or qd for a kinematic run), checked for shape.
-VectorXd call_python(const py::function& f, long n, double t, const VectorXd& q, const VectorXd* qd) {
-  py::object out = qd ? f(t, q, *qd) : f(t, q);
-  const Array a = py::cast<Array>(out);
-  if (a.ndim() != 1 || a.shape(0) != n)
-    throw py::value_error(std::string(qd ? "controller" : "kinematic controller") + " returned shape " + shape_of(a) +
-                          ", expected (" + std::to_string(n) + ",)");
-  return Eigen::Map<const VectorXd>(a.data(), n);
+/// A Python callable's output as a vector of n numbers, named by `what`: a non-finite entry is the simulator's to
+/// judge (it retries with smaller steps to find where the input stops being finite).
+VectorXd returned_vector(const py::object& out, const std::string& what, long n) {
+  return vector_of(out, what, n, false);
 }
 
 /// observer(t, q, x, steps) -> False to stop, called after every output sample. The simulation may run without
 /// the GIL, so the call takes it, and so does the release of the Python object, wherever the last copy dies.
 sim::Observer observer_from(const py::object& f) {
-  if (!PyCallable_Check(f.ptr())) throw py::type_error("observer: expected a callable (t, q, x, steps) -> bool");
+  if (!PyCallable_Check(f.ptr())) throw py::type_error("observer: expected a callable (t, q, x, steps) -> bool, got " + describe(f));
   const std::shared_ptr<py::object> fn(new py::object(f), [](py::object* p) {
     py::gil_scoped_acquire gil;
     delete p;
@@ -125,38 +36,11 @@ sim::Observer observer_from(const py::object& f) {
     const long k = rows - 1;
     const py::object go = (*fn)(r.t(k), VectorXd(r.q.row(k).transpose()), Vector2d(r.x.row(k).transpose()),
                                 r.stats.steps);
-    return go.is_none() || py::cast<bool>(go);
+    if (go.is_none()) return true;
+    if (!PyBool_Check(go.ptr()))
+      throw py::type_error("observer: must return True, False or None, got " + describe(go));
+    return go.cast<bool>();
   };
-}
-
-sim::Options options_from(double t_end, const py::kwargs& kw) {
-  sim::Options o;
-  o.t_end = t_end;
-  for (auto item : kw) {
-    const std::string key = py::cast<std::string>(item.first);
-    const py::handle v = item.second;
-    if (key == "method") {
-      const std::string m = py::cast<std::string>(v);
-      if (m == "adams") o.method = sim::Method::adams;
-      else if (m == "bdf") o.method = sim::Method::bdf;
-      else throw py::value_error("method: expected 'adams' or 'bdf', got '" + m + "'");
-    } else if (key == "t0") o.t0 = py::cast<double>(v);
-    else if (key == "rtol") o.rtol = py::cast<double>(v);
-    else if (key == "atol") o.atol = py::cast<double>(v);
-    else if (key == "max_step") o.max_step = py::cast<double>(v);
-    else if (key == "dt") o.dt = py::cast<double>(v);
-    else if (key == "output_times") {
-      if (!v.is_none()) o.output_times = py::cast<std::vector<double>>(v);
-    } else if (key == "observer") {
-      if (!v.is_none()) o.observer = observer_from(py::reinterpret_borrow<py::object>(v));
-    } else if (key == "max_steps") o.max_steps = py::cast<long>(v);
-    else if (key == "control_period") o.control_period = py::cast<double>(v);
-    else
-      throw py::type_error("simulate() got an unexpected option '" + key +
-                           "'; options: method, t0, rtol, atol, max_step, dt, output_times, max_steps, control_period, "
-                           "observer");
-  }
-  return o;
 }
 
 /// Raises the controller's own Python exception, or nrplanar.SimulationError, each with .partial_result.
@@ -183,110 +67,131 @@ sim::Options options_from(double t_end, const py::kwargs& kw) {
 sim::TaskFunction task_from(const py::object& task, bool& python_involved) {
   if (task.is_none()) return {};
   if (py::isinstance<PyTask>(task)) return task.cast<const PyTask&>().fn;
-  if (!PyCallable_Check(task.ptr())) throw py::type_error("task: expected None, a built-in task or a callable t -> (x, xd, xdd)");
+  if (!PyCallable_Check(task.ptr()))
+    throw py::type_error("task: expected None, a built-in task or a callable t -> (x, xd, xdd), got " + describe(task));
   python_involved = true;
   py::function f = py::reinterpret_borrow<py::function>(task);
   return [f](double t, sim::Reference& r) {
-    const py::tuple out = py::cast<py::tuple>(f(t));
-    if (out.size() != 3) throw py::value_error("task: must return (x, xd, xdd)");
-    r.x = point_arg(py::cast<Array>(out[0]), "task x");
-    r.xd = point_arg(py::cast<Array>(out[1]), "task xd");
-    r.xdd = point_arg(py::cast<Array>(out[2]), "task xdd");
+    const py::object out = f(t);
+    if (!py::isinstance<py::tuple>(out) || py::len(out) != 3)
+      throw py::type_error("task: must return a tuple (x, xd, xdd), got " + describe(out));
+    const py::tuple parts = py::reinterpret_borrow<py::tuple>(out);
+    r.x = returned_vector(parts[0], "task x", 2);
+    r.xd = returned_vector(parts[1], "task xd", 2);
+    r.xdd = returned_vector(parts[2], "task xdd", 2);
   };
 }
 
-sim::Result run_dynamic(PyModel& p, const py::object& controller, const py::object& task, double t_end,
-                        const Array& q0, const Array& qd0, const py::kwargs& kw) {
+sim::Options options_of(const py::object& options, const py::object& observer) {
+  if (!py::isinstance<sim::Options>(options))
+    throw py::type_error("options: expected an nrplanar.SolverOptions, got " + describe(options));
+  sim::Options o = options.cast<sim::Options>();
+  if (!observer.is_none()) o.observer = observer_from(observer);
+  return o;
+}
+
+/// The built-in controller `controller` for an arm of n joints, or TypeError/ValueError saying why not.
+const PyController& builtin(const py::object& controller, long n, bool kinematic) {
+  const auto& c = controller.cast<const PyController&>();
+  if (c.kinematic != kinematic)
+    throw py::type_error("controller: " + c.description + (c.kinematic ? " is kinematic; simulate it kinematically"
+                                                                       : " is dynamic; simulate it dynamically"));
+  if (c.n != n)
+    throw py::value_error("controller: built for " + std::to_string(c.n) + " joints, the model has " + std::to_string(n));
+  return c;
+}
+
+template <typename Run>
+sim::Result run_released(bool python_involved, Run&& run) {
+  try {
+    if (python_involved) return run();
+    py::gil_scoped_release release;
+    return run();
+  } catch (const sim::SimulationError& e) {
+    raise(e);
+  }
+}
+
+sim::Result run_dynamic(PyModel& p, const py::object& controller, const py::object& task, const py::object& q0,
+                        const py::object& qd0, const py::object& options, const py::object& observer) {
   const long n = p.model.n();
-  const VectorXd q = vector_arg(q0, "q0", n), qd = vector_arg(qd0, "qd0", n);
-  const sim::Options o = options_from(t_end, kw);
-  bool python_involved = false;
+  const VectorXd q = vector_of(q0, "q0", n), qd = vector_of(qd0, "qd0", n);
+  const sim::Options o = options_of(options, observer);
+  bool python_involved = !observer.is_none();
   const sim::TaskFunction task_fn = task_from(task, python_involved);
   sim::ControllerFunction ctrl;
   if (py::isinstance<PyController>(controller)) {
-    const auto& c = controller.cast<const PyController&>();
-    if (c.kinematic) throw py::type_error("controller: " + c.description + " is kinematic; use simulate_kinematic");
-    if (c.n != n)
-      throw py::value_error("controller: built for " + std::to_string(c.n) + " joints, the model has " + std::to_string(n));
-    ctrl = c.make();
+    ctrl = builtin(controller, n, false).make();
   } else if (PyCallable_Check(controller.ptr())) {
     python_involved = true;
     py::function f = py::reinterpret_borrow<py::function>(controller);
     ctrl = [f, n](double t, const VectorXd& qq, const VectorXd& qqd, const sim::Reference&, VectorXd& tau) {
-      tau = call_python(f, n, t, qq, &qqd);
+      tau = returned_vector(f(t, qq, qqd), "controller output tau", n);
     };
   } else {
-    throw py::type_error("controller: expected a built-in controller or a callable (t, q, qd) -> tau");
+    throw py::type_error("controller: expected a built-in controller or a callable (t, q, qd) -> tau, got " +
+                         describe(controller));
   }
-  try {
-    if (python_involved) return sim::simulate(p.model, ctrl, task_fn, q, qd, o);
-    py::gil_scoped_release release;
-    return sim::simulate(p.model, ctrl, task_fn, q, qd, o);
-  } catch (const sim::SimulationError& e) {
-    raise(e);
-  }
+  return run_released(python_involved, [&] { return sim::simulate(p.model, ctrl, task_fn, q, qd, o); });
 }
 
-sim::Result run_kinematic(PyModel& p, const py::object& controller, const py::object& task, double t_end,
-                          const Array& q0, const py::kwargs& kw) {
+sim::Result run_kinematic(PyModel& p, const py::object& controller, const py::object& task, const py::object& q0,
+                          const py::object& options, const py::object& observer) {
   const long n = p.model.n();
-  const VectorXd q = vector_arg(q0, "q0", n);
-  const sim::Options o = options_from(t_end, kw);
-  bool python_involved = false;
+  const VectorXd q = vector_of(q0, "q0", n);
+  const sim::Options o = options_of(options, observer);
+  bool python_involved = !observer.is_none();
   const sim::TaskFunction task_fn = task_from(task, python_involved);
-  sim::VelocityFunction vel;
+  sim::VelocityFunction ctrl;
   if (py::isinstance<PyController>(controller)) {
-    const auto& c = controller.cast<const PyController&>();
-    if (!c.kinematic) throw py::type_error("controller: " + c.description + " is dynamic; use simulate");
-    if (c.n != n)
-      throw py::value_error("controller: built for " + std::to_string(c.n) + " joints, the model has " + std::to_string(n));
-    vel = c.make_velocity();
+    ctrl = builtin(controller, n, true).make_velocity();
   } else if (PyCallable_Check(controller.ptr())) {
     python_involved = true;
     py::function f = py::reinterpret_borrow<py::function>(controller);
-    vel = [f, n](double t, const VectorXd& qq, const sim::Reference&, VectorXd& qd) { qd = call_python(f, n, t, qq, nullptr); };
+    ctrl = [f, n](double t, const VectorXd& qq, const sim::Reference&, VectorXd& qd) {
+      qd = returned_vector(f(t, qq), "kinematic controller output qd", n);
+    };
   } else {
-    throw py::type_error("controller: expected ClikControl or a callable (t, q) -> qd");
+    throw py::type_error("controller: expected ClikControl or a callable (t, q) -> qd, got " + describe(controller));
   }
-  try {
-    if (python_involved) return sim::simulate_kinematic(p.model, vel, task_fn, q, o);
-    py::gil_scoped_release release;
-    return sim::simulate_kinematic(p.model, vel, task_fn, q, o);
-  } catch (const sim::SimulationError& e) {
-    raise(e);
-  }
+  return run_released(python_involved, [&] { return sim::simulate_kinematic(p.model, ctrl, task_fn, q, o); });
 }
 
-std::string gains_text(double kp, double kv) {
-  std::ostringstream os;
-  os << "Kp=" << kp << ", Kv=" << kv;
-  return os.str();
+/// A read-only numpy view of a member of the record, kept alive by the record.
+template <typename M>
+py::array view(const M& m, py::handle owner) {
+  return py::array(py::dtype::of<double>(), {m.rows(), m.cols()},
+                   {static_cast<py::ssize_t>(sizeof(double)), static_cast<py::ssize_t>(sizeof(double) * m.rows())},
+                   m.data(), owner);
 }
 
 }  // namespace
 
 void bind_sim(py::module_& m) {
-  m.attr("SimulationError") = py::reinterpret_steal<py::object>(
-      PyErr_NewException("nrplanar.SimulationError", PyExc_RuntimeError, nullptr));
-  m.attr("SimulationError").attr("__doc__") =
-      "The simulation could not reach t_end. Attributes: time (reached) [s], flag (CVODE's, 0 if not CVODE's), "
-      "solver_message, partial_result (Result up to time).";
+  py::object base = py::module_::import("builtins").attr("RuntimeError");
+  m.attr("SimulationError") = py::reinterpret_steal<py::object>(PyErr_NewExceptionWithDoc(
+      "nrplanar._nrplanar.SimulationError",
+      "A simulation that could not reach t_end: .time, .flag (CVODE's, 0 if the failure came from outside the "
+      "solver), .solver_message and .partial_result (everything recorded up to the failure).",
+      base.ptr(), nullptr));
 
-  py::class_<sim::Result>(m, "SimulationResult", "A simulation's trajectory at the output times; row k belongs to t[k].")
-      .def_property_readonly("t", [](const sim::Result& r) { return VectorXd(r.t); }, "output times [s] (T,)")
-      .def_property_readonly("q", [](const sim::Result& r) { return Eigen::MatrixXd(r.q); }, "joint angles [rad] (T, n)")
-      .def_property_readonly("qd", [](const sim::Result& r) { return Eigen::MatrixXd(r.qd); }, "joint velocities [rad/s] (T, n)")
-      .def_property_readonly("qdd", [](const sim::Result& r) { return Eigen::MatrixXd(r.qdd); },
-                             "joint accelerations [rad/s^2] (T, n); (T, 0) for a kinematic run")
-      .def_property_readonly("tau", [](const sim::Result& r) { return Eigen::MatrixXd(r.tau); },
-                             "joint torques [N m] (T, n); (T, 0) for a kinematic run")
-      .def_property_readonly("x", [](const sim::Result& r) { return Eigen::MatrixXd(r.x); }, "tip position [m] (T, 2)")
-      .def_property_readonly("xd", [](const sim::Result& r) { return Eigen::MatrixXd(r.xd); }, "tip velocity [m/s] (T, 2)")
-      .def_property_readonly("x_ref", [](const sim::Result& r) { return Eigen::MatrixXd(r.x_ref); },
+  py::class_<sim::Result>(m, "SimulationResult",
+                          "The native record of a simulation; nrplanar.simulate wraps it in an nrplanar.Result.")
+      .def_property_readonly("t", [](py::handle self) { const auto& r = self.cast<const sim::Result&>(); return py::array(py::dtype::of<double>(), {r.t.size()}, {static_cast<py::ssize_t>(sizeof(double))}, r.t.data(), self); },
+                             "output times [s] (T,)")
+      .def_property_readonly("q", [](py::handle self) { return view(self.cast<const sim::Result&>().q, self); }, "joint angles [rad] (T, n)")
+      .def_property_readonly("qd", [](py::handle self) { return view(self.cast<const sim::Result&>().qd, self); }, "joint velocities [rad/s] (T, n)")
+      .def_property_readonly("qdd", [](py::handle self) { return view(self.cast<const sim::Result&>().qdd, self); },
+                             "joint accelerations [rad/s^2] (T, n); (T, 0) in a kinematic run")
+      .def_property_readonly("tau", [](py::handle self) { return view(self.cast<const sim::Result&>().tau, self); },
+                             "joint torques [N m] (T, n); (T, 0) in a kinematic run")
+      .def_property_readonly("x", [](py::handle self) { return view(self.cast<const sim::Result&>().x, self); }, "tip position [m] (T, 2)")
+      .def_property_readonly("xd", [](py::handle self) { return view(self.cast<const sim::Result&>().xd, self); }, "tip velocity [m/s] (T, 2)")
+      .def_property_readonly("x_ref", [](py::handle self) { return view(self.cast<const sim::Result&>().x_ref, self); },
                              "reference position [m] (T, 2), NaN without a task")
-      .def_property_readonly("xd_ref", [](const sim::Result& r) { return Eigen::MatrixXd(r.xd_ref); },
+      .def_property_readonly("xd_ref", [](py::handle self) { return view(self.cast<const sim::Result&>().xd_ref, self); },
                              "reference velocity [m/s] (T, 2), NaN without a task")
-      .def_property_readonly("error", [](const sim::Result& r) { return Eigen::MatrixXd(r.error); },
+      .def_property_readonly("error", [](py::handle self) { return view(self.cast<const sim::Result&>().error, self); },
                              "task error x_ref - x [m] (T, 2), NaN without a task")
       .def_property_readonly(
           "stats",
@@ -313,172 +218,19 @@ void bind_sim(py::module_& m) {
         return os.str();
       });
 
-  // Criteria
-  py::class_<PyCriterion>(m, "Criterion", "A performance criterion w(q) with its analytic gradient.")
-      .def("value", [](PyCriterion& c, const Array& q) { return c.evaluate(vector_arg(q, "q", c.n), nullptr); },
-           py::arg("q"))
-      .def(
-          "gradient",
-          [](PyCriterion& c, const Array& q) {
-            VectorXd g(c.n);
-            const double w = c.evaluate(vector_arg(q, "q", c.n), &g);
-            return py::make_tuple(w, g);
-          },
-          "returns (w, dw/dq)", py::arg("q"))
-      .def("__repr__", [](const PyCriterion& c) { return "nrplanar." + c.name; });
-  m.def("Manipulability", [](const PyModel& p) {
-    return make_criterion("Manipulability()", p.model.n(), Manipulability<double>(p.model));
-  }, "Yoshikawa's manipulability sqrt(det(J J^T)).", py::arg("model"));
-  m.def("ConditionNumber", [](const PyModel& p) {
-    return make_criterion("ConditionNumber()", p.model.n(), ConditionNumber<double>(p.model));
-  }, "Condition number sigma_max(J)/sigma_min(J) >= 1.", py::arg("model"));
-  m.def("DynamicManipulability", [](const PyModel& p) {
-    return make_criterion("DynamicManipulability()", p.model.n(), DynamicManipulability<double>(p.model));
-  }, "Yoshikawa's dynamic manipulability sqrt(det(J H^-2 J^T)).", py::arg("model"));
-  m.def("JointLimitDistance", [](const Array& q_min, const Array& q_max) {
-    const long n = q_min.ndim() == 1 ? q_min.shape(0) : -1;
-    if (n < 1) throw py::value_error("q_min: expected a non-empty vector, got shape " + shape_of(q_min));
-    return make_criterion("JointLimitDistance()", n,
-                          JointLimitDistance<double>(vector_arg(q_min, "q_min", n), vector_arg(q_max, "q_max", n)));
-  }, "Liegeois' distance from the joint limits, 1/(2n) sum ((q - mid)/(max - min))^2 (descend it: negative gain).",
-        py::arg("q_min"), py::arg("q_max"));
+  m.def("simulate", &run_dynamic, R"doc(Dynamic closed-loop simulation with CVODE; returns the native record.
 
-  // Tasks
-  py::class_<PyTask>(m, "Task", "A built-in task: call it with t for (x_r, xd_r, xdd_r).")
-      .def("__call__", [](const PyTask& task, double t) {
-        sim::Reference r;
-        task.fn(t, r);
-        return py::make_tuple(Vector2d(r.x), Vector2d(r.xd), Vector2d(r.xdd));
-      }, py::arg("t"))
-      .def_property_readonly("duration", [](const PyTask& t) { return t.duration; },
-                             "end time of the motion [s] (0 for a point or a circle)")
-      .def("__repr__", [](const PyTask& t) { return t.description; });
-  m.def("PointTask", [](const Array& x) { return make_task("nrplanar.PointTask()", PointTask<double>(point_arg(x, "x")), 0.0); },
-        "A fixed point x [m].", py::arg("x"));
-  m.def("LineTask", [](const Array& x0, const Array& x1, double T, double t0) {
-    return make_task("nrplanar.LineTask()", LineTask<double>(point_arg(x0, "x0"), point_arg(x1, "x1"), T, t0), t0 + T);
-  }, "Straight line x0 -> x1 [m] in T [s] from t0 [s], quintic timing (rest to rest).", py::arg("x0"), py::arg("x1"),
-        py::arg("T"), py::arg("t0") = 0.0);
-  m.def("CircleTask", [](const Array& centre, double radius, double omega, double theta0, double t0) {
-    return make_task("nrplanar.CircleTask()", CircleTask<double>(point_arg(centre, "centre"), radius, omega, theta0, t0), 0.0);
-  }, "Circle of the given centre [m] and radius [m] at angular velocity omega [rad/s].", py::arg("centre"),
-        py::arg("radius"), py::arg("omega"), py::arg("theta0") = 0.0, py::arg("t0") = 0.0);
-  m.def("SplinePathTask", [](const Array& points, double v, double t_ramp, double t0) {
-    if (points.ndim() != 2 || points.shape(1) != 2)
-      throw py::value_error("points: expected shape (m, 2), got " + shape_of(points));
-    check_finite(points, "points");
-    const Eigen::Matrix<double, 2, Eigen::Dynamic> P =
-        Eigen::Map<const Eigen::Matrix<double, 2, Eigen::Dynamic>>(points.data(), 2, points.shape(0));
-    SplinePathTask<double> path(P, v, t_ramp, t0);
-    const double end = path.duration();
-    return make_task("nrplanar.SplinePathTask(length=" + std::to_string(path.length()) + " m)", std::move(path), end);
-  }, "Natural cubic spline through the points (m, 2) [m], travelled at constant path velocity v [m/s] with smooth "
-     "start and stop of t_ramp [s] each.", py::arg("points"), py::arg("v"), py::arg("t_ramp"), py::arg("t0") = 0.0);
+nrplanar.simulate() is the function to call: it fills in defaults, accepts the options as keywords and returns an
+nrplanar.Result. Here: model, controller (a built-in controller or a callable (t, q, qd) -> tau), task (None, a
+built-in task or a callable t -> (x, xd, xdd)), q0 [rad] (n,), qd0 [rad/s] (n,), options (SolverOptions),
+observer (None or a callable (t, q, x, steps) -> bool called after every output sample; False stops the run).)doc",
+        py::arg("model"), py::arg("controller"), py::arg("task"), py::arg("q0"), py::arg("qd0"), py::arg("options"),
+        py::arg("observer") = py::none());
+  m.def("simulate_kinematic", &run_kinematic, R"doc(Kinematic closed-loop simulation (state q, input qd); returns the native record.
 
-  // Controllers
-  py::class_<PyController>(m, "Controller", "A built-in controller; it runs in C++, without Python in the loop.")
-      .def_property_readonly("kinematic", [](const PyController& c) { return c.kinematic; },
-                             "True for ClikControl (its output is qd, for simulate_kinematic)")
-      .def(
-          "__call__",
-          [](const PyController& c, double t, const Array& q, const py::object& qd, const py::object& task) {
-            bool python_task = false;
-            const sim::TaskFunction task_fn = task_from(task, python_task);
-            sim::Reference ref;
-            if (task_fn) task_fn(t, ref);
-            const VectorXd qv = vector_arg(q, "q", c.n);
-            VectorXd out = VectorXd::Zero(c.n);
-            if (c.kinematic) {
-              c.make_velocity()(t, qv, ref, out);
-            } else {
-              if (qd.is_none()) throw py::value_error("qd: a dynamic controller needs the joint velocities");
-              c.make()(t, qv, VectorXd(vector_arg(py::cast<Array>(qd), "qd", c.n)), ref, out);
-            }
-            return out;
-          },
-          R"doc(The controller's output for one state: tau [N m] (dynamic) or qd [rad/s] (kinematic; qd unused),
-with the reference of `task` at t (None: zero reference). A fresh copy of the controller is used.)doc",
-          py::arg("t"), py::arg("q"), py::arg("qd") = py::none(), py::arg("task") = py::none())
-      .def("__repr__", [](const PyController& c) { return c.description; });
-  m.def("PdGravityControl", [](const PyModel& p, const Array& q_ref, double kp, double kd) {
-    const long n = p.model.n();
-    return dynamic_controller("nrplanar.PdGravityControl(" + gains_text(kp, kd) + ")", n,
-                              PdGravityControl<double>(p.model, vector_arg(q_ref, "q_ref", n), kp, kd));
-  }, "tau = Kp (q_ref - q) - Kd qd + g(q).", py::arg("model"), py::arg("q_ref"), py::arg("Kp") = 100.0,
-        py::arg("Kd") = 20.0);
-  m.def("ComputedTorqueControl", [](const PyModel& p, const Array& q_ref, double kp, double kv) {
-    const long n = p.model.n();
-    return dynamic_controller("nrplanar.ComputedTorqueControl(" + gains_text(kp, kv) + ")", n,
-                              ComputedTorqueControl<double>(p.model, vector_arg(q_ref, "q_ref", n), kp, kv));
-  }, "tau = H (Kv (0 - qd) + Kp (q_ref - q)) + h + B qd + g: joint-space computed torque to a set point.",
-        py::arg("model"), py::arg("q_ref"), py::arg("Kp") = 100.0, py::arg("Kv") = 20.0);
-  m.def("PseudoinverseControl", [](const PyModel& p, double kp, double kv, double null_damping,
-                                   const py::object& criterion, double criterion_gain, double singular_tolerance) {
-    const long n = p.model.n();
-    return dynamic_controller("nrplanar.PseudoinverseControl(" + gains_text(kp, kv) + ")", n,
-                              PseudoinverseControl<double>(p.model, gains(kp, kv),
-                                                           null_term(null_damping, criterion, criterion_gain, n),
-                                                           singular_tolerance));
-  }, R"doc(The paper's control (16): tau = H J^+ (xdd_r + Kv (xd_r - xd) + Kp (x_r - x) - Jd qd) + h + B qd + g,
-plus (I - J^+ J)(-null_damping qd + criterion_gain grad criterion) in the joint accelerations.)doc",
-        py::arg("model"), py::arg("Kp") = 100.0, py::arg("Kv") = 20.0, py::arg("null_damping") = 0.0,
-        py::arg("criterion") = py::none(), py::arg("criterion_gain") = 0.0, py::arg("singular_tolerance") = 1e-6);
-  m.def("DampedLeastSquaresControl", [](const PyModel& p, double kp, double kv, double epsilon, double lambda_max,
-                                        double null_damping, const py::object& criterion, double criterion_gain) {
-    const long n = p.model.n();
-    return dynamic_controller("nrplanar.DampedLeastSquaresControl(" + gains_text(kp, kv) + ")", n,
-                              DampedLeastSquaresControl<double>(p.model, gains(kp, kv), epsilon, lambda_max,
-                                                                null_term(null_damping, criterion, criterion_gain, n)));
-  }, "Control (16) with the damped least-squares inverse (variable damping below sigma_min = epsilon).",
-        py::arg("model"), py::arg("Kp") = 100.0, py::arg("Kv") = 20.0, py::arg("epsilon") = 0.05,
-        py::arg("lambda_max") = 0.1, py::arg("null_damping") = 0.0, py::arg("criterion") = py::none(),
-        py::arg("criterion_gain") = 0.0);
-  m.def("OperationalSpaceControl", [](const PyModel& p, double kp, double kv, double null_damping,
-                                      const py::object& criterion, double criterion_gain) {
-    const long n = p.model.n();
-    return dynamic_controller("nrplanar.OperationalSpaceControl(" + gains_text(kp, kv) + ")", n,
-                              OperationalSpaceControl<double>(p.model, gains(kp, kv),
-                                                              null_term(null_damping, criterion, criterion_gain, n)));
-  }, "Operational-space control with the dynamically consistent (inertia-weighted) pseudoinverse.", py::arg("model"),
-        py::arg("Kp") = 100.0, py::arg("Kv") = 20.0, py::arg("null_damping") = 0.0, py::arg("criterion") = py::none(),
-        py::arg("criterion_gain") = 0.0);
-  m.def("MinimumTorqueControl", [](const PyModel& p, double kp, double kv, double damping) {
-    return dynamic_controller("nrplanar.MinimumTorqueControl(" + gains_text(kp, kv) + ")", p.model.n(),
-                              MinimumTorqueControl<double>(p.model, gains(kp, kv), damping));
-  }, "The least-norm torque that realises the task acceleration of (16); damping acts in the null space.",
-        py::arg("model"), py::arg("Kp") = 100.0, py::arg("Kv") = 20.0, py::arg("damping") = 0.0);
-  m.def("ClikControl", [](const PyModel& p, double K, const py::object& criterion, double criterion_gain,
-                          double damping) {
-    const long n = p.model.n();
-    PyController c;
-    c.description = "nrplanar.ClikControl(K=" + std::to_string(K) + ")";
-    c.n = n;
-    c.kinematic = true;
-    const ClikControl<double> prototype(p.model, K, null_term(0.0, criterion, criterion_gain, n), damping);
-    c.make_velocity = [prototype]() -> sim::VelocityFunction {
-      auto k = std::make_shared<ClikControl<double>>(prototype);
-      return [k](double t, const VectorXd& q, const sim::Reference& r, VectorXd& qd) { k->compute(t, q, r, qd); };
-    };
-    return c;
-  }, R"doc(Closed-loop inverse kinematics for simulate_kinematic: qd = J^+ (xd_r + K (x_r - x)) + (I - J^+ J) z,
-z = criterion_gain grad criterion; damping > 0 uses the damped least-squares inverse.)doc",
-        py::arg("model"), py::arg("K") = 10.0, py::arg("criterion") = py::none(), py::arg("criterion_gain") = 0.0,
-        py::arg("damping") = 0.0);
-
-  m.def("simulate", &run_dynamic, R"doc(Dynamic closed-loop simulation with CVODE: returns a Result.
-
-model, controller (a built-in controller, or a callable (t, q, qd) -> tau), task (None, a built-in task, or a
-callable t -> (x, xd, xdd)), t_end [s], q0 [rad] (n,), qd0 [rad/s] (n,).
-Options: method ('adams' or 'bdf'), t0, rtol, atol, max_step, dt (output interval), output_times, max_steps,
-control_period (> 0: sampled controller with zero-order hold), observer (a callable (t, q, x, steps) called after
-every output sample; returning False stops the run with SimulationError and the partial result).
-A Python controller's exception propagates as itself with .partial_result; a solver failure raises
-nrplanar.SimulationError with .partial_result, .time, .flag, .solver_message.)doc",
-        py::arg("model"), py::arg("controller"), py::arg("task"), py::arg("t_end"), py::arg("q0"), py::arg("qd0"));
-  m.def("simulate_kinematic", &run_kinematic, R"doc(Kinematic closed-loop simulation (state q, input qd): returns a Result.
-
-controller: ClikControl or a callable (t, q) -> qd; other arguments and options as for simulate.)doc",
-        py::arg("model"), py::arg("controller"), py::arg("task"), py::arg("t_end"), py::arg("q0"));
+controller: a kinematic built-in controller (ClikControl) or a callable (t, q) -> qd; the rest as for simulate.)doc",
+        py::arg("model"), py::arg("controller"), py::arg("task"), py::arg("q0"), py::arg("options"),
+        py::arg("observer") = py::none());
 }
 
 }  // namespace nrplanar::python

@@ -45,10 +45,17 @@ int main(int argc, char** argv) {
   q << 1.4, -0.5, -0.6, -0.5, -0.4;
   nrplanar::kinmodel(model, kin, q, qd);
   const Eigen::Vector2d start = kin.x, goal = start + Eigen::Vector2d(-0.7, -0.5);
-  const nrplanar::LineTask<double> line(start, goal, 2.0, 0.25);
-  nrplanar::NullSpaceTerm<double, N> self_motion;
-  self_motion.damping = 2.0;
-  nrplanar::PseudoinverseControl<double, N> control(model, nrplanar::TaskGains<double>(400.0, 40.0), self_motion);
+  nrplanar::LineParams<double> segment;  // the catalog's parameters: the same names as in Python and run files
+  segment.x0 = start;
+  segment.x1 = goal;
+  segment.T = 2.0;
+  segment.t0 = 0.25;
+  const nrplanar::LineTask<double> line(segment);
+  nrplanar::PseudoinverseParams<double, N> gains;
+  gains.Kp = 400.0;
+  gains.Kv = 40.0;
+  gains.null_damping = 2.0;  // damps the self-motion
+  nrplanar::PseudoinverseControl<double, N> control(model, gains);
 
   const double period = 1e-3;  // 1 kHz
   const long ticks = static_cast<long>(t_end / period + 0.5);

@@ -34,11 +34,18 @@
 
 namespace nrplanar::catalog {
 
-/// What a kind is: its run-file name, its C++/Python class name and a one-paragraph summary.
+/// Kind flags: what a controller needs and gives.
+enum KindFlags : unsigned {
+  follows_task = 1u << 0,    ///< a controller that tracks the task reference (a task-space controller)
+  velocity_level = 1u << 1,  ///< a kinematic controller: its output is qd, the state q alone
+};
+
+/// What a kind is: its run-file name, its C++/Python class name, a one-paragraph summary and its KindFlags.
 struct Kind {
   const char* name;     ///< run-file name, snake_case ("pseudoinverse")
   const char* title;    ///< class name in C++ and Python ("PseudoinverseControl")
   const char* summary;  ///< what it does, with the equation
+  unsigned flags = 0;
 };
 
 /// The value type of a field, deduced from the C++ member (see type_of).
@@ -97,6 +104,26 @@ constexpr Range nonnegative() { return {0.0, std::numeric_limits<double>::infini
 constexpr Range at_least(double lo) { return {lo, std::numeric_limits<double>::infinity(), false, false}; }
 constexpr Range between(double lo, double hi, bool lo_open = false, bool hi_open = false) {
   return {lo, hi, lo_open, hi_open};
+}
+
+/// The value of a vector or matrix member that was not given: empty for a dynamic size, NaN-filled for a fixed
+/// one (which cannot be empty), so that catalog::check can tell it from a given value.
+template <typename M>
+M unset() {
+  if constexpr (M::SizeAtCompileTime == Eigen::Dynamic) return M();
+  else return M::Constant(typename M::Scalar(std::numeric_limits<double>::quiet_NaN()));
+}
+
+/// True for a member left at unset().
+template <typename M>
+bool is_unset(const M& m) {
+  if (m.size() == 0) return true;
+  if constexpr (M::SizeAtCompileTime != Eigen::Dynamic) {
+    for (Eigen::Index i = 0; i < m.size(); ++i)
+      if (!std::isnan(value_of(m.data()[i]))) return false;
+    return true;
+  }
+  return false;
 }
 
 /// Field flags.
@@ -238,6 +265,7 @@ void check_field(const Row& row, const T& v, long n) {
   const std::string name = row.name;
   if constexpr (type == Type::number) {
     const double x = value_of(v);
+    if ((row.flags & required) && std::isnan(x)) throw ParameterError(name, name + ": needed");
     if (!row.range.contains(x)) {
       const std::string rule = row.range.text();
       throw ParameterError(name, name + ": must be " + (std::isfinite(x) && !rule.empty() ? rule : "finite") +
@@ -259,9 +287,9 @@ void check_field(const Row& row, const T& v, long n) {
                                        ", got " + ::nrplanar::detail::num(v[i]),
                              static_cast<long>(i));
   } else if constexpr (type == Type::point || type == Type::joints || type == Type::points || type == Type::matrix) {
-    if (v.size() == 0) {  // only dynamic vectors can be empty: not given
+    if (is_unset(v)) {
       if (row.flags & required) throw ParameterError(name, name + ": needed");
-      return;  // an optional vector left empty
+      return;  // an optional vector not given
     }
     if constexpr (type == Type::joints) {
       if (n >= 0 && v.size() != n)

@@ -2,6 +2,8 @@
 /// All controllers: joint PD + gravity, computed torque, the paper's (16) and its variants, closed-loop IK.
 #pragma once
 
+#include <tuple>
+
 #include "control/common.hpp"
 #include "control/null_space.hpp"
 #include "control/pd_gravity.hpp"
@@ -11,3 +13,16 @@
 #include "control/operational_space.hpp"
 #include "control/minimum_torque.hpp"
 #include "control/clik.hpp"
+
+namespace nrplanar {
+
+/// The catalog of controllers: the Python module, the run files and the window offer exactly these, in this order.
+/// A controller C is built as C(model, C::Params) and computes tau = f(t, q, qd, ref) (or qd = f(t, q, ref) when
+/// C::kinematic is true).
+template <typename Scalar, int N = Eigen::Dynamic>
+using Controllers = std::tuple<PdGravityControl<Scalar, N>, ComputedTorqueControl<Scalar, N>,
+                               PseudoinverseControl<Scalar, N>, DampedLeastSquaresControl<Scalar, N>,
+                               OperationalSpaceControl<Scalar, N>, MinimumTorqueControl<Scalar, N>,
+                               ClikControl<Scalar, N>>;
+
+}  // namespace nrplanar

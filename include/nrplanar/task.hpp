@@ -2,8 +2,18 @@
 /// All tasks: fixed point, straight line, circle, splined path at constant path velocity.
 #pragma once
 
+#include <tuple>
+
 #include "task/reference.hpp"
 #include "task/point.hpp"
 #include "task/line.hpp"
 #include "task/circle.hpp"
 #include "task/spline_path.hpp"
+
+namespace nrplanar {
+
+/// The catalog of tasks: built as T(T::Params), called as task(t, ref); `duration()` where the motion ends.
+template <typename Scalar>
+using Tasks = std::tuple<PointTask<Scalar>, LineTask<Scalar>, CircleTask<Scalar>, SplinePathTask<Scalar>>;
+
+}  // namespace nrplanar

@@ -2,42 +2,63 @@
 nrplanar: kinematics, dynamics and simulation of n-R planar manipulators
 """
 from __future__ import annotations
-from nrplanar import SimulationError
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['CircleTask', 'ClikControl', 'ComputedTorqueControl', 'ConditionNumber', 'Controller', 'Criterion', 'DampedLeastSquaresControl', 'DynamicManipulability', 'JointLimitDistance', 'LineTask', 'Manipulability', 'MinimumTorqueControl', 'Model', 'OperationalSpaceControl', 'PdGravityControl', 'PointTask', 'PseudoinverseControl', 'SimulationError', 'SimulationResult', 'SplinePathTask', 'Task', 'aba', 'aba_derivatives', 'center_of_mass', 'coriolis_matrix', 'crba', 'dynmodel', 'energy', 'forward_dynamics', 'gravity', 'jacobian_com', 'joint_positions', 'kinematics', 'kinetic_energy', 'kinmodel', 'nonlinear_effects', 'potential_energy', 'rnea', 'rnea_derivatives', 'simulate', 'simulate_kinematic']
+__all__: list[str] = ['Controller', 'Criterion', 'Model', 'ParameterError', 'SimulationError', 'SimulationResult', 'SolverOptions', 'Task', 'aba', 'aba_derivatives', 'center_of_mass', 'coriolis_matrix', 'crba', 'dynmodel', 'energy', 'forward_dynamics', 'gravity', 'jacobian_com', 'joint_positions', 'kinematics', 'kinetic_energy', 'kinmodel', 'nonlinear_effects', 'potential_energy', 'rnea', 'rnea_derivatives', 'simulate', 'simulate_kinematic']
 class Model:
     """
-    Parameters of an n-R planar arm moving in the vertical x-y plane (gravity along -y).
+    An n-R arm given link by link: link i has length L[i], its centre of mass at Lc[i] from joint i, mass m[i] and moment of inertia I[i] about its centre of mass; B is the viscous friction, m_load a point mass at the tip, g0 the gravity along -y.
     
     Parameters
     ----------
-    L : array (n,)      link lengths [m], > 0
-    Lc : array (n,)     distance from joint i to the centre of mass of link i [m]
-    m : array (n,)      link masses [kg], >= 0
-    I : array (n,)      moments of inertia about the centres of mass [kg m^2], >= 0
-    B : None, float, array (n,) or (n, n)
-                        viscous friction [N m s/rad], symmetric positive semidefinite (None: no friction)
-    m_load : float      point mass at the tip [kg], >= 0
-    g0 : float          gravity along -y [m/s^2]; 0 gives a horizontal plane
+    L : joints [m], > 0, required
+        link lengths
+    Lc : joints [m], required
+        distance from joint i to the centre of mass of link i (may lie behind the joint)
+    m : joints [kg], >= 0, required
+        link masses
+    I : joints [kg m^2], >= 0, required
+        moments of inertia about the centres of mass
+    B : matrix [N m s/rad]
+        viscous friction matrix, symmetric positive semidefinite (a number b stands for b I, n numbers for a diagonal; none: no friction)
+    m_load : number [kg], >= 0
+        point mass at the tip
+    g0 : number [m/s^2]
+        gravitational acceleration along -y (0: a horizontal plane)
     
-    Invalid values raise ValueError naming the parameter and the index.
+    Invalid values raise nrplanar.ParameterError (a ValueError) naming the parameter and the index.
     """
     @staticmethod
-    def uniform(n: typing.SupportsInt | typing.SupportsIndex, length: typing.SupportsFloat | typing.SupportsIndex = 1.0, mass: typing.SupportsFloat | typing.SupportsIndex = 1.0, friction: typing.SupportsFloat | typing.SupportsIndex = 0.0, m_load: typing.SupportsFloat | typing.SupportsIndex = 0.0, g0: typing.SupportsFloat | typing.SupportsIndex = 9.81) -> Model:
+    def uniform(n: int = 3, length: float = 1.0, mass: float = 1.0, friction: float = 0.0, m_load: float = 0.0, g0: float = 9.81) -> Model:
         """
-        n identical slender rods: length [m], mass [kg], centre of mass at mid-length, I = mass length^2 / 12,
-        friction b [N m s/rad] at every joint (B = b I).
+        n identical slender rods: centre of mass at mid-length, I = mass length^2 / 12, friction b at every joint (B = b I). Featherstone's planar(n) uses the same links with length 1 and mass 1.
+        
+        Parameters
+        ----------
+        n : integer, >= 1
+            number of links
+        length : number [m], > 0
+            length of every link
+        mass : number [kg], >= 0
+            mass of every link
+        friction : number [N m s/rad], >= 0
+            viscous friction at every joint
+        m_load : number [kg], >= 0
+            point mass at the tip
+        g0 : number [m/s^2]
+            gravitational acceleration along -y (0: a horizontal plane)
         """
-    def __getstate__(self) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], float, float]:
+    def __init__(self, L: numpy.typing.ArrayLike, Lc: numpy.typing.ArrayLike, m: numpy.typing.ArrayLike, I: numpy.typing.ArrayLike, B: numpy.typing.ArrayLike = None, m_load: float = 0.0, g0: float = 9.81) -> None:
         ...
-    def __init__(self, L: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], Lc: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], I: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], B: typing.Any = None, m_load: typing.SupportsFloat | typing.SupportsIndex = 0.0, g0: typing.SupportsFloat | typing.SupportsIndex = 9.81) -> None:
+    def __reduce__(self) -> tuple[..., tuple[str, str, None, dict]]:
         ...
     def __repr__(self) -> str:
         ...
-    def __setstate__(self, arg0: tuple) -> None:
-        ...
+    def params(self) -> dict:
+        """
+        the link-by-link parameters as a dict of plain values (Model(**params) rebuilds the arm)
+        """
     @property
     def B(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         """
@@ -78,33 +99,219 @@ class Model:
         """
         number of joints
         """
+class ParameterError(ValueError):
+    """
+    A parameter that fails its check: .kind names the kind (the class), .field the parameter, .index the entry (None for the whole parameter).
+    """
+class Criterion:
+    """
+    A performance criterion w(q) with its analytic gradient.
+    """
+    def __reduce__(self) -> tuple:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def gradient(self, q: typing.Any) -> tuple[float, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]]:
+        """
+        returns (w, dw/dq)
+        """
+    def value(self, q: typing.Any) -> float:
+        """
+        w(q)
+        """
+    @property
+    def kind(self) -> str:
+        """
+        the kind's run-file name
+        """
+    @property
+    def params(self) -> dict:
+        """
+        the parameters, defaults filled in (a copy)
+        """
+class Task:
+    """
+    A built-in task: call it with t [s] for (x_r, xd_r, xdd_r).
+    """
+    def __call__(self, t: typing.Any) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]]:
+        ...
+    def __reduce__(self) -> tuple:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def duration(self) -> float:
+        """
+        end time of the motion [s] (0 for a task that never ends: a point, a circle)
+        """
+    @property
+    def kind(self) -> str:
+        """
+        the kind's run-file name
+        """
+    @property
+    def params(self) -> dict:
+        """
+        the parameters, defaults filled in (a copy)
+        """
+class Controller:
+    """
+    A built-in controller; it runs in C++, without Python in the loop.
+    """
+    def __call__(self, t: typing.Any, q: typing.Any, qd: typing.Any = None, task: typing.Any = None) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        The controller's output for one state: tau [N m] (dynamic) or qd [rad/s] (kinematic; qd unused),
+        with the reference of `task` at t (None: zero reference). A fresh copy of the controller is used.
+        """
+    def __reduce__(self) -> tuple:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def kind(self) -> str:
+        """
+        the kind's run-file name
+        """
+    @property
+    def kinematic(self) -> bool:
+        """
+        True for a velocity-level controller (its output is qd, for kinematic simulation)
+        """
+    @property
+    def params(self) -> dict:
+        """
+        the parameters, defaults filled in (a copy)
+        """
+class SolverOptions:
+    """
+    CVODE's method and tolerances, the output times and the control period.
+    
+    Keywords: the fields of nrplanar.catalog('solver', 'solver'); every one but t_end has a default.
+    """
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, arg0: SolverOptions) -> bool:
+        ...
+    def __init__(self, *, method: str = 'adams', t0: float = 0.0, t_end: float, rtol: float = 1e-08, atol: float = 1e-10, max_step: float = 0.0, dt: float = 0.01, output_times: numpy.typing.ArrayLike = [], max_steps: int = 100000, control_period: float = 0.0) -> None:
+        ...
+    def __reduce__(self) -> tuple[..., tuple[str, str, None, dict]]:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def to_dict(self) -> dict:
+        """
+        the options as a dict of plain values (the keywords that rebuild them)
+        """
+    @property
+    def atol(self) -> typing.Any:
+        """
+        CVODE's absolute tolerance on every state component [rad, rad/s]
+        """
+    @atol.setter
+    def atol(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def control_period(self) -> typing.Any:
+        """
+        period of a sampled controller with zero-order hold (0: continuous control)
+        """
+    @control_period.setter
+    def control_period(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def dt(self) -> typing.Any:
+        """
+        output interval when output_times is empty
+        """
+    @dt.setter
+    def dt(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def max_step(self) -> typing.Any:
+        """
+        largest internal step (0: no limit)
+        """
+    @max_step.setter
+    def max_step(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def max_steps(self) -> typing.Any:
+        """
+        largest number of internal steps between two outputs or ticks
+        """
+    @max_steps.setter
+    def max_steps(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def method(self) -> typing.Any:
+        """
+        CVODE's linear multistep family: adams (non-stiff) or bdf (stiff)
+        """
+    @method.setter
+    def method(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def output_times(self) -> typing.Any:
+        """
+        explicit output times, increasing, within [t0, t_end] (empty: every dt)
+        """
+    @output_times.setter
+    def output_times(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def rtol(self) -> typing.Any:
+        """
+        CVODE's relative tolerance
+        """
+    @rtol.setter
+    def rtol(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def t0(self) -> typing.Any:
+        """
+        start time
+        """
+    @t0.setter
+    def t0(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def t_end(self) -> typing.Any:
+        """
+        end time, after t0 (Python and run files: the task's end when left out)
+        """
+    @t_end.setter
+    def t_end(self, arg1: typing.Any) -> None:
+        ...
+class SimulationError(RuntimeError):
+    """
+    A simulation that could not reach t_end: .time, .flag (CVODE's, 0 if the failure came from outside the solver), .solver_message and .partial_result (everything recorded up to the failure).
+    """
 class SimulationResult:
     """
-    A simulation's trajectory at the output times; row k belongs to t[k].
+    The native record of a simulation; nrplanar.simulate wraps it in an nrplanar.Result.
     """
     def __len__(self) -> int:
         ...
     def __repr__(self) -> str:
         ...
     @property
-    def error(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+    def error(self) -> numpy.ndarray:
         """
         task error x_ref - x [m] (T, 2), NaN without a task
         """
     @property
-    def q(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+    def q(self) -> numpy.ndarray:
         """
         joint angles [rad] (T, n)
         """
     @property
-    def qd(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+    def qd(self) -> numpy.ndarray:
         """
         joint velocities [rad/s] (T, n)
         """
     @property
-    def qdd(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+    def qdd(self) -> numpy.ndarray:
         """
-        joint accelerations [rad/s^2] (T, n); (T, 0) for a kinematic run
+        joint accelerations [rad/s^2] (T, n); (T, 0) in a kinematic run
         """
     @property
     def stats(self) -> dict:
@@ -112,137 +319,46 @@ class SimulationResult:
         the solver's counters (dict)
         """
     @property
-    def t(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    def t(self) -> numpy.ndarray:
         """
         output times [s] (T,)
         """
     @property
-    def tau(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+    def tau(self) -> numpy.ndarray:
         """
-        joint torques [N m] (T, n); (T, 0) for a kinematic run
+        joint torques [N m] (T, n); (T, 0) in a kinematic run
         """
     @property
-    def x(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+    def x(self) -> numpy.ndarray:
         """
         tip position [m] (T, 2)
         """
     @property
-    def x_ref(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+    def x_ref(self) -> numpy.ndarray:
         """
         reference position [m] (T, 2), NaN without a task
         """
     @property
-    def xd(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+    def xd(self) -> numpy.ndarray:
         """
         tip velocity [m/s] (T, 2)
         """
     @property
-    def xd_ref(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+    def xd_ref(self) -> numpy.ndarray:
         """
         reference velocity [m/s] (T, 2), NaN without a task
         """
-class Criterion:
+def _build(group: str, name: str, model: typing.Any, params: dict) -> typing.Any:
     """
-    A performance criterion w(q) with its analytic gradient.
+    Build a kind's native object from its parameters (a dict of keywords).
     """
-    def __repr__(self) -> str:
-        ...
-    def gradient(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[float, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]]:
-        """
-        returns (w, dw/dq)
-        """
-    def value(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
-        ...
-class Task:
+def _catalog() -> list:
     """
-    A built-in task: call it with t for (x_r, xd_r, xdd_r).
+    Every kind's table: a list of dicts (group, name, title, summary, fields).
     """
-    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]]:
-        ...
-    def __repr__(self) -> str:
-        ...
-    @property
-    def duration(self) -> float:
-        """
-        end time of the motion [s] (0 for a point or a circle)
-        """
-class Controller:
+def _check(group: str, name: str, n: typing.SupportsInt | typing.SupportsIndex, params: dict) -> dict:
     """
-    A built-in controller; it runs in C++, without Python in the loop.
-    """
-    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Any = None, task: typing.Any = None) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        """
-        The controller's output for one state: tau [N m] (dynamic) or qd [rad/s] (kinematic; qd unused),
-        with the reference of `task` at t (None: zero reference). A fresh copy of the controller is used.
-        """
-    def __repr__(self) -> str:
-        ...
-    @property
-    def kinematic(self) -> bool:
-        """
-        True for ClikControl (its output is qd, for simulate_kinematic)
-        """
-def CircleTask(centre: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], radius: typing.SupportsFloat | typing.SupportsIndex, omega: typing.SupportsFloat | typing.SupportsIndex, theta0: typing.SupportsFloat | typing.SupportsIndex = 0.0, t0: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> Task:
-    """
-    Circle of the given centre [m] and radius [m] at angular velocity omega [rad/s].
-    """
-def ClikControl(model: Model, K: typing.SupportsFloat | typing.SupportsIndex = 10.0, criterion: typing.Any = None, criterion_gain: typing.SupportsFloat | typing.SupportsIndex = 0.0, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> Controller:
-    """
-    Closed-loop inverse kinematics for simulate_kinematic: qd = J^+ (xd_r + K (x_r - x)) + (I - J^+ J) z,
-    z = criterion_gain grad criterion; damping > 0 uses the damped least-squares inverse.
-    """
-def ComputedTorqueControl(model: Model, q_ref: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], Kp: typing.SupportsFloat | typing.SupportsIndex = 100.0, Kv: typing.SupportsFloat | typing.SupportsIndex = 20.0) -> Controller:
-    """
-    tau = H (Kv (0 - qd) + Kp (q_ref - q)) + h + B qd + g: joint-space computed torque to a set point.
-    """
-def ConditionNumber(model: Model) -> Criterion:
-    """
-    Condition number sigma_max(J)/sigma_min(J) >= 1.
-    """
-def DampedLeastSquaresControl(model: Model, Kp: typing.SupportsFloat | typing.SupportsIndex = 100.0, Kv: typing.SupportsFloat | typing.SupportsIndex = 20.0, epsilon: typing.SupportsFloat | typing.SupportsIndex = 0.05, lambda_max: typing.SupportsFloat | typing.SupportsIndex = 0.1, null_damping: typing.SupportsFloat | typing.SupportsIndex = 0.0, criterion: typing.Any = None, criterion_gain: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> Controller:
-    """
-    Control (16) with the damped least-squares inverse (variable damping below sigma_min = epsilon).
-    """
-def DynamicManipulability(model: Model) -> Criterion:
-    """
-    Yoshikawa's dynamic manipulability sqrt(det(J H^-2 J^T)).
-    """
-def JointLimitDistance(q_min: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], q_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> Criterion:
-    """
-    Liegeois' distance from the joint limits, 1/(2n) sum ((q - mid)/(max - min))^2 (descend it: negative gain).
-    """
-def LineTask(x0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], T: typing.SupportsFloat | typing.SupportsIndex, t0: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> Task:
-    """
-    Straight line x0 -> x1 [m] in T [s] from t0 [s], quintic timing (rest to rest).
-    """
-def Manipulability(model: Model) -> Criterion:
-    """
-    Yoshikawa's manipulability sqrt(det(J J^T)).
-    """
-def MinimumTorqueControl(model: Model, Kp: typing.SupportsFloat | typing.SupportsIndex = 100.0, Kv: typing.SupportsFloat | typing.SupportsIndex = 20.0, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> Controller:
-    """
-    The least-norm torque that realises the task acceleration of (16); damping acts in the null space.
-    """
-def OperationalSpaceControl(model: Model, Kp: typing.SupportsFloat | typing.SupportsIndex = 100.0, Kv: typing.SupportsFloat | typing.SupportsIndex = 20.0, null_damping: typing.SupportsFloat | typing.SupportsIndex = 0.0, criterion: typing.Any = None, criterion_gain: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> Controller:
-    """
-    Operational-space control with the dynamically consistent (inertia-weighted) pseudoinverse.
-    """
-def PdGravityControl(model: Model, q_ref: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], Kp: typing.SupportsFloat | typing.SupportsIndex = 100.0, Kd: typing.SupportsFloat | typing.SupportsIndex = 20.0) -> Controller:
-    """
-    tau = Kp (q_ref - q) - Kd qd + g(q).
-    """
-def PointTask(x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> Task:
-    """
-    A fixed point x [m].
-    """
-def PseudoinverseControl(model: Model, Kp: typing.SupportsFloat | typing.SupportsIndex = 100.0, Kv: typing.SupportsFloat | typing.SupportsIndex = 20.0, null_damping: typing.SupportsFloat | typing.SupportsIndex = 0.0, criterion: typing.Any = None, criterion_gain: typing.SupportsFloat | typing.SupportsIndex = 0.0, singular_tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-06) -> Controller:
-    """
-    The paper's control (16): tau = H J^+ (xdd_r + Kv (xd_r - xd) + Kp (x_r - x) - Jd qd) + h + B qd + g,
-    plus (I - J^+ J)(-null_damping qd + criterion_gain grad criterion) in the joint accelerations.
-    """
-def SplinePathTask(points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], v: typing.SupportsFloat | typing.SupportsIndex, t_ramp: typing.SupportsFloat | typing.SupportsIndex, t0: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> Task:
-    """
-    Natural cubic spline through the points (m, 2) [m], travelled at constant path velocity v [m/s] with smooth start and stop of t_ramp [s] each.
+    Check a kind's parameters for an arm of n joints (-1: unknown) without building anything; returns them with the defaults filled in.
     """
 def aba(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
@@ -368,21 +484,18 @@ def rnea_derivatives(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, n
     q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s]; qdd (n,) joint accelerations [rad/s^2].
     Batch: any argument of shape (k, n) gives a leading axis of k on every output, computed in C++ without the GIL.
     """
-def simulate(model: Model, controller: typing.Any, task: typing.Any, t_end: typing.SupportsFloat | typing.SupportsIndex, q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], **kwargs) -> SimulationResult:
+def simulate(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, qd0: typing.Any, options: typing.Any, observer: typing.Any = None) -> SimulationResult:
     """
-    Dynamic closed-loop simulation with CVODE: returns a Result.
+    Dynamic closed-loop simulation with CVODE; returns the native record.
     
-    model, controller (a built-in controller, or a callable (t, q, qd) -> tau), task (None, a built-in task, or a
-    callable t -> (x, xd, xdd)), t_end [s], q0 [rad] (n,), qd0 [rad/s] (n,).
-    Options: method ('adams' or 'bdf'), t0, rtol, atol, max_step, dt (output interval), output_times, max_steps,
-    control_period (> 0: sampled controller with zero-order hold), observer (a callable (t, q, x, steps) called after
-    every output sample; returning False stops the run with SimulationError and the partial result).
-    A Python controller's exception propagates as itself with .partial_result; a solver failure raises
-    nrplanar.SimulationError with .partial_result, .time, .flag, .solver_message.
+    nrplanar.simulate() is the function to call: it fills in defaults, accepts the options as keywords and returns an
+    nrplanar.Result. Here: model, controller (a built-in controller or a callable (t, q, qd) -> tau), task (None, a
+    built-in task or a callable t -> (x, xd, xdd)), q0 [rad] (n,), qd0 [rad/s] (n,), options (SolverOptions),
+    observer (None or a callable (t, q, x, steps) -> bool called after every output sample; False stops the run).
     """
-def simulate_kinematic(model: Model, controller: typing.Any, task: typing.Any, t_end: typing.SupportsFloat | typing.SupportsIndex, q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], **kwargs) -> SimulationResult:
+def simulate_kinematic(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, options: typing.Any, observer: typing.Any = None) -> SimulationResult:
     """
-    Kinematic closed-loop simulation (state q, input qd): returns a Result.
+    Kinematic closed-loop simulation (state q, input qd); returns the native record.
     
-    controller: ClikControl or a callable (t, q) -> qd; other arguments and options as for simulate.
+    controller: a kinematic built-in controller (ClikControl) or a callable (t, q) -> qd; the rest as for simulate.
     """

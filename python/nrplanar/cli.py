@@ -13,23 +13,25 @@ EPILOG = """examples:
   nrplanar run --example path4r --out res  the paper's Fig. 3: 4-R arm, splined path, constant path velocity
   nrplanar example line5r > my.toml        start a run file of your own from an embedded one
   nrplanar run my.toml                     simulate it; results, figure and animation go to [output] dir
+  nrplanar catalog                         every controller, task and criterion with its parameters
   nrplanar bench                           per-call cost from Python, beside Pinocchio and the Robotics Toolbox
   nrplanar gui                             the simulation window
 """
 
 
 def _run(args) -> int:
-    from . import runfile
+    from . import runfile, study
+    from .schema import RunFileError
 
     if (args.file is None) == (args.example is None):
-        raise runfile.RunFileError("run: give a run file or --example NAME (one of the two)")
+        raise RunFileError("run: give a run file or --example NAME (one of the two)")
     run = runfile.example(args.example) if args.example else runfile.load(args.file)
     if args.animation is not None:
         run.output["animation"] = args.animation
     if args.no_figure:
         run.output["figure"] = False
     wall = time.perf_counter()
-    result = runfile.simulate_run(run)
+    result = study.simulate_run(run)
     wall = time.perf_counter() - wall
     written = runfile.write_outputs(run, result, args.out)
     s = result.stats
@@ -43,12 +45,24 @@ def _run(args) -> int:
 
 
 def _example(args) -> int:
-    from importlib import resources
-
     from . import runfile
 
-    runfile.example(args.name)  # checks the name
-    sys.stdout.write(resources.files("nrplanar.runs").joinpath(args.name + ".toml").read_text())
+    sys.stdout.write(runfile.example_text(args.name))
+    return 0
+
+
+def _catalog(args) -> int:
+    from . import catalog
+
+    if args.stub:
+        sys.stdout.write(catalog.stub())
+    elif args.module_stub:
+        sys.stdout.write(catalog.typed_module_stub(sys.stdin.read()))
+    elif args.markdown:
+        sys.stdout.write(catalog.markdown())
+    else:
+        for e in catalog.ENTRIES:
+            print(f"{e.group:10} {e.name:22} {e.title:26} " + ", ".join(f.name for f in e.fields))
     return 0
 
 
@@ -66,19 +80,29 @@ def _gui(args) -> int:
 
 
 def main(argv=None) -> int:
+    from .runfile import examples
+
     parser = argparse.ArgumentParser(prog="nrplanar", description="Simulation of n-R planar manipulators.",
                                      epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("run", help="simulate a run file (TOML) and write its results, figure and animation")
     p.add_argument("file", nargs="?", help="the run file")
-    p.add_argument("--example", choices=["line5r", "path4r"], help="an embedded run instead of a file")
+    p.add_argument("--example", choices=examples(), help="an embedded run instead of a file")
     p.add_argument("--out", help="output folder (default: the run file's [output] dir)")
     p.add_argument("--animation", choices=["none", "gif", "mp4"], help="override [output] animation")
     p.add_argument("--no-figure", action="store_true", help="skip the figure")
     p.set_defaults(func=_run)
     p = sub.add_parser("example", help="print an embedded run file")
-    p.add_argument("name", choices=["line5r", "path4r"])
+    p.add_argument("name", choices=examples())
     p.set_defaults(func=_example)
+    p = sub.add_parser("catalog", help="list the controllers, tasks, criteria and options with their parameters")
+    group = p.add_mutually_exclusive_group()
+    group.add_argument("--markdown", action="store_true", help="as the README's table")
+    group.add_argument("--stub", action="store_true", help="as the type stub of nrplanar.kinds")
+    group.add_argument("--module-stub", action="store_true",
+                       help="the compiled module's stub read from stdin, with the typed keywords of Model, "
+                            "Model.uniform and SolverOptions")
+    p.set_defaults(func=_catalog)
     p = sub.add_parser("bench", help="per-call cost from Python beside Pinocchio and the Robotics Toolbox")
     p.add_argument("--quick", action="store_true", help="fewer repetitions")
     p.set_defaults(func=_bench)

@@ -14,12 +14,6 @@ import tempfile
 import numpy as np
 
 ARRAYS = ("t", "q", "qd", "qdd", "tau", "x", "xd", "x_ref", "xd_ref", "error")
-MODEL_KEYS = ("L", "Lc", "m", "I", "B", "m_load", "g0")
-
-
-def model_meta(model) -> dict:
-    """The parameters of a Model as plain lists, enough to rebuild it with ``Model(**meta)``."""
-    return {k: np.asarray(getattr(model, k)).tolist() for k in MODEL_KEYS}
 
 
 def _atomic_write(path, write):
@@ -57,8 +51,9 @@ class Result:
 
     @classmethod
     def from_native(cls, native, meta: dict | None = None) -> "Result":
-        """Copy the arrays out of the compiled module's result (any object with the same attribute names)."""
-        arrays = {k: np.array(getattr(native, k), dtype=float) for k in ARRAYS}
+        """Copy the arrays out of the compiled module's result (any object with the same attribute names): the
+        native record hands out views of its memory, so this is the only copy on the way to Python."""
+        arrays = {k: np.array(getattr(native, k), dtype=float, order="C") for k in ARRAYS}
         stats = native.stats if isinstance(native.stats, dict) else {
             k: getattr(native.stats, k) for k in dir(native.stats) if not k.startswith("_")}
         return cls(**arrays, stats=dict(stats), meta=dict(meta or {}))

@@ -34,10 +34,6 @@ std::string str(double v) {
   return os.str();
 }
 
-[[noreturn]] void bad_option(const std::string& name, const std::string& message) {
-  throw std::invalid_argument("Options." + name + ": " + message);
-}
-
 void check_vector(const char* name, const VectorXd& v, long n) {
   if (v.size() != n) throw std::invalid_argument(std::string(name) + ": expected size " + std::to_string(n) + ", got " + std::to_string(v.size()));
   for (long i = 0; i < n; ++i)
@@ -45,35 +41,17 @@ void check_vector(const char* name, const VectorXd& v, long n) {
       throw std::invalid_argument(std::string(name) + "[" + std::to_string(i) + "] must be finite, got " + str(v(i)));
 }
 
-/// Checks the options and returns the output times.
+/// Checks the options (ParameterError naming the field) and returns the output times.
 std::vector<double> output_times(const Options& o) {
-  if (!std::isfinite(o.t0)) bad_option("t0", "must be finite, got " + str(o.t0));
-  if (!std::isfinite(o.t_end) || !(o.t_end > o.t0))
-    bad_option("t_end", "must be finite and > t0 = " + str(o.t0) + ", got " + str(o.t_end));
-  if (!(o.rtol > 0) || !std::isfinite(o.rtol)) bad_option("rtol", "must be > 0, got " + str(o.rtol));
-  if (!(o.atol > 0) || !std::isfinite(o.atol)) bad_option("atol", "must be > 0, got " + str(o.atol));
-  if (!(o.max_step >= 0)) bad_option("max_step", "must be >= 0 (0: no limit), got " + str(o.max_step));
-  if (o.max_steps < 1) bad_option("max_steps", "must be >= 1, got " + std::to_string(o.max_steps));
-  if (!(o.control_period >= 0) || !std::isfinite(o.control_period))
-    bad_option("control_period", "must be >= 0 (0: continuous control), got " + str(o.control_period));
+  catalog::check(o);
   std::vector<double> out;
   if (o.output_times.empty()) {
-    if (!(o.dt > 0) || !std::isfinite(o.dt)) bad_option("dt", "must be > 0, got " + str(o.dt));
     const double span = o.t_end - o.t0;
     const long k_end = static_cast<long>(std::ceil(span / o.dt * (1 - 1e-12)));
     out.reserve(k_end + 1);
     for (long k = 0; k < k_end; ++k) out.push_back(o.t0 + k * o.dt);
     out.push_back(o.t_end);
   } else {
-    for (std::size_t i = 0; i < o.output_times.size(); ++i) {
-      const double t = o.output_times[i];
-      if (!(t >= o.t0 && t <= o.t_end))
-        bad_option("output_times", "entry " + std::to_string(i) + " = " + str(t) + " lies outside [t0, t_end] = [" +
-                                       str(o.t0) + ", " + str(o.t_end) + "]");
-      if (i > 0 && !(t > o.output_times[i - 1]))
-        bad_option("output_times", "must be strictly increasing; entry " + std::to_string(i) + " = " + str(t) +
-                                       " follows " + str(o.output_times[i - 1]));
-    }
     out = o.output_times;
   }
   return out;

@@ -46,6 +46,15 @@ Vector2d task_accel(const Modeld& model, const State& s, double kp, double kv) {
   return s.ref.xdd + kv * (s.ref.xd - d.J * s.qd) + kp * (s.ref.x - x) - d.Jd * s.qd;
 }
 
+/// The parameters of a task-space controller with the gains kp, kv (and the null-space term, where it has one).
+template <typename P>
+P with_gains(double kp, double kv) {
+  P p;
+  p.Kp = kp;
+  p.Kv = kv;
+  return p;
+}
+
 MatrixXd jacobian(const Modeld& model, const VectorXd& q) {
   Data<double> d(model);
   kinmodel(model, d, q, VectorXd::Zero(model.n()));
@@ -62,7 +71,7 @@ TEST_CASE("control (16) realises the commanded task acceleration; the null-space
     const Vector2d a = task_accel(model, s, 64, 16);
     const MatrixXd J = jacobian(model, s.q);
     VectorXd tau(n);
-    PseudoinverseControl<double> c(model, TaskGains<double>(64, 16));
+    PseudoinverseControl<double> c(model, with_gains<PseudoinverseParams<double>>(64, 16));
     c.compute(0.0, s.q, s.qd, s.ref, tau);
     const VectorXd qdd = arm_qdd(model, s, tau);
     CHECK((J * qdd - a).norm() <= 1e-9 * (1 + a.norm()));
@@ -70,11 +79,11 @@ TEST_CASE("control (16) realises the commanded task acceleration; the null-space
     const MatrixXd Jpinv = J.completeOrthogonalDecomposition().pseudoInverse();
     CHECK((qdd - Jpinv * a).norm() <= 1e-8 * (1 + qdd.norm()));
 
-    NullSpaceTerm<double> ns;
-    ns.damping = 3.0;
-    ns.gain = 0.7;
-    ns.gradient = gradient_of(Manipulability<double>(model));
-    PseudoinverseControl<double> cn(model, TaskGains<double>(64, 16), ns);
+    auto ns = with_gains<PseudoinverseParams<double>>(64, 16);
+    ns.null_damping = 3.0;
+    ns.criterion_gain = 0.7;
+    ns.criterion = gradient_of(Manipulability<double>(model));
+    PseudoinverseControl<double> cn(model, ns);
     cn.compute(0.0, s.q, s.qd, s.ref, tau);
     const VectorXd qdd_n = arm_qdd(model, s, tau);
     CHECK((J * qdd_n - a).norm() <= 1e-9 * (1 + a.norm()));
@@ -119,7 +128,8 @@ TEST_CASE("operational-space control: the task is exact and qdd is the inertia-w
     Data<double> d(model);
     dynmodel(model, d, s.q, s.qd);
     VectorXd tau(n);
-    OperationalSpaceControl<double>(model, TaskGains<double>(50, 14)).compute(0.0, s.q, s.qd, s.ref, tau);
+    OperationalSpaceControl<double>(model, with_gains<OperationalSpaceParams<double>>(50, 14))
+        .compute(0.0, s.q, s.qd, s.ref, tau);
     const VectorXd qdd = arm_qdd(model, s, tau);
     // KKT of min 1/2 qdd^T H qdd subject to J qdd = a.
     MatrixXd K = MatrixXd::Zero(n + 2, n + 2);
@@ -131,10 +141,10 @@ TEST_CASE("operational-space control: the task is exact and qdd is the inertia-w
     const VectorXd sol = K.fullPivLu().solve(rhs);
     CHECK((qdd - sol.head(n)).norm() <= 1e-8 * (1 + qdd.norm()));
 
-    NullSpaceTerm<double> ns;
-    ns.damping = 2.0;
+    auto ns = with_gains<OperationalSpaceParams<double>>(50, 14);
+    ns.null_damping = 2.0;
     VectorXd tau_n(n);
-    OperationalSpaceControl<double>(model, TaskGains<double>(50, 14), ns).compute(0.0, s.q, s.qd, s.ref, tau_n);
+    OperationalSpaceControl<double>(model, ns).compute(0.0, s.q, s.qd, s.ref, tau_n);
     CHECK((J * arm_qdd(model, s, tau_n) - a).norm() <= 1e-9 * (1 + a.norm()));
     CHECK((tau_n - tau).norm() > 1e-6);
   }
@@ -150,7 +160,8 @@ TEST_CASE("minimum-torque control gives the least-norm torque that realises the 
     Data<double> d(model);
     dynmodel(model, d, s.q, s.qd);
     VectorXd tau(n);
-    MinimumTorqueControl<double>(model, TaskGains<double>(30, 11)).compute(0.0, s.q, s.qd, s.ref, tau);
+    MinimumTorqueControl<double>(model, with_gains<MinimumTorqueParams<double>>(30, 11))
+        .compute(0.0, s.q, s.qd, s.ref, tau);
     CHECK((J * arm_qdd(model, s, tau) - a).norm() <= 1e-9 * (1 + a.norm()));
     // KKT of min 1/2 |tau|^2 subject to W tau = c, W = J H^{-1}, c = a + W (h + B qd + g).
     const MatrixXd W = J * d.H.inverse();
@@ -164,7 +175,9 @@ TEST_CASE("minimum-torque control gives the least-norm torque that realises the 
     const VectorXd sol = K.fullPivLu().solve(rhs);
     CHECK((tau - sol.head(n)).norm() <= 1e-8 * (1 + tau.norm()));
     // The damped variant keeps the task.
-    MinimumTorqueControl<double>(model, TaskGains<double>(30, 11), 2.0).compute(0.0, s.q, s.qd, s.ref, tau);
+    auto damped = with_gains<MinimumTorqueParams<double>>(30, 11);
+    damped.torque_damping = 2.0;
+    MinimumTorqueControl<double>(model, damped).compute(0.0, s.q, s.qd, s.ref, tau);
     CHECK((J * arm_qdd(model, s, tau) - a).norm() <= 1e-9 * (1 + a.norm()));
   }
 }
@@ -174,7 +187,11 @@ TEST_CASE("computed torque and PD + gravity in joint space") {
   const Modeld model = ref::random_model(4, rng);
   const State s = random_state(4, rng);
   const VectorXd q_r = ref::random_vector(4, rng), qd_r = ref::random_vector(4, rng), qdd_r = ref::random_vector(4, rng);
-  ComputedTorqueControl<double> ct(model, q_r, 25.0, 10.0);
+  ComputedTorqueParams<double> cp;
+  cp.q_ref = q_r;
+  cp.Kp = 25.0;
+  cp.Kv = 10.0;
+  ComputedTorqueControl<double> ct(model, cp);
   ct.set_reference(q_r, qd_r, qdd_r);
   VectorXd tau(4);
   ct.compute(0.0, s.q, s.qd, s.ref, tau);
@@ -182,7 +199,11 @@ TEST_CASE("computed torque and PD + gravity in joint space") {
   CHECK((arm_qdd(model, s, tau) - expected).norm() <= 1e-9 * (1 + expected.norm()));
 
   // At rest on the set point PD + gravity holds the arm: the torque is the gravity torque, so qdd = 0.
-  PdGravityControl<double> pd(model, s.q, 40.0, 5.0);
+  PdGravityParams<double> pp;
+  pp.q_ref = s.q;
+  pp.Kp = 40.0;
+  pp.Kd = 5.0;
+  PdGravityControl<double> pd(model, pp);
   State rest = s;
   rest.qd.setZero();
   pd.compute(0.0, rest.q, rest.qd, rest.ref, tau);
@@ -199,13 +220,20 @@ TEST_CASE("closed-loop inverse kinematics commands J qd = xd_r + K e") {
   const MatrixXd J = jacobian(model, s.q);
   const Vector2d e = s.ref.x - ref::joint<double>(model, s.q, 5);
   VectorXd qd(5);
-  NullSpaceTerm<double> ns;
-  ns.gain = -1.0;
-  ns.gradient = gradient_of(JointLimitDistance<double>(VectorXd::Constant(5, -2.0), VectorXd::Constant(5, 2.0)));
-  ClikControl<double> clik(model, 7.0, ns);
+  JointLimitDistanceParams<double> limits;
+  limits.q_min = VectorXd::Constant(5, -2.0);
+  limits.q_max = VectorXd::Constant(5, 2.0);
+  ClikParams<double> ns;
+  ns.K = 7.0;
+  ns.criterion_gain = -1.0;
+  ns.criterion = gradient_of(JointLimitDistance<double>(model, limits));
+  ClikControl<double> clik(model, ns);
   clik.compute(0.0, s.q, s.ref, qd);
   CHECK((J * qd - (s.ref.xd + 7.0 * e)).norm() <= 1e-10);
-  ClikControl<double> damped(model, 7.0, {}, 0.05);
+  ClikParams<double> dp;
+  dp.K = 7.0;
+  dp.dls_damping = 0.05;
+  ClikControl<double> damped(model, dp);
   damped.compute(0.0, s.q, s.ref, qd);
   const MatrixXd Jd = J.transpose() * (J * J.transpose() + 0.0025 * MatrixXd::Identity(2, 2)).inverse();
   CHECK((qd - Jd * (s.ref.xd + 7.0 * e)).norm() <= 1e-10);

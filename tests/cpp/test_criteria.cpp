@@ -116,10 +116,42 @@ TEST_CASE("joint-limit distance: value and gradient") {
   lo << -1, -2, 0;
   hi << 1, 2, 3;
   q << 0.5, -1.0, 2.0;
-  JointLimitDistance<double> j(lo, hi);
+  const Modeld arm = Modeld::uniform(3);
+  JointLimitDistanceParams<double> limits;
+  limits.q_min = lo;
+  limits.q_max = hi;
+  JointLimitDistance<double> j(arm, limits);
   const double expected = (0.25 * 0.25 + 0.25 * 0.25 + (0.5 / 3) * (0.5 / 3)) / 6;
   CHECK(j.value(q) == Approx(expected).epsilon(1e-14));
   CHECK(j.value((lo + hi) / 2) == 0.0);
   CHECK(fd_mismatch(j, q) <= 1e-8);
-  CHECK_THROWS_WITH(JointLimitDistance<double>(hi, lo), Catch::Contains("q_max[0]"));
+  std::swap(limits.q_min, limits.q_max);
+  CHECK_THROWS_WITH(JointLimitDistance<double>(arm, limits), Catch::Contains("q_max[0]: must exceed q_min[0]"));
+  limits.q_min = VectorXd::Constant(2, -1.0);  // two limits for a 3-R arm
+  CHECK_THROWS_WITH(JointLimitDistance<double>(arm, limits), Catch::Contains("q_min: expected 3 entries"));
+}
+
+TEST_CASE("at and near a singularity the criteria stay finite or refuse clearly") {
+  // The stretched arm, along x and turned, is singular exactly in floating point: w = 0, the minimum of w >= 0.
+  const Modeld arm = Modeld::uniform(3, 0.7);
+  Manipulability<double> man(arm);
+  DynamicManipulability<double> dyn(arm);
+  ConditionNumber<double> cond(arm);
+  VectorXd grad(3);
+  for (const VectorXd& q : {VectorXd(VectorXd::Zero(3)), VectorXd((VectorXd(3) << 0.3, 0.0, 0.0).finished())}) {
+    CHECK(man.gradient(q, grad) == 0.0);
+    CHECK(grad.isZero(0.0));  // Clarke's generalised gradient at a minimum contains 0
+    CHECK(dyn.gradient(q, grad) == 0.0);
+    CHECK(grad.isZero(0.0));
+    CHECK(std::isinf(cond.value(q)));
+    CHECK_THROWS_AS(cond.gradient(q, grad), SingularityError);
+  }
+  // Just off the singularity the adjugate form keeps the gradient finite and right: the manipulability of a
+  // stretched-then-bent 3-R arm against differences along a path that does not cross w = 0.
+  VectorXd q(3);
+  q << 0.2, 1e-5, 2e-5;
+  const double w = man.gradient(q, grad);
+  CHECK(w > 0);
+  CHECK(grad.allFinite());
+  CHECK(fd_mismatch(man, q) <= 1e-4);  // |sin q_k| is smooth on each side of 0 at this resolution
 }

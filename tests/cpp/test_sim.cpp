@@ -13,6 +13,7 @@
 #include <nrplanar/sim/simulator.hpp>
 #include <nrplanar/task.hpp>
 
+#include "params.hpp"
 #include "reference.hpp"
 
 using namespace nrplanar;
@@ -156,7 +157,7 @@ TEST_CASE("CVODE agrees with an independent fixed-step RK4, continuous and sampl
   q0 << 0.1, 0.5, -0.2;
   qd0 << 0.3, -0.2, 0.4;
   q_ref << 0.8, -0.4, 0.6;
-  const auto ctrl = wrap(PdGravityControl<double>(model, q_ref, 40.0, 8.0));
+  const auto ctrl = wrap(PdGravityControl<double>(model, params::joint<PdGravityParams<double>>(q_ref, 40.0, 8.0)));
   Options o;
   o.t_end = 2.0;
   o.dt = 0.5;
@@ -180,7 +181,7 @@ TEST_CASE("sampled control holds the torque between ticks") {
   const Modeld model = Modeld::uniform(2);
   VectorXd q_ref(2);
   q_ref << 0.5, 0.5;
-  const auto ctrl = wrap(PdGravityControl<double>(model, q_ref, 30.0, 5.0));
+  const auto ctrl = wrap(PdGravityControl<double>(model, params::joint<PdGravityParams<double>>(q_ref, 30.0, 5.0)));
   Options o;
   o.t_end = 0.1;
   o.output_times = {0.0, 0.01, 0.015, 0.019, 0.02};
@@ -197,13 +198,13 @@ TEST_CASE("control (16) with the exact model keeps a 5-R arm on the line") {
   const Modeld model = ref::random_model(5, rng);
   const VectorXd q0 = q5();
   const Vector2d x0 = tip(model, q0);
-  const LineTask<double> line(x0, x0 + Vector2d(-0.6, 0.4), 2.0, 0.5);
+  const LineTask<double> line = params::line(x0, x0 + Vector2d(-0.6, 0.4), 2.0, 0.5);
   Options o;
   o.t_end = 3.0;
   o.dt = 0.01;
   o.rtol = 1e-12;
   o.atol = 1e-12;
-  const Result r = sim::simulate(model, wrap(PseudoinverseControl<double>(model, TaskGains<double>(100.0, 20.0))),
+  const Result r = sim::simulate(model, wrap(PseudoinverseControl<double>(model, params::gains<PseudoinverseParams<double>>(100.0, 20.0))),
                                  wrap_task(line), q0, VectorXd::Zero(5), o);
   const double worst = r.error.rowwise().norm().maxCoeff();
   std::cout << "control (16) on the line: max task error " << worst << " m, reference moved "
@@ -212,9 +213,9 @@ TEST_CASE("control (16) with the exact model keeps a 5-R arm on the line") {
   CHECK((r.x.bottomRows(1).transpose() - (x0 + Vector2d(-0.6, 0.4))).norm() <= 1e-8);
 
   // With self-motion damping the task stays exact as well, and the null-space velocity dies out.
-  NullSpaceTerm<double> ns;
-  ns.damping = 5.0;
-  const Result rd = sim::simulate(model, wrap(PseudoinverseControl<double>(model, TaskGains<double>(100, 20), ns)),
+  auto ns = params::gains<PseudoinverseParams<double>>(100, 20);
+  ns.null_damping = 5.0;
+  const Result rd = sim::simulate(model, wrap(PseudoinverseControl<double>(model, ns)),
                                   wrap_task(line), q0, VectorXd::Zero(5), o);
   CHECK(rd.error.rowwise().norm().maxCoeff() <= 1e-8);
 }
@@ -225,7 +226,7 @@ TEST_CASE("started off the path, the task error decays as the closed-loop gains 
   const VectorXd q0 = q5();
   const Vector2d e0(0.05, -0.03);  // x_r(0) - x(0)
   const Vector2d xr0 = tip(model, q0) + e0;
-  const LineTask<double> line(xr0, xr0 + Vector2d(-0.5, 0.2), 1.5);
+  const LineTask<double> line = params::line(xr0, xr0 + Vector2d(-0.5, 0.2), 1.5);
   const double wn = 8.0, zeta = 0.7;  // e_dd + 2 zeta wn e_d + wn^2 e = 0, e_d(0) = xd_r(0) - J qd0 = 0
   Options o;
   o.t_end = 1.5;
@@ -233,10 +234,11 @@ TEST_CASE("started off the path, the task error decays as the closed-loop gains 
   o.rtol = 1e-12;
   o.atol = 1e-12;
   for (int variant = 0; variant < 3; ++variant) {
-    const TaskGains<double> gains(wn * wn, 2 * zeta * wn);
-    sim::ControllerFunction c = variant == 0   ? wrap(PseudoinverseControl<double>(model, gains))
-                                : variant == 1 ? wrap(OperationalSpaceControl<double>(model, gains))
-                                               : wrap(MinimumTorqueControl<double>(model, gains));
+    const double kp = wn * wn, kv = 2 * zeta * wn;
+    sim::ControllerFunction c =
+        variant == 0   ? wrap(PseudoinverseControl<double>(model, params::gains<PseudoinverseParams<double>>(kp, kv)))
+        : variant == 1 ? wrap(OperationalSpaceControl<double>(model, params::gains<OperationalSpaceParams<double>>(kp, kv)))
+                       : wrap(MinimumTorqueControl<double>(model, params::gains<MinimumTorqueParams<double>>(kp, kv)));
     const Result r = sim::simulate(model, c, wrap_task(line), q0, VectorXd::Zero(5), o);
     const double wd = wn * std::sqrt(1 - zeta * zeta);
     double worst = 0;
@@ -260,16 +262,17 @@ TEST_CASE("kinematic simulation: closed-loop IK on a splined path") {
   P.col(1) = x0 + Vector2d(-0.3, 0.2);
   P.col(2) = x0 + Vector2d(-0.6, 0.0);
   P.col(3) = x0 + Vector2d(-0.8, 0.3);
-  const SplinePathTask<double> path(P, 0.3, 0.4);
+  const SplinePathTask<double> path = params::path(P, 0.3, 0.4);
   Options o;
   o.t_end = path.duration();
   o.dt = 0.01;
   o.rtol = 1e-12;
   o.atol = 1e-12;
-  NullSpaceTerm<double> ns;
-  ns.gain = 0.5;
-  ns.gradient = gradient_of(Manipulability<double>(model));
-  ClikControl<double> clik(model, 20.0, ns);
+  ClikParams<double> ns;
+  ns.K = 20.0;
+  ns.criterion_gain = 0.5;
+  ns.criterion = gradient_of(Manipulability<double>(model));
+  ClikControl<double> clik(model, ns);
   auto vel = [&](double t, const VectorXd& q, const Reference& r, VectorXd& qd) { clik.compute(t, q, r, qd); };
   const Result r = sim::simulate_kinematic(model, vel, wrap_task(path), q0, o);
   const double worst = r.error.rowwise().norm().maxCoeff();
@@ -279,8 +282,10 @@ TEST_CASE("kinematic simulation: closed-loop IK on a splined path") {
 
   // Off the path: e_d = -K e, so e(t) = e0 exp(-K t).
   const Vector2d e0(0.02, 0.01);
-  const SplinePathTask<double> shifted(P.colwise() + e0, 0.3, 0.4);
-  ClikControl<double> plain(model, 20.0);
+  const SplinePathTask<double> shifted = params::path(P.colwise() + e0, 0.3, 0.4);
+  ClikParams<double> k20;
+  k20.K = 20.0;
+  ClikControl<double> plain(model, k20);
   auto vel2 = [&](double t, const VectorXd& q, const Reference& rr, VectorXd& qd) { plain.compute(t, q, rr, qd); };
   const Result r2 = sim::simulate_kinematic(model, vel2, wrap_task(shifted), q0, o);
   double dev = 0;
@@ -293,7 +298,7 @@ TEST_CASE("a controller returning NaN at t = 0.5 gives a SimulationError at abou
   const Modeld model = Modeld::uniform(3);
   VectorXd q_ref(3);
   q_ref << 0.5, 0.2, -0.3;
-  PdGravityControl<double> pd(model, q_ref, 50.0, 10.0);
+  PdGravityControl<double> pd(model, params::joint<PdGravityParams<double>>(q_ref, 50.0, 10.0));
   auto bad = [pd](double t, const VectorXd& q, const VectorXd& qd, const Reference& r, VectorXd& tau) mutable {
     pd.compute(t, q, qd, r, tau);
     if (t >= 0.5) tau(1) = std::numeric_limits<double>::quiet_NaN();
@@ -359,35 +364,39 @@ TEST_CASE("invalid options and sizes are rejected with the offending name") {
   auto expect = [&](Options o, const std::string& name) {
     CHECK_THROWS_WITH(sim::simulate(model, passive(), {}, z, z, o), Catch::Contains(name));
   };
+  Options base;
+  base.t_end = 1.0;
   Options o;
+  expect(o, "t_end: needed");  // the end time has no default
+  o = base;
   o.rtol = -1e-6;
   expect(o, "rtol");
-  o = Options{};
+  o = base;
   o.atol = 0;
   expect(o, "atol");
-  o = Options{};
+  o = base;
   o.t_end = 0.0;
   expect(o, "t_end");
-  o = Options{};
+  o = base;
   o.t0 = 2.0;
   o.t_end = 1.0;
   expect(o, "t_end");
-  o = Options{};
+  o = base;
   o.dt = 0;
   expect(o, "dt");
-  o = Options{};
+  o = base;
   o.output_times = {0.0, 0.5, 0.4};
   expect(o, "output_times");
-  o = Options{};
+  o = base;
   o.output_times = {0.0, 2.0};
   expect(o, "output_times");
-  o = Options{};
+  o = base;
   o.max_steps = 0;
   expect(o, "max_steps");
-  o = Options{};
+  o = base;
   o.control_period = -0.01;
   expect(o, "control_period");
-  o = Options{};
+  o = base;
   o.max_step = -1;
   expect(o, "max_step");
   CHECK_THROWS_AS(sim::simulate(model, passive(), {}, VectorXd::Zero(2), z, {}), std::invalid_argument);
@@ -398,7 +407,7 @@ TEST_CASE("invalid options and sizes are rejected with the offending name") {
 TEST_CASE("a singular start: the plain pseudoinverse fails clearly, damped least squares passes through") {
   const Modeld model = Modeld::uniform(3);
   const VectorXd q0 = VectorXd::Zero(3);  // stretched along x: J loses rank
-  const PointTask<double> target(Vector2d(2.4, 0.6));
+  const PointTask<double> target = params::point(Vector2d(2.4, 0.6));
   Options o;
   o.t_end = 4.0;
   o.dt = 0.01;
@@ -411,7 +420,7 @@ TEST_CASE("a singular start: the plain pseudoinverse fails clearly, damped least
     CHECK_THAT(e.what(), Catch::Contains("singular configuration"));
     CHECK_THROWS_AS(std::rethrow_exception(e.cause()), SingularityError);
   }
-  const Result r = sim::simulate(model, wrap(DampedLeastSquaresControl<double>(model, TaskGains<double>(25, 10))),
+  const Result r = sim::simulate(model, wrap(DampedLeastSquaresControl<double>(model, params::gains<DampedLeastSquaresParams<double>>(25, 10))),
                                  wrap_task(target), q0, q0, o);
   const double final_error = r.error.bottomRows(1).norm();
   std::cout << "damped least squares from the singularity: final error " << final_error << " m\n";
@@ -434,7 +443,7 @@ TEST_CASE("forward dynamics satisfies the equation of motion") {
 
 TEST_CASE("output times and controller ticks an ulp apart count as one") {
   const Modeld model = Modeld::uniform(3);
-  const auto ctrl = wrap(PdGravityControl<double>(model, VectorXd::Constant(3, 0.3), 30.0, 6.0));
+  const auto ctrl = wrap(PdGravityControl<double>(model, params::joint<PdGravityParams<double>>(VectorXd::Constant(3, 0.3), 30.0, 6.0)));
   for (double dt : {0.1, 0.05, 0.07}) {
     Options o;
     o.t_end = 3.0;

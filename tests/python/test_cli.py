@@ -7,7 +7,7 @@ import pytest
 from PIL import Image
 
 import nrplanar
-from nrplanar import cli, runfile
+from nrplanar import cli, runfile, study
 from nrplanar.result import Result
 
 
@@ -35,7 +35,7 @@ def test_example_arms():
 
 
 def test_line5r_run_equals_the_same_simulation_by_hand():
-    r = runfile.simulate_run(runfile.example("line5r"))
+    r = study.simulate_run(runfile.example("line5r"))
     arm = nrplanar.Model.uniform(5, length=0.4, mass=2.0, friction=0.1, m_load=0.5)
     q0 = np.array([1.4, -0.5, -0.6, -0.5, -0.4])
     start = nrplanar.kinmodel(arm, q0, np.zeros(5))[0]
@@ -53,7 +53,7 @@ def test_path4r_example_without_animation(tmp_path):
 
 def test_path4r_starts_on_the_first_point_and_keeps_the_path_velocity():
     run = runfile.example("path4r")
-    r = runfile.simulate_run(run)
+    r = study.simulate_run(run)
     np.testing.assert_allclose(r.x[0], run.task["points"][0], atol=1e-12)
     speed = np.linalg.norm(r.xd, axis=1)
     cruise = (r.t > 0.55) & (r.t < r.t[-1] - 0.55)
@@ -65,7 +65,7 @@ def test_run_file_error_is_reported_with_its_line(tmp_path, capsys):
     bad.write_text(runfile.dumps(runfile.example("line5r")).replace("Kv = 40.0", "Kv = -40.0"))
     assert cli.main(["run", str(bad), "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err
-    assert f"{bad}:" in err and "[controller] Kv: must be > 0" in err
+    assert f"{bad}:" in err and "[controller] Kv: must be >= 0, got -40" in err
     assert not (tmp_path / "out").exists()  # nothing written
 
 

@@ -8,7 +8,7 @@ import time
 import numpy as np
 import pytest
 
-from nrplanar import runfile
+from nrplanar import runfile, study
 
 tk = pytest.importorskip("tkinter")
 
@@ -69,7 +69,7 @@ def test_run_animates_and_gives_the_result_of_simulate_run(app, tmp_path):
     assert changes >= 4 and app.frames >= 4  # the arm moved on screen while it simulated
     assert "finished" in app.status["text"] and "real-time factor" in app.status["text"]
     assert "solver steps" in app.status["text"]
-    np.testing.assert_array_equal(app.result.q, runfile.simulate_run(run).q)
+    np.testing.assert_array_equal(app.result.q, study.simulate_run(run).q)
     assert len(app.trace_line.get_xdata()) == len(app.result.t)
     assert len(app.plots_fig.axes) == 3 and app.plots_fig.axes[0].lines  # tau(t), q(t), error
 
@@ -105,7 +105,7 @@ def test_pause_and_stop_keep_the_partial_result(app, tmp_path):
     assert "stopped" in app.status["text"]
     partial = app.result
     assert 0.2 < partial.t[-1] < 2.0
-    full = runfile.simulate_run(run)
+    full = study.simulate_run(run)
     np.testing.assert_array_equal(partial.q, full.q[: len(partial.t)])
     assert app.plots_fig.axes[0].lines  # the partial result is plotted
 
@@ -127,7 +127,7 @@ def test_an_invalid_field_is_marked_and_blocks_run(app):
     set_field(app, "arm.L.2", "-1")
     assert str(app.run_button["state"]) == "disabled"
     assert str(app.widgets["arm.L.2"]["style"]) == "Bad.TEntry"
-    assert "L (link 2): must be > 0" in app.message["text"]
+    assert "L (link 2): L[1]: must be > 0, got -1" in app.message["text"]
     app.widgets["arm.L.2"].event_generate("<Enter>", x=2, y=2)  # the pointer over the field shows why
     pump(app, 0.05)
     assert app.tip.winfo_ismapped() and "must be > 0" in app.tip["text"]

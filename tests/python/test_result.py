@@ -7,7 +7,7 @@ import pytest
 from PIL import Image
 
 import nrplanar
-from nrplanar.result import Result, model_meta
+from nrplanar.result import Result
 
 
 def synthetic_result(n=3, T=41):
@@ -22,7 +22,7 @@ def synthetic_result(n=3, T=41):
     x_ref = x + 1e-3 * np.sin(t)[:, None]
     return Result(t=t, q=q, qd=qd, qdd=np.zeros_like(q), tau=np.cos(t)[:, None] * np.ones(n), x=x, xd=xd,
                   x_ref=x_ref, xd_ref=xd, error=x_ref - x, stats={"steps": 12, "rhs_evals": 30},
-                  meta={"model": model_meta(arm), "task": {"kind": "test"}})
+                  meta={"model": arm.params(), "task": {"kind": "test"}})
 
 
 @pytest.mark.parametrize("suffix", [".npz", ".csv"])

@@ -115,7 +115,7 @@ def test_invalid_options_name_the_option():
         nr.simulate(m, c, None, 0.0, Q0, z)
     with pytest.raises(ValueError, match="q0"):
         nr.simulate(m, c, None, 1.0, np.zeros(4), z)
-    with pytest.raises(TypeError, match="unexpected option 'rtl'"):
+    with pytest.raises(TypeError, match="unexpected keyword argument 'rtl'"):
         nr.simulate(m, c, None, 1.0, Q0, z, rtl=1e-6)
     with pytest.raises(ValueError, match="joints"):
         nr.simulate(nr.Model.uniform(3), c, None, 1.0, np.zeros(3), np.zeros(3))
@@ -154,7 +154,7 @@ def test_criteria_gradients_against_finite_differences():
     m = nr.Model.uniform(4, length=0.6)
     q = np.array([0.3, -0.5, 0.9, 0.4])
     for c in [nr.Manipulability(m), nr.ConditionNumber(m), nr.DynamicManipulability(m),
-              nr.JointLimitDistance(np.full(4, -2.0), np.full(4, 2.0))]:
+              nr.JointLimitDistance(m, np.full(4, -2.0), np.full(4, 2.0))]:
         w, g = c.gradient(q)
         assert w == pytest.approx(c.value(q))
         h = 1e-6

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import nrplanar
-from nrplanar import runfile
+from nrplanar import runfile, study
 from nrplanar.result import Result
 
 
@@ -19,7 +19,7 @@ def test_simulate_returns_a_result_with_the_model():
     r = nrplanar.simulate(**pd_run(0.3))
     assert isinstance(r, Result) and r.q.shape == (11, 3)
     np.testing.assert_array_equal(r.model().B, 0.1 * np.eye(3))
-    assert r.meta["controller"].startswith("nrplanar.PdGravityControl")
+    assert r.meta["controller"]["kind"] == "pd_gravity" and r.meta["controller"]["Kp"] == 50.0
     assert np.isnan(r.x_ref).all()  # no task
 
 
@@ -80,7 +80,7 @@ def test_simulate_many_on_a_process_pool_with_run_descriptions():
     with concurrent.futures.ProcessPoolExecutor(max_workers=2) as pool:
         many = nrplanar.simulate_many(runs, executor=pool, progress=False)
     for run, r in zip(runs, many):
-        np.testing.assert_array_equal(r.q, runfile.simulate_run(run).q)
+        np.testing.assert_array_equal(r.q, study.simulate_run(run).q)
 
 
 def test_simulate_many_on_a_local_dask_cluster():
@@ -90,4 +90,4 @@ def test_simulate_many_on_a_local_dask_cluster():
             distributed.Client(cluster) as client:
         many = nrplanar.simulate_many(runs, executor=client.get_executor(), progress=False)
     for run, r in zip(runs, many):
-        np.testing.assert_array_equal(r.q, runfile.simulate_run(run).q)
+        np.testing.assert_array_equal(r.q, study.simulate_run(run).q)

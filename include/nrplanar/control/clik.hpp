@@ -7,57 +7,75 @@
 
 namespace nrplanar {
 
+/// Parameters of ClikControl. The null-space damping is not among them: at the velocity level there is no qd to damp.
+template <typename Scalar, int N = Eigen::Dynamic>
+struct ClikParams : NullSpace<Scalar, N>, SingularTolerance {
+  static constexpr catalog::Kind kind{
+      "clik", "ClikControl",
+      "Closed-loop inverse kinematics for kinematic simulation: qd = J^+ (xd_r + K (x_r - x)) + (I - J^+ J) z, "
+      "z = criterion_gain grad criterion; dls_damping > 0 uses J^T (J J^T + dls_damping^2 I)^-1 instead of J^+",
+      catalog::follows_task | catalog::velocity_level};
+  Scalar K = Scalar(10);           ///< [1/s]
+  Scalar dls_damping = Scalar(0);  ///< [m/rad]
+  static auto fields() {
+    using NS = NullSpace<Scalar, N>;
+    const auto ns = NS::fields();
+    return std::tuple_cat(
+        std::make_tuple(NRPLANAR_FIELD(K, "1/s", "gain of the task error, e_d = -K e", catalog::nonnegative())),
+        std::make_tuple(std::get<1>(ns), std::get<2>(ns)),  // the criterion and its gain; no damping of qd
+        std::make_tuple(NRPLANAR_FIELD(dls_damping, "m/rad",
+                                       "constant damping factor of the damped least-squares inverse (0: J^+)",
+                                       catalog::nonnegative())),
+        SingularTolerance::fields());
+  }
+};
+
 /// \brief The velocity-level controller of a kinematic simulation (the joint velocities are the input).
 ///
 /// With qd as commanded, e = x_r - x obeys e_d = -K e, so a trajectory started on the path stays on it and an
-/// initial error decays as exp(-K t). z = gain grad w(q) is the null-space velocity (NullSpaceTerm with damping
-/// ignored: there is no qd to damp at the velocity level). lambda > 0 switches to the damped least-squares inverse
-/// J^T (J J^T + lambda^2 I)^{-1} (constant damping).
+/// initial error decays as exp(-K t). z = criterion_gain grad w(q) is the null-space velocity. dls_damping > 0
+/// switches to the damped least-squares inverse J^T (J J^T + dls_damping^2 I)^{-1} (constant damping).
 template <typename Scalar, int N = Eigen::Dynamic>
 class ClikControl {
  public:
+  using Params = ClikParams<Scalar, N>;
   using Vector = Eigen::Matrix<Scalar, N, 1>;
   using MatrixN2 = Eigen::Matrix<Scalar, N, 2>;
+  static constexpr bool kinematic = Params::kind.flags & catalog::velocity_level;  ///< its output is qd
 
-  ClikControl(const Model<Scalar, N>& model, const Scalar& K, const NullSpaceTerm<Scalar, N>& null_space = {},
-              const Scalar& lambda = Scalar(0), double singular_tolerance = 1e-6)
-      : model_(model), data_(model_), K_(detail::Matrix2<Scalar>::Identity() * K), null_(null_space),
-        lambda_(lambda), tol_(singular_tolerance), Jp_(MatrixN2::Zero(model.n(), 2)),
-        zero_(Vector::Zero(model.n())), z_(Vector::Zero(model.n())) {}
+  /// \throws ParameterError naming the parameter that fails its catalog check.
+  explicit ClikControl(const Model<Scalar, N>& model, const Params& params = {})
+      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)),
+        Jp_(MatrixN2::Zero(model.n(), 2)), zero_(Vector::Zero(model.n())), z_(Vector::Zero(model.n())),
+        grad_(Vector::Zero(model.n())) {}
 
-  /// Writes the joint velocity qd [rad/s] for the joint angles q at time t.
+  /// Writes the joint velocity qd [rad/s] (dim n) for the joint angles q [rad] at time t [s].
   void compute(const Scalar& /*t*/, const Vector& q, const TaskReference<Scalar>& ref, Vector& qd) {
     fast_kinematics(model_, data_, q, zero_);
     detail::Matrix2<Scalar> A = data_.J * data_.J.transpose();
-    if (lambda_ != Scalar(0)) {
-      A(0, 0) += lambda_ * lambda_;
-      A(1, 1) += lambda_ * lambda_;
+    if (p_.dls_damping != Scalar(0)) {
+      A(0, 0) += p_.dls_damping * p_.dls_damping;
+      A(1, 1) += p_.dls_damping * p_.dls_damping;
       Jp_.noalias() = data_.J.transpose() * detail::inverse2(A);
     } else {
-      Jp_.noalias() = data_.J.transpose() * detail::checked_inverse2(A, tol_, "closed-loop inverse kinematics");
+      Jp_.noalias() = data_.J.transpose() * detail::checked_inverse2(A, p_.singular_tolerance, Params::kind.title);
     }
-    const Eigen::Matrix<Scalar, 2, 1> v = ref.xd + K_ * (ref.x - data_.x);
-    qd.noalias() = Jp_ * v;
-    if (null_.gradient && null_.gain != Scalar(0)) {
-      null_.gradient(q, z_);
-      z_ *= null_.gain;
-      qd += z_;
-      const Eigen::Matrix<Scalar, 2, 1> Jz = data_.J * z_;
-      qd.noalias() -= Jp_ * Jz;
+    qd.noalias() = Jp_ * (ref.xd + p_.K * (ref.x - data_.x));
+    if (p_.active()) {
+      p_.evaluate(q, zero_, z_, grad_);
+      detail::add_null_space(qd, Jp_, data_.J, z_);
     }
   }
 
+  const Params& params() const { return p_; }
   const Data<Scalar, N>& data() const { return data_; }
 
  private:
   Model<Scalar, N> model_;
   Data<Scalar, N> data_;
-  detail::Matrix2<Scalar> K_;
-  NullSpaceTerm<Scalar, N> null_;
-  Scalar lambda_;
-  double tol_;
+  Params p_;
   MatrixN2 Jp_;
-  Vector zero_, z_;
+  Vector zero_, z_, grad_;
 };
 
 }  // namespace nrplanar

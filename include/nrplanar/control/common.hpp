@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "../catalog.hpp"
 #include "../crba.hpp"
 #include "../kinematics.hpp"
 #include "../rnea.hpp"
@@ -71,15 +72,30 @@ Matrix2<Scalar> checked_inverse2(const Matrix2<Scalar>& A, double tol, const cha
 
 }  // namespace detail
 
-/// Task-space gains of the closed loop e_dd + Kv e_d + Kp e = 0 (diagonal 2 x 2 matrices when given as numbers).
+/// Task-space gains of the closed loop e_dd + Kv e_d + Kp e = 0, the same for x and y (a field group of the
+/// task-space controllers' parameters; Kv = 2 sqrt(Kp) is critical damping).
 template <typename Scalar>
 struct TaskGains {
-  detail::Matrix2<Scalar> Kp = detail::Matrix2<Scalar>::Identity() * Scalar(100);
-  detail::Matrix2<Scalar> Kv = detail::Matrix2<Scalar>::Identity() * Scalar(20);
-  TaskGains() = default;
-  TaskGains(const Scalar& kp, const Scalar& kv)
-      : Kp(detail::Matrix2<Scalar>::Identity() * kp), Kv(detail::Matrix2<Scalar>::Identity() * kv) {}
-  TaskGains(const detail::Matrix2<Scalar>& kp, const detail::Matrix2<Scalar>& kv) : Kp(kp), Kv(kv) {}
+  Scalar Kp = Scalar(100);  ///< [1/s^2]
+  Scalar Kv = Scalar(20);   ///< [1/s]
+  static auto fields() {
+    return std::make_tuple(
+        NRPLANAR_FIELD(Kp, "1/s^2", "task-space stiffness of the error dynamics e_dd + Kv e_d + Kp e = 0",
+                       catalog::nonnegative()),
+        NRPLANAR_FIELD(Kv, "1/s", "task-space damping of the error dynamics (2 sqrt(Kp) is critical)",
+                       catalog::nonnegative()));
+  }
+};
+
+/// The smallest ratio sigma_min(J)/sigma_max(J) at which a controller still inverts J J^T (a field group).
+struct SingularTolerance {
+  double singular_tolerance = 1e-6;
+  static auto fields() {
+    return std::make_tuple(NRPLANAR_FIELD(singular_tolerance, "",
+                                          "sigma_min(J)/sigma_max(J) below which the configuration counts as "
+                                          "singular (SingularityError)",
+                                          catalog::between(0.0, 1.0, true, true)));
+  }
 };
 
 namespace detail {
@@ -101,6 +117,16 @@ Eigen::Matrix<Scalar, 2, 1> task_acceleration(const Data<Scalar, N>& data, const
                                               const TaskReference<Scalar>& ref, const TaskGains<Scalar>& gains) {
   const Eigen::Matrix<Scalar, 2, 1> xd = data.J * qd;
   return ref.xdd + gains.Kv * (ref.xd - xd) + gains.Kp * (ref.x - data.x) - data.Jd * qd;
+}
+
+/// qdd += (I - Jp J) xi without forming the projector: xi is added and its task part J xi taken out again
+/// through the task inverse Jp (n x 2). The step shared by every null-space term of the controllers.
+template <typename Scalar, int N, typename DJ>
+void add_null_space(Eigen::Matrix<Scalar, N, 1>& qdd, const Eigen::Matrix<Scalar, N, 2>& Jp,
+                    const Eigen::MatrixBase<DJ>& J, const Eigen::Matrix<Scalar, N, 1>& xi) {
+  const Eigen::Matrix<Scalar, 2, 1> Jxi = J * xi;
+  qdd += xi;
+  qdd.noalias() -= Jp * Jxi;
 }
 }  // namespace detail
 

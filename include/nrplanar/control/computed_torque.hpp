@@ -6,22 +6,43 @@
 
 namespace nrplanar {
 
+/// Parameters of ComputedTorqueControl.
+template <typename Scalar, int N = Eigen::Dynamic>
+struct ComputedTorqueParams {
+  static constexpr catalog::Kind kind{
+      "computed_torque", "ComputedTorqueControl",
+      "Joint-space computed torque to a set point: tau = H (Kv (0 - qd) + Kp (q_ref - q)) + h + B qd + g, so that "
+      "every joint error obeys e_dd + Kv e_d + Kp e = 0."};
+  Eigen::Matrix<Scalar, N, 1> q_ref = catalog::unset<Eigen::Matrix<Scalar, N, 1>>();  ///< [rad]
+  Scalar Kp = Scalar(100);            ///< [1/s^2]
+  Scalar Kv = Scalar(20);             ///< [1/s]
+  static auto fields() {
+    return std::make_tuple(
+        NRPLANAR_FIELD(q_ref, "rad", "joint set point", catalog::any(), catalog::required),
+        NRPLANAR_FIELD(Kp, "1/s^2", "joint stiffness of the error dynamics", catalog::nonnegative()),
+        NRPLANAR_FIELD(Kv, "1/s", "joint damping of the error dynamics (2 sqrt(Kp) is critical)",
+                       catalog::nonnegative()));
+  }
+};
+
 /// With the exact model the joint error obeys e_dd + Kv e_d + Kp e = 0 for every joint.
 /// The joint reference is set with set_reference (a fixed point, or updated every tick by the caller).
 template <typename Scalar, int N = Eigen::Dynamic>
 class ComputedTorqueControl {
  public:
+  using Params = ComputedTorqueParams<Scalar, N>;
   using Vector = Eigen::Matrix<Scalar, N, 1>;
-  ComputedTorqueControl(const Model<Scalar, N>& model, const Vector& q_ref, const Scalar& kp, const Scalar& kv)
-      : model_(model), data_(model_), q_ref_(q_ref), qd_ref_(Vector::Zero(model.n())),
-        qdd_ref_(Vector::Zero(model.n())), kp_(kp), kv_(kv), a_(Vector::Zero(model.n())) {
-    detail::check_size("q_ref", q_ref.size(), model.n());
-  }
 
+  /// \throws ParameterError naming the parameter that fails its catalog check.
+  ComputedTorqueControl(const Model<Scalar, N>& model, const Params& params)
+      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)), q_ref_(params.q_ref),
+        qd_ref_(Vector::Zero(model.n())), qdd_ref_(Vector::Zero(model.n())), a_(Vector::Zero(model.n())) {}
+
+  /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s]; the task reference is not used.
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& /*ref*/,
                Vector& tau) {
     detail::controller_terms(model_, data_, q, qd);
-    a_ = qdd_ref_ + kv_ * (qd_ref_ - qd) + kp_ * (q_ref_ - q);
+    a_ = qdd_ref_ + p_.Kv * (qd_ref_ - qd) + p_.Kp * (q_ref_ - q);
     tau.noalias() = data_.H * a_;
     tau += data_.nle;
   }
@@ -32,13 +53,14 @@ class ComputedTorqueControl {
     qd_ref_ = qd_ref;
     qdd_ref_ = qdd_ref;
   }
+  const Params& params() const { return p_; }
   const Data<Scalar, N>& data() const { return data_; }
 
  private:
   Model<Scalar, N> model_;
   Data<Scalar, N> data_;
+  Params p_;
   Vector q_ref_, qd_ref_, qdd_ref_;
-  Scalar kp_, kv_;
   Vector a_;
 };
 

@@ -7,6 +7,27 @@
 
 namespace nrplanar {
 
+/// Parameters of DampedLeastSquaresControl.
+template <typename Scalar, int N = Eigen::Dynamic>
+struct DampedLeastSquaresParams : TaskGains<Scalar>, NullSpace<Scalar, N> {
+  static constexpr catalog::Kind kind{
+      "damped_least_squares", "DampedLeastSquaresControl",
+      "Control (16) with the damped least-squares inverse J^T (J J^T + lambda^2 I)^-1, lambda^2 = lambda_max^2 "
+      "(1 - (sigma_min/epsilon)^2) below sigma_min = epsilon and 0 above: exact away from singularities, finite "
+      "at them",
+      catalog::follows_task};
+  Scalar epsilon = Scalar(0.05);     ///< [m/rad]
+  Scalar lambda_max = Scalar(0.1);   ///< [m/rad]
+  static auto fields() {
+    return std::tuple_cat(
+        TaskGains<Scalar>::fields(), NullSpace<Scalar, N>::fields(),
+        std::make_tuple(NRPLANAR_FIELD(epsilon, "m/rad", "smallest singular value of J below which damping starts",
+                                       catalog::positive()),
+                        NRPLANAR_FIELD(lambda_max, "m/rad", "damping factor at the singularity",
+                                       catalog::positive())));
+  }
+};
+
 /// \brief Eq. (16) with J^+ replaced by the damped least-squares inverse (Nakamura and Hanafusa; Wampler).
 ///
 /// Variable damping (Maciejewski and Klein): lambda^2 = lambda_max^2 (1 - (sigma_min/epsilon)^2) when
@@ -16,22 +37,17 @@ namespace nrplanar {
 template <typename Scalar, int N = Eigen::Dynamic>
 class DampedLeastSquaresControl {
  public:
+  using Params = DampedLeastSquaresParams<Scalar, N>;
   using Vector = Eigen::Matrix<Scalar, N, 1>;
   using MatrixN2 = Eigen::Matrix<Scalar, N, 2>;
 
-  /// \param epsilon singular value below which damping starts [m/rad] > 0
-  /// \param lambda_max damping at the singularity [m/rad] > 0
-  DampedLeastSquaresControl(const Model<Scalar, N>& model, const TaskGains<Scalar>& gains = {},
-                            const Scalar& epsilon = Scalar(0.05), const Scalar& lambda_max = Scalar(0.1),
-                            const NullSpaceTerm<Scalar, N>& null_space = {})
-      : model_(model), data_(model_), gains_(gains), eps_(epsilon), lmax_(lambda_max), null_(null_space),
+  /// \throws ParameterError naming the parameter that fails its catalog check.
+  explicit DampedLeastSquaresControl(const Model<Scalar, N>& model, const Params& params = {})
+      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)),
         Jp_(MatrixN2::Zero(model.n(), 2)), qdd_(Vector::Zero(model.n())), xi_(Vector::Zero(model.n())),
-        grad_(Vector::Zero(model.n())) {
-    if (!(value_of(epsilon) > 0)) detail::fail("epsilon", "must be > 0, got " + std::to_string(value_of(epsilon)));
-    if (!(value_of(lambda_max) > 0))
-      detail::fail("lambda_max", "must be > 0, got " + std::to_string(value_of(lambda_max)));
-  }
+        grad_(Vector::Zero(model.n())) {}
 
+  /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s] and the task reference at time t [s].
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
     using std::sqrt;
     detail::controller_terms(model_, data_, q, qd);
@@ -39,32 +55,31 @@ class DampedLeastSquaresControl {
     Scalar lmin, lmax;
     detail::eig2(A, lmin, lmax);
     const Scalar smin = sqrt(value_of(lmin) > 0 ? lmin : Scalar(0));
-    lambda2_ = value_of(smin) < value_of(eps_) ? lmax_ * lmax_ * (Scalar(1) - (smin / eps_) * (smin / eps_)) : Scalar(0);
+    const Scalar& eps = p_.epsilon;
+    lambda2_ = value_of(smin) < value_of(eps) ? p_.lambda_max * p_.lambda_max * (Scalar(1) - (smin / eps) * (smin / eps))
+                                              : Scalar(0);
     A(0, 0) += lambda2_;
     A(1, 1) += lambda2_;
     Jp_.noalias() = data_.J.transpose() * detail::inverse2(A);
-    const Eigen::Matrix<Scalar, 2, 1> a = detail::task_acceleration(data_, qd, ref, gains_);
-    qdd_.noalias() = Jp_ * a;
-    if (null_.active()) {
-      null_.evaluate(q, qd, xi_, grad_);
-      qdd_ += xi_;
-      const Eigen::Matrix<Scalar, 2, 1> Jxi = data_.J * xi_;
-      qdd_.noalias() -= Jp_ * Jxi;
+    qdd_.noalias() = Jp_ * detail::task_acceleration(data_, qd, ref, p_);
+    if (p_.active()) {
+      p_.evaluate(q, qd, xi_, grad_);
+      detail::add_null_space(qdd_, Jp_, data_.J, xi_);
     }
     tau.noalias() = data_.H * qdd_;
     tau += data_.nle;
   }
 
-  const Scalar& lambda2() const { return lambda2_; }  ///< damping lambda^2 of the last call
-  const Vector& qdd() const { return qdd_; }
+  const Scalar& lambda2() const { return lambda2_; }  ///< damping lambda^2 of the last call [m^2/rad^2]
+  const Vector& qdd() const { return qdd_; }          ///< the commanded joint acceleration [rad/s^2]
+  const Params& params() const { return p_; }
   const Data<Scalar, N>& data() const { return data_; }
 
  private:
   Model<Scalar, N> model_;
   Data<Scalar, N> data_;
-  TaskGains<Scalar> gains_;
-  Scalar eps_, lmax_, lambda2_{0};
-  NullSpaceTerm<Scalar, N> null_;
+  Params p_;
+  Scalar lambda2_{0};
   MatrixN2 Jp_;
   Vector qdd_, xi_, grad_;
 };

@@ -6,57 +6,71 @@
 
 namespace nrplanar {
 
+/// Parameters of MinimumTorqueControl.
+template <typename Scalar, int N = Eigen::Dynamic>
+struct MinimumTorqueParams : TaskGains<Scalar>, SingularTolerance {
+  static constexpr catalog::Kind kind{
+      "minimum_torque", "MinimumTorqueControl",
+      "The least-norm joint torque that realises the task acceleration of (16) (Hollerbach and Suh), with "
+      "-torque_damping qd projected into the null space of J H^-1 to keep the self-motion bounded",
+      catalog::follows_task};
+  Scalar torque_damping = Scalar(0);  ///< [N m s/rad]
+  static auto fields() {
+    return std::tuple_cat(TaskGains<Scalar>::fields(),
+                          std::make_tuple(NRPLANAR_FIELD(torque_damping, "N m s/rad",
+                                                         "self-motion damping torque -torque_damping qd, projected "
+                                                         "so that it leaves the task alone",
+                                                         catalog::nonnegative())),
+                          SingularTolerance::fields());
+  }
+};
+
 /// \brief tau = W^+ (a + W n) + (I - W^+ W) tau0 with W = J H^{-1}, n = h + B qd + g, W^+ = W^T (W W^T)^{-1}.
 ///
 /// The arm's acceleration is qdd = H^{-1} (tau - n), so the task J qdd = a (a the bracket of eq. 16) is the linear
 /// constraint W tau = a + W n on tau, and W^+ gives its least-norm solution (Hollerbach and Suh, 1987). Pure
 /// torque minimisation is known to let the self-motion velocity grow over long motions; the optional
-/// tau0 = -damping qd, projected into the null space of W, damps it without touching the task.
+/// tau0 = -torque_damping qd, projected into the null space of W, damps it without touching the task.
 template <typename Scalar, int N = Eigen::Dynamic>
 class MinimumTorqueControl {
  public:
+  using Params = MinimumTorqueParams<Scalar, N>;
   using Vector = Eigen::Matrix<Scalar, N, 1>;
   using Matrix = Eigen::Matrix<Scalar, N, N>;
   using MatrixN2 = Eigen::Matrix<Scalar, N, 2>;
 
-  /// \param damping self-motion damping torque gain [N m s/rad] >= 0
-  MinimumTorqueControl(const Model<Scalar, N>& model, const TaskGains<Scalar>& gains = {},
-                       const Scalar& damping = Scalar(0), double singular_tolerance = 1e-6)
-      : model_(model), data_(model_), gains_(gains), damping_(damping), tol_(singular_tolerance),
-        llt_(Matrix::Identity(model.n(), model.n())),
-        Wt_(MatrixN2::Zero(model.n(), 2)), Wp_(MatrixN2::Zero(model.n(), 2)), nl_(Vector::Zero(model.n())),
-        tau0_(Vector::Zero(model.n())) {}
+  /// \throws ParameterError naming the parameter that fails its catalog check.
+  explicit MinimumTorqueControl(const Model<Scalar, N>& model, const Params& params = {})
+      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)),
+        llt_(Matrix::Identity(model.n(), model.n())), Wt_(MatrixN2::Zero(model.n(), 2)),
+        Wp_(MatrixN2::Zero(model.n(), 2)), tau0_(Vector::Zero(model.n())) {}
 
+  /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s] and the task reference at time t [s].
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
     detail::controller_terms(model_, data_, q, qd);
     llt_.compute(data_.H);
     Wt_ = data_.J.transpose();
     llt_.solveInPlace(Wt_);  // W^T = H^{-1} J^T (H symmetric)
     const detail::Matrix2<Scalar> A = Wt_.transpose() * Wt_;
-    Wp_.noalias() = Wt_ * detail::checked_inverse2(A, tol_, "minimum-torque control");
-    nl_ = data_.nle;
-    const Eigen::Matrix<Scalar, 2, 1> c =
-        detail::task_acceleration(data_, qd, ref, gains_) + Wt_.transpose() * nl_;
+    Wp_.noalias() = Wt_ * detail::checked_inverse2(A, p_.singular_tolerance, Params::kind.title);
+    const Eigen::Matrix<Scalar, 2, 1> c = detail::task_acceleration(data_, qd, ref, p_) + Wt_.transpose() * data_.nle;
     tau.noalias() = Wp_ * c;
-    if (damping_ != Scalar(0)) {
-      tau0_ = -damping_ * qd;
-      const Eigen::Matrix<Scalar, 2, 1> Wtau0 = Wt_.transpose() * tau0_;
-      tau += tau0_;
-      tau.noalias() -= Wp_ * Wtau0;
+    if (p_.torque_damping != Scalar(0)) {
+      tau0_ = -p_.torque_damping * qd;
+      detail::add_null_space(tau, Wp_, Wt_.transpose(), tau0_);
     }
   }
 
+  const Params& params() const { return p_; }
   const Data<Scalar, N>& data() const { return data_; }
 
  private:
   Model<Scalar, N> model_;
   Data<Scalar, N> data_;
-  TaskGains<Scalar> gains_;
-  Scalar damping_;
-  double tol_;
+  Params p_;
   Eigen::LLT<Matrix> llt_;  // factorised from I at construction: one sized only has no valid info() to copy
   MatrixN2 Wt_, Wp_;
-  Vector nl_, tau0_;
+  Vector tau0_;
 };
 
 }  // namespace nrplanar

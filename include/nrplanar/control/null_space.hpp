@@ -7,27 +7,41 @@
 
 #include <Eigen/Dense>
 
+#include "../catalog.hpp"
+
 namespace nrplanar {
 
-/// xi = -damping qd + gain grad w(q): a joint acceleration (or velocity, for the kinematic controller) that the
-/// controller projects into the null space of J, so it changes the self-motion only, never the task motion.
-/// gain > 0 climbs the criterion (e.g. manipulability), gain < 0 descends it (e.g. joint-limit distance).
+/// xi = -null_damping qd + criterion_gain grad w(q): a joint acceleration (or velocity, for the kinematic
+/// controller) that the controller projects into the null space of J, so that it changes the self-motion only,
+/// never the task motion. criterion_gain > 0 climbs the criterion (manipulability), < 0 descends it (joint-limit
+/// distance). A field group of the task-space controllers' parameters.
 template <typename Scalar, int N = Eigen::Dynamic>
-struct NullSpaceTerm {
+struct NullSpace {
   using Vector = Eigen::Matrix<Scalar, N, 1>;
-  Scalar damping = Scalar(0);  ///< self-motion damping [1/s]
-  Scalar gain = Scalar(0);     ///< criterion gain
-  /// Writes grad w(q) into its second argument; empty means no criterion. Must not allocate (criteria.hpp's don't).
-  std::function<void(const Vector& q, Vector& grad)> gradient;
+  /// Writes grad w(q) into its second argument; must not allocate (the criteria of criteria.hpp don't).
+  using Gradient = std::function<void(const Vector& q, Vector& grad)>;
 
-  bool active() const { return damping != Scalar(0) || (gradient && gain != Scalar(0)); }
+  Scalar null_damping = Scalar(0);    ///< [1/s]
+  Gradient criterion;                 ///< empty: none
+  Scalar criterion_gain = Scalar(0);  ///< [1/s^2] per unit of the criterion's gradient
 
-  /// xi into `xi`, using `grad` as workspace (both dim n, preallocated).
+  static auto fields() {
+    return std::make_tuple(
+        NRPLANAR_FIELD(null_damping, "1/s", "damping of the self-motion, -null_damping qd in the null space",
+                       catalog::nonnegative()),
+        NRPLANAR_FIELD(criterion, "", "performance criterion whose gradient drives the self-motion (none: no term)"),
+        NRPLANAR_FIELD(criterion_gain, "",
+                       "gain on the criterion's gradient: > 0 climbs it (manipulability), < 0 descends it"));
+  }
+
+  bool active() const { return null_damping != Scalar(0) || (criterion && criterion_gain != Scalar(0)); }
+
+  /// xi into `xi`, using `grad` as workspace (both dim n, preallocated). `qd` is ignored at the velocity level.
   void evaluate(const Vector& q, const Vector& qd, Vector& xi, Vector& grad) const {
-    xi = -damping * qd;
-    if (gradient && gain != Scalar(0)) {
-      gradient(q, grad);
-      xi += gain * grad;
+    xi = -null_damping * qd;
+    if (criterion && criterion_gain != Scalar(0)) {
+      criterion(q, grad);
+      xi += criterion_gain * grad;
     }
   }
 };

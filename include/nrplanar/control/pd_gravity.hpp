@@ -6,19 +6,39 @@
 
 namespace nrplanar {
 
+/// Parameters of PdGravityControl.
+template <typename Scalar, int N = Eigen::Dynamic>
+struct PdGravityParams {
+  static constexpr catalog::Kind kind{
+      "pd_gravity", "PdGravityControl",
+      "Joint PD control with gravity compensation: tau = Kp (q_ref - q) - Kd qd + g(q); the set point is "
+      "asymptotically stable for any Kp, Kd > 0 (Takegaki and Arimoto)."};
+  Eigen::Matrix<Scalar, N, 1> q_ref = catalog::unset<Eigen::Matrix<Scalar, N, 1>>();  ///< [rad]
+  Scalar Kp = Scalar(100);            ///< [N m/rad]
+  Scalar Kd = Scalar(20);             ///< [N m s/rad]
+  static auto fields() {
+    return std::make_tuple(NRPLANAR_FIELD(q_ref, "rad", "joint set point", catalog::any(), catalog::required),
+                           NRPLANAR_FIELD(Kp, "N m/rad", "joint stiffness, the same for every joint",
+                                          catalog::nonnegative()),
+                           NRPLANAR_FIELD(Kd, "N m s/rad", "joint damping, the same for every joint",
+                                          catalog::nonnegative()));
+  }
+};
+
 /// Regulates the joints to a fixed q_r; with Kp, Kd > 0 the equilibrium q_r is asymptotically stable for any
 /// arm (Takegaki and Arimoto), because g(q) is compensated exactly. Needs no task; `ref` is ignored.
 template <typename Scalar, int N = Eigen::Dynamic>
 class PdGravityControl {
  public:
+  using Params = PdGravityParams<Scalar, N>;
   using Vector = Eigen::Matrix<Scalar, N, 1>;
-  /// \param q_ref set point [rad] (dim n); \param kp [N m/rad] > 0; \param kd [N m s/rad] > 0 (same for all joints)
-  PdGravityControl(const Model<Scalar, N>& model, const Vector& q_ref, const Scalar& kp, const Scalar& kd)
-      : model_(model), data_(model_), q_ref_(q_ref), kp_(Vector::Constant(model.n(), kp)),
-        kd_(Vector::Constant(model.n(), kd)) {
-    detail::check_size("q_ref", q_ref.size(), model.n());
-  }
 
+  /// \throws ParameterError naming the parameter that fails its catalog check.
+  PdGravityControl(const Model<Scalar, N>& model, const Params& params)
+      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)), q_ref_(params.q_ref),
+        kp_(Vector::Constant(model.n(), params.Kp)), kd_(Vector::Constant(model.n(), params.Kd)) {}
+
+  /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s]; the task reference is not used.
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& /*ref*/,
                Vector& tau) {
     gravity(model_, data_, q);
@@ -26,13 +46,15 @@ class PdGravityControl {
   }
 
   void set_reference(const Vector& q_ref) { q_ref_ = q_ref; }
-  Vector& kp() { return kp_; }  ///< per-joint gains (dim n)
-  Vector& kd() { return kd_; }
+  Vector& kp() { return kp_; }  ///< per-joint stiffness [N m/rad] (dim n), from Kp at construction
+  Vector& kd() { return kd_; }  ///< per-joint damping [N m s/rad] (dim n), from Kd at construction
+  const Params& params() const { return p_; }
   const Data<Scalar, N>& data() const { return data_; }
 
  private:
   Model<Scalar, N> model_;
   Data<Scalar, N> data_;
+  Params p_;
   Vector q_ref_, kp_, kd_;
 };
 

@@ -8,51 +8,60 @@
 
 namespace nrplanar {
 
+/// Parameters of PseudoinverseControl.
+template <typename Scalar, int N = Eigen::Dynamic>
+struct PseudoinverseParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTolerance {
+  static constexpr catalog::Kind kind{
+      "pseudoinverse", "PseudoinverseControl",
+      "The paper's control (16): tau = H J^+ (xdd_r + Kv (xd_r - xd) + Kp (x_r - x) - Jd qd) + h + B qd + g, "
+      "plus (I - J^+ J) xi in the joint accelerations for the null-space term xi",
+      catalog::follows_task};
+  static auto fields() {
+    return std::tuple_cat(TaskGains<Scalar>::fields(), NullSpace<Scalar, N>::fields(), SingularTolerance::fields());
+  }
+};
+
 /// \brief Resolved-acceleration control with the Moore-Penrose pseudoinverse J^+ = J^T (J J^T)^{-1} (eq. 16).
 ///
 /// The commanded joint acceleration is qdd = J^+ a + (I - J^+ J) xi with a the bracket of (16) and xi the optional
-/// NullSpaceTerm; tau = H qdd + h + B qd + g. With the exact model J qdd = a, so the task error obeys
+/// null-space term; tau = H qdd + h + B qd + g. With the exact model J qdd = a, so the task error obeys
 /// e_dd + Kv e_d + Kp e = 0 whatever xi is. Without a null-space term nothing controls the self-motion.
 /// Throws SingularityError when sigma_min(J)/sigma_max(J) <= singular_tolerance.
 template <typename Scalar, int N = Eigen::Dynamic>
 class PseudoinverseControl {
  public:
+  using Params = PseudoinverseParams<Scalar, N>;
   using Vector = Eigen::Matrix<Scalar, N, 1>;
   using MatrixN2 = Eigen::Matrix<Scalar, N, 2>;
 
-  PseudoinverseControl(const Model<Scalar, N>& model, const TaskGains<Scalar>& gains = {},
-                       const NullSpaceTerm<Scalar, N>& null_space = {}, double singular_tolerance = 1e-6)
-      : model_(model), data_(model_), gains_(gains), null_(null_space), tol_(singular_tolerance),
+  /// \throws ParameterError naming the parameter that fails its catalog check.
+  explicit PseudoinverseControl(const Model<Scalar, N>& model, const Params& params = {})
+      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)),
         Jp_(MatrixN2::Zero(model.n(), 2)), qdd_(Vector::Zero(model.n())), xi_(Vector::Zero(model.n())),
         grad_(Vector::Zero(model.n())) {}
 
+  /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s] and the task reference at time t [s].
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
     detail::controller_terms(model_, data_, q, qd);
     const detail::Matrix2<Scalar> A = data_.J * data_.J.transpose();
-    Jp_.noalias() = data_.J.transpose() * detail::checked_inverse2(A, tol_, "pseudoinverse control (16)");
-    const Eigen::Matrix<Scalar, 2, 1> a = detail::task_acceleration(data_, qd, ref, gains_);
-    qdd_.noalias() = Jp_ * a;
-    if (null_.active()) {
-      null_.evaluate(q, qd, xi_, grad_);
-      qdd_ += xi_;
-      const Eigen::Matrix<Scalar, 2, 1> Jxi = data_.J * xi_;
-      qdd_.noalias() -= Jp_ * Jxi;
+    Jp_.noalias() = data_.J.transpose() * detail::checked_inverse2(A, p_.singular_tolerance, Params::kind.title);
+    qdd_.noalias() = Jp_ * detail::task_acceleration(data_, qd, ref, p_);
+    if (p_.active()) {
+      p_.evaluate(q, qd, xi_, grad_);
+      detail::add_null_space(qdd_, Jp_, data_.J, xi_);
     }
     tau.noalias() = data_.H * qdd_;
     tau += data_.nle;
   }
 
-  const Vector& qdd() const { return qdd_; }  ///< the commanded joint acceleration of the last call
+  const Vector& qdd() const { return qdd_; }  ///< the commanded joint acceleration of the last call [rad/s^2]
+  const Params& params() const { return p_; }
   const Data<Scalar, N>& data() const { return data_; }
-  TaskGains<Scalar>& gains() { return gains_; }
-  NullSpaceTerm<Scalar, N>& null_space() { return null_; }
 
  private:
   Model<Scalar, N> model_;
   Data<Scalar, N> data_;
-  TaskGains<Scalar> gains_;
-  NullSpaceTerm<Scalar, N> null_;
-  double tol_;
+  Params p_;
   MatrixN2 Jp_;
   Vector qdd_, xi_, grad_;
 };

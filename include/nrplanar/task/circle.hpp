@@ -3,39 +3,54 @@
 #pragma once
 
 #include <cmath>
-#include <string>
 
-#include "../scalar.hpp"
+#include "../catalog.hpp"
 #include "reference.hpp"
 
 namespace nrplanar {
 
-/// x_r(t) = c + r (cos theta, sin theta), theta = theta0 + omega (t - t0).
+/// Parameters of CircleTask.
+template <typename Scalar>
+struct CircleParams {
+  static constexpr catalog::Kind kind{
+      "circle", "CircleTask",
+      "A circle of centre center and radius radius at constant angular velocity omega: x_r = center + radius "
+      "(cos theta, sin theta), theta = theta0 + omega (t - t0)."};
+  Eigen::Matrix<Scalar, 2, 1> center = catalog::unset<Eigen::Matrix<Scalar, 2, 1>>();  ///< [m]
+  Scalar radius = Scalar(0);                                                  ///< [m]
+  Scalar omega = Scalar(1);                                                   ///< [rad/s]
+  Scalar theta0 = Scalar(0);                                                  ///< [rad]
+  Scalar t0 = Scalar(0);                                                      ///< [s]
+  static auto fields() {
+    return std::make_tuple(NRPLANAR_FIELD(center, "m", "centre of the circle", catalog::any(), catalog::required),
+                           NRPLANAR_FIELD(radius, "m", "radius of the circle", catalog::positive(), catalog::required),
+                           NRPLANAR_FIELD(omega, "rad/s", "angular velocity (its sign gives the direction)"),
+                           NRPLANAR_FIELD(theta0, "rad", "angle at t0, from the x axis"),
+                           NRPLANAR_FIELD(t0, "s", "time at which the angle is theta0"));
+  }
+};
+
+/// x_r(t) = c + r (cos theta, sin theta), theta = theta0 + omega (t - t0); it never ends.
 template <typename Scalar>
 class CircleTask {
  public:
-  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
-  /// \param centre [m]; \param radius [m] > 0; \param omega angular velocity [rad/s] (sign: direction);
-  /// \param theta0 angle at t0 [rad]; \param t0 [s]
-  CircleTask(const Vector2& centre, const Scalar& radius, const Scalar& omega, const Scalar& theta0 = Scalar(0),
-             const Scalar& t0 = Scalar(0))
-      : c_(centre), r_(radius), w_(omega), th0_(theta0), t0_(t0) {
-    if (!(value_of(radius) > 0)) detail::fail("radius", "must be > 0, got " + std::to_string(value_of(radius)));
-  }
+  using Params = CircleParams<Scalar>;
+  /// \throws ParameterError naming the parameter that fails its catalog check.
+  explicit CircleTask(const Params& params) : p_((catalog::check(params), params)) {}
 
   void operator()(const Scalar& t, TaskReference<Scalar>& ref) const {
     using std::cos;
     using std::sin;
-    const Scalar th = th0_ + w_ * (t - t0_);
-    const Scalar c = cos(th), s = sin(th);
-    ref.x << c_(0) + r_ * c, c_(1) + r_ * s;
-    ref.xd << -r_ * w_ * s, r_ * w_ * c;
-    ref.xdd << -r_ * w_ * w_ * c, -r_ * w_ * w_ * s;
+    const Scalar th = p_.theta0 + p_.omega * (t - p_.t0);
+    const Scalar c = cos(th), s = sin(th), r = p_.radius, w = p_.omega;
+    ref.x << p_.center(0) + r * c, p_.center(1) + r * s;
+    ref.xd << -r * w * s, r * w * c;
+    ref.xdd << -r * w * w * c, -r * w * w * s;
   }
+  const Params& params() const { return p_; }
 
  private:
-  Vector2 c_;
-  Scalar r_, w_, th0_, t0_;
+  Params p_;
 };
 
 }  // namespace nrplanar

@@ -2,47 +2,65 @@
 /// A straight line from x0 to x1 with quintic timing: rest to rest, zero acceleration at both ends.
 #pragma once
 
-#include <stdexcept>
-#include <string>
-
-#include "../scalar.hpp"
+#include "../catalog.hpp"
 #include "reference.hpp"
 
 namespace nrplanar {
+
+/// Parameters of LineTask.
+template <typename Scalar>
+struct LineParams {
+  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  static constexpr catalog::Kind kind{
+      "line", "LineTask",
+      "A straight line from x0 to x1 in T seconds from t0, quintic timing: rest to rest with zero acceleration at "
+      "both ends."};
+  Vector2 x0 = catalog::unset<Vector2>();  ///< [m]
+  Vector2 x1 = catalog::unset<Vector2>();  ///< [m]
+  Scalar T = Scalar(1);          ///< [s]
+  Scalar t0 = Scalar(0);         ///< [s]
+  static auto fields() {
+    return std::make_tuple(
+        NRPLANAR_FIELD(x0, "m", "start point (a run file may leave it out: the tip at the initial configuration)",
+                       catalog::any(), catalog::required | catalog::from_tip),
+        NRPLANAR_FIELD(x1, "m", "end point", catalog::any(), catalog::required),
+        NRPLANAR_FIELD(T, "s", "duration of the motion", catalog::positive()),
+        NRPLANAR_FIELD(t0, "s", "start time of the motion (the tip rests at x0 before)"));
+  }
+};
 
 /// x_r(t) = x0 + s((t - t0)/T) (x1 - x0) with the quintic blend s; x0 before t0, x1 after t0 + T.
 template <typename Scalar>
 class LineTask {
  public:
+  using Params = LineParams<Scalar>;
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
-  /// \param x0 start [m]; \param x1 end [m]; \param T duration [s] > 0; \param t0 start time [s]
-  LineTask(const Vector2& x0, const Vector2& x1, const Scalar& T, const Scalar& t0 = Scalar(0))
-      : x0_(x0), x1_(x1), T_(T), t0_(t0) {
-    if (!(value_of(T) > 0)) detail::fail("T", "the duration of the line must be > 0, got " + std::to_string(value_of(T)));
-  }
+  /// \throws ParameterError naming the parameter that fails its catalog check.
+  explicit LineTask(const Params& params) : p_((catalog::check(params), params)) {}
 
   void operator()(const Scalar& t, TaskReference<Scalar>& ref) const {
-    Scalar tau = (t - t0_) / T_;
+    Scalar tau = (t - p_.t0) / p_.T;
     if (value_of(tau) < 0) tau = Scalar(0);
     if (value_of(tau) > 1) tau = Scalar(1);
     Scalar s, sd, sdd;
     detail::quintic_blend(tau, s, sd, sdd);
-    const bool moving = value_of(t) > value_of(t0_) && value_of(t) < value_of(t0_ + T_);
-    ref.x = x0_ + s * (x1_ - x0_);
+    const bool moving = value_of(t) > value_of(p_.t0) && value_of(t) < value_of(p_.t0 + p_.T);
+    const Vector2 d = p_.x1 - p_.x0;
+    ref.x = p_.x0 + s * d;
     if (moving) {
-      ref.xd = (sd / T_) * (x1_ - x0_);
-      ref.xdd = (sdd / (T_ * T_)) * (x1_ - x0_);
+      ref.xd = (sd / p_.T) * d;
+      ref.xdd = (sdd / (p_.T * p_.T)) * d;
     } else {
       ref.xd.setZero();
       ref.xdd.setZero();
     }
   }
   /// End time of the motion [s].
-  Scalar duration() const { return t0_ + T_; }
+  Scalar duration() const { return p_.t0 + p_.T; }
+  const Params& params() const { return p_; }
 
  private:
-  Vector2 x0_, x1_;
-  Scalar T_, t0_;
+  Params p_;
 };
 
 }  // namespace nrplanar

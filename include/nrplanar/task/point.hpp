@@ -2,16 +2,29 @@
 /// A fixed point: x_r = const, xd_r = xdd_r = 0 (regulation).
 #pragma once
 
+#include "../catalog.hpp"
 #include "reference.hpp"
 
 namespace nrplanar {
+
+/// Parameters of PointTask.
+template <typename Scalar>
+struct PointParams {
+  static constexpr catalog::Kind kind{"point", "PointTask", "Hold the tip at the point x (regulation)."};
+  Eigen::Matrix<Scalar, 2, 1> x = catalog::unset<Eigen::Matrix<Scalar, 2, 1>>();  ///< [m]
+  static auto fields() {
+    return std::make_tuple(NRPLANAR_FIELD(x, "m", "the point", catalog::any(), catalog::required));
+  }
+};
 
 /// Holds the tip at one point of the plane.
 template <typename Scalar>
 class PointTask {
  public:
+  using Params = PointParams<Scalar>;
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
-  explicit PointTask(const Vector2& x) : x_(x) {}
+  /// \throws ParameterError naming the parameter that fails its catalog check.
+  explicit PointTask(const Params& params) : x_((catalog::check(params), params.x)), p_(params) {}
 
   /// \param t time [s] (unused: the point does not move)
   void operator()(const Scalar& /*t*/, TaskReference<Scalar>& ref) const {
@@ -20,9 +33,11 @@ class PointTask {
     ref.xdd.setZero();
   }
   const Vector2& point() const { return x_; }
+  const Params& params() const { return p_; }
 
  private:
   Vector2 x_;
+  Params p_;
 };
 
 }  // namespace nrplanar

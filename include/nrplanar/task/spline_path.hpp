@@ -5,44 +5,66 @@
 #include <cmath>
 #include <string>
 
-#include "../scalar.hpp"
+#include "../catalog.hpp"
 #include "reference.hpp"
 
 namespace nrplanar {
+
+/// Parameters of SplinePathTask.
+template <typename Scalar>
+struct SplinePathParams {
+  using Points = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
+  static constexpr catalog::Kind kind{
+      "path", "SplinePathTask",
+      "A natural cubic spline through the points, travelled at the constant path velocity v with a smooth start "
+      "and stop of t_ramp each (the paper's Fig. 3)."};
+  Points points;            ///< [m] (2 x m)
+  Scalar v = Scalar(0.5);   ///< [m/s]
+  Scalar t_ramp = Scalar(0.2);  ///< [s]
+  Scalar t0 = Scalar(0);    ///< [s]
+  static auto fields() {
+    return std::make_tuple(
+        NRPLANAR_FIELD(points, "m", "the path's points, at least two, consecutive ones distinct", catalog::any(),
+                       catalog::required),
+        NRPLANAR_FIELD(v, "m/s", "path velocity on the constant segment", catalog::positive()),
+        NRPLANAR_FIELD(t_ramp, "s", "duration of the smooth start and of the stop", catalog::nonnegative()),
+        NRPLANAR_FIELD(t0, "s", "start time of the motion"));
+  }
+  /// At least two points, consecutive ones distinct.
+  void check(long /*n*/) const {
+    if (points.cols() < 2)
+      throw ParameterError("points", "points: a path needs at least 2 points, got " + std::to_string(points.cols()));
+    for (long k = 1; k < points.cols(); ++k)
+      if (!(value_of((points.col(k) - points.col(k - 1)).norm()) > 0))
+        throw ParameterError("points", "points[" + std::to_string(k) + "]: coincides with point " +
+                                           std::to_string(k - 1), k);
+  }
+};
 
 /// \brief A natural cubic spline p(u) through the points, re-parametrised by its arc length s and timed so that the
 /// path velocity |xd_r| is v on the whole path except a smooth start and stop.
 ///
 /// The spline parameter u is the cumulative chord length. The arc length s(u) is tabulated once (five-point
-/// Gauss-Legendre on `kSub` sub-intervals of every segment); at call time u(s) is found by a bisection-safeguarded
-/// Newton iteration on that table, so the call allocates nothing. The path velocity rises from 0 to v over `t_ramp`
-/// as v sigma(t/t_ramp), sigma the quintic blend (s_dot and s_ddot continuous, s_ddot = 0 at rest), and falls the
-/// same way before the end. A path shorter than v t_ramp gets a ramp of length/v instead (no constant segment).
+/// Gauss-Legendre on `kSub` sub-intervals of every segment); at call time u(s) is found by a binary search of that
+/// table and a bisection-safeguarded Newton iteration inside one sub-interval, so a call costs O(log m) and
+/// allocates nothing, and construction is O(m). The path velocity rises from 0 to v over `t_ramp` as
+/// v sigma(t/t_ramp), sigma the quintic blend (s_dot and s_ddot continuous, s_ddot = 0 at rest), and falls the same
+/// way before the end. A path shorter than v t_ramp gets a ramp of length/v instead (no constant segment).
 template <typename Scalar>
 class SplinePathTask {
  public:
+  using Params = SplinePathParams<Scalar>;
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
   using Points = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
   static constexpr int kSub = 16;  ///< arc-length sub-intervals per spline segment
 
-  /// \param points the path points [m] (dim 2 x m, m >= 2), consecutive points distinct
-  /// \param v      path velocity on the constant segment [m/s] > 0
-  /// \param t_ramp duration of the smooth start and of the stop [s] >= 0
-  /// \param t0     start time [s]
-  SplinePathTask(const Points& points, const Scalar& v, const Scalar& t_ramp, const Scalar& t0 = Scalar(0))
-      : P_(points), v_(v), ta_(t_ramp), t0_(t0) {
-    const long m = points.cols();
-    if (m < 2) detail::fail("points", "a path needs at least 2 points, got " + std::to_string(m));
-    if (!(value_of(v) > 0)) detail::fail("v", "the path velocity must be > 0, got " + std::to_string(value_of(v)));
-    if (!(value_of(t_ramp) >= 0)) detail::fail("t_ramp", "must be >= 0, got " + std::to_string(value_of(t_ramp)));
+  /// \throws ParameterError naming the parameter that fails its catalog check (or the point that repeats).
+  explicit SplinePathTask(const Params& params)
+      : p_((catalog::check(params), params)), P_(params.points), v_(params.v), ta_(params.t_ramp), t0_(params.t0) {
+    const long m = P_.cols();
     u_.resize(m);
     u_(0) = Scalar(0);
-    for (long k = 1; k < m; ++k) {
-      const Scalar chord = (P_.col(k) - P_.col(k - 1)).norm();
-      if (!(value_of(chord) > 0))
-        detail::fail("points", "points " + std::to_string(k - 1) + " and " + std::to_string(k) + " coincide");
-      u_(k) = u_(k - 1) + chord;
-    }
+    for (long k = 1; k < m; ++k) u_(k) = u_(k - 1) + (P_.col(k) - P_.col(k - 1)).norm();
     natural_spline();
     tabulate_arc_length();
     if (value_of(v_ * ta_) > value_of(length_)) ta_ = length_ / v_;
@@ -72,6 +94,7 @@ class SplinePathTask {
   const Scalar& ramp() const { return ta_; }
   /// Arc length from the start to point k [m]: the path passes through point k at that s.
   Scalar arc_length_at_point(long k) const { return cum_(k * kSub); }
+  const Params& params() const { return p_; }
   /// Time at which the reference passes arc length s [s].
   Scalar time_at(const Scalar& s) const {
     // s(t) is monotone; bisection on the timing law is enough for this seldom-used query.
@@ -109,15 +132,19 @@ class SplinePathTask {
     for (long i = k - 2; i >= 0; --i) M_.col(i + 1) = (rhs.col(i) - upper(i) * M_.col(i + 2)) / diag(i);
   }
 
+  // The segment k with u_k <= u <= u_{k+1} (the first one for u at a knot), by bisection: O(log m).
   long segment_of(const Scalar& u) const {
-    const long m = P_.cols();
-    long seg = 0;
-    while (seg < m - 2 && value_of(u) > value_of(u_(seg + 1))) ++seg;
-    return seg;
+    long lo = 0, hi = P_.cols() - 1;
+    while (hi - lo > 1) {
+      const long mid = (lo + hi) / 2;
+      if (value_of(u) > value_of(u_(mid))) lo = mid; else hi = mid;
+    }
+    return lo;
   }
 
-  void eval(const Scalar& u, Vector2& p, Vector2& dp, Vector2& ddp) const {
-    const long k = segment_of(u);
+  void eval(const Scalar& u, Vector2& p, Vector2& dp, Vector2& ddp) const { eval_in(segment_of(u), u, p, dp, ddp); }
+
+  void eval_in(long k, const Scalar& u, Vector2& p, Vector2& dp, Vector2& ddp) const {
     const Scalar h = u_(k + 1) - u_(k);
     const Scalar a = (u_(k + 1) - u) / h, b = (u - u_(k)) / h;
     const auto M0 = M_.col(k), M1 = M_.col(k + 1);
@@ -127,21 +154,21 @@ class SplinePathTask {
     ddp = a * M0 + b * M1;
   }
 
-  Scalar speed(const Scalar& u) const {
+  Scalar speed(long k, const Scalar& u) const {
     Vector2 p, dp, ddp;
-    eval(u, p, dp, ddp);
+    eval_in(k, u, p, dp, ddp);
     return dp.norm();
   }
 
-  // Arc length from ua to ub inside one spline segment, 5-point Gauss-Legendre.
-  Scalar gauss5(const Scalar& ua, const Scalar& ub) const {
+  // Arc length from ua to ub inside spline segment k, 5-point Gauss-Legendre.
+  Scalar gauss5(long k, const Scalar& ua, const Scalar& ub) const {
     static const double xg[5] = {0.0, -0.5384693101056831, 0.5384693101056831, -0.9061798459386640,
                                  0.9061798459386640};
     static const double wg[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704993665, 0.2369268850561891,
                                  0.2369268850561891};
     const Scalar mid = (ua + ub) / Scalar(2), half = (ub - ua) / Scalar(2);
     Scalar sum(0);
-    for (int i = 0; i < 5; ++i) sum += Scalar(wg[i]) * speed(mid + half * Scalar(xg[i]));
+    for (int i = 0; i < 5; ++i) sum += Scalar(wg[i]) * speed(k, mid + half * Scalar(xg[i]));
     return half * sum;
   }
 
@@ -155,7 +182,7 @@ class SplinePathTask {
       for (int j = 0; j < kSub; ++j) {
         const long i = k * kSub + j;
         ut_(i + 1) = u_(k) + (u_(k + 1) - u_(k)) * Scalar(j + 1) / Scalar(kSub);
-        cum_(i + 1) = cum_(i) + gauss5(ut_(i), ut_(i + 1));
+        cum_(i + 1) = cum_(i) + gauss5(k, ut_(i), ut_(i + 1));
       }
     length_ = cum_(segs * kSub);
   }
@@ -170,12 +197,13 @@ class SplinePathTask {
       const long mid = (lo + hi) / 2;
       if (value_of(cum_(mid)) <= value_of(s)) lo = mid; else hi = mid;
     }
+    const long seg = lo / kSub;
     Scalar a = ut_(lo), b = ut_(hi);
     Scalar u = a + (b - a) * (s - cum_(lo)) / (cum_(hi) - cum_(lo));
     for (int it = 0; it < 30; ++it) {
-      const Scalar f = cum_(lo) + gauss5(ut_(lo), u) - s;
+      const Scalar f = cum_(lo) + gauss5(seg, ut_(lo), u) - s;
       if (value_of(f) > 0) b = u; else a = u;
-      Scalar next = u - f / speed(u);
+      Scalar next = u - f / speed(seg, u);
       if (!(value_of(next) > value_of(a) && value_of(next) < value_of(b))) next = (a + b) / Scalar(2);
       using std::abs;
       const bool done = value_of(abs(next - u)) <= 1e-15 * value_of(u_(u_.size() - 1));
@@ -216,6 +244,7 @@ class SplinePathTask {
     sdd = v_ * dsig / ta_;
   }
 
+  Params p_;
   Points P_, M_;
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> u_, ut_, cum_;
   Scalar v_, ta_, t0_, T_{0}, length_{0};

@@ -23,10 +23,12 @@ import numpy as np
 from matplotlib.backends.backend_tkagg import FigureCanvasTkAgg
 from matplotlib.figure import Figure
 
-from .. import runfile
+from .. import catalog, runfile, schema
 from .._nrplanar import joint_positions
 from ..result import _atomic_write
-from .form import ARM_PRESETS, CONTROLLER_KINDS, EXAMPLES, LINK_KEYS, TASK_KINDS, Form, FieldError
+from .form import (ARM_KEYS, ARM_PRESETS, CONTROLLER_KINDS, CRITERIA, EXAMPLES, LINK_KEYS, SOLVER_FIELDS, TASK_KINDS,
+                   FieldError, Form, describe, field_info)
+from .form import _click_field, _criterion_entry, _points_field
 from .runner import Runner
 
 POLL_MS = 30
@@ -35,27 +37,6 @@ RTF_WINDOW = 1.0  # [s] of wall time over which the real-time factor is measured
 BAD = "#ffb0b0"
 WIDTH, HEIGHT = 1280, 800
 FONT_SIZE = 9  # small enough for all panels to fit a 1280 x 800 screen
-LABELS = {"position": "position [m]", "start": "start [m] (blank: tip)", "end": "end [m]", "duration": "duration [s]",
-          "t_start": "t start [s]", "center": "centre [m]", "radius": "radius [m]", "omega": "omega [rad/s]",
-          "phase": "phase [rad]", "velocity": "path velocity [m/s]", "ramp": "ramp [s]", "t_end": "t end [s]",
-          "dt": "output dt [s]", "max_step": "max step [s]", "max_steps": "max steps",
-          "control_period": "control period [s]", "q_ref": "q ref [rad]", "q_min": "q min [rad]",
-          "q_max": "q max [rad]", "criterion_gain": "criterion gain", "null_damping": "null damping",
-          "lambda_max": "lambda max"}
-CHOICES = {"criterion": runfile.CONTROLLERS["pseudoinverse"]["criterion"][0][4:].split("|"),
-           "method": runfile.COMMON["solver"]["method"][0][4:].split("|")}
-
-
-def describe(field: str) -> str:
-    """A field id as the user sees it: "arm.L.2" -> "L (link 2)"."""
-    parts = field.split(".")
-    if len(parts) == 3 and parts[0] == "arm" and parts[2].isdigit():
-        return f"{parts[1]} (link {parts[2]})"
-    if parts[:3] == ["task", "path", "points"]:
-        return "path point " + " ".join(parts[3:]) if len(parts) > 3 else "path points"
-    return LABELS.get(parts[-1], parts[-1]).split(" [")[0] + ("" if len(parts) < 3 else f" ({parts[1]})")
-
-
 class App:
     """The window on a Tk root. ``path`` is a run file to open (default: the line5r example)."""
 
@@ -120,8 +101,7 @@ class App:
         bar.add_cascade(label="File", menu=file)
         examples = tk.Menu(bar, tearoff=False)
         for name in (*EXAMPLES, "uniform"):
-            label = {"line5r": "5-R arm along a line (Fig. 2)", "path4r": "4-R arm along a path (Fig. 3)",
-                     "uniform": "uniform 3-R arm on a circle"}[name]
+            label = runfile.summary(name) if name in EXAMPLES else "a uniform 3-R arm on a circle"
             examples.add_command(label=label, command=lambda name=name: self.load_example(name))
         bar.add_cascade(label="Examples", menu=examples)
         self.root.config(menu=bar)
@@ -155,12 +135,10 @@ class App:
         self.links.pack(fill="x", pady=2)
         rest = ttk.Frame(arm)
         rest.pack(fill="x")
-        self._field(rest, "arm.friction", "friction B [N m s]", 0, 0, width=10)
-        self._field(rest, "arm.m_load", "load [kg]", 0, 2, width=6)
-        self._field(rest, "arm.g0", "gravity [m/s²]", 1, 0, width=10)
-        self._field(rest, "initial.q", "q0 [rad]", 2, 0, width=32, span=3)
-        self._field(rest, "initial.qd", "qd0 [rad/s]", 3, 0, width=32, span=3)
-        self._field(rest, "initial.x", "tip x0 [m] (opt.)", 4, 0, width=32, span=3)
+        for i, key in enumerate(ARM_KEYS):
+            self._field(rest, f"arm.{key}", i // 2, 2 * (i % 2), width=10 if key == "B" else 6)
+        for i, f in enumerate(schema.INITIAL):
+            self._field(rest, f"initial.{f.name}", 2 + i, 0, width=32, span=3)
 
         # Task panel
         task = ttk.LabelFrame(left, text="Task", padding=4)
@@ -229,9 +207,8 @@ class App:
         solver = ttk.Frame(control)
         solver.grid(row=0, column=2, sticky="nw")
         ttk.Label(solver, text="solver", style="Head.TLabel").grid(row=0, column=0, sticky="w")
-        for i, key in enumerate(runfile.COMMON["solver"]):
-            label = {"rtol": "rtol", "atol": "atol"}.get(key, LABELS.get(key, key))
-            self._field(solver, f"solver.{key}", label, 1 + i // 2, 2 * (i % 2), width=7)
+        for i, f in enumerate(SOLVER_FIELDS):
+            self._field(solver, f"solver.{f.name}", 1 + i // 2, 2 * (i % 2), width=7)
 
         # buttons and status
         bar = ttk.Frame(right)
@@ -262,22 +239,30 @@ class App:
         self.widgets[field] = entry
         return entry
 
-    def _field(self, parent, field, label, row, column, *, width=8, span=1):
-        ttk.Label(parent, text=label).grid(row=row, column=column, sticky="w", padx=(0, 3))
-        if field.split(".")[-1] in CHOICES:
+    def _field(self, parent, field, row, column, *, width=8, span=1, choices=None, command=None):
+        """A labelled entry for a field id, or a list to choose from for a choice; the label is the table's
+        name and unit, and the field's meaning shows when the pointer rests on it."""
+        info = field_info(field)
+        label = ttk.Label(parent, text=info.label if info else field.split(".")[-1])
+        label.grid(row=row, column=column, sticky="w", padx=(0, 3))
+        choices = choices or (info.choices if info is not None and info.type == "choice" else None)
+        if choices:
             var = self.vars.setdefault(field, tk.StringVar())
             var.set(self._value(field))
             var.trace_add("write", lambda *a, field=field: self._changed(field))
-            widget = ttk.Combobox(parent, textvariable=var, values=CHOICES[field.split(".")[-1]], width=width + 3,
-                                  state="readonly")
+            widget = ttk.Combobox(parent, textvariable=var, values=list(choices), width=width + 3, state="readonly")
+            if command is not None:
+                widget.bind("<<ComboboxSelected>>", lambda e: command())
             self._bind_tip(widget, field)
             self.widgets[field] = widget
         else:
             widget = self._entry(parent, field, width=width)
+        if info is not None:
+            self._bind_help(label, info)
         widget.grid(row=row, column=column + 1, columnspan=span, sticky="w", padx=(0, 6), pady=1)
 
     def _value(self, field: str) -> str:
-        m = re.match(r"task\.path\.points\.(\d+)\.([xy])$", field)
+        m = re.match(r"task\.\w+\.\w+\.(\d+)\.([xy])$", field)
         if m:
             return self.form.points[int(m.group(1)) - 1]["xy".index(m.group(2))]
         return self.form.values.get(field, "")
@@ -303,7 +288,7 @@ class App:
                     var.set(self._value(field))
             self.n_var.set(str(self.form.n))
             if self.form.arm_preset is not None:
-                self.preset.set(self.form.arm_preset["preset"])
+                self.preset.set(self.form.arm_preset.get("preset", "uniform"))
         finally:
             self._quiet = False
         self._revalidate()
@@ -321,24 +306,25 @@ class App:
     def _build_task(self):
         kind = self.form.values["task.kind"]
         frame = self.task_fields
-        keys = [k for k in runfile.TASKS[kind] if k != "points"]
-        for i, key in enumerate(keys):
-            self._field(frame, f"task.{kind}.{key}", LABELS.get(key, key), i // 2, 2 * (i % 2),
-                        width=12 if runfile.TASKS[kind][key][0] == "vec2" else 7)
         if kind == "none":
-            ttk.Label(frame, text="no task: the joint-space controllers hold q ref").grid(row=0, column=0)
-        if kind != "path":
-            if kind in ("point", "line", "circle"):
-                ttk.Label(frame, text="click on the task plane to place the "
-                          + {"point": "point", "line": "line's end", "circle": "circle's centre"}[kind],
+            ttk.Label(frame, text="no task: the joint-space controllers hold q_ref").grid(row=0, column=0)
+            return
+        fields = [f for f in catalog.entry("task", kind).fields if f.type != "points"]
+        for i, f in enumerate(fields):
+            self._field(frame, f"task.{kind}.{f.name}", i // 2, 2 * (i % 2), width=12 if f.type == "point" else 7)
+        points = _points_field(kind)
+        if points is None:
+            if (click := _click_field(kind)) is not None:
+                ttk.Label(frame, text=f"click on the task plane to place {click.name}",
                           foreground="#666666").grid(row=9, column=0, columnspan=4, sticky="w")
             return
         self.duration = ttk.Label(frame, text="")
         self.duration.grid(row=2, column=0, columnspan=4, sticky="w")
-        head = ttk.Label(frame, text="path points [m]  (type, or click on the task plane)", style="Head.TLabel")
+        table_id = f"task.{kind}.{points.name}"
+        head = ttk.Label(frame, text=f"{points.label}  (type, or click on the task plane)", style="Head.TLabel")
         head.grid(row=3, column=0, columnspan=4, sticky="w")
-        self.widgets["task.path.points"] = head
-        self._bind_tip(head, "task.path.points")
+        self.widgets[table_id] = head
+        self._bind_tip(head, table_id)
         # the table scrolls: a path may have many points
         box = ttk.Frame(frame)
         box.grid(row=4, column=0, columnspan=4, sticky="nsew")
@@ -356,7 +342,7 @@ class App:
         for i in range(1, len(self.form.points) + 1):
             ttk.Label(table, text=str(i)).grid(row=i, column=0, padx=2)
             for j, c in enumerate("xy", 1):
-                self._entry(table, f"task.path.points.{i}.{c}", width=9).grid(row=i, column=j, padx=1, pady=1)
+                self._entry(table, f"{table_id}.{i}.{c}", width=9).grid(row=i, column=j, padx=1, pady=1)
             ttk.Button(table, text="✕", width=2, command=lambda i=i: self._remove_point(i)).grid(row=i, column=3)
         buttons = ttk.Frame(frame)
         buttons.grid(row=5, column=0, columnspan=4, sticky="w")
@@ -365,17 +351,29 @@ class App:
 
     def _build_gains(self):
         kind = self.form.values["controller.kind"]
-        for i, key in enumerate(runfile.CONTROLLERS[kind]):
-            vector = runfile.CONTROLLERS[kind][key][0] == "vecn"
-            self._field(self.gains, f"controller.{kind}.{key}", LABELS.get(key, key), 1 + i // 2, 2 * (i % 2),
-                        width=14 if vector else 7)
+        row = 1
+        for i, f in enumerate(catalog.entry("controller", kind).fields):
+            if f.type == "criterion":
+                continue
+            self._field(self.gains, f"controller.{kind}.{f.name}", row + i // 2, 2 * (i % 2),
+                        width=14 if f.type == "joints" else 7)
+        fields = catalog.entry("controller", kind).fields
+        if not any(f.type == "criterion" for f in fields):
+            return
+        row += (len(fields) + 1) // 2
+        self._field(self.gains, f"controller.{kind}.criterion.kind", row, 0, choices=CRITERIA, width=16,
+                    command=self._rebuild)
+        entry = _criterion_entry(self.form.values.get(f"controller.{kind}.criterion.kind", "none"))
+        for i, g in enumerate(entry.fields if entry is not None else ()):
+            self._field(self.gains, f"controller.{kind}.criterion.{g.name}", row + 1 + i // 2, 2 * (i % 2),
+                        width=14 if g.type == "joints" else 7)
 
     # reacting to the user ----------------------------------------------------------------------------------------
     def _changed(self, field: str):
         if self._quiet:
             return
         text = self.vars[field].get()
-        m = re.match(r"task\.path\.points\.(\d+)\.([xy])$", field)
+        m = re.match(r"task\.\w+\.\w+\.(\d+)\.([xy])$", field)
         if m:
             self.form.points[int(m.group(1)) - 1]["xy".index(m.group(2))] = text
         else:
@@ -478,19 +476,27 @@ class App:
         unshown = [f for f in self.errors if f not in self.widgets and f.startswith(field + ".")]
         return self.errors[unshown[0]] if unshown else None
 
+    def _bind_help(self, label, info):
+        """The meaning of a field, with its range, while the pointer rests on its label."""
+        text = info.doc + (f" ({info.range_text})" if info.range_text else "")
+        label.bind("<Enter>", lambda e: self._show_text(label, text), add="+")
+        label.bind("<Leave>", lambda e: self.tip.place_forget(), add="+")
+
+    def _show_text(self, widget, text):
+        self.tip.configure(text=text)
+        x = widget.winfo_rootx() - self.root.winfo_rootx()
+        y = widget.winfo_rooty() - self.root.winfo_rooty() + widget.winfo_height() + 2
+        self.tip.place(x=x, y=y)
+        self.tip.lift()
+
     def _bind_tip(self, widget, field):
         widget.bind("<Enter>", lambda e: self._show_tip(widget, field), add="+")
         widget.bind("<Leave>", lambda e: self.tip.place_forget(), add="+")
 
     def _show_tip(self, widget, field):
         reason = self._error_of(field)
-        if reason is None:
-            return
-        self.tip.configure(text=f"{describe(field)}: {reason}")
-        x = widget.winfo_rootx() - self.root.winfo_rootx()
-        y = widget.winfo_rooty() - self.root.winfo_rooty() + widget.winfo_height() + 2
-        self.tip.place(x=x, y=y)
-        self.tip.lift()
+        if reason is not None:
+            self._show_text(widget, f"{describe(field)}: {reason}")
 
     # drawing ----------------------------------------------------------------------------------------------------
     def _draw_preview(self):
@@ -515,16 +521,13 @@ class App:
             self.ref_line.set_data([], [])
         else:
             horizon = task.duration
-            if not horizon > 0:
-                try:
-                    omega = abs(float(self.form.values.get("task.circle.omega", "")))
-                    horizon = 2 * math.pi / omega if kind == "circle" and omega > 0 else 1.0
-                except ValueError:
-                    horizon = 1.0
+            if not horizon > 0:  # a task that never ends: one turn of a periodic one, else a second
+                omega = task.params.get("omega", 0.0)
+                horizon = 2 * math.pi / abs(omega) if omega else 1.0
             X = np.array([task(t)[0] for t in np.linspace(0.0, horizon, 300)])
             self.ref_line.set_data(X[:, 0], X[:, 1])
         points = []
-        if kind == "path":
+        if _points_field(kind) is not None:
             for x, y in self.form.points:
                 try:
                     points.append((float(x), float(y)))
@@ -593,15 +596,15 @@ class App:
         if self._revalidate():
             self.status_text("fix the marked fields first", error=True)
             return
-        run = self.form.to_run()
-        self._model = runfile.build_model(run.arm)
+        run, objects = self.form.build()
+        self._model = objects.model
         self.result, self.result_run = None, run
         self._plot_result()
         self._draw_preview()
         self._rtf.clear()
         self._last_sample = None
         self.root.update_idletasks()  # draw the cleared plots now, not while the first frames come in
-        self.runner.start(run, speed=self.form.speed)
+        self.runner.start(run, objects, speed=self.form.speed)
         self.busy = True
         self.run_button.configure(state="disabled")
         self.pause_button.configure(state="normal", text="Pause")
@@ -731,7 +734,7 @@ class App:
             return
         try:
             run = runfile.load(path)
-        except (OSError, runfile.RunFileError) as e:
+        except (OSError, schema.RunFileError) as e:
             self.status_text(f"cannot open {path}: {e}", error=True)
             self._rebuild()
             return

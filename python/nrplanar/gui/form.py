@@ -1,40 +1,46 @@
-"""The state of the simulation window apart from its widgets: field values, presets, validation, run files.
+"""The state of the simulation window apart from its widgets: field values, presets, validation, the run.
 
-Every field holds the string a user types, under a field id:
+Every field holds the string a user types, under a field id made from the catalog's tables:
 
-    arm.n, arm.L.<i>, arm.Lc.<i>, arm.m.<i>, arm.I.<i> (link i = 1..n), arm.friction, arm.m_load, arm.g0
-    initial.q, initial.qd, initial.x
-    task.kind, task.<kind>.<key>, task.path.points.<i>.x / .y (point i = 1..)
-    controller.kind, controller.<kind>.<key>
-    solver.<key>, playback.speed
+    arm.n, arm.<v>.<i> for the arm's per-link vectors (link i = 1..n), arm.<key> for the rest (B, m_load, g0)
+    initial.<key>                           the fields of nrplanar.schema.INITIAL
+    task.kind, task.<kind>.<key>            the fields of the task's C++ table; a list of points is a table,
+                                            task.<kind>.<key>.<i>.x / .y (point i = 1..)
+    controller.kind, controller.<kind>.<key>, and for the criterion controller.<kind>.criterion.kind and
+                                            controller.<kind>.criterion.<key> (the criterion's own fields)
+    solver.<key>                            the fields of SolverOptions
+    playback.speed
 
-:meth:`Form.validate` returns ``{field_id: reason}``: first what does not parse, then what the run file checks
-(:mod:`nrplanar.runfile`) and the model, task and controller constructors reject, mapped back to the field.
-:meth:`Form.to_run` builds the same :class:`~nrplanar.runfile.Run` as the command line reads, so a setup saved
-from the window is an ordinary run file.
+:meth:`Form.validate` returns ``{field_id: reason}``: first what does not parse, then what the run-file schema and
+the constructors reject, mapped to the field through the error's section, key and index (never its text).
+:meth:`Form.build` gives the checked run and the objects to simulate, built once; :meth:`Form.to_run` the run
+alone, so that a setup saved from the window is an ordinary run file.
 """
 
 from __future__ import annotations
 
 import copy
+import dataclasses
 import math
 import re
 
 import numpy as np
 
-from .. import runfile
-from ..result import model_meta
+from .. import arms, build, catalog, runfile, schema
 
-LINK_KEYS = ("L", "Lc", "m", "I")
-TASK_KINDS = tuple(runfile.TASKS)
-CONTROLLER_KINDS = tuple(runfile.CONTROLLERS)
-SOLVER_KEYS = tuple(runfile.COMMON["solver"])
-EXAMPLES = ("line5r", "path4r")
-ARM_PRESETS = tuple(runfile.PRESETS)
-# Whole setups offered beside the embedded examples: a uniform n-R arm drawing a circle.
+ARM_LINKS = catalog.entry("arm", "links")
+# the per-link vectors of the arm (a table with a row per link) and its other fields
+LINK_KEYS = tuple(f.name for f in ARM_LINKS.fields if f.type == "joints")
+ARM_KEYS = tuple(f.name for f in ARM_LINKS.fields if f.type != "joints")
+TASK_KINDS = ("none", *catalog.names("task"))
+CONTROLLER_KINDS = tuple(catalog.names("controller"))
+CRITERIA = ("none", *catalog.names("criterion"))
+SOLVER_FIELDS = catalog.entry("solver", "solver").fields
+EXAMPLES = tuple(runfile.examples())
+ARM_PRESETS = ("uniform", *arms.EXAMPLES)
+# A whole setup offered beside the embedded examples: a uniform n-R arm drawing a circle.
 UNIFORM_RUN = """
 [arm]
-preset = "uniform"
 n = {n}
 [task]
 kind = "circle"
@@ -53,7 +59,7 @@ dt = 0.01
 [output]
 name = "uniform{n}r"
 """
-# Round path points clicked on the task plane to a millimetre: a click is no more precise than that.
+# Round points clicked on the task plane to a millimetre: a click is no more precise than that.
 CLICK_DIGITS = 3
 DEFAULT_SPEED = "1.0"
 GENERAL = "run"  # the id of an error that belongs to no single field
@@ -70,8 +76,8 @@ def fmt_vector(v) -> str:
     return ", ".join(fmt(x) for x in v)
 
 
-def fmt_friction(B) -> str:
-    """A friction matrix as a number (a multiple of the identity), n numbers (diagonal) or rows of a matrix."""
+def fmt_matrix(B) -> str:
+    """A matrix as a number (a multiple of the identity), n numbers (a diagonal) or rows separated by ';'."""
     B = np.asarray(B, dtype=float)
     if B.ndim < 2:
         return fmt(B) if B.ndim == 0 else fmt_vector(B)
@@ -100,42 +106,75 @@ def parse_vector(text: str) -> list:
     return [parse_number(s) for s in items]
 
 
-def parse_friction(text: str):
-    """A number, n numbers (a diagonal) or matrix rows separated by ';' (as :func:`fmt_friction` writes)."""
+def parse_matrix(text: str):
+    """A number, n numbers (a diagonal) or matrix rows separated by ';' (as :func:`fmt_matrix` writes)."""
     if ";" in text:
         return [parse_vector(row) for row in text.split(";")]
     values = parse_vector(text)
     return values[0] if len(values) == 1 else values
 
 
-def parse_value(kind: str, text: str):
-    """The value of a run-file key of schema `kind` (see :mod:`nrplanar.runfile`) from the text of a field."""
+def parse_value(f: catalog.Field, text: str):
+    """The value of field `f` (of the catalog's or the schema's tables) from the text of its entry."""
     text = text.strip()
-    if kind in ("float", "+float", "0+float"):
+    if f.type == "number":
         return parse_number(text)
-    if kind == "int+":
+    if f.type == "integer":
         try:
             return int(text)
         except ValueError:
             raise ValueError(f"not a whole number: {text!r}") from None
-    if kind in ("vec2", "vecn"):
+    if f.type == "flag":
+        if text.lower() not in ("true", "false"):
+            raise ValueError(f"expected true or false, got {text!r}")
+        return text.lower() == "true"
+    if f.type in ("point", "joints", "numbers"):
         return parse_vector(text)
-    if kind == "friction":
-        return parse_friction(text)
-    if kind.startswith("str"):
-        return text
-    raise AssertionError(kind)
+    if f.type == "matrix":
+        return parse_matrix(text)
+    return text  # choice, text
 
 
 def value_text(value) -> str:
     """The field string of a run-file value."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
     if isinstance(value, str):
         return value
-    if isinstance(value, int) and not isinstance(value, bool):
+    if isinstance(value, int):
         return str(value)
-    if isinstance(value, list):
-        return fmt_vector(value)
+    if isinstance(value, (list, tuple)):
+        return fmt_matrix(value) if value and isinstance(value[0], (list, tuple)) else fmt_vector(value)
     return fmt(value)
+
+
+def _default_text(f: catalog.Field) -> str:
+    return "" if f.default is None or f.default == [] else value_text(f.default)
+
+
+def _points_field(kind: str):
+    """The task's list of points (a table in the form), if it has one."""
+    if kind == "none":
+        return None
+    return next((f for f in catalog.entry("task", kind).fields if f.type == "points"), None)
+
+
+def _click_field(kind: str):
+    """What a click on the task plane places: the task's first required point a run cannot take from the tip."""
+    if kind == "none":
+        return None
+    return next((f for f in catalog.entry("task", kind).fields if f.type == "point" and f.required and not f.from_tip),
+                None)
+
+
+def _needed(f: catalog.Field) -> bool:
+    """An empty entry is an error for a field that is required or has a value as its default; it leaves out a
+    field whose default is "not given" (an optional vector)."""
+    return f.required or f.default not in (None, [])
+
+
+def _criterion_entry(name: str):
+    return None if name == "none" else catalog.entry("criterion", name)
 
 
 class Form:
@@ -145,20 +184,28 @@ class Form:
         self.values: dict[str, str] = {}
         self.n = 0
         self.points: list[list[str]] = []
-        # The arm section the table was filled from (a preset): written back as such while the table still
-        # holds exactly that arm, so an example read into the form writes out as the same run.
+        # The arm section the table was filled from (a preset or a uniform arm): written back as such while the
+        # table still holds exactly that arm, so that an example read into the form writes out as the same run.
         self.arm_preset: dict | None = None
-        self.output: dict = {key: copy.deepcopy(default) for key, (k, default) in runfile.COMMON["output"].items()}
-        for kind, schema in runfile.TASKS.items():
-            for key, (k, default) in schema.items():
-                self.values[f"task.{kind}.{key}"] = "" if default is None else value_text(default)
-        for kind, schema in runfile.CONTROLLERS.items():
-            for key, (k, default) in schema.items():
-                self.values[f"controller.{kind}.{key}"] = "" if default is None else value_text(default)
-        for key, (k, default) in runfile.COMMON["solver"].items():
-            self.values[f"solver.{key}"] = "" if default is None else value_text(default)
-        self.values.update({"task.kind": "none", "controller.kind": "pseudoinverse", "initial.q": "",
-                            "initial.qd": "", "initial.x": "", "playback.speed": DEFAULT_SPEED})
+        self.output: dict = {f.name: copy.deepcopy(f.default) for f in schema.OUTPUT}
+        for kind in TASK_KINDS[1:]:
+            for f in catalog.entry("task", kind).fields:
+                if f.type != "points":
+                    self.values[f"task.{kind}.{f.name}"] = _default_text(f)
+        for kind in CONTROLLER_KINDS:
+            for f in catalog.entry("controller", kind).fields:
+                if f.type == "criterion":
+                    self.values[f"controller.{kind}.criterion.kind"] = "none"
+                    for name in CRITERIA[1:]:
+                        for g in catalog.entry("criterion", name).fields:
+                            self.values[f"controller.{kind}.criterion.{g.name}"] = _default_text(g)
+                else:
+                    self.values[f"controller.{kind}.{f.name}"] = _default_text(f)
+        for f in SOLVER_FIELDS:
+            self.values[f"solver.{f.name}"] = _default_text(f)
+        for f in schema.INITIAL:
+            self.values[f"initial.{f.name}"] = ""
+        self.values.update({"task.kind": "none", "controller.kind": "pseudoinverse", "playback.speed": DEFAULT_SPEED})
 
     # presets and run files ----------------------------------------------------------------------------------
     @classmethod
@@ -169,52 +216,55 @@ class Form:
         form.from_run(uniform_run(3) if name == "uniform" else runfile.example(name))
         return form
 
-    def from_run(self, run: runfile.Run) -> None:
+    def from_run(self, run: schema.Run) -> None:
         """Fill every field from a checked run (the playback speed is kept: it is not part of a run file)."""
-        self._fill_arm({k: v for k, v in run.arm.items() if k != "g0"} if "preset" in run.arm else None,
-                       runfile.build_model(run.arm))
-        initial = run.initial
-        self.values["initial.q"] = fmt_vector(initial["q"])
-        self.values["initial.qd"] = fmt_vector(initial["qd"])
-        self.values["initial.x"] = fmt_vector(initial["x"]) if "x" in initial else ""
+        self._fill_arm(run.arm if "L" not in run.arm else None, build.model(run.arm))
+        for f in schema.INITIAL:
+            self.values[f"initial.{f.name}"] = value_text(run.initial[f.name]) if f.name in run.initial else ""
         kind = run.task["kind"]
         self.values["task.kind"] = kind
-        for key, value in run.task.items():
-            if key == "points":
-                self.points = [[fmt(x), fmt(y)] for x, y in value]
-            elif key != "kind":
-                self.values[f"task.{kind}.{key}"] = value_text(value)
-        for key in runfile.TASKS[kind]:
-            if key not in run.task and key != "points":
-                self.values[f"task.{kind}.{key}"] = ""
+        if kind != "none":
+            for f in catalog.entry("task", kind).fields:
+                value = run.task.get(f.name)
+                if f.type == "points":
+                    self.points = [[fmt(x), fmt(y)] for x, y in value]
+                else:
+                    self.values[f"task.{kind}.{f.name}"] = "" if value is None else value_text(value)
         ckind = run.controller["kind"]
         self.values["controller.kind"] = ckind
-        for key in runfile.CONTROLLERS[ckind]:
-            self.values[f"controller.{ckind}.{key}"] = value_text(run.controller[key]) if key in run.controller \
-                else ""
-        for key in SOLVER_KEYS:
-            self.values[f"solver.{key}"] = value_text(run.solver[key]) if key in run.solver else ""
+        for f in catalog.entry("controller", ckind).fields:
+            value = run.controller.get(f.name)
+            if f.type == "criterion":
+                spec = {"kind": "none"} if value is None else ({"kind": value} if isinstance(value, str) else value)
+                self.values[f"controller.{ckind}.criterion.kind"] = spec["kind"]
+                for key, v in spec.items():
+                    if key != "kind":
+                        self.values[f"controller.{ckind}.criterion.{key}"] = value_text(v)
+            else:
+                self.values[f"controller.{ckind}.{f.name}"] = "" if value is None else value_text(value)
+        for f in SOLVER_FIELDS:
+            value = run.solver.get(f.name)
+            self.values[f"solver.{f.name}"] = "" if value is None or value == [] else value_text(value)
         self.output = copy.deepcopy(run.output)
 
     def apply_arm_preset(self, name: str, *, n: int | None = None) -> None:
-        """Put a preset arm (runfile.PRESETS: "uniform" with n links, "line5r", "path4r") into the table."""
-        arm = {"preset": name, **({"n": n or self.n or 3} if name == "uniform" else {})}
-        self._fill_arm(arm, _arm_model(arm))
+        """Put a preset arm ("uniform" with n links, or an example arm) into the table."""
+        arm = {"n": n or self.n or 3} if name == "uniform" else {"preset": name}
+        self._fill_arm(arm, build.model(arm))
 
     def _fill_arm(self, preset: dict | None, model) -> None:
-        meta = model_meta(model)
+        params = model.params()
         self.arm_preset = copy.deepcopy(preset)
         old_n, self.n = self.n, model.n
         for key in list(self.values):
-            if re.match(r"arm\.(L|Lc|m|I)\.\d+$", key):
+            if re.match(rf"arm\.({'|'.join(LINK_KEYS)})\.\d+$", key):
                 del self.values[key]
         for key in LINK_KEYS:
-            for i, v in enumerate(meta[key], 1):
+            for i, v in enumerate(params[key], 1):
                 self.values[f"arm.{key}.{i}"] = fmt(v)
         self.values["arm.n"] = str(model.n)
-        self.values["arm.friction"] = fmt_friction(meta["B"])
-        self.values["arm.m_load"] = fmt(meta["m_load"])
-        self.values["arm.g0"] = fmt(meta["g0"])
+        for key in ARM_KEYS:
+            self.values[f"arm.{key}"] = value_text(params[key])
         if old_n != model.n:
             self._resize_vectors(old_n)
 
@@ -232,11 +282,21 @@ class Form:
         self.values["arm.n"] = str(n)
         self._resize_vectors(old_n)
 
+    def _joint_fields(self):
+        """The ids of every field that holds one number per joint."""
+        ids = [f"initial.{f.name}" for f in schema.INITIAL if f.type == "joints"]
+        for kind in CONTROLLER_KINDS:
+            for f in catalog.entry("controller", kind).fields:
+                if f.type == "joints":
+                    ids.append(f"controller.{kind}.{f.name}")
+                if f.type == "criterion":
+                    ids += [f"controller.{kind}.criterion.{g.name}" for name in CRITERIA[1:]
+                            for g in catalog.entry("criterion", name).fields if g.type == "joints"]
+        return ids
+
     def _resize_vectors(self, old_n: int) -> None:
         """Joint-space vectors (q0, qd0, q_ref, joint limits) follow n, as far as they parse."""
-        ids = ["initial.q", "initial.qd"] + [f"controller.{kind}.{key}" for kind, schema in runfile.CONTROLLERS.items()
-                                             for key, (k, _) in schema.items() if k == "vecn"]
-        for field in ids:
+        for field in self._joint_fields():
             text = self.values.get(field, "")
             try:
                 v = parse_vector(text) if text.strip() else None
@@ -244,34 +304,33 @@ class Form:
                 continue
             if v is not None and len(v) == old_n:
                 self.values[field] = fmt_vector((v + [0.0] * self.n)[: self.n])
-        if friction := self.values.get("arm.friction"):
-            try:
-                B = parse_friction(friction)
-            except ValueError:
-                return
-            if isinstance(B, list) and not isinstance(B[0], list):
-                self.values["arm.friction"] = fmt_vector((B + [B[-1]] * self.n)[: self.n])
+        try:
+            B = parse_matrix(self.values.get("arm.B", ""))
+        except ValueError:
+            return
+        if isinstance(B, list) and not isinstance(B[0], list):
+            self.values["arm.B"] = fmt_vector((B + [B[-1]] * self.n)[: self.n])
 
     # path points ----------------------------------------------------------------------------------------------
     def add_point(self, x, y) -> int:
-        """Append a path point (numbers or strings); returns its index (1-based, as in the field ids)."""
+        """Append a point to the task's list (numbers or strings); returns its index (1-based, as in the ids)."""
         self.points.append([v if isinstance(v, str) else fmt(round(float(v), CLICK_DIGITS)) for v in (x, y)])
         return len(self.points)
 
     def remove_point(self, index: int) -> None:
-        """Remove path point `index` (1-based)."""
+        """Remove point `index` (1-based)."""
         del self.points[index - 1]
 
     def click(self, x: float, y: float) -> str:
-        """A click on the task plane at (x, y) [m]: adds a path point (path task), or moves the point, the line's
-        end or the circle's centre. Returns the id of the field that changed."""
+        """A click on the task plane at (x, y) [m]: adds a point to the task's list, or moves the point the task
+        needs (the point, the line's end, the circle's centre). Returns the id of the field that changed."""
         kind = self.values["task.kind"]
-        if kind == "path":
-            return f"task.path.points.{self.add_point(x, y)}"
-        key = {"point": "position", "line": "end", "circle": "center"}.get(kind)
-        if key is None:
-            raise ValueError("this task has nothing to place: choose point, line, circle or path")
-        field = f"task.{kind}.{key}"
+        if (points := _points_field(kind)) is not None:
+            return f"task.{kind}.{points.name}.{self.add_point(x, y)}"
+        f = _click_field(kind)
+        if f is None:
+            raise ValueError("this task has nothing to place: choose a task with a point or a list of points")
+        field = f"task.{kind}.{f.name}"
         self.values[field] = fmt_vector([round(float(v), CLICK_DIGITS) for v in (x, y)])
         return field
 
@@ -280,107 +339,106 @@ class Form:
         """The run's sections as a raw dict from the field strings, and {field_id: reason} for what fails."""
         errors, raw = {}, {s: {} for s in ("arm", "task", "controller", "initial", "solver")}
 
-        def take(field, kind, required, text=None):
+        def take(field, f: catalog.Field, required, text=None):
             text = self.values.get(field, "") if text is None else text
             if not text.strip():
                 if required:
                     errors[field] = "a value is needed"
                 return None
             try:
-                return parse_value(kind, text)
+                return parse_value(f, text)
             except ValueError as e:
                 errors[field] = str(e)
                 return None
 
-        arm = raw["arm"]
-        for key in LINK_KEYS:
-            arm[key] = [take(f"arm.{key}.{i}", "float", True) for i in range(1, self.n + 1)]
-        arm["B"] = take("arm.friction", "friction", True)
-        arm["m_load"] = take("arm.m_load", "0+float", True)
-        arm["g0"] = take("arm.g0", "float", True)
-        for key in ("q", "qd", "x"):
-            if (v := take(f"initial.{key}", "vecn", key == "q")) is not None:
-                raw["initial"][key] = v
+        for f in ARM_LINKS.fields:
+            if f.type == "joints":
+                raw["arm"][f.name] = [take(f"arm.{f.name}.{i}", dataclasses.replace(f, type="number"),
+                                           True) for i in range(1, self.n + 1)]
+            elif (v := take(f"arm.{f.name}", f, _needed(f))) is not None:
+                raw["arm"][f.name] = v
+        for f in schema.INITIAL:
+            if (v := take(f"initial.{f.name}", f, False)) is not None:
+                raw["initial"][f.name] = v
         kind = self.values["task.kind"]
         raw["task"]["kind"] = kind
-        for key, (k, default) in runfile.TASKS[kind].items():
-            if key == "points":
-                raw["task"]["points"] = [[take(f"task.path.points.{i}.{c}", "float", True, text)
-                                          for c, text in zip("xy", point)]
-                                         for i, point in enumerate(self.points, 1)]
-                if len(self.points) < 2:
-                    errors["task.path.points"] = "a path needs at least two points"
-                continue
-            required = default is not None or key in runfile.TASK_REQUIRED.get(kind, ())
-            if (v := take(f"task.{kind}.{key}", k, required)) is not None:
-                raw["task"][key] = v
+        if kind != "none":
+            for f in catalog.entry("task", kind).fields:
+                if f.type == "points":
+                    number = dataclasses.replace(f, type="number")
+                    raw["task"][f.name] = [[take(f"task.{kind}.{f.name}.{i}.{c}", number, True, text)
+                                            for c, text in zip("xy", point)]
+                                           for i, point in enumerate(self.points, 1)]
+                elif (v := take(f"task.{kind}.{f.name}", f, _needed(f) and not f.from_tip)) is not None:
+                    raw["task"][f.name] = v
         ckind = self.values["controller.kind"]
         raw["controller"]["kind"] = ckind
-        for key, (k, default) in runfile.CONTROLLERS[ckind].items():
-            required = default is not None or key in runfile.CONTROLLER_REQUIRED.get(ckind, ())
-            if (v := take(f"controller.{ckind}.{key}", k, required)) is not None:
-                raw["controller"][key] = v
-        for key, (k, default) in runfile.COMMON["solver"].items():
-            if (v := take(f"solver.{key}", k, default is not None)) is not None:
-                raw["solver"][key] = v
+        for f in catalog.entry("controller", ckind).fields:
+            if f.type == "criterion":
+                name = self.values.get(f"controller.{ckind}.criterion.kind", "none")
+                spec = {"kind": name}
+                if (e := _criterion_entry(name)) is not None:
+                    for g in e.fields:
+                        if (v := take(f"controller.{ckind}.criterion.{g.name}", g, _needed(g))) is not None:
+                            spec[g.name] = v
+                raw["controller"][f.name] = spec
+            elif (v := take(f"controller.{ckind}.{f.name}", f, _needed(f))) is not None:
+                raw["controller"][f.name] = v
+        for f in SOLVER_FIELDS:
+            if (v := take(f"solver.{f.name}", f, _needed(f) and f.name != schema.TASK_END)) is not None:
+                raw["solver"][f.name] = v
         return raw, errors
 
     def _sections(self, raw: dict) -> dict:
-        """The sections to write: the arm as its preset while the table holds exactly the preset's arm."""
+        """The sections to check: the arm as it was given (a preset, a uniform arm) while the table holds exactly
+        that arm."""
         sections = {**copy.deepcopy(raw), "output": copy.deepcopy(self.output)}
         if self.arm_preset is not None:
-            preset = {**self.arm_preset, "g0": raw["arm"]["g0"]}
             try:
-                same = model_meta(_arm_model(preset)) == model_meta(_arm_model(raw["arm"]))
+                table = schema.check_arm(schema.Checker("form"), raw["arm"])[0]
+                same = build.model(self.arm_preset).params() == build.model(table).params()
             except (ValueError, TypeError):
                 same = False
             if same:
-                sections["arm"] = preset
+                sections["arm"] = copy.deepcopy(self.arm_preset)
         return sections
 
-    def _check(self, sections: dict) -> runfile.Run:
-        """The Run of the sections, checked by runfile and by building the model, task and controller; raises
-        FieldError naming the field."""
-        kind, ckind = sections["task"]["kind"], sections["controller"]["kind"]
-        try:
-            run = runfile.loads(_toml(sections), "form")
-        except runfile.RunFileError as e:
-            raise FieldError(self._field_of(e.section, e.key, kind, ckind), _reason(e)) from None
-        try:
-            model = runfile.build_model(run.arm)
-        except (ValueError, TypeError) as e:
-            raise FieldError(*_arm_field(str(e))) from None
-        try:
-            q0 = runfile.initial_configuration(model, run.initial)
-        except runfile.RunFileError as e:
-            raise FieldError("initial.x", _reason(e)) from None
-        try:
-            task = runfile.build_task(run.task, model, q0)
-        except (ValueError, TypeError) as e:
-            field = "task.path.points" if kind == "path" else f"task.{kind}.{_first_key(str(e), runfile.TASKS[kind])}"
-            raise FieldError(field, str(e)) from None
-        try:
-            runfile.build_controller(run.controller, model)
-        except (ValueError, TypeError) as e:
-            key = _first_key(str(e), runfile.CONTROLLERS[ckind])
-            raise FieldError(f"controller.{ckind}.{key}" if key else "controller.kind", str(e)) from None
-        if "t_end" not in run.solver and (task is None or not task.duration > 0):
-            raise FieldError("solver.t_end", "needed, since the task has no end of its own")
-        return run
-
-    @staticmethod
-    def _field_of(section, key, kind, ckind) -> str:
+    def _field_of(self, e: schema.RunFileError) -> str:
+        """The field id of a run-file error, from its section, key and index."""
+        section, key, index = e.section, e.key, e.index
+        kind, ckind = self.values["task.kind"], self.values["controller.kind"]
         if section == "arm":
             if key in LINK_KEYS:
-                return f"arm.{key}.1"
-            return {"B": "arm.friction", "m_load": "arm.m_load", "g0": "arm.g0"}.get(key, "arm.n")
+                return f"arm.{key}.{(index or 0) + 1}"
+            return f"arm.{key}" if key in ARM_KEYS else "arm.n"
         if section == "task":
-            return f"task.{kind}.{key}" if key and key != "kind" else "task.kind"
+            if key is None or key == "kind":
+                return "task.kind"
+            points = _points_field(kind)
+            if points is not None and key == points.name:
+                return f"task.{kind}.{key}.{index + 1}.x" if index is not None else f"task.{kind}.{key}"
+            return f"task.{kind}.{key}"
         if section == "controller":
-            return f"controller.{ckind}.{key}" if key and key != "kind" else "controller.kind"
+            if key is None or key == "kind":
+                return "controller.kind"
+            field = next((f for f in catalog.entry("controller", ckind).fields if f.name == key), None)
+            if field is not None and field.type == "criterion":
+                entry = _criterion_entry(self.values.get(f"controller.{ckind}.criterion.kind", "none"))
+                if entry is not None and e.inner in [g.name for g in entry.fields]:
+                    return f"controller.{ckind}.criterion.{e.inner}"
+                return f"controller.{ckind}.criterion.kind"
+            return f"controller.{ckind}.{key}"
         if section in ("initial", "solver") and key:
             return f"{section}.{key}"
         return GENERAL
+
+    def _check(self, sections: dict):
+        """(run, objects) of the sections: checked by the schema, then built; FieldError names the field."""
+        try:
+            run = schema.check_run(sections, "form")
+            return run, build.objects(run)
+        except schema.RunFileError as e:
+            raise FieldError(self._field_of(e), _reason(e)) from None
 
     def validate(self) -> dict:
         """{field_id: reason} of what blocks a run: parse errors of each field, else the first semantic one."""
@@ -399,13 +457,18 @@ class Form:
             errors[e.field] = e.reason
         return errors
 
-    def to_run(self) -> runfile.Run:
-        """The checked run of the form; raises FieldError (a ValueError naming the field) if something is wrong."""
+    def build(self):
+        """(run, objects): the checked run of the form and what to simulate, built once from the parsed fields;
+        raises FieldError (a ValueError naming the field) if something is wrong."""
         raw, errors = self._parse()
         if errors:
             field, reason = next(iter(errors.items()))
             raise FieldError(field, reason)
         return self._check(self._sections(raw))
+
+    def to_run(self) -> schema.Run:
+        """The checked run of the form (see :meth:`build`)."""
+        return self.build()[0]
 
     def dumps(self) -> str:
         """The setup as run-file text (what Save writes; :func:`nrplanar.runfile.load` reads it)."""
@@ -419,18 +482,50 @@ class Form:
     def preview(self):
         """(model, q0, task) of the form for drawing, as far as they build; None for what does not."""
         raw, _ = self._parse()
+        check = schema.Checker("form")
         model = q0 = task = None
-        sections = self._sections(raw)
         try:
-            run = runfile.loads(_toml({"arm": sections["arm"], "initial": raw["initial"], "task": _PLACEHOLDER}))
-            model = runfile.build_model(run.arm)
-            q0 = runfile.initial_configuration(model, run.initial)
-            if raw["task"]["kind"] != "none":
-                task = runfile.build_task(runfile.loads(_toml({"arm": sections["arm"], "task": raw["task"]})).task,
-                                          model, q0)
+            arm, n = schema.check_arm(check, self._sections(raw)["arm"])
+            model = build.model(arm)
+            q0 = build.initial_configuration(model, {"q": [0.0] * n,
+                                                     **check.section("initial", raw["initial"], schema.INITIAL, n)})
+            task = build.task(schema.check_task(check, raw["task"], n), model, q0)
         except (ValueError, TypeError):
             pass
         return model, q0, task
+
+
+def field_info(field: str) -> catalog.Field | None:
+    """The table row behind a field id (its unit, meaning and choices), None for the window's own fields."""
+    parts = field.split(".")
+    if parts[0] == "arm":
+        return ARM_LINKS.field(parts[1]) if len(parts) > 1 and parts[1] in (*LINK_KEYS, *ARM_KEYS) else None
+    if parts[0] == "initial":
+        return next((f for f in schema.INITIAL if f.name == parts[1]), None)
+    if parts[0] == "solver":
+        return next((f for f in SOLVER_FIELDS if f.name == parts[1]), None)
+    if parts[0] == "task" and len(parts) >= 3:
+        return catalog.entry("task", parts[1]).field(parts[2])
+    if parts[0] == "controller" and len(parts) >= 3:
+        if parts[2] == "criterion" and len(parts) == 4:
+            if parts[3] == "kind":
+                return catalog.entry("controller", parts[1]).field("criterion")
+            return next((g for name in CRITERIA[1:] for g in catalog.entry("criterion", name).fields
+                         if g.name == parts[3]), None)
+        return catalog.entry("controller", parts[1]).field(parts[2])
+    return None
+
+
+def describe(field: str) -> str:
+    """A field id as the user sees it: "arm.L.2" -> "L (link 2)", "task.line.x1" -> "x1 (line)"."""
+    parts = field.split(".")
+    if len(parts) == 3 and parts[0] == "arm" and parts[2].isdigit():
+        return f"{parts[1]} (link {parts[2]})"
+    if len(parts) >= 4 and parts[0] == "task" and parts[3].isdigit():
+        return f"{parts[2]}: point {parts[3]}" + (f" {parts[4]}" if len(parts) > 4 else "")
+    if parts[0] == "controller" and len(parts) == 4:
+        return "criterion" if parts[3] == "kind" else f"{parts[3]} (criterion)"
+    return parts[-1] + ("" if len(parts) < 3 else f" ({parts[1]})")
 
 
 class FieldError(ValueError):
@@ -441,7 +536,7 @@ class FieldError(ValueError):
         self.field, self.reason = field, reason
 
 
-def uniform_run(n: int) -> runfile.Run:
+def uniform_run(n: int) -> schema.Run:
     """A uniform n-R arm (1 m, 1 kg links) drawing a circle in front of it under the pseudoinverse control."""
     cx = 0.6 * n
     q = [0.9] + [-0.9 / max(n - 1, 1)] * (n - 1) if n > 1 else [0.4]
@@ -449,39 +544,8 @@ def uniform_run(n: int) -> runfile.Run:
                          f"uniform {n}-R")
 
 
-# A stand-in task for checking an arm alone: a run file without a task needs a joint-space controller.
-_PLACEHOLDER = {"kind": "point", "position": [0.0, 0.0]}
-
-
-def _arm_model(arm: dict):
-    """The Model of an [arm] section, checked by runfile."""
-    return runfile.build_model(runfile.loads(_toml({"arm": arm, "task": _PLACEHOLDER}), "form").arm)
-
-
-def _toml(sections: dict) -> str:
-    """Run-file text of raw sections (runfile.dumps writes any dict of plain values)."""
-    full = {s: sections.get(s, {}) for s in runfile.SECTIONS}
-    return runfile.dumps(runfile.Run(**full))
-
-
-def _reason(e: runfile.RunFileError) -> str:
-    """The message of a RunFileError without the file, line and key in front of it."""
-    name = f"[{e.section}] {e.key}" if e.key else f"[{e.section}]"
+def _reason(e: schema.RunFileError) -> str:
+    """The message of a RunFileError without the file, line and section in front of it."""
     text = str(e)
-    return text.split(f"{name}: ", 1)[1] if f"{name}: " in text else text
-
-
-def _arm_field(message: str):
-    """The field of a Model constructor's error, such as "L[2]: must be > 0" or "B[1,0]: B must be symmetric"."""
-    m = re.match(r"\s*(\w+)\[(\d+)", message)
-    if m and m.group(1) in LINK_KEYS:
-        return f"arm.{m.group(1)}.{int(m.group(2)) + 1}", message.split(": ", 1)[-1]
-    if m and m.group(1) == "B":
-        return "arm.friction", message.split(": ", 1)[-1]
-    return "arm.friction" if message.startswith("B") else "arm.n", message
-
-
-def _first_key(message: str, schema: dict) -> str | None:
-    """The schema key a constructor's error message starts with, if any."""
-    m = re.match(r"\s*(\w+)", message)
-    return m.group(1) if m and m.group(1) in schema else None
+    head = f"[{e.section}] "
+    return text.split(head, 1)[1] if head in text else text

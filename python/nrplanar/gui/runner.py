@@ -1,6 +1,6 @@
 """A simulation on a worker thread, watched by the window: samples in a queue, real-time pacing, Pause and Stop.
 
-The observer passed to :func:`nrplanar.runfile.simulate_run` runs on the simulating thread after every output
+The observer passed to :func:`nrplanar.study.simulate_objects` runs on the simulating thread after every output
 sample. It hands the sample to the window through a queue, sleeps until the wall clock catches up with the
 simulated time divided by the playback speed, waits while paused, and returns False once Stop is pressed. A
 built-in controller runs without the GIL, so Tk's thread stays responsive meanwhile. None of this touches the
@@ -13,7 +13,7 @@ import queue
 import threading
 import time
 
-from .. import runfile
+from .. import build, schema, study
 
 # Longest single sleep: Pause, Stop and a new speed take effect within this, however slow the playback.
 TICK = 0.05
@@ -56,15 +56,15 @@ class Runner:
         self._speed = float(value)
         self._anchor = None  # pace from the next sample on at the new speed
 
-    def start(self, run: runfile.Run, *, speed: float = 1.0) -> None:
-        """Simulate `run` on a new thread, paced to `speed` x real time."""
+    def start(self, run: schema.Run, objects: build.Objects, *, speed: float = 1.0) -> None:
+        """Simulate what the form built for `run` on a new thread, paced to `speed` x real time."""
         if self.running:
             raise RuntimeError("a run is in progress; stop it first")
         self.speed = speed
         self._stop.clear()
         self._go.set()
         self.samples = queue.Queue()
-        self._thread = threading.Thread(target=self._work, args=(run, self.samples), name="nrplanar-run",
+        self._thread = threading.Thread(target=self._work, args=(objects, run, self.samples), name="nrplanar-run",
                                         daemon=True)
         self._thread.start()
 
@@ -99,9 +99,9 @@ class Runner:
             self._stop.wait(min(wait, TICK))
         return not self._stop.is_set()
 
-    def _work(self, run, samples):
+    def _work(self, objects, run, samples):
         try:
-            result = runfile.simulate_run(run, observer=lambda *sample: self._observe(samples, *sample))
+            result = study.simulate_objects(objects, run, observer=lambda *sample: self._observe(samples, *sample))
         except Exception as exc:  # shown by the window, with the partial result kept
             samples.put(("failed", exc, getattr(exc, "partial_result", None)))
         else:

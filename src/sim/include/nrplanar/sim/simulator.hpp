@@ -5,12 +5,14 @@
 
 #include <exception>
 #include <functional>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <Eigen/Dense>
 
+#include <nrplanar/catalog.hpp>
 #include <nrplanar/dynmodel.hpp>
 #include <nrplanar/task/reference.hpp>
 
@@ -38,12 +40,14 @@ struct Result;
 /// result. For live displays, progress bars and Stop buttons; it may block (a Pause button) or throw.
 using Observer = std::function<bool(const Result& partial, long rows)>;
 
-/// Solver and output settings; every field has a usable default. simulate() checks them and throws
-/// std::invalid_argument naming the offending field.
+/// Solver and output settings (a catalog kind: SolverOptions in Python, the [solver] section of a run file); every
+/// field but t_end has a usable default. simulate() checks them and throws ParameterError naming the field.
 struct Options {
+  static constexpr catalog::Kind kind{"solver", "SolverOptions",
+                                      "CVODE's method and tolerances, the output times and the control period."};
   Method method = Method::adams;
   double t0 = 0.0;          ///< start time [s]
-  double t_end = 1.0;       ///< end time [s], > t0
+  double t_end = std::numeric_limits<double>::quiet_NaN();  ///< end time [s], > t0; must be set
   double rtol = 1e-8;       ///< relative tolerance, > 0
   double atol = 1e-10;      ///< absolute tolerance on every state component, > 0
   double max_step = 0.0;    ///< largest internal step [s]; 0: no limit
@@ -54,7 +58,45 @@ struct Options {
   /// controller at this period [s] with zero-order hold: the integration stops at every tick t0 + k period, the
   /// controller runs once on the state there, and CVODE is re-initialised with the new, constant input.
   double control_period = 0.0;
-  Observer observer;  ///< optional, see Observer
+  Observer observer;  ///< optional, see Observer (not a catalog field: a callable)
+
+  static auto fields() {
+    return std::make_tuple(
+        NRPLANAR_FIELD(method, "", "CVODE's linear multistep family: adams (non-stiff) or bdf (stiff)",
+                       catalog::any(), catalog::none, "adams|bdf"),
+        NRPLANAR_FIELD(t0, "s", "start time"),
+        NRPLANAR_FIELD(t_end, "s", "end time, after t0 (Python and run files: the task's end when left out)",
+                       catalog::any(), catalog::required),
+        NRPLANAR_FIELD(rtol, "", "CVODE's relative tolerance", catalog::between(0.0, 1.0, true, true)),
+        NRPLANAR_FIELD(atol, "", "CVODE's absolute tolerance on every state component [rad, rad/s]",
+                       catalog::positive()),
+        NRPLANAR_FIELD(max_step, "s", "largest internal step (0: no limit)", catalog::nonnegative()),
+        NRPLANAR_FIELD(dt, "s", "output interval when output_times is empty", catalog::positive()),
+        NRPLANAR_FIELD(output_times, "s", "explicit output times, increasing, within [t0, t_end] (empty: every dt)"),
+        NRPLANAR_FIELD(max_steps, "", "largest number of internal steps between two outputs or ticks",
+                       catalog::at_least(1)),
+        NRPLANAR_FIELD(control_period, "s",
+                       "period of a sampled controller with zero-order hold (0: continuous control)",
+                       catalog::nonnegative()));
+  }
+  /// The rules between fields: t_end after t0, output times increasing and inside [t0, t_end].
+  void check(long /*n*/) const {
+    if (!(t_end > t0))
+      throw ParameterError("t_end", "t_end: must be after t0 = " + detail::num(t0) + ", got " + detail::num(t_end));
+    for (std::size_t i = 0; i < output_times.size(); ++i) {
+      const double t = output_times[i];
+      if (!(t >= t0 && t <= t_end))
+        throw ParameterError("output_times", "output_times[" + std::to_string(i) + "] = " + detail::num(t) +
+                                                 " lies outside [t0, t_end] = [" + detail::num(t0) + ", " +
+                                                 detail::num(t_end) + "]",
+                             static_cast<long>(i));
+      if (i > 0 && !(t > output_times[i - 1]))
+        throw ParameterError("output_times", "output_times[" + std::to_string(i) + "] = " + detail::num(t) +
+                                                 " does not follow " + detail::num(output_times[i - 1]) +
+                                                 ": the times must be strictly increasing",
+                             static_cast<long>(i));
+    }
+  }
 };
 
 /// CVODE's counters, summed over all re-initialisations.

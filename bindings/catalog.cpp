@@ -1,0 +1,427 @@
+// The catalog's kinds in Python: the native Controller, Task and Criterion objects, SolverOptions, and the three
+// functions the Python package builds everything else from: _catalog() (the tables), _build(group, name, model,
+// params) and _check(group, name, n, params). The kinds themselves come from the type lists Controllers, Tasks
+// and Criteria: a kind added to a list is in Python with no edit here.
+#include "bindings.hpp"
+#include "kinds.hpp"
+#include "objects.hpp"
+
+#include <sstream>
+
+#include <nrplanar/control.hpp>
+#include <nrplanar/criteria.hpp>
+#include <nrplanar/task.hpp>
+
+namespace nrplanar::python {
+
+std::vector<Entry>& registry() {
+  static std::vector<Entry> entries;
+  return entries;
+}
+
+const Entry& find_entry(const std::string& group, const std::string& name) {
+  std::string allowed;
+  for (const Entry& e : registry())
+    if (e.group == group) {
+      if (e.name == name) return e;
+      allowed += (allowed.empty() ? "" : ", ") + e.name;
+    }
+  throw py::value_error("unknown " + group + " '" + name + "'; allowed values: " + allowed);
+}
+
+namespace {
+
+py::handle parameter_error_type;  // owned by the module (a static py::object would outlive the interpreter)
+
+/// "nrplanar.PseudoinverseControl(Kp=400.0, null_damping=2.0)": the parameters that are required or differ from
+/// their defaults.
+std::string describe_params(const Entry& e, const py::dict& params) {
+  std::ostringstream os;
+  os << "nrplanar." << e.title << "(";
+  bool first = true;
+  for (const py::handle f : e.fields) {
+    const py::dict field = py::reinterpret_borrow<py::dict>(f);
+    const py::str key = field["name"];
+    if (!params.contains(key)) continue;
+    const py::object v = params[key];
+    if (!field["required"].cast<bool>() && v.equal(field["default"])) continue;
+    os << (first ? "" : ", ") << std::string(key) << "=" << std::string(py::repr(v));
+    first = false;
+  }
+  os << ")";
+  return os.str();
+}
+
+template <typename P>
+Built built(const std::string& group, const py::object& model, const P& params, const py::dict& specs) {
+  Built b{group, P::kind.name, P::kind.title, "", params_to_python(params, specs), model};
+  b.description = describe_params(find_entry(group, P::kind.name), b.params);
+  return b;
+}
+
+}  // namespace
+
+[[noreturn]] void raise_field_error(PyObject* type, const std::string& title, const std::string& field,
+                                    const std::string& message) {
+  py::object exc = py::reinterpret_borrow<py::object>(type)(title + ": " + message);
+  exc.attr("kind") = title;
+  exc.attr("field") = field;
+  exc.attr("index") = py::none();
+  PyErr_SetObject(type, exc.ptr());
+  throw py::error_already_set();
+}
+
+[[noreturn]] void raise_parameter_error(const std::string& title, const ParameterError& e) {
+  py::object exc = parameter_error_type(title + ": " + e.what());
+  exc.attr("kind") = title;
+  exc.attr("field") = e.field();
+  exc.attr("index") = e.index() >= 0 ? py::object(py::int_(e.index())) : py::object(py::none());
+  PyErr_SetObject(parameter_error_type.ptr(), exc.ptr());
+  throw py::error_already_set();
+}
+
+CriterionValue criterion_value(py::handle v, const Context& ctx, const std::string& name) {
+  CriterionValue out;
+  if (v.is_none()) return out;
+  if (py::isinstance<PyCriterion>(v)) {
+    const auto& c = v.cast<const PyCriterion&>();
+    if (ctx.n >= 0 && c.n != ctx.n)
+      throw py::value_error(name + ": the criterion was built for " + std::to_string(c.n) + " joints, the arm has " +
+                            std::to_string(ctx.n));
+    out.gradient = c.make_gradient();
+    py::dict spec;
+    spec["kind"] = c.name;
+    for (auto item : c.params) spec[item.first] = item.second;
+    out.spec = spec;
+    return out;
+  }
+  py::dict kw;
+  std::string kind;
+  if (py::isinstance<py::str>(v)) {
+    kind = v.cast<std::string>();
+  } else if (py::isinstance<py::dict>(v)) {
+    for (auto item : py::reinterpret_borrow<py::dict>(v)) {
+      if (std::string(py::str(item.first)) == "kind") kind = py::str(item.second);
+      else kw[item.first] = item.second;
+    }
+    if (kind.empty()) throw py::value_error(name + ": a criterion given as a table needs its kind");
+  } else {
+    throw py::type_error(name + ": expected None, a criterion, its name or a table {kind = ..., ...}, got " +
+                         describe(v));
+  }
+  if (kind == "none") return out;
+  const Entry* entry = nullptr;
+  try {
+    entry = &find_entry("criterion", kind);
+  } catch (const py::value_error& e) {
+    throw py::value_error(name + ": " + e.what());
+  }
+  py::dict spec;
+  spec["kind"] = kind;
+  if (ctx.model.is_none()) {  // checking only: the criterion's parameters, nothing built
+    for (auto item : entry->check(ctx.n, kw)) spec[item.first] = item.second;
+    out.spec = spec;
+    return out;
+  }
+  const py::object built = entry->build(ctx.model, kw);
+  out.gradient = built.cast<const PyCriterion&>().make_gradient();
+  for (auto item : built.cast<const PyCriterion&>().params) spec[item.first] = item.second;
+  out.spec = spec;
+  return out;
+}
+
+namespace {
+
+Context context_of(const py::object& model) {
+  Context ctx;
+  ctx.model = model;
+  ctx.n = model.cast<const PyModel&>().model.n();
+  return ctx;
+}
+
+template <typename T, typename = void>
+struct is_kinematic : std::false_type {};
+template <typename T>
+struct is_kinematic<T, std::void_t<decltype(T::kinematic)>> : std::bool_constant<T::kinematic> {};
+template <typename T, typename = void>
+struct has_duration : std::false_type {};
+template <typename T>
+struct has_duration<T, std::void_t<decltype(std::declval<const T&>().duration())>> : std::true_type {};
+
+template <typename C>
+void add_controller() {
+  using P = typename C::Params;
+  Entry e = entry<P>("controller");
+  e.build = [](const py::object& model, const py::dict& kw) -> py::object {
+    const Context ctx = context_of(model);
+    py::dict specs;
+    const P params = params_from<P>(kw, ctx, specs);
+    const Modeld& arm = model.cast<const PyModel&>().model;
+    PyController c;
+    static_cast<Built&>(c) = built("controller", model, params, specs);
+    c.n = arm.n();
+    try {
+      if constexpr (is_kinematic<C>::value) {
+        c.kinematic = true;
+        c.make_velocity = [prototype = C(arm, params)]() -> sim::VelocityFunction {
+          auto k = std::make_shared<C>(prototype);
+          return [k](double t, const Eigen::VectorXd& q, const sim::Reference& r, Eigen::VectorXd& qd) {
+            k->compute(t, q, r, qd);
+          };
+        };
+      } else {
+        c.make = [prototype = C(arm, params)]() -> sim::ControllerFunction {
+          auto k = std::make_shared<C>(prototype);
+          return [k](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const sim::Reference& r,
+                     Eigen::VectorXd& tau) { k->compute(t, q, qd, r, tau); };
+        };
+      }
+    } catch (const ParameterError& err) {
+      raise_parameter_error(P::kind.title, err);
+    }
+    return py::cast(std::move(c));
+  };
+  registry().push_back(std::move(e));
+}
+
+template <typename T>
+void add_task() {
+  using P = typename T::Params;
+  Entry e = entry<P>("task");
+  e.build = [](const py::object&, const py::dict& kw) -> py::object {
+    py::dict specs;
+    const P params = params_from<P>(kw, Context{}, specs);
+    PyTask t;
+    static_cast<Built&>(t) = built("task", py::none(), params, specs);
+    try {
+      auto shared = std::make_shared<const T>(params);
+      if constexpr (has_duration<T>::value) t.duration = value_of(shared->duration());
+      t.fn = [shared](double time, sim::Reference& r) { (*shared)(time, r); };
+    } catch (const ParameterError& err) {
+      raise_parameter_error(P::kind.title, err);
+    }
+    return py::cast(std::move(t));
+  };
+  registry().push_back(std::move(e));
+}
+
+template <typename C>
+void add_criterion() {
+  using P = typename C::Params;
+  Entry e = entry<P>("criterion");
+  e.build = [](const py::object& model, const py::dict& kw) -> py::object {
+    const Context ctx = context_of(model);
+    py::dict specs;
+    const P params = params_from<P>(kw, ctx, specs);
+    const Modeld& arm = model.cast<const PyModel&>().model;
+    PyCriterion c;
+    static_cast<Built&>(c) = built("criterion", model, params, specs);
+    c.n = arm.n();
+    try {
+      const C prototype(arm, params);
+      auto shared = std::make_shared<C>(prototype);
+      c.make_gradient = [prototype]() -> std::function<void(const Eigen::VectorXd&, Eigen::VectorXd&)> {
+        return gradient_of(prototype);
+      };
+      c.evaluate = [shared](const Eigen::VectorXd& q, Eigen::VectorXd* grad) {
+        return grad ? shared->gradient(q, *grad) : shared->value(q);
+      };
+    } catch (const ParameterError& err) {
+      raise_parameter_error(P::kind.title, err);
+    }
+    return py::cast(std::move(c));
+  };
+  registry().push_back(std::move(e));
+}
+
+template <typename... C>
+void add_controllers(std::tuple<C...>*) { (add_controller<C>(), ...); }
+template <typename... T>
+void add_tasks(std::tuple<T...>*) { (add_task<T>(), ...); }
+template <typename... C>
+void add_criteria(std::tuple<C...>*) { (add_criterion<C>(), ...); }
+
+/// Python's view of a native object's kind and parameters, shared by the three classes.
+template <typename Class>
+void bind_built(Class& cls) {
+  using T = typename Class::type;
+  cls.def_property_readonly("kind", [](const T& b) { return b.name; }, "the kind's run-file name")
+      .def_property_readonly("params", [](const T& b) { return py::dict(b.params); },
+                             "the parameters, defaults filled in (a copy)")
+      .def("__repr__", [](const T& b) { return b.description; })
+      .def("__reduce__", [](const T& b) { return b.reduce(); });
+}
+
+/// SolverOptions: sim::Options with a property per catalog field.
+void bind_solver_options(py::module_& m) {
+  Entry e = entry<sim::Options>("solver");
+  e.build = [](const py::object&, const py::dict& kw) -> py::object {
+    py::dict specs;
+    return py::cast(params_from<sim::Options>(kw, Context{}, specs));
+  };
+  registry().push_back(e);
+  py::class_<sim::Options> cls(m, "SolverOptions", (std::string(sim::Options::kind.summary) +
+                                                    "\n\nKeywords: the fields of nrplanar.catalog('solver', "
+                                                    "'solver'); every one but t_end has a default.").c_str());
+  cls.def(py::init([](const py::kwargs& kw) {
+    py::dict specs;
+    return params_from<sim::Options>(kw, Context{}, specs);
+  }));
+  sim::Options prototype;
+  catalog::for_each_field(prototype, [&](const auto& row, auto& member) {
+    using M = std::decay_t<decltype(member)>;
+    cls.def_property(
+        row.name, [row](const sim::Options& o) { return convert::to_python(row, static_cast<const M&>(row.get(o))); },
+        [row](sim::Options& o, const py::object& v) {
+          sim::Options next = o;
+          py::dict specs;
+          catalog::for_each_field(next, [&](const auto& r, auto& mem) {
+            if (std::string(r.name) == row.name) convert::from_python(r, mem, v, Context{}, specs);
+          });
+          try {
+            catalog::check(next);
+          } catch (const ParameterError& err) {
+            raise_parameter_error(sim::Options::kind.title, err);
+          }
+          o = next;
+        },
+        row.doc);
+  });
+  cls.def("to_dict", [](const sim::Options& o) { return params_to_python(o, py::dict()); },
+          "the options as a dict of plain values (the keywords that rebuild them)")
+      .def("__repr__", [](const sim::Options& o) {
+        return describe_params(find_entry("solver", "solver"), params_to_python(o, py::dict()));
+      })
+      .def("__eq__", [](const sim::Options& a, const sim::Options& b) {
+        return params_to_python(a, py::dict()).equal(params_to_python(b, py::dict()));
+      })
+      .def("__reduce__", [](const sim::Options& o) {
+        return py::make_tuple(py::module_::import("nrplanar._nrplanar").attr("_build"),
+                              py::make_tuple("solver", "solver", py::none(), params_to_python(o, py::dict())));
+      });
+}
+
+}  // namespace
+
+void bind_catalog(py::module_& m) {
+  parameter_error_type = py::handle(
+      PyErr_NewExceptionWithDoc("nrplanar._nrplanar.ParameterError",
+                                "A parameter that fails its check: .kind names the kind (the class), .field the "
+                                "parameter, .index the entry (None for the whole parameter).",
+                                PyExc_ValueError, nullptr));
+  m.attr("ParameterError") = py::reinterpret_steal<py::object>(parameter_error_type);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const ParameterError& e) {
+      py::object exc = parameter_error_type(e.what());
+      exc.attr("kind") = py::none();
+      exc.attr("field") = e.field();
+      exc.attr("index") = e.index() >= 0 ? py::object(py::int_(e.index())) : py::object(py::none());
+      PyErr_SetObject(parameter_error_type.ptr(), exc.ptr());
+    }
+  });
+
+  py::class_<PyCriterion> criterion(m, "Criterion", "A performance criterion w(q) with its analytic gradient.");
+  bind_built(criterion);
+  criterion
+      .def("value", [](PyCriterion& c, const py::object& q) { return c.evaluate(vector_of(q, "q", c.n), nullptr); },
+           "w(q)", py::arg("q"))
+      .def(
+          "gradient",
+          [](PyCriterion& c, const py::object& q) {
+            Eigen::VectorXd g(c.n);
+            const double w = c.evaluate(vector_of(q, "q", c.n), &g);
+            return py::make_tuple(w, g);
+          },
+          "returns (w, dw/dq)", py::arg("q"));
+
+  py::class_<PyTask> task(m, "Task", "A built-in task: call it with t [s] for (x_r, xd_r, xdd_r).");
+  bind_built(task);
+  task.def(
+          "__call__",
+          [](const PyTask& t, const py::handle& time) {
+            sim::Reference r;
+            t.fn(real_number(time, "t"), r);
+            return py::make_tuple(Eigen::Vector2d(r.x), Eigen::Vector2d(r.xd), Eigen::Vector2d(r.xdd));
+          },
+          py::arg("t"))
+      .def_property_readonly("duration", [](const PyTask& t) { return t.duration; },
+                             "end time of the motion [s] (0 for a task that never ends: a point, a circle)");
+
+  py::class_<PyController> controller(m, "Controller", "A built-in controller; it runs in C++, without Python in the loop.");
+  bind_built(controller);
+  controller
+      .def_property_readonly("kinematic", [](const PyController& c) { return c.kinematic; },
+                             "True for a velocity-level controller (its output is qd, for kinematic simulation)")
+      .def(
+          "__call__",
+          [](const PyController& c, const py::handle& t, const py::object& q, const py::object& qd,
+             const py::object& task) {
+            sim::Reference ref;
+            if (!task.is_none()) {
+              if (!py::isinstance<PyTask>(task)) throw py::type_error("task: expected None or a built-in task");
+              task.cast<const PyTask&>().fn(real_number(t, "t"), ref);
+            }
+            const Eigen::VectorXd qv = vector_of(q, "q", c.n);
+            Eigen::VectorXd out = Eigen::VectorXd::Zero(c.n);
+            if (c.kinematic) {
+              c.make_velocity()(real_number(t, "t"), qv, ref, out);
+            } else {
+              if (qd.is_none()) throw py::value_error("qd: a dynamic controller needs the joint velocities");
+              c.make()(real_number(t, "t"), qv, vector_of(qd, "qd", c.n), ref, out);
+            }
+            return out;
+          },
+          R"doc(The controller's output for one state: tau [N m] (dynamic) or qd [rad/s] (kinematic; qd unused),
+with the reference of `task` at t (None: zero reference). A fresh copy of the controller is used.)doc",
+          py::arg("t"), py::arg("q"), py::arg("qd") = py::none(), py::arg("task") = py::none());
+
+  // The registry holds Python objects (the tables): empty it while the interpreter still runs.
+  py::module_::import("atexit").attr("register")(py::cpp_function([] { registry().clear(); }));
+  add_controllers(static_cast<Controllers<double>*>(nullptr));
+  add_tasks(static_cast<Tasks<double>*>(nullptr));
+  add_criteria(static_cast<Criteria<double>*>(nullptr));
+  bind_solver_options(m);
+
+  m.def(
+      "_catalog",
+      [] {
+        py::list out;
+        for (const Entry& e : registry()) {
+          py::dict d;
+          d["group"] = e.group;
+          d["name"] = e.name;
+          d["title"] = e.title;
+          d["summary"] = e.summary;
+          d["follows_task"] = e.follows_task;
+          d["kinematic"] = e.kinematic;
+          d["fields"] = e.fields;
+          out.append(d);
+        }
+        return out;
+      },
+      "Every kind's table: a list of dicts (group, name, title, summary, fields).");
+  m.def(
+      "_build",
+      [](const std::string& group, const std::string& name, const py::object& model, const py::dict& params) {
+        const Entry& e = find_entry(group, name);
+        if (!model.is_none() && !py::isinstance<PyModel>(model))
+          throw py::type_error("model: expected an nrplanar.Model, got " + describe(model));
+        if (model.is_none() && (group == "controller" || group == "criterion"))
+          throw py::type_error(e.title + ": needs the arm (an nrplanar.Model) as its first argument");
+        return e.build(model, params);
+      },
+      "Build a kind's native object from its parameters (a dict of keywords).", py::arg("group"), py::arg("name"),
+      py::arg("model"), py::arg("params"));
+  m.def(
+      "_check",
+      [](const std::string& group, const std::string& name, long n, const py::dict& params) {
+        return find_entry(group, name).check(n, params);
+      },
+      "Check a kind's parameters for an arm of n joints (-1: unknown) without building anything; returns them "
+      "with the defaults filled in.",
+      py::arg("group"), py::arg("name"), py::arg("n"), py::arg("params"));
+}
+
+}  // namespace nrplanar::python

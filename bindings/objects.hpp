@@ -1,0 +1,47 @@
+// The native objects of the catalog's kinds as Python sees them: a built criterion, controller or task, each with
+// its kind and canonical parameters, so that it prints, pickles and records itself in a Result's metadata.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include <nrplanar/sim/simulator.hpp>
+
+#include "kinds.hpp"
+
+namespace nrplanar::python {
+
+/// What every native catalog object carries: its kind and its canonical parameters (and the arm it was built for).
+struct Built {
+  std::string group, name, title, description;
+  py::dict params;
+  py::object model = py::none();
+  /// (nrplanar._nrplanar._build, (group, name, model, params)): pickles at every protocol.
+  py::tuple reduce() const {
+    return py::make_tuple(py::module_::import("nrplanar._nrplanar").attr("_build"),
+                          py::make_tuple(group, name, model, params));
+  }
+};
+
+/// nrplanar.Criterion: value and gradient from Python, and fresh gradient closures for the null-space terms.
+struct PyCriterion : Built {
+  long n = 0;
+  std::function<std::function<void(const Eigen::VectorXd&, Eigen::VectorXd&)>()> make_gradient;
+  std::function<double(const Eigen::VectorXd&, Eigen::VectorXd*)> evaluate;  // value, and the gradient when asked
+};
+
+/// nrplanar.Controller: a factory of fresh C++ controllers (each simulation gets its own copy and workspace).
+struct PyController : Built {
+  long n = 0;
+  bool kinematic = false;
+  std::function<sim::ControllerFunction()> make;
+  std::function<sim::VelocityFunction()> make_velocity;
+};
+
+/// nrplanar.Task: a const callable shared between runs (tasks keep no state).
+struct PyTask : Built {
+  sim::TaskFunction fn;
+  double duration = 0;  ///< where the motion ends [s], 0 for tasks that never end
+};
+
+}  // namespace nrplanar::python
