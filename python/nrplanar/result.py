@@ -195,6 +195,20 @@ class Result:
             _atomic_write(path, lambda f: fig.savefig(f, format=os.path.splitext(os.fspath(path))[1][1:], dpi=110))
         return fig
 
+    def to_html(self, path, **options) -> str:
+        """Write the interactive viewer of this run to `path`, one self-contained HTML file (no server, no network):
+        the arm in the task plane with play/pause, scrubber, speed, zoom (wheel) and pan (drag), and plots of tau,
+        q and the task error linked to it. Returns the path; `options` as :func:`nrplanar.viewer.page`."""
+        from . import viewer
+
+        return viewer.page(self, **options).to_html(path)
+
+    def _repr_html_(self):
+        """The same viewer inline in a notebook (None, so the text repr shows, for a result without its model)."""
+        from . import viewer
+
+        return viewer.page(self)._repr_html_() if "model" in self.meta else None
+
     def animate(self, path, *, fps: int = 20, speed: float = 1.0, model=None, dpi: int = 80) -> int:
         """Write the motion as a GIF (pillow) or MP4 (ffmpeg, if installed) at `fps` frames per second of video,
         `speed` times real time. Headless and non-blocking; returns the number of frames written."""
