@@ -54,6 +54,11 @@ class Result:
     error: np.ndarray
     stats: dict = dataclasses.field(default_factory=dict)
     meta: dict = dataclasses.field(default_factory=dict)
+    # optional, from the limits and contact issues: torques after saturation (T, n) [N m], the smallest obstacle
+    # distance (T,) [m], the contact force (T, 2) [N]; None when the run has none
+    tau_applied: np.ndarray | None = None
+    clearance: np.ndarray | None = None
+    contact_force: np.ndarray | None = None
 
     @classmethod
     def from_native(cls, native, meta: dict | None = None) -> "Result":
