@@ -306,10 +306,10 @@ def _subtitle(result, L):
     t, meta = np.asarray(result.t, dtype=float), result.meta or {}
     parts = [f"n = {len(L)}", f"{len(t)} samples, t = {t[0]:g} … {t[-1]:g} s"]
     run = meta.get("run") if isinstance(meta.get("run"), dict) else {}
-    task, controller = (run.get("task") or {}).get("kind"), (run.get("controller") or {}).get("kind")
-    controller = controller or str(meta.get("controller", "")).split("(")[0].replace("nrplanar.", "")
+    task, kind = (run.get("task") or {}).get("kind"), (run.get("controller") or {}).get("kind")
+    controller = f"{kind} control" if kind else str(meta.get("controller", "")).split("(")[0].replace("nrplanar.", "")
     if controller:
-        parts.append(f"{controller} control" + (f", {task} task" if task else ""))
+        parts.append(controller + (f", {task} task" if task else ""))
     m = _metrics(result)
     if m["max |e| [m]"] is not None:
         parts.append(f"max |e| {m['max |e| [m]']:.3g} m")

@@ -51,11 +51,11 @@
     const digits = Math.max(0, Math.min(12, -Math.floor(Math.log10(step) + 1e-9)));
     return { values, label: (v) => v.toFixed(digits) };
   }
-  /* A value for a legend or a readout; below 1e-9 of `mag` (the plot's largest magnitude) it is 0. */
+  /* A value for a legend or a readout; below 1e-6 of `mag` (the plot's largest magnitude) it is 0. */
   function fmt(v, mag) {
     if (!finite(v)) return "–";
     const a = Math.abs(v);
-    if (mag && a < 1e-9 * mag) return "0";
+    if (mag && a < 1e-6 * mag) return "0";
     return a !== 0 && (a >= 1e5 || a < 1e-3) ? v.toExponential(2) : v.toPrecision(4).replace(/\.?0+$/, "");
   }
   /* A unit prefix that brings the largest magnitude into [1, 1000). */
@@ -136,7 +136,7 @@
       for (const name of ["grid", "static", "moving"]) this.layers[name] = el("g", { class: "nrv-" + name }, this.plane);
       this.controls();
       this.right = html("div", "nrv-right", main);
-      this.plots = this.T > 1 ? this.plotSpecs().map((p) => this.makePlot(p)) : [];
+      this.plots = this.T > 1 && !spec.frames ? this.plotSpecs().map((p) => this.makePlot(p)) : [];
       if (!this.plots.length) this.right.remove();
       this.bindPlane();
       root.addEventListener("keydown", (e) => this.key(e));
@@ -175,7 +175,8 @@
       const s = this.s, lim = this.spec.limits || {}, n = this.n, out = [];
       const cols = (name, labels, opts) => labels.map((label, j) => Object.assign({ name, j, label, color: color(j) }, opts));
       const joint = (sym) => Array.from({ length: n }, (_, j) => sym + (j + 1));
-      const bounds = (arr, sign) => (arr || []).map((v, j) => ({ v: sign * v, color: color(j) })).filter((b) => finite(b.v));
+      const bounds = (arr, sign) => (arr || []).map((v, j) => ({ v: v === null ? NaN : sign * v, color: color(j) }))
+        .filter((b) => finite(b.v));  // null: no bound on that joint
       if (s.tau && s.tau.cols) {
         const series = s.tau_applied
           ? cols("tau_applied", joint("τ"), {}).concat(cols("tau", joint("τ"), { dash: true, legend: false }))
@@ -299,7 +300,7 @@
     scrubPlot(p, e) {
       const r = p.svg.getBoundingClientRect(), t = this.s.t.a;
       const t0 = t[0], t1 = t[this.T - 1];
-      const time = t0 + (e.clientX - r.left - M.l) / (p.w - M.l - M.r) * (t1 - t0);
+      const time = t0 + (e.clientX - r.left - p.svg.clientLeft - M.l) / (p.w - M.l - M.r) * (t1 - t0);
       this.setIndex(this.indexAt(Math.min(t1, Math.max(t0, time)), true));
     }
 
@@ -371,7 +372,8 @@
       svg.addEventListener("dblclick", () => this.fit());
       svg.addEventListener("wheel", (e) => {
         e.preventDefault();
-        const r = svg.getBoundingClientRect(), mx = e.clientX - r.left, my = e.clientY - r.top, v = this.view;
+        const r = svg.getBoundingClientRect(), v = this.view;
+        const mx = e.clientX - r.left - svg.clientLeft, my = e.clientY - r.top - svg.clientTop;  // inside the border
         // the world point under the mouse stays under it
         const wx = v.cx + (mx - this.W / 2) / v.scale, wy = v.cy - (my - this.H / 2) / v.scale;
         v.scale *= Math.exp(-e.deltaY * (e.deltaMode === 1 ? 0.05 : 0.0015));
