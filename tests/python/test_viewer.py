@@ -111,7 +111,7 @@ def test_long_runs_are_thinned_to_max_samples(tmp_path, line5r):
     t = decoded(spec, "t")
     stride = int(np.ceil(len(line5r.t) / 100))
     np.testing.assert_array_equal(t, line5r.t[np.r_[0:len(line5r.t):stride, len(line5r.t) - 1]].astype(np.float32))
-    assert spec["notes"] == [f"showing every {stride}th of {len(line5r.t)} samples ({len(t)})"]
+    assert spec["notes"] == [f"showing {len(t)} of {len(line5r.t)} samples (one in {stride})"]
 
 
 def test_bad_input_is_named(line5r):
@@ -206,7 +206,10 @@ class Tab:
 
     def state(self, i=0):
         return self.js("""i => { const v = window.nrplanarViewers[i], svg = v.plane, r = svg.getBoundingClientRect();
-            const centre = e => { const b = e.getBoundingClientRect(); return [b.left + b.width / 2, b.top + b.height / 2]; };
+            const centre = e => {
+                const b = e.getBoundingClientRect();
+                return [b.left + b.width / 2, b.top + b.height / 2];
+            };
             return {index: v.index, time: v.time, playing: v.playing, T: v.T, view: Object.assign({}, v.view),
                     W: v.W, H: v.H, left: r.left + svg.clientLeft, top: r.top + svg.clientTop,
                     tip: centre(svg.querySelector('.nrv-tip')),

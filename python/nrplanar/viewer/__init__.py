@@ -1,10 +1,11 @@
 """Interactive pages of runs for a browser or a notebook: one self-contained HTML file each, with no server and no
 network (the script, its style and the data are inline; a Content-Security-Policy forbids any fetch).
 
->>> r.to_html("run.html")                                  # a Result's viewer: play, scrub, zoom, linked plots
->>> nrplanar.viewer.show(arm, q)                           # an arm in a notebook (or .to_html(path))
->>> nrplanar.viewer.gallery(results)                       # several viewers on one page
->>> nrplanar.viewer.report(results, "study.html")          # a sortable table of runs, each row opens its viewer
+    r.to_html("run.html")                          # a Result's viewer: play, scrub, zoom, linked plots
+    r                                              # the same inline, as the last line of a notebook cell
+    nrplanar.viewer.show(arm, q)                   # an arm in a notebook (or .to_html(path))
+    nrplanar.viewer.gallery(results)               # several viewers on one page
+    nrplanar.viewer.report(results, "study.html")  # a sortable table of runs, each row opens its viewer
 
 The viewer (viewer.js, plain JavaScript drawing SVG) plays the run in the task plane: the arm, drawn from q and
 the link lengths, the tip trace, the reference, task points, obstacles and contact forces where the Result has
@@ -19,7 +20,6 @@ import base64
 import html
 import json
 import math
-import os
 from importlib import resources
 
 import numpy as np
@@ -187,7 +187,7 @@ def _result_spec(result, *, model=None, title=None, points=None, max_samples=MAX
     if stride > 1:
         picks = np.unique(np.r_[np.arange(0, T, stride), T - 1])
         arrays = {k: a[picks] for k, a in arrays.items()}
-        notes.append(f"showing every {stride}th of {T} samples ({len(picks)})")
+        notes.append(f"showing {len(picks)} of {T} samples (one in {stride})")
     obstacles, more = _obstacles(meta.get("obstacles"), 'meta["obstacles"]')
     run = meta.get("run") if isinstance(meta.get("run"), dict) else {}
     if points is None:

@@ -11,8 +11,8 @@
   const PLOT_H = 118;
   const M = { l: 50, r: 10, t: 6, b: 20 };  // plot margins [px]
 
-  function el(tag, attrs, parent, ns) {
-    const e = ns === false ? document.createElement(tag) : document.createElementNS(SVG, tag);
+  function el(tag, attrs, parent) {
+    const e = document.createElementNS(SVG, tag);
     for (const k in attrs || {}) e.setAttribute(k, attrs[k]);
     if (parent) parent.appendChild(e);
     return e;
@@ -133,7 +133,8 @@
       this.left = html("div", "nrv-left", main);
       this.plane = el("svg", { class: "nrv-plane" }, this.left);
       this.layers = {};
-      for (const name of ["grid", "static", "moving"]) this.layers[name] = el("g", { class: "nrv-" + name }, this.plane);
+      for (const name of ["grid", "static", "moving"])
+        this.layers[name] = el("g", { class: "nrv-" + name }, this.plane);
       this.controls();
       this.right = html("div", "nrv-right", main);
       this.plots = this.T > 1 && !spec.frames ? this.plotSpecs().map((p) => this.makePlot(p)) : [];
@@ -173,7 +174,8 @@
     /* The plots that the data allow: [title, unit, [series ...], extras]. */
     plotSpecs() {
       const s = this.s, lim = this.spec.limits || {}, n = this.n, out = [];
-      const cols = (name, labels, opts) => labels.map((label, j) => Object.assign({ name, j, label, color: color(j) }, opts));
+      const cols = (name, labels, opts) =>
+        labels.map((label, j) => Object.assign({ name, j, label, color: color(j) }, opts));
       const joint = (sym) => Array.from({ length: n }, (_, j) => sym + (j + 1));
       const bounds = (arr, sign) => (arr || []).map((v, j) => ({ v: v === null ? NaN : sign * v, color: color(j) }))
         .filter((b) => finite(b.v));  // null: no bound on that joint
@@ -190,7 +192,8 @@
       if (s.error && s.error.a.some(finite)) out.push({ title: "task error", unit: "m", scaled: true,
         series: cols("error", ["e_x", "e_y"], {}) });
       if (s.speed) out.push({ title: "tip speed |ẋ|", unit: "m/s", series: cols("speed", ["|ẋ|"], {}) });
-      if (s.contact_force) out.push({ title: "contact force", unit: "N", series: cols("contact_force", ["F_x", "F_y"], {}) });
+      if (s.contact_force)
+        out.push({ title: "contact force", unit: "N", series: cols("contact_force", ["F_x", "F_y"], {}) });
       if (s.clearance) out.push({ title: "clearance", unit: "m", series: cols("clearance", ["d"], {}),
         bounds: [{ v: 0, color: "#d62728" }] });
       return out;
@@ -266,8 +269,10 @@
           el("text", { x: x0 - 4, y: y + 3.5, class: "nrv-tick", "text-anchor": "end" }, g).textContent = yt.label(v);
         }
       }
-      for (const b of p.bounds || [])
-        el("line", { x1: x0, x2: x1, y1: this.ty(p, b.v), y2: this.ty(p, b.v), stroke: b.color, class: "nrv-bound" }, g);
+      for (const b of p.bounds || []) {
+        const y = this.ty(p, b.v);
+        el("line", { x1: x0, x2: x1, y1: y, y2: y, stroke: b.color, class: "nrv-bound" }, g);
+      }
       for (const c of p.series) {
         const a = s[c.name];
         let d = "", pen = "M";
@@ -326,7 +331,10 @@
     /* The world box of everything drawn: the arm over the run, the reference, the points and the obstacles. */
     bounds() {
       let x0 = 0, x1 = 0, y0 = 0, y1 = 0;
-      const add = (x, y) => { if (finite(x) && finite(y)) { x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y); } };
+      const add = (x, y) => {
+        if (!finite(x) || !finite(y)) return;
+        x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y);
+      };
       const stride = Math.max(1, Math.floor(this.T / 200));
       for (let k = 0; k < this.T; k += stride) {
         const p = joints(this.spec.L, this.q(k));
@@ -337,7 +345,8 @@
       if (this.s.x_ref) for (let k = 0; k < this.T; k++) add(this.s.x_ref.at(k, 0), this.s.x_ref.at(k, 1));
       for (const [x, y] of this.spec.points || []) add(x, y);
       for (const o of this.spec.obstacles || []) {
-        if (o.kind === "circle") { add(o.center[0] - o.radius, o.center[1] - o.radius); add(o.center[0] + o.radius, o.center[1] + o.radius); }
+        if (o.kind === "circle")
+          for (const d of [-o.radius, o.radius]) add(o.center[0] + d, o.center[1] + d);
         for (const v of o.kind === "segment" ? [o.a, o.b] : o.kind === "polygon" ? o.vertices : []) add(v[0], v[1]);
       }
       return [x0, x1, y0, y1];
@@ -410,12 +419,14 @@
       for (const x of tk.values) if (x >= xa && x <= xb) {
         const [px] = this.px(x, 0);
         el("line", { x1: px, x2: px, y1: 0, y2: this.H, class: x === 0 ? "nrv-axis" : "nrv-gridline" }, g);
-        if (px > 34 && px < this.W - 60) el("text", { x: px + 2, y: this.H - 4, class: "nrv-tick" }, g).textContent = tk.label(x);
+        if (px > 34 && px < this.W - 60)  // clear of the y labels and the corner
+          el("text", { x: px + 2, y: this.H - 4, class: "nrv-tick" }, g).textContent = tk.label(x);
       }
       for (const y of tk.values) if (y >= ya && y <= yb) {
         const [, py] = this.px(0, y);
         el("line", { x1: 0, x2: this.W, y1: py, y2: py, class: y === 0 ? "nrv-axis" : "nrv-gridline" }, g);
-        if (py > 14 && py < this.H - 16) el("text", { x: 3, y: py - 2, class: "nrv-tick" }, g).textContent = tk.label(y);
+        if (py > 14 && py < this.H - 16)
+          el("text", { x: 3, y: py - 2, class: "nrv-tick" }, g).textContent = tk.label(y);
       }
       el("text", { x: this.W - 4, y: 12, class: "nrv-tick", "text-anchor": "end" }, g).textContent = "x, y [m]";
     }
@@ -488,7 +499,8 @@
           const l = 50 * len / this.fmax, ux = fx / len, uy = -fy / len;
           const ex = tx + l * ux, ey = ty + l * uy;
           el("line", { x1: tx, y1: ty, x2: ex, y2: ey, class: "nrv-force" }, g);
-          el("path", { d: `M${ex} ${ey}l${-8 * ux + 4 * uy} ${-8 * uy - 4 * ux}l${-8 * uy} ${8 * ux}z`, class: "nrv-forcehead" }, g);
+          const head = `M${ex} ${ey}l${-8 * ux + 4 * uy} ${-8 * uy - 4 * ux}l${-8 * uy} ${8 * ux}z`;
+          el("path", { d: head, class: "nrv-forcehead" }, g);
         }
       }
     }
@@ -510,8 +522,12 @@
         ? `configuration ${k + 1} / ${this.T}`
         : `t = ${t[k].toFixed(3)} / ${t[this.T - 1].toFixed(3)} s`;
       const status = [];
-      if (s.clearance) status.push("clearance " + fmt(s.clearance.at(k)) + " m" + (s.clearance.at(k) <= 0 ? " (contact)" : ""));
-      if (s.contact_force) status.push("|F| " + fmt(Math.hypot(s.contact_force.at(k, 0), s.contact_force.at(k, 1))) + " N");
+      if (s.clearance) {
+        const d = s.clearance.at(k);
+        status.push("clearance " + fmt(d) + " m" + (d <= 0 ? " (contact)" : ""));
+      }
+      const f = s.contact_force;
+      if (f) status.push("|F| " + fmt(Math.hypot(f.at(k, 0), f.at(k, 1))) + " N");
       if (this.sat) {
         const on = [];
         for (let j = 0; j < this.n; j++) if (this.sat[k * this.n + j]) on.push("τ" + (j + 1));
@@ -589,7 +605,8 @@
 
   /* The study page: a sortable table whose rows open their run's viewer below it. */
   function report(table) {
-    const body = table.tBodies[0], heads = Array.from(table.tHead.rows[0].cells), target = document.getElementById(table.dataset.viewer);
+    const body = table.tBodies[0], heads = Array.from(table.tHead.rows[0].cells);
+    const target = document.getElementById(table.dataset.viewer);
     let current = null;
     const open = (row) => {
       if (current) current.viewer.destroy();
