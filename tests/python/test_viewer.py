@@ -462,8 +462,9 @@ def test_gallery_and_notebook_iframes_hold_independent_viewers(browser, tmp_path
         wait_until(lambda: frame.evaluate("window.nrplanarViewers && window.nrplanarViewers.length === 1"), 10.0,
                    "the iframe's viewer")
         assert frame.evaluate("window.nrplanarViewers[0].T") == len(r.t)
-    heights = page.evaluate("Array.from(document.querySelectorAll('iframe'), f => f.getBoundingClientRect().height)")
-    assert all(h > 500 for h in heights)  # grown to the pages inside
+    for frame in frames:  # each iframe fitted to its page: nothing hidden, little blank below
+        bottom, height = frame.evaluate("[document.body.getBoundingClientRect().bottom, window.innerHeight]")
+        assert height - 40 < bottom <= height
     assert errors == []
     page.close()
 

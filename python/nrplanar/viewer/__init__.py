@@ -52,7 +52,7 @@ class Page:
 
     def _repr_html_(self) -> str:
         # grows to the page's height once loaded; IFRAME_HEIGHT until then (or where the front end drops onload)
-        fit = "try{this.style.height=(this.contentDocument.documentElement.scrollHeight+8)+'px'}catch(e){}"
+        fit = "try{this.style.height=(this.contentDocument.body.scrollHeight+32)+'px'}catch(e){}"  # + body margins
         return (f'<iframe srcdoc="{html.escape(self.html, quote=True)}" title="{html.escape(self.title)}" '
                 f'style="width:100%;height:{IFRAME_HEIGHT}px;border:0" onload="{fit}"></iframe>')
 
