@@ -90,3 +90,6 @@ if(nrplanar_compare_definitions)
     set_target_properties(compare PROPERTIES BUILD_RPATH ${nrplanar_mujoco_libdir})
   endif()
 endif()
+
+# Clearance queries per second (issue 12); bench/clearance_numpy.py times a numpy version beside it.
+nrplanar_add_bench(clearance clearance.cpp)
