@@ -6,11 +6,13 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <iostream>
 #include <limits>
 #include <random>
 #include <string>
 #include <vector>
 
+#include <nrplanar/scalar/op_counter.hpp>
 #include <nrplanar/world/clearance.hpp>
 
 #include "geometry_reference.hpp"
@@ -96,6 +98,19 @@ RefShape random_shape(Shape kind, std::mt19937& rng, double extent, double size)
 }
 
 const Shape kinds[] = {Shape::circle, Shape::segment, Shape::polygon};
+
+/// One trial of the single-pair tests: a shape of kind `trial mod 3` about [-extent, extent]^2 and a link with both
+/// ends in [-half, half]^2.
+struct Trial {
+  Scene s;
+  V2 p0, p1;
+  Trial(std::mt19937& rng, int trial, double extent, double half) {
+    std::uniform_real_distribution<double> u(-half, half);
+    s.add(random_shape(kinds[trial % 3], rng, extent, 1.0));
+    p0 = V2(u(rng), u(rng));
+    p1 = V2(u(rng), u(rng));
+  }
+};
 const char* kind_name(Shape s) { return s == Shape::circle ? "circle" : s == Shape::segment ? "segment" : "polygon"; }
 
 /// The one-obstacle query through the World's prepared data.
@@ -149,9 +164,9 @@ TEST_CASE("proximity of random links and shapes against the exact reference rout
   std::uniform_real_distribution<double> u(0, 1);
   int apart = 0, overlapping = 0, failures = 0;
   for (int trial = 0; trial < 30000; ++trial) {
-    Scene s;
-    s.add(random_shape(kinds[trial % 3], rng, 1.5, 1.0));
-    const V2 p0(4 * u(rng) - 2, 4 * u(rng) - 2), p1(4 * u(rng) - 2, 4 * u(rng) - 2);
+    const Trial t(rng, trial, 1.5, 2.0);
+    const Scene& s = t.s;
+    const V2 &p0 = t.p0, &p1 = t.p1;
     const double r = trial % 4 == 0 ? 0.3 * u(rng) : 0.0;
     const Proximity<double> p = query(s, p0, p1, r);
     const int bad = check_proximity(p, p0, p1, s.ref[0], r);
@@ -224,14 +239,12 @@ TEST_CASE("closed cases: crossing, inside, parallel, touching, collinear, throug
 
 TEST_CASE("dense sampling of both shapes bounds the distance of separated pairs") {
   std::mt19937 rng(13);
-  std::uniform_real_distribution<double> u(0, 1);
   int tested = 0;
   for (int trial = 0; tested < 150; ++trial) {
-    Scene s;
-    s.add(random_shape(kinds[trial % 3], rng, 1.5, 1.0));
-    const RefShape& ref = s.ref[0];
-    const V2 p0(4 * u(rng) - 2, 4 * u(rng) - 2), p1(4 * u(rng) - 2, 4 * u(rng) - 2);
-    const double d = query(s, p0, p1, 0.0).distance;
+    const Trial t(rng, trial, 1.5, 2.0);
+    const RefShape& ref = t.s.ref[0];
+    const V2 &p0 = t.p0, &p1 = t.p1;
+    const double d = query(t.s, p0, p1, 0.0).distance;
     if (d <= 0) continue;
     ++tested;
     const int K = 1000;
@@ -263,14 +276,12 @@ TEST_CASE("dense sampling of both shapes bounds the distance of separated pairs"
 
 TEST_CASE("penetration depth: the shortest translation that separates (reference intersection test)") {
   std::mt19937 rng(14);
-  std::uniform_real_distribution<double> u(0, 1);
   int tested = 0;
   for (int trial = 0; tested < 300; ++trial) {
-    Scene s;
-    s.add(random_shape(kinds[trial % 3], rng, 1.0, 1.0));
-    const RefShape& ref = s.ref[0];
-    const V2 p0(3 * u(rng) - 1.5, 3 * u(rng) - 1.5), p1(3 * u(rng) - 1.5, 3 * u(rng) - 1.5);
-    const Proximity<double> p = query(s, p0, p1, 0.0);
+    const Trial t(rng, trial, 1.0, 1.5);
+    const RefShape& ref = t.s.ref[0];
+    const V2 &p0 = t.p0, &p1 = t.p1;
+    const Proximity<double> p = query(t.s, p0, p1, 0.0);
     if (p.distance >= -1e-6) continue;
     ++tested;
     const double depth = -p.distance, eps = 1e-9;
@@ -525,4 +536,29 @@ TEST_CASE("float: the same distances and gradients to float precision") {
     }
   }
   CHECK(same_pair > 190);
+}
+
+TEST_CASE("the operation-counting scalar runs the same query: the same numbers, and the cost of one") {
+  using C = OpCounter;
+  std::mt19937 rng(19);
+  const Modeld model = ref::random_model(20, rng, false);
+  const Scene s = random_scene(rng, 10, model.L().sum());
+  const VecX q = ref::random_vector(20, rng, 3.1);
+  Data<double> data(model);
+  Clearance<double> c(model);
+  clearance(model, data, q, s.world, 0.05, c);
+  const auto cmodel = model.cast<C>();
+  const World<C> cworld = s.world.cast<C>();
+  Data<C> cdata(cmodel);
+  Clearance<C> cc(cmodel);
+  const Eigen::Matrix<C, Eigen::Dynamic, 1> cq = q.cast<C>();
+  OpCounts::reset();
+  clearance(cmodel, cdata, cq, cworld, C(0.05), cc);
+  const OpCounts ops = OpCounts::snapshot();
+  CHECK(cc.distance.value() == c.distance);
+  CHECK(cc.link == c.link);
+  CHECK(cc.obstacle == c.obstacle);
+  for (int i = 0; i < 20; ++i) CHECK(cc.gradient(i).value() == c.gradient(i));
+  CHECK(ops.sin == 20);  // the kinematics: one sin and cos per joint
+  std::cout << "clearance of a 20-link arm against 10 obstacles: " << ops << "\n";
 }
