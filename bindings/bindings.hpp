@@ -132,5 +132,6 @@ void bind_model(py::module_& m);
 void bind_catalog(py::module_& m);
 void bind_algorithms(py::module_& m);
 void bind_sim(py::module_& m);
+void bind_world(py::module_& m);
 
 }  // namespace nrplanar::python
