@@ -140,7 +140,7 @@ TEST_CASE("one link: Yb is the pendulum's [qdd, g0 cos q, qd]") {
   CHECK(rd.base_names() == std::vector<std::string>{"ZZR[0]", "MXR[0]", "B[0,0]"});
 }
 
-TEST_CASE("two links: Yb against the textbook closed form (Spong, Hutchinson and Vidyasagar, eq. 7.87)") {
+TEST_CASE("two links: Yb against the textbook closed form of the two-link planar arm (Spong, Hutchinson and Vidyasagar, ch. 7)") {
   // tau_0 = ZZR0 qdd0 + ZZR1 (qdd0 + qdd1) + MXR1 L0 ((2 qdd0 + qdd1) c1 - (2 qd0 qd1 + qd1^2) s1)
   //         + g0 (MXR0 cos q0 + MXR1 cos(q0 + q1)),
   // tau_1 = ZZR1 (qdd0 + qdd1) + MXR1 (L0 (qdd0 c1 + qd0^2 s1) + g0 cos(q0 + q1)).
