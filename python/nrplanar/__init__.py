@@ -15,7 +15,10 @@ from ._nrplanar import (ClikControl, CircleTask, ComputedTorqueControl, Conditio
 from ._nrplanar import (aba, aba_derivatives, center_of_mass, coriolis_matrix, crba, energy, forward_dynamics,
                         gravity, jacobian_com, kinematics, kinetic_energy, nonlinear_effects, potential_energy, rnea,
                         rnea_derivatives)
+from ._nrplanar import (ExcitationError, Identification, base_map, base_parameters, identify, parameter_names,
+                        regressor, standard_parameters)
 
+from .excitation import FourierTrajectory, excitation_trajectory, stacked_condition
 from .result import Result
 from .runfile import example_arm
 from .simulation import simulate, simulate_kinematic, simulate_many
@@ -24,6 +27,8 @@ __all__ = ["Model", "kinmodel", "dynmodel", "joint_positions",
            "rnea", "nonlinear_effects", "gravity", "crba", "aba", "forward_dynamics", "coriolis_matrix", "kinematics",
            "kinetic_energy", "potential_energy", "energy", "center_of_mass", "jacobian_com", "rnea_derivatives",
            "aba_derivatives",
+           "regressor", "base_parameters", "standard_parameters", "parameter_names", "base_map", "identify",
+           "Identification", "ExcitationError", "FourierTrajectory", "excitation_trajectory", "stacked_condition",
            "simulate", "simulate_kinematic", "simulate_many", "Result", "example_arm", "SimulationResult", "SimulationError", "Controller", "Task", "Criterion",
            "PdGravityControl", "ComputedTorqueControl", "PseudoinverseControl", "DampedLeastSquaresControl",
            "OperationalSpaceControl", "MinimumTorqueControl", "ClikControl", "PointTask", "LineTask", "CircleTask",

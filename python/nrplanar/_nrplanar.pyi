@@ -6,7 +6,54 @@ from nrplanar import SimulationError
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['CircleTask', 'ClikControl', 'ComputedTorqueControl', 'ConditionNumber', 'Controller', 'Criterion', 'DampedLeastSquaresControl', 'DynamicManipulability', 'JointLimitDistance', 'LineTask', 'Manipulability', 'MinimumTorqueControl', 'Model', 'OperationalSpaceControl', 'PdGravityControl', 'PointTask', 'PseudoinverseControl', 'SimulationError', 'SimulationResult', 'SplinePathTask', 'Task', 'aba', 'aba_derivatives', 'center_of_mass', 'coriolis_matrix', 'crba', 'dynmodel', 'energy', 'forward_dynamics', 'gravity', 'jacobian_com', 'joint_positions', 'kinematics', 'kinetic_energy', 'kinmodel', 'nonlinear_effects', 'potential_energy', 'rnea', 'rnea_derivatives', 'simulate', 'simulate_kinematic']
+__all__: list[str] = ['CircleTask', 'ClikControl', 'ComputedTorqueControl', 'ConditionNumber', 'Controller', 'Criterion', 'DampedLeastSquaresControl', 'DynamicManipulability', 'ExcitationError', 'Identification', 'JointLimitDistance', 'LineTask', 'Manipulability', 'MinimumTorqueControl', 'Model', 'OperationalSpaceControl', 'PdGravityControl', 'PointTask', 'PseudoinverseControl', 'SimulationError', 'SimulationResult', 'SplinePathTask', 'Task', 'aba', 'aba_derivatives', 'base_map', 'base_parameters', 'center_of_mass', 'coriolis_matrix', 'crba', 'dynmodel', 'energy', 'forward_dynamics', 'gravity', 'identify', 'jacobian_com', 'joint_positions', 'kinematics', 'kinetic_energy', 'kinmodel', 'nonlinear_effects', 'parameter_names', 'potential_energy', 'regressor', 'rnea', 'rnea_derivatives', 'simulate', 'simulate_kinematic', 'standard_parameters']
+class ExcitationError(ValueError):
+    """
+    The samples do not identify every base parameter (the stacked regressor is rank deficient); a ValueError.
+    .unexcited lists the names of the base parameters in the combinations the samples cannot see.
+    """
+    unexcited: list[str]
+class Identification:
+    """
+    The least-squares estimate of the base parameters (nrplanar.identify).
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def condition(self) -> float:
+        """
+        condition number of the stacked regressor W with unit-norm columns
+        """
+    @property
+    def covariance(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        sigma^2 (W^T W)^-1 (p, p)
+        """
+    @property
+    def names(self) -> list[str]:
+        """
+        base parameter names (p), as parameter_names(model)
+        """
+    @property
+    def samples(self) -> int:
+        """
+        number of samples k
+        """
+    @property
+    def sigma(self) -> float:
+        """
+        residual standard deviation [N m]
+        """
+    @property
+    def std_error(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        standard errors (p,), sqrt(diag(covariance))
+        """
+    @property
+    def theta(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        estimates (p,) [kg m^2, kg m, N m s/rad]
+        """
 class Model:
     """
     Parameters of an n-R planar arm moving in the vertical x-y plane (gravity along -y).
@@ -260,6 +307,22 @@ def aba_derivatives(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, nu
     q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s]; tau (n,) joint torques [N m].
     Batch: any argument of shape (k, n) gives a leading axis of k on every output, computed in C++ without the GIL.
     """
+def base_map(model: Model, *, friction: typing.Any = None) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    The linear map K (pb, p) from the standard to the base parameters: base = K @ standard, and
+    regressor(standard=True) == regressor() @ K. It depends on the lengths L only.
+    friction: which friction entries are parameters: None (those of model.B), 'none', 'diagonal' (B_ii) or 'full'
+    (B_ij, i <= j).
+    """
+def base_parameters(model: Model, *, friction: typing.Any = None) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    The base parameters theta (p,) of the model, with regressor(model, q, qd, qdd) @ theta == rnea.
+    
+    ZZR_i = I_i + m_i Lc_i^2 + L_i^2 M_i+ [kg m^2] and MXR_i = m_i Lc_i + L_i M_i+ [kg m] (M_i+: the mass outboard of
+    joint i+1, load included; MXR_0 only with gravity), then the friction entries [N m s/rad]. Names: parameter_names.
+    friction: which friction entries are parameters: None (those of model.B), 'none', 'diagonal' (B_ii) or 'full'
+    (B_ij, i <= j). ValueError when B has entries the layout leaves out.
+    """
 def center_of_mass(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
     Centre of mass of all links and the tip load [m] (2,). q (n,) joint angles [rad].
@@ -307,6 +370,19 @@ def gravity(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.floa
     Gravity torques g = dV/dq [N m] (n,), O(n). q (n,) joint angles [rad].
     Batch: any argument of shape (k, n) gives a leading axis of k on every output, computed in C++ without the GIL.
     """
+def identify(model: Model, q: typing.Any, qd: typing.Any = None, qdd: typing.Any = None, tau: typing.Any = None, *, friction: typing.Any = None) -> Identification:
+    """
+    Least-squares identification of the base parameters from k samples of a run: returns an Identification.
+    
+    q, qd, qdd, tau: arrays (k, n) of joint angles [rad], velocities [rad/s], accelerations [rad/s^2] and measured
+    torques [N m]; or q = a Result of nrplanar.simulate (its q, qd, qdd, tau are used). Only model.L and model.g0 are
+    used (known geometry). The estimate minimises |W theta - y| over the stacked regressor W (kn, p); the standard
+    errors are sqrt(diag(sigma^2 (W^T W)^-1)) with the residual variance sigma^2 (independent torque errors of equal
+    variance). Raises ExcitationError (a ValueError) naming the base parameters that the samples do not identify, and
+    ValueError for a wrong shape, a non-finite sample or too few samples.
+    friction: which friction entries are parameters: None (those of model.B), 'none', 'diagonal' (B_ii) or 'full'
+    (B_ij, i <= j).
+    """
 def jacobian_com(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
     Jacobian of the centre of mass d com / dq [m/rad] (2, n); g = g0 M Jcom[1] with the total mass M.
@@ -347,10 +423,29 @@ def nonlinear_effects(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, 
     q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s].
     Batch: any argument of shape (k, n) gives a leading axis of k on every output, computed in C++ without the GIL.
     """
+def parameter_names(model: Model, *, friction: typing.Any = None, standard: bool = False) -> list[str]:
+    """
+    Names of the base (or, standard=True, the standard) parameters, in the order of the columns of regressor:
+    'ZZR[0]', ..., 'MXR[0]', ..., 'B[0,0]', ... (standard: 'ZZ[i]', 'MX[i]', 'M[i]', 'm_load', 'B[i,j]'); 0-based links.
+    friction: which friction entries are parameters: None (those of model.B), 'none', 'diagonal' (B_ii) or 'full'
+    (B_ij, i <= j).
+    """
 def potential_energy(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
     """
     Potential energy g0 (sum m_i y_ci + m_load y_tip) [J] (float), zero at the base height. q (n,) [rad].
     Batch: any argument of shape (k, n) gives a leading axis of k on every output, computed in C++ without the GIL.
+    """
+def regressor(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, friction: typing.Any = None, standard: bool = False) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    The regressor Y (n, p): tau = Y @ theta = rnea(model, q, qd, qdd), O(n^2).
+    
+    By default the base (minimal, identifiable) parameters theta = base_parameters(model), p = 2n (2n - 1 for g0 = 0)
+    plus the friction entries; standard=True gives the standard parameters theta = standard_parameters(model),
+    p = 3n + 1 plus friction. Columns in the order of parameter_names(model). Only model.L, model.g0 and n enter Y.
+    q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s]; qdd (n,) joint accelerations [rad/s^2].
+    friction: which friction entries are parameters: None (those of model.B), 'none', 'diagonal' (B_ii) or 'full'
+    (B_ij, i <= j).
+    Batch: any argument of shape (k, n) gives Y of shape (k, n, p), computed in C++ without the GIL.
     """
 def rnea(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
@@ -385,4 +480,12 @@ def simulate_kinematic(model: Model, controller: typing.Any, task: typing.Any, t
     Kinematic closed-loop simulation (state q, input qd): returns a Result.
     
     controller: ClikControl or a callable (t, q) -> qd; other arguments and options as for simulate.
+    """
+def standard_parameters(model: Model, *, friction: typing.Any = None) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    The standard parameters theta (p,), with regressor(model, q, qd, qdd, standard=True) @ theta == rnea.
+    
+    ZZ_i = I_i + m_i Lc_i^2 [kg m^2], MX_i = m_i Lc_i [kg m], M_i = m_i [kg], m_load [kg], then the friction entries.
+    friction: which friction entries are parameters: None (those of model.B), 'none', 'diagonal' (B_ii) or 'full'
+    (B_ij, i <= j).
     """
