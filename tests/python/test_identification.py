@@ -166,3 +166,19 @@ def test_bad_input_gets_a_clear_error(arm4, trajectory):
         nrplanar.excitation_trajectory(arm4, 1.0, -1.0)
     with pytest.raises(ValueError, match=r"qdd: expected shape \(4,\) or \(k, 4\)"):
         nrplanar.regressor(arm4, q[0], qd[0], qdd[0, :2])
+
+
+def test_the_example_identifies_the_4r_arm_and_writes_its_figure(tmp_path, capsys):
+    import importlib.util
+    import pathlib
+
+    path = pathlib.Path(__file__).parents[2] / "examples" / "identify4r.py"
+    spec = importlib.util.spec_from_file_location("identify4r", path)
+    example = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(example)
+    example.main([str(tmp_path / "fig.png"), "--seed", "3"])
+    out = capsys.readouterr().out
+    assert (tmp_path / "fig.png").stat().st_size > 10_000
+    worst = float(out.split("max |error|/se")[1].split()[0])
+    assert worst < 4.5
+    assert len([line for line in out.splitlines() if line.startswith(("ZZR[", "MXR[", "B["))]) == 12
