@@ -222,32 +222,32 @@ TEST_CASE("the regressors on float and on AutoDiffScalar<VectorXd> (derivatives 
                        .cast<double>();
   CHECK(close(fYb, Yb, 1e-4, "Yb float vs double"));
 
-  // d Yb / d L_1 by AutoDiff against a central difference of the double regressor
+  // d Yb / d L_1 and d Yb / d L_2 by AutoDiff against central differences of the double regressor; every
+  // parameter carries derivatives of one size (see ref::coherent_cast)
   using AD = Eigen::AutoDiffScalar<Eigen::VectorXd>;
-  const auto lift = [](const VecX& v) {
-    Eigen::Matrix<AD, Eigen::Dynamic, 1> a(v.size());
-    for (int i = 0; i < v.size(); ++i) a(i) = AD(v(i), VecX::Zero(1));
-    return a;
-  };
-  Eigen::Matrix<AD, Eigen::Dynamic, 1> L = lift(model.L());
+  const auto lift = [](double v) { return AD(v, VecX::Zero(2)); };
+  Eigen::Matrix<AD, Eigen::Dynamic, 1> L = model.L().unaryExpr(lift);
   L(1).derivatives()(0) = 1;
-  const Eigen::Matrix<AD, Eigen::Dynamic, Eigen::Dynamic> B = model.B().unaryExpr([](double b) { return AD(b, VecX::Zero(1)); });
-  const nrplanar::Model<AD> amodel(L, lift(model.Lc()), lift(model.m()), lift(model.I()), B, AD(model.m_load(), VecX::Zero(1)),
-                                   AD(model.g0(), VecX::Zero(1)));
+  L(2).derivatives()(1) = 1;
+  const nrplanar::Model<AD> amodel(L, model.Lc().unaryExpr(lift), model.m().unaryExpr(lift), model.I().unaryExpr(lift),
+                                   model.B().unaryExpr(lift), lift(model.m_load()), lift(model.g0()));
   RegressorData<AD> ard(amodel);
-  const auto& aYb = nrplanar::base_regressor(amodel, ard, lift(q), lift(qd), lift(qdd));
-  MatX dYb(n, rd.pb);
-  for (int i = 0; i < n; ++i)
-    for (int c = 0; c < rd.pb; ++c) dYb(i, c) = aYb(i, c).derivatives().size() ? aYb(i, c).derivatives()(0) : 0.0;
-  const double h = 1e-6;
-  VecX Lp = model.L(), Lm = model.L();
-  Lp(1) += h;
-  Lm(1) -= h;
-  const Modeld mp(Lp, model.Lc(), model.m(), model.I(), model.B(), model.m_load(), model.g0());
-  const Modeld mm(Lm, model.Lc(), model.m(), model.I(), model.B(), model.m_load(), model.g0());
-  RegressorData<double> rp(mp), rm(mm);
-  const MatX fd = (MatX(nrplanar::base_regressor(mp, rp, q, qd, qdd)) - MatX(nrplanar::base_regressor(mm, rm, q, qd, qdd))) / (2 * h);
-  CHECK(close(dYb, fd, 1e-8, "AutoDiff dYb/dL vs central difference"));
+  const auto& aYb = nrplanar::base_regressor(amodel, ard, q.unaryExpr(lift), qd.unaryExpr(lift), qdd.unaryExpr(lift));
+  for (int d = 0; d < 2; ++d) {
+    MatX dYb(n, rd.pb);
+    for (int i = 0; i < n; ++i)
+      for (int c = 0; c < rd.pb; ++c) dYb(i, c) = aYb(i, c).derivatives().size() ? aYb(i, c).derivatives()(d) : 0.0;
+    const double h = 1e-6;
+    VecX Lp = model.L(), Lm = model.L();
+    Lp(1 + d) += h;
+    Lm(1 + d) -= h;
+    const Modeld mp(Lp, model.Lc(), model.m(), model.I(), model.B(), model.m_load(), model.g0());
+    const Modeld mm(Lm, model.Lc(), model.m(), model.I(), model.B(), model.m_load(), model.g0());
+    RegressorData<double> rp(mp), rm(mm);
+    const MatX fd =
+        (MatX(nrplanar::base_regressor(mp, rp, q, qd, qdd)) - MatX(nrplanar::base_regressor(mm, rm, q, qd, qdd))) / (2 * h);
+    CHECK(close(dYb, fd, 1e-8, "AutoDiff dYb/dL vs central difference"));
+  }
 }
 
 TEST_CASE("names follow the layout") {
