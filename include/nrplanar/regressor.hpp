@@ -172,6 +172,13 @@ void check_regressor_args(const Model<Scalar, N>& model, const RegressorData<Sca
   joint_vector("qdd", qdd.cols(), qdd.size());
 }
 
+/// A zero with the derivative layout of the model's scalars: Eigen's AutoDiffScalar<VectorXd> cannot mix the empty
+/// derivatives of a literal Scalar(0) with sized ones, so the regressor's zeros are made from g0 (0 for double).
+template <typename Scalar, int N>
+Scalar coherent_zero(const Model<Scalar, N>& model) {
+  return model.g0() - model.g0();
+}
+
 /// The forward pass of rnea without the inertias: calls link(i, v_i, a_i) with the velocity and acceleration of
 /// every link (gravity as the base acceleration [0, 0, g0]) and leaves cos q, sin q in rd for the inward passes.
 template <typename Scalar, int N, typename Dq, typename Dqd, typename Dqdd, typename F>
@@ -179,16 +186,19 @@ void regressor_forward(const Model<Scalar, N>& model, RegressorData<Scalar, N>& 
                        const Eigen::MatrixBase<Dqd>& qd, const Eigen::MatrixBase<Dqdd>& qdd, F&& link) {
   using std::cos;
   using std::sin;
-  Vector3<Scalar> v = Vector3<Scalar>::Zero();
-  Vector3<Scalar> a(Scalar(0), Scalar(0), model.g0());
+  const Scalar zero = coherent_zero(model);
+  Vector3<Scalar> v(zero, zero, zero);
+  Vector3<Scalar> a(zero, zero, model.g0());
   for (int i = 0; i < rd.n; ++i) {
     rd.cq(i) = cos(q(i));
     rd.sq(i) = sin(q(i));
-    const PlanarTransform<Scalar> X{rd.cq(i), rd.sq(i), i > 0 ? model.L()(i - 1) : Scalar(0)};
+    const PlanarTransform<Scalar> X{rd.cq(i), rd.sq(i), i > 0 ? model.L()(i - 1) : zero};
     v = X.apply(v);
     v(0) += qd(i);
-    a = X.apply(a) + qd(i) * cross_axis(v);
+    a = X.apply(a);
     a(0) += qdd(i);
+    a(1) += qd(i) * v(2);  // + qd_i v_i x S (cross_axis, without its zero entry)
+    a(2) -= qd(i) * v(1);
     link(i, v, a);
   }
 }
@@ -250,12 +260,13 @@ const typename RegressorData<Scalar, N>::MatrixY& regressor(const Model<Scalar, 
                                                             const Eigen::MatrixBase<Dqdd>& qdd) {
   detail::check_regressor_args(model, rd, q, qd, qdd);
   auto& Y = rd.Y;
-  Y.setZero();
+  const Scalar zero = detail::coherent_zero(model);
+  Y.setConstant(zero);
   detail::regressor_forward(model, rd, q, qd, qdd,
                             [&](int i, const detail::Vector3<Scalar>& v, const detail::Vector3<Scalar>& a) {
                               for (int j = 0; j <= i; ++j) Y(j, rd.col_ZZ(i)) = a(0);  // a moment passes unchanged
                               detail::inward_column(model, rd, i, rd.col_MX(i), detail::first_moment_force(v, a), Y);
-                              const detail::Vector3<Scalar> wM(Scalar(0), a(1) - v(0) * v(2), a(2) + v(0) * v(1));
+                              const detail::Vector3<Scalar> wM(zero, a(1) - v(0) * v(2), a(2) + v(0) * v(1));
                               detail::inward_column(model, rd, i, rd.col_M(i), wM, Y);
                             });
   const int last = rd.n - 1;
@@ -286,7 +297,7 @@ const typename RegressorData<Scalar, N>::MatrixYb& base_regressor(const Model<Sc
                                                                   const Eigen::MatrixBase<Dqdd>& qdd) {
   detail::check_regressor_args(model, rd, q, qd, qdd);
   auto& Y = rd.Yb;
-  Y.setZero();
+  Y.setConstant(detail::coherent_zero(model));
   detail::regressor_forward(model, rd, q, qd, qdd,
                             [&](int i, const detail::Vector3<Scalar>& v, const detail::Vector3<Scalar>& a) {
                               for (int j = 0; j <= i; ++j) Y(j, rd.col_ZZR(i)) = a(0);

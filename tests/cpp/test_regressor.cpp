@@ -236,7 +236,7 @@ TEST_CASE("the regressors on float and on AutoDiffScalar<VectorXd> (derivatives 
   for (int d = 0; d < 2; ++d) {
     MatX dYb(n, rd.pb);
     for (int i = 0; i < n; ++i)
-      for (int c = 0; c < rd.pb; ++c) dYb(i, c) = aYb(i, c).derivatives().size() ? aYb(i, c).derivatives()(d) : 0.0;
+      for (int c = 0; c < rd.pb; ++c) dYb(i, c) = aYb(i, c).derivatives()(d);  // every entry carries two derivatives
     const double h = 1e-6;
     VecX Lp = model.L(), Lm = model.L();
     Lp(1 + d) += h;
