@@ -1,25 +1,11 @@
-// The regressor calls allocate nothing once RegressorData is built, for fixed and dynamic N. EIGEN_RUNTIME_NO_MALLOC
-// reports through eigen_assert, which NDEBUG turns off, so eigen_assert throws here instead (both before any Eigen
-// include), as in test_no_malloc_recursive.
-#define EIGEN_RUNTIME_NO_MALLOC
-#include <stdexcept>
-#define eigen_assert(x)                                     \
-  do {                                                      \
-    if (!(x)) throw std::runtime_error("eigen_assert: " #x); \
-  } while (0)
+// The regressor calls allocate nothing once RegressorData is built, for fixed and dynamic N (no_malloc.hpp: the
+// allocation guard, with a throwing eigen_assert so that the check also works under NDEBUG).
+#include "no_malloc.hpp"
 
 #include <catch2/catch.hpp>
 #include <nrplanar/regressor.hpp>
 
 namespace {
-/// Forbids heap allocation by Eigen while alive; re-enables it even when a check throws.
-struct NoMalloc {
-  NoMalloc() { Eigen::internal::set_is_malloc_allowed(false); }
-  ~NoMalloc() { Eigen::internal::set_is_malloc_allowed(true); }
-  NoMalloc(const NoMalloc&) = delete;
-  NoMalloc& operator=(const NoMalloc&) = delete;
-};
-
 template <typename Model, typename RData, typename Vec>
 void run_all(const Model& model, RData& rd, const Vec& q, const Vec& qd, const Vec& qdd) {
   NoMalloc guard;
