@@ -252,7 +252,8 @@ void check_friction_fits(const Model<Scalar, N>& model, const RegressorData<Scal
 /// \param qdd   joint accelerations [rad/s^2] (dim n)
 /// \return rd.Y (dim n x p), columns in the order of RegressorData::standard_names.
 /// \note Y standard_parameters(model) = rnea(model, q, qd, qdd); Y = Yb base_map(model, rd).
-///       Cost: about 9 n^2 flops and one sin and cos per joint. Khalil and Dombre, ch. 12.3 (Newton-Euler form).
+///       Cost (OpCounter, diagonal friction): 8 n^2 + 25 n + 3 flops and one sin and cos per joint.
+///       Khalil and Dombre, ch. 12.3 (Newton-Euler form).
 template <typename Scalar, int N, typename Dq, typename Dqd, typename Dqdd>
 const typename RegressorData<Scalar, N>::MatrixY& regressor(const Model<Scalar, N>& model, RegressorData<Scalar, N>& rd,
                                                             const Eigen::MatrixBase<Dq>& q,
@@ -287,7 +288,8 @@ const typename RegressorData<Scalar, N>::MatrixY& regressor(const Model<Scalar, 
 /// \param qd    joint velocities [rad/s] (dim n)
 /// \param qdd   joint accelerations [rad/s^2] (dim n)
 /// \return rd.Yb (dim n x pb), columns in the order of RegressorData::base_names.
-/// \note Yb base_parameters(model) = rnea(model, q, qd, qdd). Cost: about 5 n^2 flops and one sin and cos per joint.
+/// \note Yb base_parameters(model) = rnea(model, q, qd, qdd). Cost (OpCounter, diagonal friction): 4 n^2 + 21 n + 2
+///       flops and one sin and cos per joint.
 ///       Gautier and Khalil, IEEE T-RA 6(3), 1990.
 template <typename Scalar, int N, typename Dq, typename Dqd, typename Dqdd>
 const typename RegressorData<Scalar, N>::MatrixYb& base_regressor(const Model<Scalar, N>& model,

@@ -5,6 +5,7 @@
 #include <nrplanar/derivatives.hpp>
 #include <nrplanar/regressor.hpp>
 #include <nrplanar/rnea.hpp>
+#include <nrplanar/scalar/op_counter.hpp>
 
 #include "recursive_common.hpp"
 
@@ -277,4 +278,24 @@ TEST_CASE("bad input gets a clear error") {
   CHECK_THROWS_AS(nrplanar::base_parameters(rough, diagonal), nrplanar::ParameterError);
   CHECK_THROWS_WITH(nrplanar::standard_parameters(rough, diagonal), Catch::Contains("B: has off-diagonal entries"));
   CHECK_THROWS_WITH(nrplanar::base_parameters(rough, none), Catch::Contains("B: is not zero"));
+}
+
+TEST_CASE("the regressors are O(n^2): exactly 4 n^2 + 21 n + 2 (base) and 8 n^2 + 25 n + 3 (standard) flops") {
+  using C = nrplanar::OpCounter;
+  for (int n : {1, 5, 10, 40}) {
+    const auto model = Modeld::uniform(n, 0.9, 1.3, 0.2, 0.4).cast<C>();  // diagonal friction
+    RegressorData<C> rd(model);
+    const Eigen::Matrix<C, Eigen::Dynamic, 1> q = VecX::LinSpaced(n, -1, 1).cast<C>();
+    nrplanar::OpCounts::reset();
+    nrplanar::base_regressor(model, rd, q, q, q);
+    const nrplanar::OpCounts base = nrplanar::OpCounts::snapshot();
+    nrplanar::OpCounts::reset();
+    nrplanar::regressor(model, rd, q, q, q);
+    const nrplanar::OpCounts standard = nrplanar::OpCounts::snapshot();
+    INFO("n = " << n);
+    CHECK(base.flops() == std::uint64_t(4 * n * n + 21 * n + 2));
+    CHECK(standard.flops() == std::uint64_t(8 * n * n + 25 * n + 3));
+    CHECK(base.sin == std::uint64_t(n));
+    CHECK(base.cos == std::uint64_t(n));
+  }
 }
