@@ -133,5 +133,6 @@ void bind_catalog(py::module_& m);
 void bind_algorithms(py::module_& m);
 void bind_sim(py::module_& m);
 void bind_world(py::module_& m);
+void bind_identification(py::module_& m);
 
 }  // namespace nrplanar::python

@@ -296,7 +296,7 @@ void bind_solver_options(py::module_& m) {
         return params_to_python(a, py::dict()).equal(params_to_python(b, py::dict()));
       })
       .def("__reduce__", [](const sim::Options& o) {
-        return py::make_tuple(py::module_::import("nrplanar._nrplanar").attr("_build"),
+        return py::make_tuple(py::object(py::module_::import("nrplanar._nrplanar").attr("_build")),
                               py::make_tuple("solver", "solver", py::none(), params_to_python(o, py::dict())));
       });
 }

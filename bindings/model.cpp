@@ -103,7 +103,7 @@ void bind_model(py::module_& m) {
       .def("params", [](const PyModel& p) { return params_to_python(p.model.params(), py::dict()); },
            "the link-by-link parameters as a dict of plain values (Model(**params) rebuilds the arm)")
       .def("__reduce__", [](const PyModel& p) {  // pickles at every protocol: process pools, cluster workers
-        return py::make_tuple(py::module_::import("nrplanar._nrplanar").attr("_build"),
+        return py::make_tuple(py::object(py::module_::import("nrplanar._nrplanar").attr("_build")),
                               py::make_tuple("arm", "links", py::none(), params_to_python(p.model.params(), py::dict())));
       });
 

@@ -18,7 +18,7 @@ struct Built {
   py::object model = py::none();
   /// (nrplanar._nrplanar._build, (group, name, model, params)): pickles at every protocol.
   py::tuple reduce() const {
-    return py::make_tuple(py::module_::import("nrplanar._nrplanar").attr("_build"),
+    return py::make_tuple(py::object(py::module_::import("nrplanar._nrplanar").attr("_build")),
                           py::make_tuple(group, name, model, params));
   }
 };

@@ -8,22 +8,28 @@ array([3., 0.])
 """
 
 from ._nrplanar import (Controller, Criterion, Model, ParameterError, SimulationError, SimulationResult,
-                        SolverOptions, Task)
-from ._nrplanar import (aba, aba_derivatives, center_of_mass, coriolis_matrix, crba, dynmodel, energy,
+                        SolverOptions, Task, __version__)
+from ._nrplanar import (aba, aba_derivatives, center_of_mass, clearance, coriolis_matrix, crba, dynmodel, energy,
                         forward_dynamics, gravity, jacobian_com, joint_positions, kinematics, kinetic_energy,
                         kinmodel, nonlinear_effects, potential_energy, rnea, rnea_derivatives)
-from . import kinds
+from ._nrplanar import (ExcitationError, Identification, base_map, base_parameters, identify, parameter_names,
+                        regressor, standard_parameters)
+from . import kinds, viewer
 from .kinds import *  # noqa: F401,F403  the controllers, tasks and criteria of the catalog
 from .arms import example_arm
+from .excitation import FourierTrajectory, excitation_trajectory, stacked_condition
 from .result import Result
 from .simulation import simulate, simulate_kinematic
 from .study import simulate_many
+from .viewer import gallery, report, show
 
 __all__ = ["Model", "kinmodel", "dynmodel", "joint_positions",
            "rnea", "nonlinear_effects", "gravity", "crba", "aba", "forward_dynamics", "coriolis_matrix", "kinematics",
            "kinetic_energy", "potential_energy", "energy", "center_of_mass", "jacobian_com", "rnea_derivatives",
-           "aba_derivatives",
+           "aba_derivatives", "clearance",
+           "regressor", "base_parameters", "standard_parameters", "parameter_names", "base_map", "identify",
+           "Identification", "ExcitationError", "FourierTrajectory", "excitation_trajectory", "stacked_condition",
            "simulate", "simulate_kinematic", "simulate_many", "Result", "example_arm", "SolverOptions",
            "SimulationResult", "SimulationError", "ParameterError", "Controller", "Task", "Criterion",
+           "viewer", "show", "gallery", "report",
            *kinds.__all__]
-__version__ = "0.1.0"

@@ -10,26 +10,14 @@ from __future__ import annotations
 import dataclasses
 import json
 import os
-import tempfile
+
 import numpy as np
 
+from .files import atomic_write, temporary_beside
+
 ARRAYS = ("t", "q", "qd", "qdd", "tau", "x", "xd", "x_ref", "xd_ref", "error")
-
-
-def _atomic_write(path, write):
-    """Write through a temporary file in the same folder, then rename: a failure leaves no half-written file."""
-    path = os.fspath(path)
-    folder = os.path.dirname(os.path.abspath(path))
-    os.makedirs(folder, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=folder, prefix=".tmp-", suffix=os.path.splitext(path)[1])
-    try:
-        with os.fdopen(fd, "wb") as f:
-            write(f)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
-    return path
+OPTIONAL = ("tau_applied", "clearance", "contact_force")  # present only in runs that have them
+FORMAT = 1  # of the files: the header records every array's shape, so that a load can check what it reads
 
 
 @dataclasses.dataclass
@@ -86,114 +74,140 @@ class Result:
         return Model(**self.meta["model"])
 
     # files -------------------------------------------------------------------------------------------------
+    def arrays(self) -> dict:
+        """The arrays of the record by name, the optional ones only where present."""
+        out = {k: np.asarray(getattr(self, k)) for k in ARRAYS}
+        out.update({k: np.asarray(getattr(self, k)) for k in OPTIONAL if getattr(self, k) is not None})
+        return out
+
     def save(self, path) -> str:
-        """Save to ``.npz`` (arrays, stats and meta) or ``.csv`` (one row per sample, meta in a '#' header)."""
+        """Save to ``.npz`` (arrays, stats and meta) or ``.csv`` (one row per sample, meta in a '#' header); the
+        header records the shape of every array, which :meth:`load` checks."""
         path = os.fspath(path)
+        arrays = self.arrays()
+        header = {"format": FORMAT, "stats": self.stats, "meta": self.meta,
+                  "shapes": {k: list(a.shape) for k, a in arrays.items()}}
         if path.endswith(".npz"):
-            header = json.dumps({"stats": self.stats, "meta": self.meta})
-            return _atomic_write(path, lambda f: np.savez(f, header=np.array(header),
-                                                          **{k: getattr(self, k) for k in ARRAYS}))
+            return atomic_write(path, lambda f: np.savez(f, header=np.array(json.dumps(header)), **arrays))
         if path.endswith(".csv"):
-            names, columns = self._columns()
-            header = "# " + json.dumps({"stats": self.stats, "meta": self.meta, "n": self.n}) + "\n" + ",".join(names)
+            names = _column_names(header["shapes"])
+            columns = [a.reshape(len(self.t), -1) for a in arrays.values()]
             table = np.column_stack(columns) if len(self.t) else np.zeros((0, len(names)))
-            return _atomic_write(path, lambda f: np.savetxt(f, table, delimiter=",", header=header, comments="",
-                                                             fmt="%.17g"))
+            text = "# " + json.dumps(header) + "\n" + ",".join(names)
+            return atomic_write(path, lambda f: np.savetxt(f, table, delimiter=",", header=text, comments="",
+                                                            fmt="%.17g"))
         raise ValueError(f"path: expected a .npz or .csv file name, got {path!r}")
 
     @classmethod
     def load(cls, path) -> "Result":
-        """Load a result written by :meth:`save`."""
+        """Load a result written by :meth:`save`; ValueError naming the file and what does not add up (a missing or
+        extra column, a row count or a shape that differs from the header's) for a damaged or edited file."""
         path = os.fspath(path)
+        if not (path.endswith(".npz") or path.endswith(".csv")):
+            raise ValueError(f"path: expected a .npz or .csv file name, got {path!r}")
+
+        def bad(why):
+            raise ValueError(f"{path}: not a result nrplanar can read: {why}")
+
         if path.endswith(".npz"):
             with np.load(path) as f:
-                header = json.loads(str(f["header"]))
-                return cls(**{k: f[k] for k in ARRAYS}, stats=header["stats"], meta=header["meta"])
-        if path.endswith(".csv"):
-            with open(path) as f:
-                header = json.loads(f.readline()[1:])
-                names = f.readline().strip().split(",")
-            table = np.loadtxt(path, delimiter=",", skiprows=2, ndmin=2).reshape(-1, len(names))
-            n = header["n"]
+                if "header" not in f.files:
+                    bad("no header")
+                header = _checked_header(json.loads(str(f["header"])), bad)
+                arrays = {}
+                for k, shape in header["shapes"].items():
+                    if k not in f.files:
+                        bad(f"the array {k} is missing")
+                    if list(f[k].shape) != shape:
+                        bad(f"{k} has shape {f[k].shape}, the header says {tuple(shape)}")
+                    arrays[k] = f[k]
+        else:
+            with open(path, encoding="utf-8") as f:
+                first, second = f.readline(), f.readline()
+                if not first.startswith("# "):
+                    bad("the first line is not the '#' header")
+                try:
+                    raw = json.loads(first[2:])
+                except json.JSONDecodeError as e:
+                    bad(f"the header is not JSON ({e.msg})")
+                header = _checked_header(raw, bad)
+                names = second.strip().split(",")
+                expected = _column_names(header["shapes"])
+                if names != expected:
+                    bad(f"the columns are {', '.join(names[:6])}{' ...' if len(names) > 6 else ''}; the header's "
+                        f"arrays give {', '.join(expected[:6])}{' ...' if len(expected) > 6 else ''}")
+                rows = [line for line in f if line.strip()]
+            try:
+                table = np.loadtxt(rows, delimiter=",", ndmin=2) if rows else np.zeros((0, len(names)))
+            except ValueError as e:
+                bad(f"a row does not read as {len(names)} numbers ({e})")
+            T = header["shapes"]["t"][0]
+            if table.shape != (T, len(names)):
+                bad(f"{table.shape[0]} rows of {table.shape[1]} columns, the header says {T} rows of {len(names)} "
+                    "(a file cut short or edited?)")
             arrays, col = {}, 0
-            for k in ARRAYS:
-                width = 1 if k == "t" else (n if k in ("q", "qd", "qdd", "tau") else 2)
-                arrays[k] = table[:, col] if k == "t" else table[:, col:col + width]
+            for k, shape in header["shapes"].items():
+                width = int(np.prod(shape[1:])) if len(shape) > 1 else 1
+                arrays[k] = table[:, col:col + width].reshape(shape)
                 col += width
-            return cls(**arrays, stats=header["stats"], meta=header["meta"])
-        raise ValueError(f"path: expected a .npz or .csv file name, got {path!r}")
-
-    def _columns(self):
-        names, columns = ["t"], [self.t]
-        for k in ARRAYS[1:]:
-            a = getattr(self, k)
-            if k in ("q", "qd", "qdd", "tau"):
-                names += [f"{k}{i + 1}" for i in range(a.shape[1])]
-            else:
-                names += [f"{k}_x", f"{k}_y"]
-            columns.append(a)
-        return names, columns
+        return cls(**arrays, stats=header["stats"], meta=header["meta"])
 
     # pictures ----------------------------------------------------------------------------------------------
-    def plot(self, path=None, *, snapshots: int = 8, model=None):
-        """The paper's Fig. 2 layout: motion in the x-y plane (arm snapshots, tip path, reference path), joint
-        torques tau(t) and the task error. Returns the Figure; writes it to `path` if given (no window opens)."""
+    def _layout(self, model, snapshots: int):
+        """The two figures' common layout: the motion in the x-y plane on the left (arm snapshots and the tip path),
+        two plots over t on the right. Returns (figure, plane, upper, lower)."""
         from matplotlib.figure import Figure
 
         from . import plot as draw
 
-        model = model or self.model()
         fig = Figure(figsize=(11, 5), layout="constrained")
         grid = fig.add_gridspec(2, 2, width_ratios=[1.1, 1])
-        ax = fig.add_subplot(grid[:, 0])
-        draw.snapshots(model, self.q, ax, count=snapshots)
+        plane = fig.add_subplot(grid[:, 0])
+        draw.snapshots(model or self.model(), self.q, plane, count=snapshots)
+        upper = fig.add_subplot(grid[0, 1])
+        lower = fig.add_subplot(grid[1, 1], sharex=upper)
+        lower.set_xlabel("t [s]")
+        return fig, plane, upper, lower
+
+    @staticmethod
+    def _written(fig, path):
+        if path is not None:
+            atomic_write(path, lambda f: fig.savefig(f, format=os.path.splitext(os.fspath(path))[1][1:], dpi=110))
+        return fig
+
+    def plot(self, path=None, *, snapshots: int = 8, model=None):
+        """The paper's Fig. 2 layout: motion in the x-y plane (arm snapshots, tip path, reference path), joint
+        torques tau(t) and the task error. Returns the Figure; writes it to `path` if given (no window opens)."""
+        fig, ax, ax_tau, ax_err = self._layout(model, snapshots)
         if np.isfinite(self.x_ref).all():
             ax.plot(self.x_ref[:, 0], self.x_ref[:, 1], "--", color="k", linewidth=1, label="reference")
         ax.legend(loc="best", fontsize="small")
         ax.set_title("motion in the x-y plane")
-        ax_tau = fig.add_subplot(grid[0, 1])
         ax_tau.plot(self.t, self.tau)
         ax_tau.set_ylabel("tau [N m]")
         ax_tau.legend([f"tau{i + 1}" for i in range(self.n)], fontsize="x-small", ncol=min(self.n, 5))
         ax_tau.set_title("control signals")
-        ax_err = fig.add_subplot(grid[1, 1], sharex=ax_tau)
         ax_err.plot(self.t, self.error * 1e3)
         ax_err.set_ylabel("task error [mm]")
-        ax_err.set_xlabel("t [s]")
         ax_err.legend(["e_x", "e_y"], fontsize="x-small")
-        if path is not None:
-            _atomic_write(path, lambda f: fig.savefig(f, format=os.path.splitext(os.fspath(path))[1][1:], dpi=110))
-        return fig
+        return self._written(fig, path)
 
     def plot_trajectory(self, path=None, *, points=None, snapshots: int = 10, model=None):
         """The paper's Fig. 3 layout for trajectory generation: the path with arm snapshots (and the given via
         `points`), the joint trajectories q(t) and the path velocity |xd|(t). Returns the Figure."""
-        from matplotlib.figure import Figure
-
-        from . import plot as draw
-
-        model = model or self.model()
-        fig = Figure(figsize=(11, 5), layout="constrained")
-        grid = fig.add_gridspec(2, 2, width_ratios=[1.1, 1])
-        ax = fig.add_subplot(grid[:, 0])
-        draw.snapshots(model, self.q, ax, count=snapshots)
+        fig, ax, ax_q, ax_v = self._layout(model, snapshots)
         if points is not None:
             P = np.asarray(points, dtype=float)
             ax.plot(P[:, 0], P[:, 1], "s", color="k", markersize=5, label="path points")
         ax.legend(loc="best", fontsize="small")
         ax.set_title("path in the x-y plane")
-        ax_q = fig.add_subplot(grid[0, 1])
         ax_q.plot(self.t, self.q)
         ax_q.set_ylabel("q [rad]")
         ax_q.legend([f"q{i + 1}" for i in range(self.n)], fontsize="x-small", ncol=min(self.n, 5))
         ax_q.set_title("joint trajectories")
-        ax_v = fig.add_subplot(grid[1, 1], sharex=ax_q)
         ax_v.plot(self.t, np.linalg.norm(self.xd, axis=1))
         ax_v.set_ylabel("path velocity [m/s]")
-        ax_v.set_xlabel("t [s]")
-        if path is not None:
-            _atomic_write(path, lambda f: fig.savefig(f, format=os.path.splitext(os.fspath(path))[1][1:], dpi=110))
-        return fig
+        return self._written(fig, path)
 
     def to_html(self, path, **options) -> str:
         """Write the interactive viewer of this run to `path`, one self-contained HTML file (no server, no network):
@@ -212,6 +226,7 @@ class Result:
     def animate(self, path, *, fps: int = 20, speed: float = 1.0, model=None, dpi: int = 80) -> int:
         """Write the motion as a GIF (pillow) or MP4 (ffmpeg, if installed) at `fps` frames per second of video,
         `speed` times real time. Headless and non-blocking; returns the number of frames written."""
+        import matplotlib.animation
         from matplotlib.animation import FFMpegWriter, PillowWriter
         from matplotlib.figure import Figure
 
@@ -239,19 +254,51 @@ class Result:
         (links,) = ax.plot([], [], "-o", color="C0", linewidth=3, markersize=5)
         (trace,) = ax.plot([], [], "-", color="C3", linewidth=1)
         label = ax.text(0.02, 0.96, "", transform=ax.transAxes, va="top")
+        if path.endswith(".mp4") and not matplotlib.animation.writers.is_available("ffmpeg"):
+            raise RuntimeError(f"{path}: writing an MP4 needs ffmpeg, which is not installed (Debian: apt-get "
+                               "install ffmpeg); write a .gif instead")
         writer = PillowWriter(fps=fps) if path.endswith(".gif") else FFMpegWriter(fps=fps)
-        os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-        tmp = os.path.join(os.path.dirname(os.path.abspath(path)), ".tmp-" + os.path.basename(path))
-        try:
-            with writer.saving(fig, tmp, dpi):
-                for j, i in enumerate(frames):
-                    links.set_data(P[j, 0], P[j, 1])
-                    trace.set_data(P[: j + 1, 0, -1], P[: j + 1, 1, -1])
-                    label.set_text(f"t = {self.t[i]:.2f} s")
-                    writer.grab_frame()
-            os.replace(tmp, path)
-        finally:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
+        with temporary_beside(path) as tmp, writer.saving(fig, tmp, dpi):
+            for j, i in enumerate(frames):
+                links.set_data(P[j, 0], P[j, 1])
+                trace.set_data(P[: j + 1, 0, -1], P[: j + 1, 1, -1])
+                label.set_text(f"t = {self.t[i]:.2f} s")
+                writer.grab_frame()
         return len(frames)
 
+
+def _column_names(shapes: dict) -> list:
+    """The CSV's columns for arrays of these shapes: t, then q1 .. qn for joint arrays, x_x, x_y for plane ones."""
+    names = []
+    for k, shape in shapes.items():
+        if len(shape) == 1:
+            names.append(k)
+        elif k in ("x", "xd", "x_ref", "xd_ref", "error", "contact_force"):
+            names += [f"{k}_x", f"{k}_y"]
+        else:
+            names += [f"{k}{i + 1}" for i in range(shape[1])]
+    return names
+
+
+def _checked_header(header, bad) -> dict:
+    """The header of a result file, checked: its format, and arrays whose shapes fit one run."""
+    if not isinstance(header, dict) or header.get("format") != FORMAT:
+        bad(f"format {header.get('format') if isinstance(header, dict) else None!r}, expected {FORMAT} (written by "
+            "another version?)")
+    shapes = header.get("shapes")
+    if not isinstance(shapes, dict) or any(k not in shapes for k in ARRAYS):
+        bad("the header lists no shapes for the arrays")
+    if len(shapes["t"]) != 1 or len(shapes["q"]) != 2:
+        bad("t and q have the wrong number of dimensions")
+    T, n = shapes["t"][0], shapes["q"][1]
+    expected = {"q": [T, n], "qd": [T, n], "tau_applied": [T, n], "clearance": [T], "contact_force": [T, 2],
+                **{k: [T, 2] for k in ("x", "xd", "x_ref", "xd_ref", "error")}}
+    for k, shape in shapes.items():
+        if k not in ARRAYS + OPTIONAL:
+            bad(f"unknown array {k!r}")
+        if k in ("qdd", "tau"):
+            if shape not in ([T, n], [T, 0]):
+                bad(f"{k} has shape {tuple(shape)}, expected ({T}, {n}) or ({T}, 0) for a kinematic run")
+        elif k != "t" and shape != expected[k]:
+            bad(f"{k} has shape {tuple(shape)}, expected {tuple(expected[k])}")
+    return header

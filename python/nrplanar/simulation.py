@@ -31,19 +31,26 @@ def _convert_partial(exc: BaseException, meta: dict) -> None:
         exc.partial_result = Result.from_native(partial, meta)
 
 
-def _progress_observer(t0: float, t_end: float, progress, user):
-    """A tqdm bar of simulated time chained before the user's observer, when `progress` asks for one (default:
-    stderr is a terminal); the bar appears only for runs that last longer than a second of wall time.
-    Returns (observer, bar)."""
+def progress_bar(progress, **bar):
+    """A tqdm bar when `progress` asks for one, or by default (None) when stderr is a terminal; None otherwise, and
+    None when tqdm is not installed. `bar` goes to tqdm (total, unit, ...)."""
     if progress is None:
         progress = sys.stderr.isatty()
     if not progress:
-        return user, None
+        return None
     try:
         from tqdm.auto import tqdm
     except ImportError:
+        return None
+    return tqdm(**bar)
+
+
+def _progress_observer(t0: float, t_end: float, progress, user):
+    """A bar of simulated time chained before the user's observer; it shows only for runs longer than a second of
+    wall time. Returns (observer, bar)."""
+    bar = progress_bar(progress, total=round(t_end - t0, 6), unit="s", unit_scale=True, delay=1.0, desc="simulated")
+    if bar is None:
         return user, None
-    bar = tqdm(total=round(t_end - t0, 6), unit="s", unit_scale=True, delay=1.0, desc="simulated")
 
     def observer(t, q, x, steps):
         bar.update(round(t - t0, 6) - bar.n)

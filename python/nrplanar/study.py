@@ -6,11 +6,10 @@ from __future__ import annotations
 
 import concurrent.futures
 import os
-import sys
 
 from . import build
 from .schema import Run
-from .simulation import simulate
+from .simulation import progress_bar, simulate
 
 
 def simulate_run(run: Run, observer=None, progress=None):
@@ -46,19 +45,6 @@ def run_one(run):
     return simulate(**{"progress": False, **run})
 
 
-def _progress(total: int, progress):
-    """A tqdm bar when asked for, or by default when stderr is a terminal; None otherwise."""
-    if progress is None:
-        progress = sys.stderr.isatty()
-    if not progress:
-        return None
-    try:
-        from tqdm.auto import tqdm
-    except ImportError:
-        return None
-    return tqdm(total=total, unit="run")
-
-
 def simulate_many(runs, *, workers: int | None = None, executor: concurrent.futures.Executor | None = None,
                   progress: bool | None = None, return_exceptions: bool = False) -> list:
     """Simulate many runs in parallel and return their Results in the order given.
@@ -75,7 +61,7 @@ def simulate_many(runs, *, workers: int | None = None, executor: concurrent.futu
     runs = list(runs)
     own = executor is None
     pool = concurrent.futures.ThreadPoolExecutor(max_workers=workers or os.cpu_count()) if own else executor
-    bar = _progress(len(runs), progress)
+    bar = progress_bar(progress, total=len(runs), unit="run")
     try:
         futures = [pool.submit(run_one, r) for r in runs]
         index = {f: i for i, f in enumerate(futures)}

@@ -45,10 +45,10 @@ class Page:
 
     def to_html(self, path) -> str:
         """Write the page to `path` (through a temporary file) and return the path."""
-        from ..result import _atomic_write
+        from ..files import atomic_write
 
         data = self.html.encode("utf-8")
-        return _atomic_write(path, lambda f: f.write(data))
+        return atomic_write(path, lambda f: f.write(data))
 
     def _repr_html_(self) -> str:
         # grows to the page's height once loaded; IFRAME_HEIGHT until then (or where the front end drops onload)
