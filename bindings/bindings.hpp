@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <nrplanar/nrplanar.hpp>
+#include <nrplanar/world/obstacles.hpp>
 
 #include "convert.hpp"
 
@@ -127,6 +128,9 @@ void for_each_state(PyModel& p, const States& states, F&& row) {
   Data<double> data(p.model);
   for (long i = 0; i < states.batch(); ++i) row(data, i);
 }
+
+/// The World of a Python list of obstacles (bindings/world.cpp); errors name the obstacle and its field.
+World<double> world_from(const py::sequence& obstacles);
 
 void bind_model(py::module_& m);
 void bind_catalog(py::module_& m);

@@ -252,52 +252,54 @@ void bind_built(Class& cls) {
       .def("__reduce__", [](const T& b) { return b.reduce(); });
 }
 
-/// SolverOptions: sim::Options with a property per catalog field.
-void bind_solver_options(py::module_& m) {
-  Entry e = entry<sim::Options>("solver");
+/// A plain settings kind (SolverOptions, Limits) as a Python class: keyword construction checked by its table, a
+/// property per field (each assignment checked too), to_dict, equality, repr and pickling.
+template <typename T>
+void bind_settings(py::module_& m, const std::string& group, const std::string& extra_doc) {
+  Entry e = entry<T>(group);
   e.build = [](const py::object&, const py::dict& kw) -> py::object {
     py::dict specs;
-    return py::cast(params_from<sim::Options>(kw, Context{}, specs));
+    return py::cast(params_from<T>(kw, Context{}, specs));
   };
   registry().push_back(e);
-  py::class_<sim::Options> cls(m, "SolverOptions", (std::string(sim::Options::kind.summary) +
-                                                    "\n\nKeywords: the fields of nrplanar.catalog('solver', "
-                                                    "'solver'); every one but t_end has a default.").c_str());
+  static const std::string doc = std::string(T::kind.summary) + extra_doc;
+  py::class_<T> cls(m, T::kind.title, doc.c_str());
   cls.def(py::init([](const py::kwargs& kw) {
     py::dict specs;
-    return params_from<sim::Options>(kw, Context{}, specs);
+    return params_from<T>(kw, Context{}, specs);
   }));
-  sim::Options prototype;
+  T prototype;
   catalog::for_each_field(prototype, [&](const auto& row, auto& member) {
     using M = std::decay_t<decltype(member)>;
     cls.def_property(
-        row.name, [row](const sim::Options& o) { return convert::to_python(row, static_cast<const M&>(row.get(o))); },
-        [row](sim::Options& o, const py::object& v) {
-          sim::Options next = o;
+        row.name, [row](const T& o) { return convert::to_python(row, static_cast<const M&>(row.get(o))); },
+        [row](T& o, const py::object& v) {
+          T next = o;
           py::dict specs;
-          catalog::for_each_field(next, [&](const auto& r, auto& mem) {
-            if (std::string(r.name) == row.name) convert::from_python(r, mem, v, Context{}, specs);
-          });
           try {
+            const T defaults{};
+            if (v.is_none()) row.get(next) = row.get(defaults);
+            else convert::from_python(row, row.get(next), v, Context{}, specs);
             catalog::check(next);
           } catch (const ParameterError& err) {
-            raise_parameter_error(sim::Options::kind.title, err);
+            raise_parameter_error(T::kind.title, err);
           }
           o = next;
         },
         row.doc);
   });
-  cls.def("to_dict", [](const sim::Options& o) { return params_to_python(o, py::dict()); },
-          "the options as a dict of plain values (the keywords that rebuild them)")
-      .def("__repr__", [](const sim::Options& o) {
-        return describe_params(find_entry("solver", "solver"), params_to_python(o, py::dict()));
+  const std::string name = T::kind.name;
+  cls.def("to_dict", [](const T& o) { return params_to_python(o, py::dict()); },
+          "the settings as a dict of plain values (the keywords that rebuild them)")
+      .def("__repr__", [group, name](const T& o) {
+        return describe_params(find_entry(group, name), params_to_python(o, py::dict()));
       })
-      .def("__eq__", [](const sim::Options& a, const sim::Options& b) {
+      .def("__eq__", [](const T& a, const T& b) {
         return params_to_python(a, py::dict()).equal(params_to_python(b, py::dict()));
       })
-      .def("__reduce__", [](const sim::Options& o) {
+      .def("__reduce__", [group, name](const T& o) {
         return py::make_tuple(py::object(py::module_::import("nrplanar._nrplanar").attr("_build")),
-                              py::make_tuple("solver", "solver", py::none(), params_to_python(o, py::dict())));
+                              py::make_tuple(group, name, py::none(), params_to_python(o, py::dict())));
       });
 }
 
@@ -382,7 +384,10 @@ with the reference of `task` at t (None: zero reference). A fresh copy of the co
   add_controllers(static_cast<Controllers<double>*>(nullptr));
   add_tasks(static_cast<Tasks<double>*>(nullptr));
   add_criteria(static_cast<Criteria<double>*>(nullptr));
-  bind_solver_options(m);
+  bind_settings<sim::Options>(m, "solver", "\n\nKeywords: the fields of nrplanar.catalog.entry('solver', 'solver'); every "
+                                           "one but t_end has a default.");
+  bind_settings<sim::Limits>(m, "limits", "\n\nKeywords: the fields of nrplanar.catalog.entry('limits', 'limits'); a "
+                                          "vector left out (None) is no limit.");
 
   m.def(
       "_catalog",

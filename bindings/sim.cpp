@@ -43,8 +43,37 @@ sim::Observer observer_from(const py::object& f) {
   };
 }
 
-/// Raises the controller's own Python exception, or nrplanar.SimulationError, each with .partial_result.
-[[noreturn]] void raise(const sim::SimulationError& e) {
+/// The Python exception that Options::interrupt found pending (KeyboardInterrupt, SystemExit), kept until the run
+/// has unwound; the interrupt takes the GIL to look, since a run without Python callbacks runs without it.
+struct PendingSignal {
+  py::object type, value, trace;
+  bool set = false;
+};
+
+sim::Interrupt interrupt_into(const std::shared_ptr<PendingSignal>& pending) {
+  return [pending]() {
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() == 0) return false;
+    PyObject *type, *value, *trace;
+    PyErr_Fetch(&type, &value, &trace);
+    PyErr_NormalizeException(&type, &value, &trace);
+    pending->type = py::reinterpret_steal<py::object>(type);
+    pending->value = py::reinterpret_steal<py::object>(value);
+    pending->trace = py::reinterpret_steal<py::object>(trace);
+    pending->set = true;
+    return true;
+  };
+}
+
+/// Raises what ended the run, each with .partial_result: the pending signal's exception (KeyboardInterrupt), the
+/// controller's own Python exception, nrplanar.CollisionError, or nrplanar.SimulationError.
+[[noreturn]] void raise(const sim::SimulationError& e, const PendingSignal& pending) {
+  if (e.interrupted() && pending.set) {
+    pending.value.attr("partial_result") = py::cast(e.partial_result());
+    PyErr_Restore(pending.type.inc_ref().ptr(), pending.value.inc_ref().ptr(),
+                  pending.trace ? pending.trace.inc_ref().ptr() : nullptr);
+    throw py::error_already_set();
+  }
   if (e.cause()) {
     try {
       std::rethrow_exception(e.cause());
@@ -54,12 +83,18 @@ sim::Observer observer_from(const py::object& f) {
     } catch (...) {
     }
   }
-  py::object type = py::module_::import("nrplanar._nrplanar").attr("SimulationError");
+  const auto* collision = dynamic_cast<const sim::CollisionError*>(&e);
+  py::object type = py::module_::import("nrplanar._nrplanar").attr(collision ? "CollisionError" : "SimulationError");
   py::object exc = type(e.what());
   exc.attr("partial_result") = py::cast(e.partial_result());
   exc.attr("time") = e.time();
   exc.attr("flag") = e.flag();
   exc.attr("solver_message") = e.solver_message();
+  if (collision) {
+    exc.attr("link") = collision->link();
+    exc.attr("obstacle") = collision->obstacle();
+    exc.attr("point") = Vector2d(collision->point());
+  }
   PyErr_SetObject(type.ptr(), exc.ptr());
   throw py::error_already_set();
 }
@@ -90,6 +125,23 @@ sim::Options options_of(const py::object& options, const py::object& observer) {
   return o;
 }
 
+/// The plant of a run: its limits (a Limits, or None) and obstacles (a list, or None) with the links' radius.
+sim::Plant plant_of(const py::object& limits, const py::object& obstacles, double link_radius) {
+  sim::Plant plant;
+  if (!limits.is_none()) {
+    if (!py::isinstance<sim::Limits>(limits))
+      throw py::type_error("limits: expected None or an nrplanar.Limits, got " + describe(limits));
+    plant.limits = limits.cast<sim::Limits>();
+  }
+  if (!obstacles.is_none()) {
+    if (!py::isinstance<py::sequence>(obstacles))
+      throw py::type_error("obstacles: expected a list of obstacles, got " + describe(obstacles));
+    plant.world = world_from(py::reinterpret_borrow<py::sequence>(obstacles));
+  }
+  plant.link_radius = link_radius;
+  return plant;
+}
+
 /// The built-in controller `controller` for an arm of n joints, or TypeError/ValueError saying why not.
 const PyController& builtin(const py::object& controller, long n, bool kinematic) {
   const auto& c = controller.cast<const PyController&>();
@@ -101,22 +153,30 @@ const PyController& builtin(const py::object& controller, long n, bool kinematic
   return c;
 }
 
+/// Runs `run` without the GIL when no Python callable is involved; a signal (Ctrl-C) reaches it through the
+/// interrupt, which looks every few milliseconds of wall time.
 template <typename Run>
-sim::Result run_released(bool python_involved, Run&& run) {
+sim::Result run_released(bool python_involved, sim::Options& o, Run&& run) {
+  auto pending = std::make_shared<PendingSignal>();
+  o.interrupt = interrupt_into(pending);
   try {
     if (python_involved) return run();
     py::gil_scoped_release release;
     return run();
   } catch (const sim::SimulationError& e) {
-    raise(e);
+    raise(e, *pending);
+  } catch (const ParameterError& e) {
+    raise_parameter_error("simulate", e);
   }
 }
 
 sim::Result run_dynamic(PyModel& p, const py::object& controller, const py::object& task, const py::object& q0,
-                        const py::object& qd0, const py::object& options, const py::object& observer) {
+                        const py::object& qd0, const py::object& options, const py::object& observer,
+                        const py::object& limits, const py::object& obstacles, double link_radius) {
   const long n = p.model.n();
   const VectorXd q = vector_of(q0, "q0", n), qd = vector_of(qd0, "qd0", n);
-  const sim::Options o = options_of(options, observer);
+  sim::Options o = options_of(options, observer);
+  const sim::Plant plant = plant_of(limits, obstacles, link_radius);
   bool python_involved = !observer.is_none();
   const sim::TaskFunction task_fn = task_from(task, python_involved);
   sim::ControllerFunction ctrl;
@@ -132,14 +192,16 @@ sim::Result run_dynamic(PyModel& p, const py::object& controller, const py::obje
     throw py::type_error("controller: expected a built-in controller or a callable (t, q, qd) -> tau, got " +
                          describe(controller));
   }
-  return run_released(python_involved, [&] { return sim::simulate(p.model, ctrl, task_fn, q, qd, o); });
+  return run_released(python_involved, o, [&] { return sim::simulate(p.model, ctrl, task_fn, q, qd, o, plant); });
 }
 
 sim::Result run_kinematic(PyModel& p, const py::object& controller, const py::object& task, const py::object& q0,
-                          const py::object& options, const py::object& observer) {
+                          const py::object& options, const py::object& observer, const py::object& limits,
+                          const py::object& obstacles, double link_radius) {
   const long n = p.model.n();
   const VectorXd q = vector_of(q0, "q0", n);
-  const sim::Options o = options_of(options, observer);
+  sim::Options o = options_of(options, observer);
+  const sim::Plant plant = plant_of(limits, obstacles, link_radius);
   bool python_involved = !observer.is_none();
   const sim::TaskFunction task_fn = task_from(task, python_involved);
   sim::VelocityFunction ctrl;
@@ -154,7 +216,7 @@ sim::Result run_kinematic(PyModel& p, const py::object& controller, const py::ob
   } else {
     throw py::type_error("controller: expected ClikControl or a callable (t, q) -> qd, got " + describe(controller));
   }
-  return run_released(python_involved, [&] { return sim::simulate_kinematic(p.model, ctrl, task_fn, q, o); });
+  return run_released(python_involved, o, [&] { return sim::simulate_kinematic(p.model, ctrl, task_fn, q, o, plant); });
 }
 
 /// A read-only numpy view of a member of the record, kept alive by the record.
@@ -174,6 +236,11 @@ void bind_sim(py::module_& m) {
       "A simulation that could not reach t_end: .time, .flag (CVODE's, 0 if the failure came from outside the "
       "solver), .solver_message and .partial_result (everything recorded up to the failure).",
       base.ptr(), nullptr));
+  m.attr("CollisionError") = py::reinterpret_steal<py::object>(PyErr_NewExceptionWithDoc(
+      "nrplanar._nrplanar.CollisionError",
+      "A link touched an obstacle (a SimulationError): .link (0-based), .obstacle (its index), .point (2,) [m] on the "
+      "link, .time, and .partial_result up to the contact.",
+      m.attr("SimulationError").ptr(), nullptr));
 
   py::class_<sim::Result>(m, "SimulationResult",
                           "The native record of a simulation; nrplanar.simulate wraps it in an nrplanar.Result.")
@@ -185,6 +252,27 @@ void bind_sim(py::module_& m) {
                              "joint accelerations [rad/s^2] (T, n); (T, 0) in a kinematic run")
       .def_property_readonly("tau", [](py::handle self) { return view(self.cast<const sim::Result&>().tau, self); },
                              "joint torques [N m] (T, n); (T, 0) in a kinematic run")
+      .def_property_readonly("tau_applied", [](py::handle self) { return view(self.cast<const sim::Result&>().tau_applied, self); },
+                             "torques after saturation [N m] (T, n); (T, 0) without torque limits")
+      .def_property_readonly("clearance", [](py::handle self) { const auto& r = self.cast<const sim::Result&>(); return py::array(py::dtype::of<double>(), {r.clearance.size()}, {static_cast<py::ssize_t>(sizeof(double))}, r.clearance.data(), self); },
+                             "smallest distance between the arm and the obstacles [m] (T,); (0,) without obstacles")
+      .def_property_readonly(
+          "events",
+          [](const sim::Result& r) {
+            py::list out;
+            for (const sim::Event& e : r.events) {
+              py::dict d;
+              d["time"] = e.time;
+              d["kind"] = sim::event_name(e.kind);
+              d["index"] = e.index;
+              if (e.other >= 0) d["other"] = e.other;
+              if (e.value != 0) d["value"] = e.value;
+              out.append(d);
+            }
+            return out;
+          },
+          "what happened on the way, in time order: dicts with time [s], kind, index (joint or link), other (the "
+          "obstacle of a collision), value (the energy an impact lost [J])")
       .def_property_readonly("x", [](py::handle self) { return view(self.cast<const sim::Result&>().x, self); }, "tip position [m] (T, 2)")
       .def_property_readonly("xd", [](py::handle self) { return view(self.cast<const sim::Result&>().xd, self); }, "tip velocity [m/s] (T, 2)")
       .def_property_readonly("x_ref", [](py::handle self) { return view(self.cast<const sim::Result&>().x_ref, self); },
@@ -206,6 +294,7 @@ void bind_sim(py::module_& m) {
             d["jacobian_evals"] = s.jacobian_evals;
             d["controller_calls"] = s.controller_calls;
             d["reinits"] = s.reinits;
+            d["root_evals"] = s.root_evals;
             return d;
           },
           "the solver's counters (dict)")
@@ -223,14 +312,17 @@ void bind_sim(py::module_& m) {
 nrplanar.simulate() is the function to call: it fills in defaults, accepts the options as keywords and returns an
 nrplanar.Result. Here: model, controller (a built-in controller or a callable (t, q, qd) -> tau), task (None, a
 built-in task or a callable t -> (x, xd, xdd)), q0 [rad] (n,), qd0 [rad/s] (n,), options (SolverOptions),
-observer (None or a callable (t, q, x, steps) -> bool called after every output sample; False stops the run).)doc",
+observer (None or a callable (t, q, x, steps) -> bool called after every output sample; False stops the run),
+limits (None or a Limits), obstacles (None or a list), link_radius [m] (the links' capsule radius).)doc",
         py::arg("model"), py::arg("controller"), py::arg("task"), py::arg("q0"), py::arg("qd0"), py::arg("options"),
-        py::arg("observer") = py::none());
+        py::arg("observer") = py::none(), py::arg("limits") = py::none(), py::arg("obstacles") = py::none(),
+        py::arg("link_radius") = 0.0);
   m.def("simulate_kinematic", &run_kinematic, R"doc(Kinematic closed-loop simulation (state q, input qd); returns the native record.
 
 controller: a kinematic built-in controller (ClikControl) or a callable (t, q) -> qd; the rest as for simulate.)doc",
         py::arg("model"), py::arg("controller"), py::arg("task"), py::arg("q0"), py::arg("options"),
-        py::arg("observer") = py::none());
+        py::arg("observer") = py::none(), py::arg("limits") = py::none(), py::arg("obstacles") = py::none(),
+        py::arg("link_radius") = 0.0);
 }
 
 }  // namespace nrplanar::python

@@ -61,6 +61,8 @@ P from_dict(const py::dict& d, const std::string& where) {
   return p;
 }
 
+}  // namespace
+
 /// The World of a list of obstacle dicts; every error names the obstacle.
 World<double> world_from(const py::sequence& obstacles) {
   World<double> world;
@@ -85,8 +87,6 @@ World<double> world_from(const py::sequence& obstacles) {
   }
   return world;
 }
-
-}  // namespace
 
 void bind_world(py::module_& m) {
   m.def(

@@ -7,7 +7,7 @@ from nrplanar import ExcitationError
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Controller', 'Criterion', 'ExcitationError', 'Identification', 'Model', 'ParameterError', 'SimulationError', 'SimulationResult', 'SolverOptions', 'Task', 'aba', 'aba_derivatives', 'base_map', 'base_parameters', 'center_of_mass', 'clearance', 'coriolis_matrix', 'crba', 'dynmodel', 'energy', 'forward_dynamics', 'gravity', 'identify', 'jacobian_com', 'joint_positions', 'kinematics', 'kinetic_energy', 'kinmodel', 'nonlinear_effects', 'parameter_names', 'potential_energy', 'regressor', 'rnea', 'rnea_derivatives', 'simulate', 'simulate_kinematic', 'standard_parameters']
+__all__: list[str] = ['CollisionError', 'Controller', 'Criterion', 'ExcitationError', 'Identification', 'Limits', 'Model', 'ParameterError', 'SimulationError', 'SimulationResult', 'SolverOptions', 'Task', 'aba', 'aba_derivatives', 'base_map', 'base_parameters', 'center_of_mass', 'clearance', 'coriolis_matrix', 'crba', 'dynmodel', 'energy', 'forward_dynamics', 'gravity', 'identify', 'jacobian_com', 'joint_positions', 'kinematics', 'kinetic_energy', 'kinmodel', 'nonlinear_effects', 'parameter_names', 'potential_energy', 'regressor', 'rnea', 'rnea_derivatives', 'simulate', 'simulate_kinematic', 'standard_parameters']
 class Model:
     """
     An n-R arm given link by link: link i has length L[i], its centre of mass at Lc[i] from joint i, mass m[i] and moment of inertia I[i] about its centre of mass; B is the viscous friction, m_load a point mass at the tip, g0 the gravity along -y.
@@ -188,12 +188,12 @@ class SolverOptions:
     """
     CVODE's method and tolerances, the output times and the control period.
     
-    Keywords: the fields of nrplanar.catalog('solver', 'solver'); every one but t_end has a default.
+    Keywords: the fields of nrplanar.catalog.entry('solver', 'solver'); every one but t_end has a default.
     """
     __hash__: typing.ClassVar[None] = None
     def __eq__(self, arg0: SolverOptions) -> bool:
         ...
-    def __init__(self, *, method: str = 'adams', t0: float = 0.0, t_end: float, rtol: float = 1e-08, atol: float = 1e-10, max_step: float = 0.0, dt: float = 0.01, output_times: numpy.typing.ArrayLike = [], max_steps: int = 100000, control_period: float = 0.0) -> None:
+    def __init__(self, *, method: str = 'adams', iteration: str = 'auto', t0: float = 0.0, t_end: float, rtol: float = 1e-08, atol: float = 1e-10, max_step: float = 0.0, dt: float = 0.01, output_times: numpy.typing.ArrayLike = [], max_steps: int = 100000, control_period: float = 0.0) -> None:
         ...
     def __reduce__(self) -> tuple[typing.Any, tuple[str, str, None, dict]]:
         ...
@@ -201,12 +201,12 @@ class SolverOptions:
         ...
     def to_dict(self) -> dict:
         """
-        the options as a dict of plain values (the keywords that rebuild them)
+        the settings as a dict of plain values (the keywords that rebuild them)
         """
     @property
     def atol(self) -> typing.Any:
         """
-        CVODE's absolute tolerance on every state component [rad, rad/s]
+        CVODE's absolute tolerance on every state component [rad, rad/s] (at least 1e-30: below, the error weights leave double's range)
         """
     @atol.setter
     def atol(self, arg1: typing.Any) -> None:
@@ -228,6 +228,14 @@ class SolverOptions:
     def dt(self, arg1: typing.Any) -> None:
         ...
     @property
+    def iteration(self) -> typing.Any:
+        """
+        the implicit steps' solver: fixed_point (no Jacobian), newton (dense Jacobian), or auto (fixed point for adams, Newton for bdf)
+        """
+    @iteration.setter
+    def iteration(self, arg1: typing.Any) -> None:
+        ...
+    @property
     def max_step(self) -> typing.Any:
         """
         largest internal step (0: no limit)
@@ -238,7 +246,7 @@ class SolverOptions:
     @property
     def max_steps(self) -> typing.Any:
         """
-        largest number of internal steps between two outputs or ticks
+        largest number of internal steps between two outputs, ticks or events
         """
     @max_steps.setter
     def max_steps(self, arg1: typing.Any) -> None:
@@ -283,9 +291,104 @@ class SolverOptions:
     @t_end.setter
     def t_end(self, arg1: typing.Any) -> None:
         ...
+class Limits:
+    """
+    Actuator and joint limits of the simulated arm: the applied torque is saturated at tau_max, joints meet stops at q_min and q_max (spring-dampers or impacts), joint velocities beyond qd_max are reported.
+    
+    Keywords: the fields of nrplanar.catalog.entry('limits', 'limits'); a vector left out (None) is no limit.
+    """
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, arg0: Limits) -> bool:
+        ...
+    def __init__(self, *, tau_max: numpy.typing.ArrayLike = None, q_min: numpy.typing.ArrayLike = None, q_max: numpy.typing.ArrayLike = None, qd_max: numpy.typing.ArrayLike = None, stop: str = 'spring', stop_stiffness: float = 10000.0, stop_damping: float = 50.0, restitution: float = 0.5, rest_velocity: float = 0.001) -> None:
+        ...
+    def __reduce__(self) -> tuple[typing.Any, tuple[str, str, None, dict]]:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def to_dict(self) -> dict:
+        """
+        the settings as a dict of plain values (the keywords that rebuild them)
+        """
+    @property
+    def q_max(self) -> typing.Any:
+        """
+        upper joint stops, each above its q_min
+        """
+    @q_max.setter
+    def q_max(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def q_min(self) -> typing.Any:
+        """
+        lower joint stops
+        """
+    @q_min.setter
+    def q_min(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def qd_max(self) -> typing.Any:
+        """
+        joint velocity limits: crossings are reported as events, not enforced
+        """
+    @qd_max.setter
+    def qd_max(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def rest_velocity(self) -> typing.Any:
+        """
+        impact stops: a joint that rebounds slower than this rests on its stop until it is pulled away
+        """
+    @rest_velocity.setter
+    def rest_velocity(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def restitution(self) -> typing.Any:
+        """
+        coefficient of restitution of the impact stops
+        """
+    @restitution.setter
+    def restitution(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def stop(self) -> typing.Any:
+        """
+        how a joint meets its stop: spring (a stiff spring-damper) or impact
+        """
+    @stop.setter
+    def stop(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def stop_damping(self) -> typing.Any:
+        """
+        damping of the spring stops (it never pulls)
+        """
+    @stop_damping.setter
+    def stop_damping(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def stop_stiffness(self) -> typing.Any:
+        """
+        stiffness of the spring stops
+        """
+    @stop_stiffness.setter
+    def stop_stiffness(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def tau_max(self) -> typing.Any:
+        """
+        torque limits |tau_i| <= tau_max_i: the applied torque is saturated
+        """
+    @tau_max.setter
+    def tau_max(self, arg1: typing.Any) -> None:
+        ...
 class SimulationError(RuntimeError):
     """
     A simulation that could not reach t_end: .time, .flag (CVODE's, 0 if the failure came from outside the solver), .solver_message and .partial_result (everything recorded up to the failure).
+    """
+class CollisionError(SimulationError):
+    """
+    A link touched an obstacle (a SimulationError): .link (0-based), .obstacle (its index), .point (2,) [m] on the link, .time, and .partial_result up to the contact.
     """
 class SimulationResult:
     """
@@ -296,9 +399,19 @@ class SimulationResult:
     def __repr__(self) -> str:
         ...
     @property
+    def clearance(self) -> numpy.ndarray:
+        """
+        smallest distance between the arm and the obstacles [m] (T,); (0,) without obstacles
+        """
+    @property
     def error(self) -> numpy.ndarray:
         """
         task error x_ref - x [m] (T, 2), NaN without a task
+        """
+    @property
+    def events(self) -> list:
+        """
+        what happened on the way, in time order: dicts with time [s], kind, index (joint or link), other (the obstacle of a collision), value (the energy an impact lost [J])
         """
     @property
     def q(self) -> numpy.ndarray:
@@ -329,6 +442,11 @@ class SimulationResult:
     def tau(self) -> numpy.ndarray:
         """
         joint torques [N m] (T, n); (T, 0) in a kinematic run
+        """
+    @property
+    def tau_applied(self) -> numpy.ndarray:
+        """
+        torques after saturation [N m] (T, n); (T, 0) without torque limits
         """
     @property
     def x(self) -> numpy.ndarray:
@@ -586,16 +704,17 @@ def rnea_derivatives(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, n
     q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s]; qdd (n,) joint accelerations [rad/s^2].
     Batch: any argument of shape (k, n) gives a leading axis of k on every output, computed in C++ without the GIL.
     """
-def simulate(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, qd0: typing.Any, options: typing.Any, observer: typing.Any = None) -> SimulationResult:
+def simulate(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, qd0: typing.Any, options: typing.Any, observer: typing.Any = None, limits: typing.Any = None, obstacles: typing.Any = None, link_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> SimulationResult:
     """
     Dynamic closed-loop simulation with CVODE; returns the native record.
     
     nrplanar.simulate() is the function to call: it fills in defaults, accepts the options as keywords and returns an
     nrplanar.Result. Here: model, controller (a built-in controller or a callable (t, q, qd) -> tau), task (None, a
     built-in task or a callable t -> (x, xd, xdd)), q0 [rad] (n,), qd0 [rad/s] (n,), options (SolverOptions),
-    observer (None or a callable (t, q, x, steps) -> bool called after every output sample; False stops the run).
+    observer (None or a callable (t, q, x, steps) -> bool called after every output sample; False stops the run),
+    limits (None or a Limits), obstacles (None or a list), link_radius [m] (the links' capsule radius).
     """
-def simulate_kinematic(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, options: typing.Any, observer: typing.Any = None) -> SimulationResult:
+def simulate_kinematic(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, options: typing.Any, observer: typing.Any = None, limits: typing.Any = None, obstacles: typing.Any = None, link_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> SimulationResult:
     """
     Kinematic closed-loop simulation (state q, input qd); returns the native record.
     

@@ -21,7 +21,7 @@ import math
 
 from . import _nrplanar
 
-GROUPS = ("arm", "controller", "task", "criterion", "solver")
+GROUPS = ("arm", "controller", "task", "criterion", "solver", "limits")
 # What the kinds of a group are built for: the arm is the first argument of a controller or a criterion.
 NEEDS_MODEL = ("controller", "criterion")
 # Python types of the catalog's value types, for signatures and stubs.
@@ -190,7 +190,7 @@ def factory(e: Entry):
 def markdown() -> str:
     """The README's table of controllers, tasks, criteria and solver options: kind, run-file name, parameters."""
     rows = ["| kind | run file `kind =` | parameters (unit, default) |", "|---|---|---|"]
-    for group in ("controller", "task", "criterion", "solver"):
+    for group in ("controller", "task", "criterion", "solver", "limits"):
         for e in entries(group):
             params = ", ".join(
                 f"`{f.name}`" + (f" [{f.unit}]" if f.unit else "") + ("" if f.required else f" = {_short(f.default)}")
@@ -232,8 +232,8 @@ def stub() -> str:
            "from ._nrplanar import Controller, Criterion, Model, SolverOptions, Task", ""]
     titles = []
     for e in ENTRIES:
-        if e.group in ("arm", "solver"):
-            continue  # Model and SolverOptions are classes of the compiled module: see typed_module_stub
+        if e.group in ("arm", "solver", "limits"):
+            continue  # Model, SolverOptions and Limits are classes of the compiled module: see typed_module_stub
         titles.append(e.title)
         returns = {"controller": "Controller", "task": "Task", "criterion": "Criterion"}[e.group]
         first = ["model: Model"] if e.group in NEEDS_MODEL else []
@@ -245,11 +245,16 @@ def stub() -> str:
 def typed_module_stub(text: str) -> str:
     """The compiled module's stub (as pybind11-stubgen writes it) with the catalog's typed keywords in place of
     the generic ``*args, **kwargs`` of Model, Model.uniform and SolverOptions."""
-    arm, uniform, solver = entry("arm", "links"), entry("arm", "uniform"), entry("solver", "solver")
+    arm, uniform = entry("arm", "links"), entry("arm", "uniform")
     array = "numpy.typing.ArrayLike"
     text = text.replace("def __init__(self, *args, **kwargs) -> None:",
                         f"def __init__({_arguments(arm, ['self'], array)}) -> None:", 1)
     text = text.replace("def uniform(*args, **kwargs) -> Model:",
                         f"def uniform({_arguments(uniform, [], array)}) -> Model:", 1)
-    return text.replace("def __init__(self, **kwargs) -> None:",
-                        f"def __init__({_arguments(solver, ['self', '*'], array)}) -> None:", 1)
+    for e in (entry("solver", "solver"), entry("limits", "limits")):  # their classes' keyword constructors
+        head = f"class {e.title}:"
+        start = text.index(head)
+        at = text.index("def __init__(self, **kwargs) -> None:", start)
+        text = text[:at] + f"def __init__({_arguments(e, ['self', '*'], array)}) -> None:" + \
+            text[at + len("def __init__(self, **kwargs) -> None:"):]
+    return text

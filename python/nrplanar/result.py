@@ -41,15 +41,21 @@ class Result:
     tau_applied: np.ndarray | None = None
     clearance: np.ndarray | None = None
     contact_force: np.ndarray | None = None
+    # what happened on the way, in time order: dicts with time [s], kind, index, other, value (see SimulationResult)
+    events: list = dataclasses.field(default_factory=list)
 
     @classmethod
     def from_native(cls, native, meta: dict | None = None) -> "Result":
         """Copy the arrays out of the compiled module's result (any object with the same attribute names): the
         native record hands out views of its memory, so this is the only copy on the way to Python."""
         arrays = {k: np.array(getattr(native, k), dtype=float, order="C") for k in ARRAYS}
+        for k in OPTIONAL:  # present where the run has them: limits, obstacles, contacts
+            a = getattr(native, k, None)
+            if a is not None and np.asarray(a).size:
+                arrays[k] = np.array(a, dtype=float, order="C")
         stats = native.stats if isinstance(native.stats, dict) else {
             k: getattr(native.stats, k) for k in dir(native.stats) if not k.startswith("_")}
-        return cls(**arrays, stats=dict(stats), meta=dict(meta or {}))
+        return cls(**arrays, stats=dict(stats), meta=dict(meta or {}), events=list(getattr(native, "events", [])))
 
     @property
     def n(self) -> int:
@@ -85,7 +91,7 @@ class Result:
         header records the shape of every array, which :meth:`load` checks."""
         path = os.fspath(path)
         arrays = self.arrays()
-        header = {"format": FORMAT, "stats": self.stats, "meta": self.meta,
+        header = {"format": FORMAT, "stats": self.stats, "meta": self.meta, "events": self.events,
                   "shapes": {k: list(a.shape) for k, a in arrays.items()}}
         if path.endswith(".npz"):
             return atomic_write(path, lambda f: np.savez(f, header=np.array(json.dumps(header)), **arrays))
@@ -150,7 +156,7 @@ class Result:
                 width = int(np.prod(shape[1:])) if len(shape) > 1 else 1
                 arrays[k] = table[:, col:col + width].reshape(shape)
                 col += width
-        return cls(**arrays, stats=header["stats"], meta=header["meta"])
+        return cls(**arrays, stats=header["stats"], meta=header["meta"], events=header.get("events", []))
 
     # pictures ----------------------------------------------------------------------------------------------
     def _layout(self, model, snapshots: int):

@@ -11,7 +11,7 @@ import sys
 
 import numpy as np
 
-from . import _nrplanar
+from . import _nrplanar, catalog
 from .result import Result
 
 
@@ -59,12 +59,17 @@ def _progress_observer(t0: float, t_end: float, progress, user):
     return observer, bar
 
 
+def _settings(cls, given, keywords, t_end=None, task=None):
+    """A settings object (SolverOptions, Limits) from an object or dict `given`, updated by `keywords`."""
+    merged = {} if given is None else dict(given.to_dict() if isinstance(given, cls) else given)
+    merged.update(keywords)
+    return merged
+
+
 def solver_options(options=None, t_end=None, task=None, **keywords) -> _nrplanar.SolverOptions:
     """The SolverOptions of a run: `options` (a SolverOptions or a dict) updated by the keywords; t_end from the
     argument, else from `options`, else the end of the task's motion."""
-    merged = {} if options is None else dict(options.to_dict() if isinstance(options, _nrplanar.SolverOptions)
-                                             else options)
-    merged.update(keywords)
+    merged = _settings(_nrplanar.SolverOptions, options, keywords)
     if t_end is not None:
         merged["t_end"] = t_end
     if merged.get("t_end") is None or (isinstance(merged["t_end"], float) and np.isnan(merged["t_end"])):
@@ -76,8 +81,28 @@ def solver_options(options=None, t_end=None, task=None, **keywords) -> _nrplanar
     return _nrplanar.SolverOptions(**merged)
 
 
+def split_keywords(keywords: dict) -> tuple[dict, dict]:
+    """simulate()'s keywords as (SolverOptions fields, Limits fields), by the two tables; TypeError for the rest."""
+    solver = {f.name for f in catalog.entry("solver", "solver").fields}
+    limits = {f.name for f in catalog.entry("limits", "limits").fields}
+    for key in keywords:
+        if key not in solver and key not in limits:
+            raise TypeError(f"simulate() got an unexpected keyword argument {key!r}; its options are the fields of "
+                            f"SolverOptions ({', '.join(sorted(solver))}) and of Limits ({', '.join(sorted(limits))})")
+    return ({k: v for k, v in keywords.items() if k in solver}, {k: v for k, v in keywords.items() if k in limits})
+
+
+def obstacle_meta(obstacles) -> list:
+    """The obstacles as plain dicts, for a Result's metadata (and the viewer)."""
+    out = []
+    for o in obstacles or ():
+        out.append({"kind": o.kind, **o.params} if hasattr(o, "params") else dict(o))
+    return out
+
+
 def simulate(model, controller, task=None, t_end: float | None = None, q0=None, qd0=None, *, options=None,
-             observer=None, progress: bool | None = None, kinematic: bool | None = None, **option_keywords) -> Result:
+             limits=None, obstacles=None, link_radius: float = 0.0, observer=None, progress: bool | None = None,
+             kinematic: bool | None = None, **keywords) -> Result:
     """Simulate the closed loop from t0 (default 0) to `t_end` [s] and return a :class:`Result`.
 
     model       nrplanar.Model
@@ -88,30 +113,44 @@ def simulate(model, controller, task=None, t_end: float | None = None, q0=None, 
                 callable ``t -> (x_r, xd_r, xdd_r)`` [m, m/s, m/s^2]
     t_end       end time [s]; default: where the task's motion ends
     q0, qd0     initial joint angles [rad] and velocities [rad/s], shape (n,); zeros by default
-    options     an ``nrplanar.SolverOptions`` (or a dict of its fields); any of its fields may also be given as
-                keywords here (method, t0, rtol, atol, max_step, dt, output_times, max_steps, control_period)
+    options     an ``nrplanar.SolverOptions`` (or a dict of its fields)
+    limits      an ``nrplanar.Limits`` (or a dict): torque saturation, joint stops, velocity limits
+    obstacles   a list of obstacles: a link touching one ends the run with :class:`CollisionError`
+    link_radius every link is a capsule of this radius [m] for the obstacles
+    keywords    any field of SolverOptions (method, rtol, atol, dt, output_times, control_period, ...) or of
+                Limits (tau_max, q_min, q_max, qd_max, stop, ...): the same as giving it in `options` or `limits`
     observer    ``(t, q, x, steps) -> bool``, called after every output sample; False stops the run
     progress    a tqdm bar of simulated time for runs longer than a second; default: on when stderr is a terminal
 
-    A controller's own exception propagates as itself, and a solver failure as :class:`SimulationError`; both
-    carry ``partial_result``, the Result up to the failure.
+    A controller's own exception propagates as itself, a solver failure as :class:`SimulationError`, a collision
+    as :class:`CollisionError`, Ctrl-C as KeyboardInterrupt; all carry ``partial_result``, the Result up to there.
     """
     n = model.n
     q0 = np.zeros(n) if q0 is None else q0
     if kinematic is None:
         kinematic = bool(getattr(controller, "kinematic", False))
-    opts = solver_options(options, t_end, task, **option_keywords)
+    solver_keys, limit_keys = split_keywords(keywords)
+    opts = solver_options(options, t_end, task, **solver_keys)
+    plant = None
+    if limits is not None or limit_keys:
+        plant = _nrplanar.Limits(**_settings(_nrplanar.Limits, limits, limit_keys))
     meta = {"model": model.params(), "controller": describe(controller), "task": describe(task),
             "kinematic": kinematic, "options": opts.to_dict()}
+    if plant is not None:
+        meta["limits"] = plant.to_dict()
+    if obstacles:
+        meta["obstacles"] = obstacle_meta(obstacles)
+        meta["link_radius"] = float(link_radius)
     chained, bar = _progress_observer(opts.t0, opts.t_end, progress, observer)
+    world = None if not obstacles else list(obstacles)
     try:
         if kinematic:
             if qd0 is not None:
                 raise TypeError("qd0: the controller is kinematic (its state is q alone); leave qd0 out")
-            native = _nrplanar.simulate_kinematic(model, controller, task, q0, opts, chained)
+            native = _nrplanar.simulate_kinematic(model, controller, task, q0, opts, chained, plant, world, link_radius)
         else:
             native = _nrplanar.simulate(model, controller, task, q0, np.zeros(n) if qd0 is None else qd0, opts,
-                                        chained)
+                                        chained, plant, world, link_radius)
     except BaseException as exc:  # KeyboardInterrupt too: whatever stopped the run carries the Result so far
         _convert_partial(exc, meta)
         raise

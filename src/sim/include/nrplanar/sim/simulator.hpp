@@ -1,20 +1,38 @@
 /// @file sim/simulator.hpp
-/// Closed-loop simulation of an n-R planar arm with SUNDIALS CVODE: dynamic (state q, qd; input tau from a
-/// controller) and kinematic (state q; input qd from a closed-loop inverse-kinematics controller).
+/// Closed-loop simulation of an n-R planar arm with SUNDIALS CVODES: dynamic (state q, qd; input tau from a
+/// controller) and kinematic (state q; input qd from a closed-loop inverse-kinematics controller), with the plant's
+/// limits and obstacles (sim/plant.hpp) and the events they cause located by root finding.
+///
+/// Header-only: the simulator compiles in the translation unit that uses it, with that unit's flags, so that its
+/// Eigen types always have the layout the caller's have. Link the SUNDIALS libraries (the CMake target
+/// nrplanar::sim does).
 #pragma once
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <exception>
 #include <functional>
 #include <limits>
+#include <memory>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <Eigen/Dense>
 
+#include <nrplanar/aba.hpp>
 #include <nrplanar/catalog.hpp>
-#include <nrplanar/dynmodel.hpp>
+#include <nrplanar/crba.hpp>
+#include <nrplanar/kinematics.hpp>
 #include <nrplanar/task/reference.hpp>
+#include <nrplanar/world/clearance.hpp>
+
+#include "integrator.hpp"
+#include "options.hpp"
+#include "plant.hpp"
+#include "result.hpp"
 
 namespace nrplanar::sim {
 
@@ -30,133 +48,15 @@ using ControllerFunction =
 /// qd(t, q, ref) [rad/s]: the kinematic controller of simulate_kinematic. Writes into qd (dim n); may throw.
 using VelocityFunction = std::function<void(double t, const VectorXd& q, const Reference& ref, VectorXd& qd)>;
 
-/// CVODE's linear multistep families: Adams-Moulton (orders 1-12) for non-stiff, BDF (1-5) for stiff problems.
-enum class Method { adams, bdf };
-
-struct Result;
-
-/// Called on the simulating thread after every output sample with the result so far (rows 0 .. rows-1 filled,
-/// stats up to date); returning false stops the run there with a SimulationError (flag 0) that carries the partial
-/// result. For live displays, progress bars and Stop buttons; it may block (a Pause button) or throw.
-using Observer = std::function<bool(const Result& partial, long rows)>;
-
-/// Solver and output settings (a catalog kind: SolverOptions in Python, the [solver] section of a run file); every
-/// field but t_end has a usable default. simulate() checks them and throws ParameterError naming the field.
-struct Options {
-  static constexpr catalog::Kind kind{"solver", "SolverOptions",
-                                      "CVODE's method and tolerances, the output times and the control period."};
-  Method method = Method::adams;
-  double t0 = 0.0;          ///< start time [s]
-  double t_end = std::numeric_limits<double>::quiet_NaN();  ///< end time [s], > t0; must be set
-  double rtol = 1e-8;       ///< relative tolerance, > 0
-  double atol = 1e-10;      ///< absolute tolerance on every state component, > 0
-  double max_step = 0.0;    ///< largest internal step [s]; 0: no limit
-  double dt = 0.01;         ///< output interval [s] when output_times is empty: t0, t0 + dt, ..., t_end
-  std::vector<double> output_times;  ///< explicit output times, increasing, within [t0, t_end]
-  long max_steps = 100000;  ///< largest number of internal steps between two outputs or ticks
-  /// 0: the controller is evaluated wherever CVODE needs the right-hand side (continuous control). > 0: a digital
-  /// controller at this period [s] with zero-order hold: the integration stops at every tick t0 + k period, the
-  /// controller runs once on the state there, and CVODE is re-initialised with the new, constant input.
-  double control_period = 0.0;
-  Observer observer;  ///< optional, see Observer (not a catalog field: a callable)
-
-  static auto fields() {
-    return std::make_tuple(
-        NRPLANAR_FIELD(method, "", "CVODE's linear multistep family: adams (non-stiff) or bdf (stiff)",
-                       catalog::any(), catalog::none, "adams|bdf"),
-        NRPLANAR_FIELD(t0, "s", "start time"),
-        NRPLANAR_FIELD(t_end, "s", "end time, after t0 (Python and run files: the task's end when left out)",
-                       catalog::any(), catalog::required),
-        NRPLANAR_FIELD(rtol, "", "CVODE's relative tolerance", catalog::between(0.0, 1.0, true, true)),
-        NRPLANAR_FIELD(atol, "", "CVODE's absolute tolerance on every state component [rad, rad/s]",
-                       catalog::positive()),
-        NRPLANAR_FIELD(max_step, "s", "largest internal step (0: no limit)", catalog::nonnegative()),
-        NRPLANAR_FIELD(dt, "s", "output interval when output_times is empty", catalog::positive()),
-        NRPLANAR_FIELD(output_times, "s", "explicit output times, increasing, within [t0, t_end] (empty: every dt)"),
-        NRPLANAR_FIELD(max_steps, "", "largest number of internal steps between two outputs or ticks",
-                       catalog::at_least(1)),
-        NRPLANAR_FIELD(control_period, "s",
-                       "period of a sampled controller with zero-order hold (0: continuous control)",
-                       catalog::nonnegative()));
-  }
-  /// The rules between fields: t_end after t0, output times increasing and inside [t0, t_end].
-  void check(long /*n*/) const {
-    if (!(t_end > t0))
-      throw ParameterError("t_end", "t_end: must be after t0 = " + detail::num(t0) + ", got " + detail::num(t_end));
-    for (std::size_t i = 0; i < output_times.size(); ++i) {
-      const double t = output_times[i];
-      if (!(t >= t0 && t <= t_end))
-        throw ParameterError("output_times", "output_times[" + std::to_string(i) + "] = " + detail::num(t) +
-                                                 " lies outside [t0, t_end] = [" + detail::num(t0) + ", " +
-                                                 detail::num(t_end) + "]",
-                             static_cast<long>(i));
-      if (i > 0 && !(t > output_times[i - 1]))
-        throw ParameterError("output_times", "output_times[" + std::to_string(i) + "] = " + detail::num(t) +
-                                                 " does not follow " + detail::num(output_times[i - 1]) +
-                                                 ": the times must be strictly increasing",
-                             static_cast<long>(i));
-    }
-  }
-};
-
-/// CVODE's counters, summed over all re-initialisations.
-struct Stats {
-  long steps = 0;                    ///< internal steps
-  long rhs_evals = 0;                ///< right-hand-side evaluations (each runs the controller once, if continuous)
-  long error_test_failures = 0;      ///< steps rejected by the local error test
-  long nonlinear_iterations = 0;     ///< Newton iterations
-  long nonlinear_conv_failures = 0;  ///< Newton convergence failures
-  long jacobian_evals = 0;           ///< finite-difference Jacobians of the dense linear solver
-  long controller_calls = 0;         ///< controller evaluations (right-hand sides, ticks and outputs)
-  long reinits = 0;                  ///< re-initialisations at controller ticks
-};
-
-/// The trajectory at the output times; row k of every matrix belongs to t(k).
-struct Result {
-  VectorXd t;      ///< output times [s] (dim T)
-  MatrixXd q;      ///< joint angles [rad] (T x n)
-  MatrixXd qd;     ///< joint velocities [rad/s] (T x n)
-  MatrixXd qdd;    ///< joint accelerations [rad/s^2] (T x n); zero columns in a kinematic simulation
-  MatrixXd tau;    ///< joint torques [N m] (T x n), the input at t (after the tick, if sampled); zero columns if kinematic
-  MatrixXd x;      ///< tip position [m] (T x 2)
-  MatrixXd xd;     ///< tip velocity [m/s] (T x 2)
-  MatrixXd x_ref;  ///< reference position [m] (T x 2); NaN without a task
-  MatrixXd xd_ref; ///< reference velocity [m/s] (T x 2); NaN without a task
-  MatrixXd error;  ///< task error x_ref - x [m] (T x 2); NaN without a task
-  Stats stats;
-  long size() const { return static_cast<long>(t.size()); }
-};
-
-/// A simulation that could not reach t_end: the time it reached, CVODE's flag and message (flag 0 when the
-/// failure came from the controller or task outside CVODE), the cause (the controller's own exception, if it threw)
-/// and the result up to that time.
-class SimulationError : public std::runtime_error {
- public:
-  SimulationError(const std::string& what, double time, int flag, std::string solver_message, Result partial,
-                  std::exception_ptr cause)
-      : std::runtime_error(what), time_(time), flag_(flag), solver_message_(std::move(solver_message)),
-        partial_(std::move(partial)), cause_(std::move(cause)) {}
-  double time() const { return time_; }           ///< time the solution reached [s]
-  int flag() const { return flag_; }              ///< CVODE's return code (CV_*), 0 if not CVODE's
-  const std::string& solver_message() const { return solver_message_; }  ///< CVODE's message, if any
-  const Result& partial_result() const { return partial_; }
-  std::exception_ptr cause() const { return cause_; }  ///< the exception the controller or task threw, or null
-
- private:
-  double time_;
-  int flag_;
-  std::string solver_message_;
-  Result partial_;
-  std::exception_ptr cause_;
-};
-
 /// \brief The forward dynamics of the simulator: qdd = H^{-1} (tau - h - B qd - g) for one (q, qd, tau), by the
 /// O(n) articulated-body algorithm (nrplanar::aba). Owns its workspace; allocation-free after construction.
 class ForwardDynamics {
  public:
-  explicit ForwardDynamics(const Modeld& model);
+  explicit ForwardDynamics(const Modeld& model) : model_(model), data_(model_) {}
   /// \param q [rad], qd [rad/s], tau [N m] (dim n each); writes qdd [rad/s^2] (dim n)
-  void operator()(const VectorXd& q, const VectorXd& qd, const VectorXd& tau, VectorXd& qdd);
+  void operator()(const VectorXd& q, const VectorXd& qd, const VectorXd& tau, VectorXd& qdd) {
+    qdd = aba(model_, data_, q, qd, tau);
+  }
   const Data<double>& data() const { return data_; }
 
  private:
@@ -164,17 +64,652 @@ class ForwardDynamics {
   Data<double> data_;
 };
 
-/// \brief Dynamic closed-loop simulation: qdd = forward dynamics(q, qd, tau), tau from `controller`.
+namespace detail {
+
+using nrplanar::detail::fail;
+using nrplanar::detail::num;
+
+/// Thrown from a right-hand side when Options::interrupt asks the run to stop.
+class Interrupted : public std::runtime_error {
+ public:
+  Interrupted() : std::runtime_error("interrupted") {}
+};
+
+/// The output times of checked options: t0, t0 + dt, ..., t_end, or the explicit ones.
+inline std::vector<double> output_times(const Options& o) {
+  if (!o.output_times.empty()) return o.output_times;
+  const double span = o.t_end - o.t0;
+  const long k_end = static_cast<long>(std::ceil(span / o.dt * (1 - 1e-12)));
+  std::vector<double> out;
+  out.reserve(k_end + 1);
+  for (long k = 0; k < k_end; ++k) out.push_back(o.t0 + k * o.dt);
+  if (out.empty() || o.t_end - out.back() >= o.resolution()) out.push_back(o.t_end);
+  else out.back() = o.t_end;  // the last step would be shorter than the time axis resolves: end there
+  return out;
+}
+
+inline void check_vector(const char* name, const VectorXd& v, long n) {
+  if (v.size() != n)
+    fail(name, "expected size " + std::to_string(n) + ", got " + std::to_string(v.size()));
+  for (long i = 0; i < n; ++i)
+    if (!std::isfinite(v(i))) fail(std::string(name) + "[" + std::to_string(i) + "]", "must be finite, got " + num(v(i)));
+}
+
+inline void check_output(const VectorXd& v, const char* what, double t) {
+  for (long i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v(i)))
+      throw Nonfinite(std::string("the controller returned a non-finite ") + what + "[" + std::to_string(i) +
+                      "] = " + num(v(i)) + " at t = " + str17(t));
+}
+
+/// An event function of the plant: what it watches, and which joint.
+struct Watch {
+  enum Kind { saturation, stop_low, stop_high, velocity, clearance, lock } kind;
+  int joint;
+};
+
+/// What the dynamic and kinematic closed loops share: the task, the plant's obstacles and reported limits, the
+/// output rows, the event functions and the interrupt poll.
+class ClosedLoop : public Integrable {
+ public:
+  ClosedLoop(const Modeld& model, const TaskFunction& task, const Plant& plant, const Options& o)
+      : model_(model), kin_(model_), n_(model.n()), task_(task), plant_(plant), options_(o), clear_(model_),
+        started_(std::chrono::steady_clock::now()) {
+    catalog::check(plant.limits, n_);
+    if (!(plant.link_radius >= 0) || !std::isfinite(plant.link_radius))
+      fail("link_radius", "must be >= 0 and finite, got " + num(plant.link_radius));
+  }
+
+  /// Sampled mode: run the controller once on the state at the tick and hold its output.
+  virtual void tick(double t, const double* y) = 0;
+  /// Writes output row `row` for (t, y); `tolerant` fills what cannot be evaluated with NaN instead of throwing.
+  virtual void record(double t, const double* y, Result& r, long row, bool tolerant) = 0;
+  virtual void allocate(Result& r, long rows) const = 0;
+  /// At the start: the events already under way (a saturated joint, a joint on its stop), a collision.
+  virtual void begin(double t, double* y, Result& r) = 0;
+  /// After CVODE stopped at events: record them, apply impacts (y may change). A collision is left in collision().
+  virtual void on_roots(double t, double* y, const std::vector<int>& found, Result& r) = 0;
+
+  int root_count() const override { return static_cast<int>(watch_.size()); }
+
+  bool sampled = false;
+  long controller_calls = 0;
+  bool interrupted = false;
+  /// A collision found at the start or at an event: the link, the obstacle, the point on the link.
+  struct Collision {
+    int link = -1, obstacle = -1;
+    Eigen::Vector2d point = Eigen::Vector2d::Zero();
+  } collision;
+
+ protected:
+  /// Asks Options::interrupt every interrupt_interval of wall time; throws Interrupted when it says stop.
+  void poll() {
+    if (!options_.interrupt || (++polls_ & 31) != 0) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - started_).count() < options_.interrupt_interval) return;
+    started_ = now;
+    if (options_.interrupt()) {
+      interrupted = true;
+      throw Interrupted();
+    }
+  }
+
+  void reference_at(double t) {
+    if (task_) task_(t, ref_);
+    else ref_ = Reference();
+  }
+
+  /// The columns every run fills: t, q, x, xd (from qd), the task's, the clearance.
+  void record_common(double t, const VectorXd& q, const VectorXd& qd, Result& r, long row) {
+    r.t(row) = t;
+    r.q.row(row) = q.transpose();
+    r.qd.row(row) = qd.transpose();
+    fast_kinematics(model_, kin_, q, qd);
+    r.x.row(row) = kin_.x.transpose();
+    r.xd.row(row) = (kin_.J * qd).transpose();
+    if (task_) {
+      r.x_ref.row(row) = ref_.x.transpose();
+      r.xd_ref.row(row) = ref_.xd.transpose();
+      r.error.row(row) = (ref_.x - kin_.x).transpose();
+    } else {
+      for (auto* m : {&r.x_ref, &r.xd_ref, &r.error}) m->row(row).setConstant(std::numeric_limits<double>::quiet_NaN());
+    }
+    if (plant_.world.size() > 0) r.clearance(row) = clearance(model_, kin_, plant_.world, plant_.link_radius, clear_).distance;
+  }
+
+  void allocate_common(Result& r, long rows) const {
+    r.t.resize(rows);
+    r.q.resize(rows, n_);
+    r.qd.resize(rows, n_);
+    for (auto* m : {&r.x, &r.xd, &r.x_ref, &r.xd_ref, &r.error}) m->resize(rows, 2);
+    r.clearance.resize(plant_.world.size() > 0 ? rows : 0);
+  }
+
+  /// The event functions every run has: reported stop crossings (kinematic), velocity limits, the clearance.
+  void watch_common(bool stops) {
+    const Limits& l = plant_.limits;
+    if (stops)
+      for (int i = 0; i < l.q_min.size(); ++i) {
+        watch_.push_back({Watch::stop_low, i});
+        watch_.push_back({Watch::stop_high, i});
+      }
+    for (int i = 0; i < l.qd_max.size(); ++i) watch_.push_back({Watch::velocity, i});
+    if (plant_.world.size() > 0) watch_.push_back({Watch::clearance, -1});
+  }
+
+  double watched(const Watch& w, const VectorXd& q, const VectorXd& qd) {
+    const Limits& l = plant_.limits;
+    switch (w.kind) {
+      case Watch::stop_low: return q(w.joint) - l.q_min(w.joint);
+      case Watch::stop_high: return l.q_max(w.joint) - q(w.joint);
+      case Watch::velocity: return l.qd_max(w.joint) - std::abs(qd(w.joint));
+      case Watch::clearance: {
+        fast_kinematics(model_, kin_, q, qd);
+        return clearance(model_, kin_, plant_.world, plant_.link_radius, clear_).distance;
+      }
+      default: return 1.0;
+    }
+  }
+
+  /// The events of the common watches that crossed (`found` from CVODE), recorded into r.
+  void common_events(double t, const VectorXd& q, const std::vector<int>& found, Result& r) {
+    for (std::size_t k = 0; k < watch_.size(); ++k) {
+      if (!found[k]) continue;
+      const Watch& w = watch_[k];
+      const bool falling = found[k] < 0;
+      switch (w.kind) {
+        case Watch::stop_low:
+        case Watch::stop_high:
+          if (!stops_enforced_)
+            r.events.push_back({t, falling ? Event::Kind::stop_contact : Event::Kind::stop_release, w.joint});
+          break;
+        case Watch::velocity:
+          r.events.push_back({t, falling ? Event::Kind::velocity_limit : Event::Kind::velocity_ok, w.joint});
+          break;
+        case Watch::clearance:
+          if (falling) collide(t, q, r);
+          break;
+        default: break;
+      }
+    }
+  }
+
+  void collide(double t, const VectorXd& q, Result& r) {
+    fast_kinematics(model_, kin_, q, VectorXd::Zero(n_));
+    const auto& c = clearance(model_, kin_, plant_.world, plant_.link_radius, clear_);
+    collision = {c.link, c.obstacle, c.link_point};
+    r.events.push_back({t, Event::Kind::collision, c.link, c.obstacle, c.distance});
+  }
+
+  /// The events under way at the start, common to both loops.
+  void begin_common(double t, const VectorXd& q, const VectorXd& qd, Result& r) {
+    const Limits& l = plant_.limits;
+    if (!stops_enforced_)
+      for (int i = 0; i < l.q_min.size(); ++i)
+        if (q(i) < l.q_min(i) || q(i) > l.q_max(i)) r.events.push_back({t, Event::Kind::stop_contact, i});
+    for (int i = 0; i < l.qd_max.size(); ++i)
+      if (std::abs(qd(i)) > l.qd_max(i)) r.events.push_back({t, Event::Kind::velocity_limit, i});
+    if (plant_.world.size() > 0) {
+      fast_kinematics(model_, kin_, q, qd);
+      if (clearance(model_, kin_, plant_.world, plant_.link_radius, clear_).distance <= 0) collide(t, q, r);
+    }
+  }
+
+  Modeld model_;
+  Data<double> kin_;  // x and J of the output samples, the clearance's joint positions
+  long n_;
+  const TaskFunction& task_;
+  const Plant& plant_;
+  const Options& options_;
+  Clearance<double> clear_;
+  Reference ref_;
+  std::vector<Watch> watch_;
+  bool stops_enforced_ = false;
+
+ private:
+  std::chrono::steady_clock::time_point started_;
+  unsigned polls_ = 0;
+};
+
+/// The dynamic closed loop: qdd = forward dynamics(q, qd, tau), tau = the controller's, saturated, plus the stops'.
+class DynamicLoop final : public ClosedLoop {
+ public:
+  DynamicLoop(const Modeld& model, const ControllerFunction& c, const TaskFunction& task, const Plant& plant,
+              const Options& o)
+      : ClosedLoop(model, task, plant, o), controller_(c), fd_(model_), H_(model_), q_(n_), qd_(n_),
+        tau_cmd_(VectorXd::Zero(n_)), tau_act_(VectorXd::Zero(n_)), tau_(VectorXd::Zero(n_)), qdd_(n_),
+        unit_(VectorXd::Zero(n_)), locked_(n_, 0), lambda_(VectorXd::Zero(n_)), M_(MatrixXd::Zero(n_, n_)),
+        R_(MatrixXd::Zero(n_, n_)), saturated_(n_, false) {
+    const Limits& l = plant.limits;
+    stops_enforced_ = l.stops();
+    if (l.saturates() && !o.control_period)
+      for (int i = 0; i < n_; ++i) watch_.push_back({Watch::saturation, i});
+    watch_common(true);
+    if (l.stops() && l.stop == Stop::impact)
+      for (int i = 0; i < n_; ++i) watch_.push_back({Watch::lock, i});
+  }
+
+  long dim() const override { return 2 * n_; }
+
+  void rhs(double t, const double* y, double* ydot) override {
+    poll();
+    evaluate(t, y);
+    Eigen::Map<VectorXd>(ydot, n_) = qd_;
+    Eigen::Map<VectorXd>(ydot + n_, n_) = qdd_;
+  }
+
+  void tick(double t, const double* y) override {
+    load(y);
+    control(t);
+  }
+
+  void root_directions(int* dir) const override {
+    for (std::size_t k = 0; k < watch_.size(); ++k) {
+      const auto kind = watch_[k].kind;
+      const bool impact = plant_.limits.stop == Stop::impact && (kind == Watch::stop_low || kind == Watch::stop_high);
+      dir[k] = impact || kind == Watch::clearance || kind == Watch::lock ? -1 : 0;
+    }
+  }
+
+  void roots(double t, const double* y, double* g) override {
+    evaluate(t, y);
+    for (std::size_t k = 0; k < watch_.size(); ++k) {
+      const Watch& w = watch_[k];
+      const Limits& l = plant_.limits;
+      switch (w.kind) {
+        case Watch::saturation: g[k] = l.tau_max(w.joint) - std::abs(tau_cmd_(w.joint)); break;
+        case Watch::lock: g[k] = locked_[w.joint] ? locked_[w.joint] * lambda_(w.joint) : 1.0; break;
+        case Watch::stop_low:
+        case Watch::stop_high: g[k] = locked_[w.joint] ? 1.0 : watched(w, q_, qd_); break;
+        default: g[k] = watched(w, q_, qd_);
+      }
+    }
+  }
+
+  void begin(double t, double* y, Result& r) override {
+    evaluate(t, y);
+    const Limits& l = plant_.limits;
+    for (int i = 0; i < l.tau_max.size(); ++i)
+      if (std::abs(tau_cmd_(i)) > l.tau_max(i)) {
+        saturated_[i] = true;
+        r.events.push_back({t, Event::Kind::saturation_on, i});
+      }
+    for (int i = 0; i < l.q_min.size(); ++i) {
+      const bool beyond = q_(i) < l.q_min(i) || q_(i) > l.q_max(i);
+      if (beyond && l.stop == Stop::impact)
+        fail("q0[" + std::to_string(i) + "]", "starts beyond its stop [" + num(l.q_min(i)) + ", " + num(l.q_max(i)) +
+                                                  "]: impact stops need the joints inside");
+      if (beyond) r.events.push_back({t, Event::Kind::stop_contact, i});
+    }
+    begin_common(t, q_, qd_, r);
+  }
+
+  void on_roots(double t, double* y, const std::vector<int>& found, Result& r) override {
+    load(y);
+    const Limits& l = plant_.limits;
+    for (std::size_t k = 0; k < watch_.size(); ++k) {
+      if (!found[k]) continue;
+      const Watch& w = watch_[k];
+      const int i = w.joint;
+      if (w.kind == Watch::saturation) {
+        saturated_[i] = found[k] < 0;
+        r.events.push_back({t, saturated_[i] ? Event::Kind::saturation_on : Event::Kind::saturation_off, i});
+      } else if (w.kind == Watch::lock) {
+        locked_[i] = 0;
+        r.events.push_back({t, Event::Kind::stop_release, i});
+      } else if ((w.kind == Watch::stop_low || w.kind == Watch::stop_high) && l.stop == Stop::impact) {
+        impact(t, y, i, w.kind == Watch::stop_low ? 1 : -1, r);
+      } else if (w.kind == Watch::stop_low || w.kind == Watch::stop_high) {
+        r.events.push_back({t, found[k] < 0 ? Event::Kind::stop_contact : Event::Kind::stop_release, i});
+      }
+    }
+    common_events(t, q_, found, r);
+  }
+
+  void record(double t, const double* y, Result& r, long row, bool tolerant) override {
+    load(y);
+    try {
+      if (sampled) reference_at(t);
+      else control(t);
+      dynamics();
+      r.tau.row(row) = tau_cmd_.transpose();
+      if (r.tau_applied.cols()) r.tau_applied.row(row) = tau_act_.transpose();
+      r.qdd.row(row) = qdd_.transpose();
+    } catch (...) {
+      if (!tolerant) throw;
+      for (auto* m : {&r.tau, &r.tau_applied, &r.qdd}) m->row(row).setConstant(std::numeric_limits<double>::quiet_NaN());
+    }
+    record_common(t, q_, qd_, r, row);  // after the controller: it has set the reference of time t
+  }
+
+  void allocate(Result& r, long rows) const override {
+    allocate_common(r, rows);
+    r.qdd.resize(rows, n_);
+    r.tau.resize(rows, n_);
+    r.tau_applied.resize(rows, plant_.limits.saturates() ? n_ : 0);
+  }
+
+ private:
+  void load(const double* y) {
+    q_ = Eigen::Map<const VectorXd>(y, n_);
+    qd_ = Eigen::Map<const VectorXd>(y + n_, n_);
+  }
+  void control(double t) {
+    reference_at(t);
+    controller_(t, q_, qd_, ref_, tau_cmd_);
+    ++controller_calls;
+    check_output(tau_cmd_, "torque tau", t);
+  }
+  void evaluate(double t, const double* y) {
+    load(y);
+    if (!sampled) control(t);
+    dynamics();
+  }
+
+  /// tau_act = the saturated command, tau = tau_act + the spring stops' torques, qdd from them, and the locked
+  /// joints' constraint torques lambda (impact stops: a joint resting on its stop keeps qdd_i = 0).
+  void dynamics() {
+    const Limits& l = plant_.limits;
+    if (l.saturates()) tau_act_ = tau_cmd_.cwiseMax(-l.tau_max).cwiseMin(l.tau_max);
+    else tau_act_ = tau_cmd_;
+    tau_ = tau_act_;
+    if (l.stops() && l.stop == Stop::spring)
+      for (int i = 0; i < n_; ++i) tau_(i) += stop_torque(l, i, q_(i), qd_(i));
+    fd_(q_, qd_, tau_, qdd_);
+    int k = 0;
+    for (int i = 0; i < n_; ++i) k += locked_[i] != 0;
+    if (k == 0) return;
+    // qdd is affine in tau: column j of H^-1 is the change of qdd with a unit torque at joint j.
+    for (int a = 0, ia = 0; a < k; ++a, ++ia) {
+      while (!locked_[ia]) ++ia;
+      column(ia, R_.col(a));
+      for (int b = 0, ib = 0; b < k; ++b, ++ib) {
+        while (!locked_[ib]) ++ib;
+        M_(b, a) = R_(ib, a);
+      }
+      lambda_(a) = -qdd_(ia);
+    }
+    // M lambda = -qdd_L (M a principal block of H^-1, positive definite): Cholesky in place, no allocation.
+    Eigen::Ref<MatrixXd> Mk = M_.topLeftCorner(k, k);
+    Eigen::LLT<Eigen::Ref<MatrixXd>> llt(Mk);
+    auto lk = lambda_.head(k);
+    llt.solveInPlace(lk);
+    qdd_.noalias() += R_.leftCols(k) * lambda_.head(k);
+    for (int a = k - 1, ia = n_ - 1; a >= 0; --a, --ia) {  // spread lambda back to the joints it belongs to
+      while (!locked_[ia]) --ia;
+      lambda_(ia) = lambda_(a);
+      qdd_(ia) = 0.0;
+    }
+    for (int i = 0; i < n_; ++i)
+      if (!locked_[i]) lambda_(i) = 0.0;
+  }
+
+  /// Column j of H^-1 at the current state: the acceleration a unit torque at joint j adds.
+  template <typename Col>
+  void column(int j, Col&& out) {
+    unit_ = tau_;
+    unit_(j) += 1.0;
+    fd_(q_, qd_, unit_, out_);
+    out = out_ - qdd_;
+  }
+
+  /// Joint i meets its stop with velocity qd_i (side +1: the lower stop, the joint moving down; -1 the upper):
+  /// the generalised impulse along e_i that turns qd_i into -e qd_i loses (1 - e^2) of the kinetic energy of the
+  /// normal motion, qd_i^2 / (2 (H^-1)_ii); a rebound slower than rest_velocity rests on the stop instead.
+  void impact(double t, double* y, int i, int side, Result& r) {
+    const Limits& l = plant_.limits;
+    const double v = qd_(i);
+    if (v * side >= 0) return;  // not moving into the stop
+    crba(model_, H_, q_);
+    Eigen::VectorXd h = H_.H.llt().solve(VectorXd::Unit(n_, i));  // H^-1 e_i; allocates, but only at an impact
+    const double w = h(i), e = l.restitution;
+    const bool rest = std::abs(e * v) < l.rest_velocity;
+    const double gain = (rest ? 1.0 : 1.0 + e) * v / w;
+    qd_ -= gain * h;
+    if (rest) qd_(i) = 0.0;  // exactly: the joint rests
+    Eigen::Map<VectorXd>(y + n_, n_) = qd_;
+    const double lost = 0.5 * (rest ? 1.0 : 1.0 - e * e) * v * v / w;
+    r.events.push_back({t, Event::Kind::impact, i, -1, lost});
+    if (rest) {
+      locked_[i] = side;
+      r.events.push_back({t, Event::Kind::rest, i});
+    }
+  }
+
+  const ControllerFunction& controller_;
+  ForwardDynamics fd_;
+  Data<double> H_;  // the inertia matrix at impacts
+  VectorXd q_, qd_, tau_cmd_, tau_act_, tau_, qdd_, unit_, out_ = VectorXd::Zero(n_);
+  std::vector<int> locked_;  // +1 resting on the lower stop, -1 on the upper, 0 free
+  VectorXd lambda_;
+  MatrixXd M_, R_;
+  std::vector<bool> saturated_;
+};
+
+/// The kinematic closed loop: the state is q, qd = the controller's (e.g. ClikControl).
+class KinematicLoop final : public ClosedLoop {
+ public:
+  KinematicLoop(const Modeld& model, const VelocityFunction& c, const TaskFunction& task, const Plant& plant,
+                const Options& o)
+      : ClosedLoop(model, task, plant, o), controller_(c), q_(n_), qd_(VectorXd::Zero(n_)) {
+    if (plant.limits.saturates()) fail("tau_max", "a kinematic run has no torques to limit");
+    watch_common(true);
+  }
+
+  long dim() const override { return n_; }
+
+  void rhs(double t, const double* y, double* ydot) override {
+    poll();
+    q_ = Eigen::Map<const VectorXd>(y, n_);
+    if (!sampled) control(t);
+    Eigen::Map<VectorXd>(ydot, n_) = qd_;
+  }
+
+  void tick(double t, const double* y) override {
+    q_ = Eigen::Map<const VectorXd>(y, n_);
+    control(t);
+  }
+
+  void roots(double t, const double* y, double* g) override {
+    q_ = Eigen::Map<const VectorXd>(y, n_);
+    if (!sampled && plant_.limits.qd_max.size()) control(t);
+    for (std::size_t k = 0; k < watch_.size(); ++k) g[k] = watched(watch_[k], q_, qd_);
+  }
+
+  void root_directions(int* dir) const override {
+    for (std::size_t k = 0; k < watch_.size(); ++k) dir[k] = watch_[k].kind == Watch::clearance ? -1 : 0;
+  }
+
+  void begin(double t, double* y, Result& r) override {
+    q_ = Eigen::Map<const VectorXd>(y, n_);
+    if (!sampled) control(t);
+    begin_common(t, q_, qd_, r);
+  }
+
+  void on_roots(double t, double* y, const std::vector<int>& found, Result& r) override {
+    q_ = Eigen::Map<const VectorXd>(y, n_);
+    common_events(t, q_, found, r);
+  }
+
+  void record(double t, const double* y, Result& r, long row, bool tolerant) override {
+    q_ = Eigen::Map<const VectorXd>(y, n_);
+    try {
+      if (sampled) reference_at(t);
+      else control(t);
+    } catch (...) {
+      if (!tolerant) throw;
+      qd_.setConstant(std::numeric_limits<double>::quiet_NaN());
+    }
+    record_common(t, q_, qd_, r, row);
+  }
+
+  void allocate(Result& r, long rows) const override {
+    allocate_common(r, rows);
+    r.qdd.resize(rows, 0);
+    r.tau.resize(rows, 0);
+    r.tau_applied.resize(rows, 0);
+  }
+
+ private:
+  void control(double t) {
+    reference_at(t);
+    controller_(t, q_, ref_, qd_);
+    ++controller_calls;
+    check_output(qd_, "joint velocity qd", t);
+  }
+
+  const VelocityFunction& controller_;
+  VectorXd q_, qd_;
+};
+
+inline void shrink(Result& r, long rows) {
+  r.t.conservativeResize(rows);
+  if (r.clearance.size()) r.clearance.conservativeResize(rows);
+  for (auto* m : {&r.q, &r.qd, &r.qdd, &r.tau, &r.tau_applied, &r.x, &r.xd, &r.x_ref, &r.xd_ref, &r.error})
+    m->conservativeResize(rows, m->cols());
+}
+
+/// Integrates `sys` from y over the output times; on failure throws SimulationError (CollisionError for a
+/// collision) with everything recorded so far plus a last row at the time the solver reached.
+inline Result run(ClosedLoop& sys, VectorXd y, const Options& o) {
+  catalog::check(o);
+  const std::vector<double> outs = output_times(o);
+  const bool sampled = o.control_period > 0;
+  sys.sampled = sampled;
+  // Two times closer than a few spacings of the doubles at the run's largest |t| are one instant: output times
+  // and ticks computed differently (k dt, k period) differ by such an amount where they should coincide.
+  const double tie = o.resolution() / 16;
+  auto same = [tie](double a, double b) { return std::abs(a - b) <= tie; };
+  Result r;
+  sys.allocate(r, static_cast<long>(outs.size()) + 1);  // + 1: room for the last state of a failed run
+  long row = 0;
+  double t = o.t0;
+  long tick = 0;
+  auto next_tick = [&] { return sampled ? o.t0 + static_cast<double>(tick) * o.control_period : o.t_end; };
+
+  std::unique_ptr<Integrator> cv;
+  auto finish_stats = [&] {
+    if (cv) r.stats = cv->stats();
+    r.stats.controller_calls = sys.controller_calls;
+  };
+  auto fail = [&](const std::string& why, int flag, std::exception_ptr cause) {
+    if (row == 0 || r.t(row - 1) < t) sys.record(t, y.data(), r, row++, true);
+    shrink(r, row);
+    finish_stats();
+    std::string solver = cv && flag != 0 && !sys.dead ? cv->message() : std::string();  // dead: the cause is ours
+    std::ostringstream os;
+    os << "simulation failed at t = " << str17(t) << ": " << why;
+    if (flag != 0) os << " (CVODE flag " << flag << (solver.empty() ? "" : ", " + solver) << ")";
+    throw SimulationError(os.str(), t, flag, solver, std::move(r), std::move(cause), sys.interrupted);
+  };
+  auto collide = [&] {
+    if (row == 0 || r.t(row - 1) < t) sys.record(t, y.data(), r, row++, true);
+    shrink(r, row);
+    finish_stats();
+    const auto& c = sys.collision;
+    std::ostringstream os;
+    os << "collision at t = " << str17(t) << ": link " << c.link + 1 << " touches obstacle " << c.obstacle
+       << " at (" << c.point(0) << ", " << c.point(1) << ")";
+    throw CollisionError(os.str(), t, std::move(r), c.link, c.obstacle, c.point);
+  };
+  // Failures of the controller, task or observer outside CVODE (ticks, events, output samples).
+  auto guarded = [&](auto&& f) {
+    try {
+      f();
+    } catch (const ParameterError&) {
+      throw;  // a bad argument found at the start (a joint beyond an impact stop): the caller's to fix
+    } catch (const std::exception& e) {
+      fail(e.what(), 0, std::current_exception());
+    }
+  };
+
+  if (sampled) {
+    guarded([&] { sys.tick(t, y.data()); });
+    ++tick;
+  }
+  guarded([&] { sys.begin(t, y.data(), r); });
+  if (sys.collision.link >= 0) collide();
+  cv = std::make_unique<Integrator>(sys, y, o, o.t0);
+  const long max_ticks = sampled ? static_cast<long>((o.t_end - o.t0) / o.control_period) + 2 : 0;
+  int events_here = 0;  // event stops in a row without progress in time
+  double last_event = std::numeric_limits<double>::quiet_NaN();
+  for (double tout : outs) {
+    for (;;) {
+      if (sampled && tick <= max_ticks && (t >= next_tick() || same(t, next_tick()))) {
+        guarded([&] { sys.tick(t, y.data()); });
+        cv->reinit(t);
+        ++tick;
+        continue;
+      }
+      if (t >= tout || same(t, tout)) break;
+      const double stop = std::min(next_tick(), o.t_end);
+      const double target = same(tout, stop) ? stop : std::min(tout, stop);
+      sys.error = nullptr;
+      sys.error_what.clear();
+      const int flag = cv->advance(target, stop, t);
+      if (flag == CV_ROOT_RETURN) {
+        events_here = t == last_event ? events_here + 1 : 0;
+        last_event = t;
+        if (events_here > 100) fail("the events do not resolve: more than 100 at the same instant", 0, nullptr);
+        guarded([&] { sys.on_roots(t, y.data(), cv->roots_found(), r); });
+        if (sys.collision.link >= 0) collide();
+        cv->reinit(t);
+        continue;
+      }
+      if (flag < 0)  // an unrecoverable right-hand side is CV_RHSFUNC_FAIL, whatever CVODES made of it
+        fail(!sys.error_what.empty() ? sys.error_what : Integrator::flag_name(flag), sys.dead ? CV_RHSFUNC_FAIL : flag,
+             sys.error);
+    }
+    guarded([&] { sys.record(tout, y.data(), r, row, false); });
+    ++row;
+    if (o.observer) {
+      finish_stats();
+      bool go = true;
+      guarded([&] { go = o.observer(r, row); });
+      if (!go) fail("stopped by the observer", 0, nullptr);
+    }
+    if (o.interrupt && o.interrupt()) {
+      sys.interrupted = true;
+      fail("interrupted", 0, nullptr);
+    }
+  }
+  shrink(r, row);
+  finish_stats();
+  return r;
+}
+
+}  // namespace detail
+
+/// \brief Dynamic closed-loop simulation: qdd = forward dynamics(q, qd, tau), tau from `controller` (saturated and
+/// with the stops' torques added when `plant` has limits).
 /// \param task may be empty: the controller then gets a zero reference and the result's references are NaN.
 /// \param q0 [rad], qd0 [rad/s] initial state (dim n)
-/// \throws std::invalid_argument for bad options or sizes (naming them); SimulationError when the solver, the
-///         controller or the task fails, with the partial result.
-Result simulate(const Modeld& model, const ControllerFunction& controller, const TaskFunction& task,
-                const VectorXd& q0, const VectorXd& qd0, const Options& options = {});
+/// \param plant limits and obstacles (none by default: the plain run)
+/// \throws ParameterError for bad options, limits or sizes (naming them); SimulationError when the solver, the
+///         controller or the task fails, CollisionError when a link touches an obstacle, each with the partial
+///         result.
+inline Result simulate(const Modeld& model, const ControllerFunction& controller, const TaskFunction& task,
+                       const VectorXd& q0, const VectorXd& qd0, const Options& options = {},
+                       const Plant& plant = {}) {
+  const long n = model.n();
+  detail::check_vector("q0", q0, n);
+  detail::check_vector("qd0", qd0, n);
+  if (!controller) detail::fail("controller", "is empty");
+  detail::DynamicLoop sys(model, controller, task, plant, options);
+  VectorXd y(2 * n);
+  y << q0, qd0;
+  return detail::run(sys, y, options);
+}
 
 /// \brief Kinematic closed-loop simulation: the state is q, qd = `controller`(t, q, ref) (e.g. ClikControl).
-/// The result's qd is the commanded velocity; qdd and tau have zero columns.
-Result simulate_kinematic(const Modeld& model, const VelocityFunction& controller, const TaskFunction& task,
-                          const VectorXd& q0, const Options& options = {});
+/// The result's qd is the commanded velocity; qdd, tau and tau_applied have zero columns. The plant's obstacles
+/// end the run at a collision; its joint and velocity limits are reported as events (nothing enforces them).
+inline Result simulate_kinematic(const Modeld& model, const VelocityFunction& controller, const TaskFunction& task,
+                                 const VectorXd& q0, const Options& options = {}, const Plant& plant = {}) {
+  detail::check_vector("q0", q0, model.n());
+  if (!controller) detail::fail("controller", "is empty");
+  detail::KinematicLoop sys(model, controller, task, plant, options);
+  return detail::run(sys, q0, options);
+}
 
 }  // namespace nrplanar::sim

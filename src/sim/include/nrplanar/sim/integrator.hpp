@@ -1,0 +1,266 @@
+/// @file sim/integrator.hpp
+/// CVODES behind RAII: one integrator over a state buffer it does not own, every SUNDIALS call checked, and C
+/// callbacks that never let an exception out (they store it and return CVODE's failure code; the driver rethrows).
+#pragma once
+
+#include <cmath>
+#include <cstdlib>
+#include <exception>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include <cvodes/cvodes.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_config.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include "options.hpp"
+
+namespace nrplanar::sim {
+
+/// What an integrator integrates: the right-hand side, the event (root) functions.
+class Integrable {
+ public:
+  virtual ~Integrable() = default;
+  virtual long dim() const = 0;
+  /// ydot = f(t, y); throws whatever the controller or task throws.
+  virtual void rhs(double t, const double* y, double* ydot) = 0;
+  /// The number of event functions and, for each, the direction that counts (-1 falling, +1 rising, 0 both).
+  virtual int root_count() const { return 0; }
+  virtual void root_directions(int* /*dir*/) const {}
+  /// g_i(t, y) for the events; their zeros are the event times.
+  virtual void roots(double /*t*/, const double* /*y*/, double* /*g*/) {}
+
+  static constexpr int kMaxNonfinite = 100;
+  int nonfinite_count = 0;   ///< recoverable failures so far
+  std::exception_ptr error;  ///< what a callback caught
+  std::string error_what;    ///< why it failed
+  bool dead = false;         ///< an unrecoverable failure happened: the run cannot go on
+};
+
+/// Thrown by a right-hand side whose inputs are not finite: CVODE may retry with a smaller step, which pins down
+/// the time where they stop being finite.
+class Nonfinite : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+namespace detail {
+
+inline std::string str17(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+
+inline int rhs_callback(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data) noexcept {
+  auto* sys = static_cast<Integrable*>(user_data);
+  // After an unrecoverable failure CVODES's fixed-point iteration (6.4) keeps trying until max_steps instead of
+  // returning CV_RHSFUNC_FAIL: answer those tries at once, and let the driver report the failure.
+  if (sys->dead) return -1;
+  try {
+    sys->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  } catch (const Nonfinite& e) {
+    sys->error = std::current_exception();
+    sys->error_what = e.what();
+    return ++sys->nonfinite_count < Integrable::kMaxNonfinite ? 1 : -1;
+  } catch (const std::exception& e) {
+    sys->error = std::current_exception();
+    sys->error_what = e.what();
+    sys->dead = true;
+    return -1;
+  } catch (...) {
+    sys->error = std::current_exception();
+    sys->error_what = "unknown exception";
+    sys->dead = true;
+    return -1;
+  }
+  const sunrealtype* d = N_VGetArrayPointer(ydot);
+  for (sunindextype i = 0; i < N_VGetLength(ydot); ++i)
+    if (!std::isfinite(d[i])) {
+      sys->error = nullptr;
+      sys->error_what = "the state derivative is not finite (component " + std::to_string(i) + ") at t = " + str17(t);
+      return ++sys->nonfinite_count < Integrable::kMaxNonfinite ? 1 : -1;
+    }
+  return 0;
+}
+
+inline int root_callback(sunrealtype t, N_Vector y, sunrealtype* g, void* user_data) noexcept {
+  auto* sys = static_cast<Integrable*>(user_data);
+  try {
+    sys->roots(t, N_VGetArrayPointer(y), g);
+    return 0;
+  } catch (const std::exception& e) {
+    sys->error = std::current_exception();
+    sys->error_what = e.what();
+  } catch (...) {
+    sys->error = std::current_exception();
+    sys->error_what = "unknown exception";
+  }
+  return -1;
+}
+
+#if SUNDIALS_VERSION_MAJOR < 7
+inline void error_callback(int error_code, const char* module, const char* function, char* msg,
+                           void* user_data) noexcept {
+  if (error_code >= 0) return;  // warnings: the flags and counters report what matters
+  try {
+    *static_cast<std::string*>(user_data) = std::string(module) + "." + function + ": " + msg;
+  } catch (...) {
+  }
+}
+#endif
+
+struct ContextDeleter {
+  void operator()(SUNContext c) const { SUNContext_Free(&c); }
+};
+struct VectorDeleter {
+  void operator()(N_Vector v) const { N_VDestroy(v); }
+};
+struct MatrixDeleter {
+  void operator()(SUNMatrix m) const { SUNMatDestroy(m); }
+};
+struct LinearSolverDeleter {
+  void operator()(SUNLinearSolver s) const { SUNLinSolFree(s); }
+};
+struct NonlinearSolverDeleter {
+  void operator()(SUNNonlinearSolver s) const { SUNNonlinSolFree(s); }
+};
+struct CvodeDeleter {
+  void operator()(void* mem) const { CVodeFree(&mem); }
+};
+
+}  // namespace detail
+
+/// One CVODES integrator over the state buffer `y` (not owned); members are destroyed in reverse order, so the
+/// integrator goes before the solvers, matrix, vector and context it uses.
+class Integrator {
+ public:
+  Integrator(Integrable& sys, Eigen::VectorXd& y, const Options& o, double t0) : sys_(sys) {
+    SUNContext ctx = nullptr;
+#if SUNDIALS_VERSION_MAJOR >= 7
+    check(SUNContext_Create(SUN_COMM_NULL, &ctx), "SUNContext_Create");
+#else
+    check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
+#endif
+    ctx_.reset(ctx);
+    const sunindextype n = y.size();
+    y_.reset(N_VMake_Serial(n, y.data(), ctx));
+    if (!y_) fail_alloc("N_VMake_Serial");
+    mem_.reset(CVodeCreate(o.method == Method::bdf ? CV_BDF : CV_ADAMS, ctx));
+    if (!mem_) fail_alloc("CVodeCreate");
+#if SUNDIALS_VERSION_MAJOR < 7
+    check(CVodeSetErrHandlerFn(mem_.get(), detail::error_callback, &message_), "CVodeSetErrHandlerFn");
+#endif
+    check(CVodeInit(mem_.get(), detail::rhs_callback, t0, y_.get()), "CVodeInit");
+    check(CVodeSetUserData(mem_.get(), &sys_), "CVodeSetUserData");
+    check(CVodeSStolerances(mem_.get(), o.rtol, o.atol), "CVodeSStolerances");
+    const bool newton = o.iteration == Iteration::newton ||
+                        (o.iteration == Iteration::automatic && o.method == Method::bdf);
+    if (newton) {
+      A_.reset(SUNDenseMatrix(n, n, ctx));
+      if (!A_) fail_alloc("SUNDenseMatrix");
+      LS_.reset(SUNLinSol_Dense(y_.get(), A_.get(), ctx));
+      if (!LS_) fail_alloc("SUNLinSol_Dense");
+      check(CVodeSetLinearSolver(mem_.get(), LS_.get(), A_.get()), "CVodeSetLinearSolver");
+    } else {
+      NLS_.reset(SUNNonlinSol_FixedPoint(y_.get(), 0, ctx));
+      if (!NLS_) fail_alloc("SUNNonlinSol_FixedPoint");
+      check(CVodeSetNonlinearSolver(mem_.get(), NLS_.get()), "CVodeSetNonlinearSolver");
+    }
+    check(CVodeSetMaxNumSteps(mem_.get(), o.max_steps), "CVodeSetMaxNumSteps");
+    if (o.max_step > 0) check(CVodeSetMaxStep(mem_.get(), o.max_step), "CVodeSetMaxStep");
+    if (const int nr = sys.root_count(); nr > 0) {
+      check(CVodeRootInit(mem_.get(), nr, detail::root_callback), "CVodeRootInit");
+      std::vector<int> dir(nr, 0);
+      sys.root_directions(dir.data());
+      check(CVodeSetRootDirection(mem_.get(), dir.data()), "CVodeSetRootDirection");
+      check(CVodeSetNoInactiveRootWarn(mem_.get()), "CVodeSetNoInactiveRootWarn");
+      found_.assign(nr, 0);
+    }
+  }
+
+  /// Advances towards tout without passing tstop; returns CVODE's flag (negative: failure; CV_ROOT_RETURN: an event,
+  /// see roots_found()) and the time reached.
+  int advance(double tout, double tstop, double& t) {
+    check(CVodeSetStopTime(mem_.get(), tstop), "CVodeSetStopTime");
+    sunrealtype tret = t;
+    const int flag = CVode(mem_.get(), tout, y_.get(), &tret, CV_NORMAL);
+    t = tret;
+    if (flag == CV_ROOT_RETURN) check(CVodeGetRootInfo(mem_.get(), found_.data()), "CVodeGetRootInfo");
+    return flag;
+  }
+  /// After CV_ROOT_RETURN: for each event function, +1 or -1 if it crossed zero (rising, falling), else 0.
+  const std::vector<int>& roots_found() const { return found_; }
+
+  /// Restarts at (t, y): after a controller tick or an event the input or the state jumps, so the multistep
+  /// history is void.
+  void reinit(double t) {
+    base_ = stats();
+    check(CVodeReInit(mem_.get(), t, y_.get()), "CVodeReInit");
+    ++base_.reinits;
+  }
+
+  /// The counters so far, summed over re-initialisations (CVodeReInit resets CVODE's own).
+  Stats stats() const {
+    Stats s = base_;
+    long nst = 0, nfe = 0, netf = 0, nni = 0, nncf = 0, nje = 0, nfeLS = 0, nge = 0;
+    check(CVodeGetNumSteps(mem_.get(), &nst), "CVodeGetNumSteps");
+    check(CVodeGetNumRhsEvals(mem_.get(), &nfe), "CVodeGetNumRhsEvals");
+    check(CVodeGetNumErrTestFails(mem_.get(), &netf), "CVodeGetNumErrTestFails");
+    check(CVodeGetNumNonlinSolvIters(mem_.get(), &nni), "CVodeGetNumNonlinSolvIters");
+    check(CVodeGetNumNonlinSolvConvFails(mem_.get(), &nncf), "CVodeGetNumNonlinSolvConvFails");
+    if (LS_) {
+      check(CVodeGetNumJacEvals(mem_.get(), &nje), "CVodeGetNumJacEvals");
+      check(CVodeGetNumLinRhsEvals(mem_.get(), &nfeLS), "CVodeGetNumLinRhsEvals");
+    }
+    if (!found_.empty()) check(CVodeGetNumGEvals(mem_.get(), &nge), "CVodeGetNumGEvals");
+    s.steps += nst;
+    s.rhs_evals += nfe + nfeLS;
+    s.error_test_failures += netf;
+    s.nonlinear_iterations += nni;
+    s.nonlinear_conv_failures += nncf;
+    s.jacobian_evals += nje;
+    s.root_evals += nge;
+    return s;
+  }
+
+  const std::string& message() const { return message_; }  ///< CVODE's last error message
+
+  /// CVODE's name of a return flag (CVodeGetReturnFlagName hands over a malloc'ed string).
+  static std::string flag_name(int flag) {
+    std::unique_ptr<char, decltype(&std::free)> name(CVodeGetReturnFlagName(flag), &std::free);
+    return name ? std::string(name.get()) : "CVODE flag " + std::to_string(flag);
+  }
+
+ private:
+  static void fail_alloc(const char* what) { throw std::runtime_error(std::string(what) + " failed (out of memory?)"); }
+  void check(int flag, const char* call) const {
+    if (flag < 0)
+      throw std::runtime_error(std::string(call) + " failed with flag " + std::to_string(flag) +
+                               (message_.empty() ? "" : ": " + message_));
+  }
+
+  Integrable& sys_;
+  std::string message_;
+  Stats base_;
+  std::vector<int> found_;
+  std::unique_ptr<std::remove_pointer_t<SUNContext>, detail::ContextDeleter> ctx_;
+  std::unique_ptr<std::remove_pointer_t<N_Vector>, detail::VectorDeleter> y_;
+  std::unique_ptr<std::remove_pointer_t<SUNMatrix>, detail::MatrixDeleter> A_;
+  std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, detail::LinearSolverDeleter> LS_;
+  std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, detail::NonlinearSolverDeleter> NLS_;
+  std::unique_ptr<void, detail::CvodeDeleter> mem_;
+};
+
+}  // namespace nrplanar::sim

@@ -1,0 +1,143 @@
+/// @file sim/options.hpp
+/// The simulator's settings (a catalog kind: SolverOptions in Python, the [solver] section of a run file), its
+/// counters, and the callables a run may be given (observer, interrupt).
+#pragma once
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <nrplanar/catalog.hpp>
+
+namespace nrplanar::sim {
+
+/// CVODE's linear multistep families: Adams-Moulton (orders 1-12) for non-stiff, BDF (1-5) for stiff problems.
+enum class Method { adams, bdf };
+/// How each implicit step is solved: fixed-point iteration (no Jacobian: the cheap choice for non-stiff runs),
+/// Newton's method with a dense Jacobian (stiff runs), or auto: fixed point for Adams, Newton for BDF.
+enum class Iteration { automatic, newton, fixed_point };
+
+struct Result;
+
+/// Called on the simulating thread after every output sample with the result so far (rows 0 .. rows-1 filled,
+/// stats up to date); returning false stops the run there with a SimulationError (flag 0) that carries the partial
+/// result. For live displays, progress bars and Stop buttons; it may block (a Pause button) or throw.
+using Observer = std::function<bool(const Result& partial, long rows)>;
+
+/// Asked every `interrupt_interval` seconds of wall time, also in the middle of long stretches without output
+/// samples; returning true stops the run with a SimulationError whose interrupted() is true (Python: Ctrl-C).
+using Interrupt = std::function<bool()>;
+
+/// Solver and output settings; every field but t_end has a usable default. simulate() checks them and throws
+/// ParameterError naming the field.
+struct Options {
+  static constexpr catalog::Kind kind{"solver", "SolverOptions",
+                                      "CVODE's method and tolerances, the output times and the control period."};
+  Method method = Method::adams;
+  Iteration iteration = Iteration::automatic;
+  double t0 = 0.0;          ///< start time [s]
+  double t_end = std::numeric_limits<double>::quiet_NaN();  ///< end time [s], > t0; must be set
+  double rtol = 1e-8;       ///< relative tolerance
+  double atol = 1e-10;      ///< absolute tolerance on every state component
+  double max_step = 0.0;    ///< largest internal step [s]; 0: no limit
+  double dt = 0.01;         ///< output interval [s] when output_times is empty: t0, t0 + dt, ..., t_end
+  std::vector<double> output_times;  ///< explicit output times, increasing, within [t0, t_end]
+  long max_steps = 100000;  ///< largest number of internal steps between two outputs, ticks or events
+  /// 0: the controller is evaluated wherever CVODE needs the right-hand side (continuous control). > 0: a digital
+  /// controller at this period [s] with zero-order hold: the integration stops at every tick t0 + k period, the
+  /// controller runs once on the state there, and CVODE is re-initialised with the new, constant input.
+  double control_period = 0.0;
+  Observer observer;             ///< optional, see Observer (not a catalog field: a callable)
+  Interrupt interrupt;           ///< optional, see Interrupt (not a catalog field)
+  double interrupt_interval = 0.01;  ///< [s] of wall time between two calls of `interrupt`
+
+  /// The most output samples and controller ticks a run may have: what a machine holds, with room to spare.
+  static constexpr double kMaxSamples = 1e8;
+
+  static auto fields() {
+    return std::make_tuple(
+        NRPLANAR_FIELD(method, "", "CVODE's linear multistep family: adams (non-stiff) or bdf (stiff)",
+                       catalog::any(), catalog::none, "adams|bdf"),
+        NRPLANAR_FIELD(iteration, "",
+                       "the implicit steps' solver: fixed_point (no Jacobian), newton (dense Jacobian), or auto "
+                       "(fixed point for adams, Newton for bdf)",
+                       catalog::any(), catalog::none, "auto|newton|fixed_point"),
+        NRPLANAR_FIELD(t0, "s", "start time"),
+        NRPLANAR_FIELD(t_end, "s", "end time, after t0 (Python and run files: the task's end when left out)",
+                       catalog::any(), catalog::required),
+        NRPLANAR_FIELD(rtol, "", "CVODE's relative tolerance", catalog::between(0.0, 1.0, true, true)),
+        NRPLANAR_FIELD(atol, "",
+                       "CVODE's absolute tolerance on every state component [rad, rad/s] (at least 1e-30: below, "
+                       "the error weights leave double's range)",
+                       catalog::at_least(1e-30)),
+        NRPLANAR_FIELD(max_step, "s", "largest internal step (0: no limit)", catalog::nonnegative()),
+        NRPLANAR_FIELD(dt, "s", "output interval when output_times is empty", catalog::positive()),
+        NRPLANAR_FIELD(output_times, "s", "explicit output times, increasing, within [t0, t_end] (empty: every dt)"),
+        NRPLANAR_FIELD(max_steps, "", "largest number of internal steps between two outputs, ticks or events",
+                       catalog::at_least(1)),
+        NRPLANAR_FIELD(control_period, "s",
+                       "period of a sampled controller with zero-order hold (0: continuous control)",
+                       catalog::nonnegative()));
+  }
+
+  /// The rules between fields: t_end after t0; output times increasing, inside [t0, t_end] and resolvable on the
+  /// time axis; dt and control_period resolvable there too, and not asking for more than kMaxSamples.
+  void check(long /*n*/) const {
+    if (!(t_end > t0))
+      throw ParameterError("t_end", "t_end: must be after t0 = " + detail::num(t0) + ", got " + detail::num(t_end));
+    for (std::size_t i = 0; i < output_times.size(); ++i) {
+      const double t = output_times[i];
+      if (!(t >= t0 && t <= t_end))
+        throw ParameterError("output_times", "output_times[" + std::to_string(i) + "] = " + detail::num(t) +
+                                                 " lies outside [t0, t_end] = [" + detail::num(t0) + ", " +
+                                                 detail::num(t_end) + "]",
+                             static_cast<long>(i));
+      if (i > 0 && !(t - output_times[i - 1] >= resolution()))
+        throw ParameterError("output_times", "output_times[" + std::to_string(i) + "] = " + detail::num(t) +
+                                                 (t > output_times[i - 1] ? " lies too close to " : " does not follow ") +
+                                                 detail::num(output_times[i - 1]) +
+                                                 ": the times must increase by more than the time axis resolves "
+                                                 "there (" + detail::num(resolution()) + " s)",
+                             static_cast<long>(i));
+    }
+    if (output_times.empty()) check_interval("dt", dt);
+    if (control_period > 0) check_interval("control_period", control_period);
+  }
+
+  /// The smallest interval between two times this run can tell apart: 64 spacings of the doubles at its largest
+  /// |t|, so that every output interval holds at least 64 representable times.
+  double resolution() const {
+    const double top = std::max(std::abs(t0), std::abs(t_end));
+    return 64.0 * (std::nextafter(top, std::numeric_limits<double>::infinity()) - top);
+  }
+
+ private:
+  void check_interval(const char* name, double interval) const {
+    if (!(interval >= resolution()))
+      throw ParameterError(name, std::string(name) + ": " + detail::num(interval) +
+                                     " s cannot be resolved at t = " + detail::num(std::max(std::abs(t0), std::abs(t_end))) +
+                                     " s, where doubles lie " + detail::num(resolution() / 64) +
+                                     " s apart; give times relative to a nearer origin (a smaller t0)");
+    if ((t_end - t0) / interval > kMaxSamples)
+      throw ParameterError(name, std::string(name) + ": " + detail::num(interval) + " s over " +
+                                     detail::num(t_end - t0) + " s asks for " + detail::num((t_end - t0) / interval) +
+                                     " samples, more than " + detail::num(kMaxSamples));
+  }
+};
+
+/// CVODE's counters, summed over all re-initialisations.
+struct Stats {
+  long steps = 0;                    ///< internal steps
+  long rhs_evals = 0;                ///< right-hand-side evaluations (each runs the controller once, if continuous)
+  long error_test_failures = 0;      ///< steps rejected by the local error test
+  long nonlinear_iterations = 0;     ///< Newton or fixed-point iterations
+  long nonlinear_conv_failures = 0;  ///< their convergence failures
+  long jacobian_evals = 0;           ///< finite-difference Jacobians of the dense linear solver
+  long controller_calls = 0;         ///< controller evaluations (right-hand sides, ticks, outputs, root functions)
+  long reinits = 0;                  ///< re-initialisations at controller ticks and events
+  long root_evals = 0;               ///< evaluations of the event functions
+};
+
+}  // namespace nrplanar::sim

@@ -1,0 +1,94 @@
+/// @file sim/plant.hpp
+/// What the simulated arm meets besides its controller: actuator and joint limits (a catalog kind, the [limits]
+/// section of a run file) and obstacles. All optional: without them a run is the plain one, bit for bit.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <Eigen/Dense>
+
+#include <nrplanar/catalog.hpp>
+#include <nrplanar/world/obstacles.hpp>
+
+namespace nrplanar::sim {
+
+/// How a joint meets its stop: a stiff unilateral spring-damper, or an impact with a coefficient of restitution.
+enum class Stop { spring, impact };
+
+/// Per-joint limits of the plant. Every vector is optional (empty: no such limit) or has one entry per joint.
+struct Limits {
+  static constexpr catalog::Kind kind{
+      "limits", "Limits",
+      "Actuator and joint limits of the simulated arm: the applied torque is saturated at tau_max, joints meet "
+      "stops at q_min and q_max (spring-dampers or impacts), joint velocities beyond qd_max are reported."};
+  Eigen::VectorXd tau_max;  ///< [N m]
+  Eigen::VectorXd q_min, q_max;  ///< [rad]
+  Eigen::VectorXd qd_max;   ///< [rad/s]
+  Stop stop = Stop::spring;
+  double stop_stiffness = 1e4;  ///< [N m/rad]
+  double stop_damping = 50.0;   ///< [N m s/rad]
+  double restitution = 0.5;
+  double rest_velocity = 1e-3;  ///< [rad/s]
+
+  static auto fields() {
+    return std::make_tuple(
+        NRPLANAR_FIELD(tau_max, "N m", "torque limits |tau_i| <= tau_max_i: the applied torque is saturated",
+                       catalog::positive()),
+        NRPLANAR_FIELD(q_min, "rad", "lower joint stops"),
+        NRPLANAR_FIELD(q_max, "rad", "upper joint stops, each above its q_min"),
+        NRPLANAR_FIELD(qd_max, "rad/s", "joint velocity limits: crossings are reported as events, not enforced",
+                       catalog::positive()),
+        NRPLANAR_FIELD(stop, "", "how a joint meets its stop: spring (a stiff spring-damper) or impact",
+                       catalog::any(), catalog::none, "spring|impact"),
+        NRPLANAR_FIELD(stop_stiffness, "N m/rad", "stiffness of the spring stops", catalog::positive()),
+        NRPLANAR_FIELD(stop_damping, "N m s/rad", "damping of the spring stops (it never pulls)",
+                       catalog::nonnegative()),
+        NRPLANAR_FIELD(restitution, "", "coefficient of restitution of the impact stops",
+                       catalog::between(0.0, 1.0)),
+        NRPLANAR_FIELD(rest_velocity, "rad/s",
+                       "impact stops: a joint that rebounds slower than this rests on its stop until it is pulled "
+                       "away",
+                       catalog::positive()));
+  }
+
+  /// q_min and q_max come together, each q_max above its q_min.
+  void check(long /*n*/) const {
+    if ((q_min.size() == 0) != (q_max.size() == 0))
+      throw ParameterError(q_min.size() ? "q_max" : "q_min",
+                           std::string(q_min.size() ? "q_max" : "q_min") + ": needed with " +
+                               (q_min.size() ? "q_min" : "q_max") + " (the stops come in pairs)");
+    for (Eigen::Index i = 0; i < q_min.size(); ++i)
+      if (!(q_max(i) > q_min(i)))
+        throw ParameterError("q_max", "q_max[" + std::to_string(i) + "]: must exceed q_min[" + std::to_string(i) +
+                                          "] = " + nrplanar::detail::num(q_min(i)) + ", got " + nrplanar::detail::num(q_max(i)),
+                             i);
+  }
+
+  bool saturates() const { return tau_max.size() > 0; }
+  bool stops() const { return q_min.size() > 0; }
+  bool any() const { return saturates() || stops() || qd_max.size() > 0; }
+};
+
+/// Everything the arm meets: its limits, and obstacles that end the run when a link (a capsule of radius
+/// link_radius) touches one.
+struct Plant {
+  Limits limits;
+  World<double> world;
+  double link_radius = 0.0;  ///< [m]
+
+  bool empty() const { return !limits.any() && world.size() == 0; }
+};
+
+namespace detail {
+/// The torque a spring stop applies to joint i at (q_i, qd_i): k delta + b delta_dot for the penetration delta >= 0
+/// past the stop, never pulling (the damping part is clipped where it would), 0 off the stop.
+inline double stop_torque(const Limits& l, int i, double q, double qd) {
+  if (q < l.q_min(i)) return std::max(0.0, l.stop_stiffness * (l.q_min(i) - q) - l.stop_damping * qd);
+  if (q > l.q_max(i)) return std::min(0.0, -l.stop_stiffness * (q - l.q_max(i)) - l.stop_damping * qd);
+  return 0.0;
+}
+}  // namespace detail
+
+}  // namespace nrplanar::sim

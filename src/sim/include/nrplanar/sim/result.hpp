@@ -1,0 +1,106 @@
+/// @file sim/result.hpp
+/// What a simulation returns: the trajectory at the output times, the events on the way, the solver's counters;
+/// and the errors that carry the result up to a failure.
+#pragma once
+
+#include <exception>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "options.hpp"
+
+namespace nrplanar::sim {
+
+/// Something that happened at one instant of a run, located by CVODE's root finding (to its tolerance).
+struct Event {
+  enum class Kind {
+    saturation_on,   ///< joint `index`'s commanded torque reached its limit
+    saturation_off,  ///< ... and fell back below it
+    stop_contact,    ///< joint `index` reached its stop (spring stops)
+    stop_release,    ///< ... and left it
+    impact,          ///< joint `index` hit its stop (impact stops); `value` = the kinetic energy lost [J]
+    rest,            ///< joint `index` came to rest on its stop (its rebound was too slow to model as impacts)
+    velocity_limit,  ///< joint `index`'s velocity exceeded its limit (reported, not enforced)
+    velocity_ok,     ///< ... and came back within it
+    collision,       ///< link `index` touched obstacle `other`
+  };
+  double time = 0;   ///< [s]
+  Kind kind = Kind::collision;
+  int index = -1;    ///< joint or link (0-based)
+  int other = -1;    ///< obstacle, for collisions
+  double value = 0;  ///< see Kind
+};
+
+/// The names of the event kinds, in the order of Event::Kind (for reports and Python).
+inline const char* event_name(Event::Kind k) {
+  static const char* names[] = {"saturation_on", "saturation_off", "stop_contact", "stop_release", "impact",
+                                "rest",          "velocity_limit", "velocity_ok",  "collision"};
+  return names[static_cast<int>(k)];
+}
+
+/// The trajectory at the output times; row k of every matrix belongs to t(k).
+struct Result {
+  Eigen::VectorXd t;      ///< output times [s] (dim T)
+  Eigen::MatrixXd q;      ///< joint angles [rad] (T x n)
+  Eigen::MatrixXd qd;     ///< joint velocities [rad/s] (T x n)
+  Eigen::MatrixXd qdd;    ///< joint accelerations [rad/s^2] (T x n); zero columns in a kinematic simulation
+  Eigen::MatrixXd tau;    ///< commanded joint torques [N m] (T x n), after the tick if sampled; zero columns if kinematic
+  Eigen::MatrixXd tau_applied;  ///< the commanded torques after saturation [N m] (T x n); zero columns without
+                                ///< torque limits (the stops' torques are the environment's, not the actuators')
+  Eigen::MatrixXd x;      ///< tip position [m] (T x 2)
+  Eigen::MatrixXd xd;     ///< tip velocity [m/s] (T x 2)
+  Eigen::MatrixXd x_ref;  ///< reference position [m] (T x 2); NaN without a task
+  Eigen::MatrixXd xd_ref; ///< reference velocity [m/s] (T x 2); NaN without a task
+  Eigen::MatrixXd error;  ///< task error x_ref - x [m] (T x 2); NaN without a task
+  Eigen::VectorXd clearance;  ///< smallest distance between the arm and the obstacles [m] (T); empty without obstacles
+  std::vector<Event> events;  ///< in time order
+  Stats stats;
+  long size() const { return static_cast<long>(t.size()); }
+};
+
+/// A simulation that could not reach t_end: the time it reached, CVODE's flag and message (flag 0 when the
+/// failure came from the controller, the task, the observer or an interrupt outside CVODE), the cause (the
+/// controller's own exception, if it threw) and the result up to that time.
+class SimulationError : public std::runtime_error {
+ public:
+  SimulationError(const std::string& what, double time, int flag, std::string solver_message, Result partial,
+                  std::exception_ptr cause, bool interrupted = false)
+      : std::runtime_error(what), time_(time), flag_(flag), solver_message_(std::move(solver_message)),
+        partial_(std::move(partial)), cause_(std::move(cause)), interrupted_(interrupted) {}
+  double time() const { return time_; }           ///< time the solution reached [s]
+  int flag() const { return flag_; }              ///< CVODE's return code (CV_*), 0 if not CVODE's
+  const std::string& solver_message() const { return solver_message_; }  ///< CVODE's message, if any
+  const Result& partial_result() const { return partial_; }
+  std::exception_ptr cause() const { return cause_; }  ///< the exception the controller or task threw, or null
+  bool interrupted() const { return interrupted_; }    ///< stopped by Options::interrupt
+
+ private:
+  double time_;
+  int flag_;
+  std::string solver_message_;
+  Result partial_;
+  std::exception_ptr cause_;
+  bool interrupted_;
+};
+
+/// The arm touched an obstacle (a root of the clearance): where and when, with the result up to the contact.
+class CollisionError : public SimulationError {
+ public:
+  CollisionError(const std::string& what, double time, Result partial, int link, int obstacle,
+                 Eigen::Vector2d point)
+      : SimulationError(what, time, 0, "", std::move(partial), nullptr), link_(link), obstacle_(obstacle),
+        point_(std::move(point)) {}
+  int link() const { return link_; }          ///< the link that touched (0-based)
+  int obstacle() const { return obstacle_; }  ///< the obstacle it touched (its index in the world)
+  const Eigen::Vector2d& point() const { return point_; }  ///< where, on the link [m]
+
+ private:
+  int link_, obstacle_;
+  Eigen::Vector2d point_;
+};
+
+}  // namespace nrplanar::sim
