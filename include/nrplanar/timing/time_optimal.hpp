@@ -101,9 +101,10 @@ struct TimeOptimalResult {
 /// by a linear inner approximation, so that every profile found is feasible for the true constraint: where f sqrt(x)
 /// must be bounded from above, by the tangent of sqrt at a point x^ (above sqrt everywhere, exact at x^); from
 /// below, by the chords of sqrt through 0, x^ and 4 x^ and the level 2 sqrt(x^) beyond (below sqrt everywhere, exact
-/// at x^). The first x^ is the profile without friction, then each solution is the next x^ (at least 1e-9 of its
-/// largest value, so the tangent stays finite). The previous profile satisfies the new approximation (exact at x^),
-/// so the profiles never get slower; the iteration stops when s_dot changes by less than friction_tolerance.
+/// at x^). The first x^ is the profile without friction, then each solution is the next x^ (at least 1e-12 of its
+/// largest value, so the tangent stays finite: at rest the bound is then off by 5e-7 f sqrt(x_max)). The previous
+/// profile satisfies the new approximation (exact at x^), so the profiles never get slower; the iteration stops when
+/// s_dot changes by less than friction_tolerance times its largest value.
 ///
 /// \note Pham, H. and Pham, Q.-C., A new approach to time-optimal path parameterization based on reachability
 ///       analysis, IEEE Trans. Robotics 34(3), 2018. Time between grid points from constant s_ddot (their eq. 14).
@@ -164,7 +165,7 @@ class TimeOptimal {
       use_friction_ = true;
       for (int k = 1; k <= opt_.friction_iterations; ++k) {
         x_prev_ = x_;
-        const Scalar floor = Scalar(1e-9) * (x_.maxCoeff() > Scalar(0) ? x_.maxCoeff() : Scalar(1));
+        const Scalar floor = Scalar(1e-12) * (x_.maxCoeff() > Scalar(0) ? x_.maxCoeff() : Scalar(1));
         for (long i = 0; i < G; ++i) xhat_(i) = x_(i) > floor ? x_(i) : floor;
         solve_linear();
         result_.friction_iterations = k;
