@@ -1,0 +1,158 @@
+// Time-optimal motion along a path: the spline joint path, TOPP-RA and the redundancy-aware joint path.
+#include <nrplanar/timing/time_optimal.hpp>
+
+#include "bindings.hpp"
+
+namespace nrplanar::python {
+
+namespace {
+
+using Path = JointPath<double>;
+using TimingResult = TimeOptimalResult<double>;
+
+/// A (k,) float64 argument of finite values.
+Eigen::VectorXd knots_arg(const Array& s, const char* name) {
+  if (s.ndim() != 1) throw py::value_error(std::string(name) + ": expected shape (k,), got " + shape_of(s));
+  check_finite(s, name);
+  return Eigen::Map<const Eigen::VectorXd>(s.data(), s.shape(0));
+}
+
+/// A (k, n) float64 argument of finite values, n = -1 for any.
+Eigen::MatrixXd rows_arg(const Array& Q, const char* name, long k, long n = -1) {
+  if (Q.ndim() != 2 || Q.shape(0) != k || (n >= 0 && Q.shape(1) != n))
+    throw py::value_error(std::string(name) + ": expected shape (" + std::to_string(k) + ", " +
+                          (n >= 0 ? std::to_string(n) : std::string("n")) + "), got " + shape_of(Q));
+  check_finite(Q, name);
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  return Eigen::Map<const RowMajor>(Q.data(), Q.shape(0), Q.shape(1));
+}
+
+SplineEnd end_arg(const std::string& end) {
+  if (end == "not-a-knot") return SplineEnd::not_a_knot;
+  if (end == "natural") return SplineEnd::natural;
+  throw py::value_error("end: got '" + end + "'; allowed values: not-a-knot, natural");
+}
+
+/// A per-joint limit: None (no limit) or n numbers, checked later by the catalog (> 0).
+Eigen::VectorXd limit_arg(const py::object& v, const char* name, long n) {
+  if (v.is_none()) return Eigen::VectorXd();
+  const Array a = py::cast<Array>(v);
+  return vector_arg(a, name, n);
+}
+
+Discretization discretization_arg(const std::string& d) {
+  if (d == "interpolation") return Discretization::interpolation;
+  if (d == "collocation") return Discretization::collocation;
+  throw py::value_error("discretization: got '" + d + "'; allowed values: collocation, interpolation");
+}
+
+/// The path evaluated at every s: q, q' or q'' (derivative 0, 1, 2), shape (n,) or (m, n).
+py::array_t<double> path_call(const Path& p, const Array& s, int derivative) {
+  if (derivative < 0 || derivative > 2) throw py::value_error("derivative: must be 0, 1 or 2, got " + std::to_string(derivative));
+  if (s.ndim() > 1) throw py::value_error("s: expected a number or shape (m,), got " + shape_of(s));
+  check_finite(s, "s");
+  const long n = p.n(), m = s.ndim() == 0 ? 1 : s.shape(0);
+  Output out(s.ndim() == 0 ? -1 : m, {n});
+  Eigen::VectorXd v[3] = {Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd(n)};
+  for (long i = 0; i < m; ++i) {
+    p.eval(s.data()[i], v[0], v[1], v[2]);
+    out.set(i, v[derivative]);
+  }
+  return out.array();
+}
+
+}  // namespace
+
+void bind_timing(py::module_& m) {
+  static PyObject* infeasible =
+      py::exception<InfeasiblePathError>(m, "InfeasiblePathError", PyExc_ValueError).release().ptr();
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InfeasiblePathError& e) {
+      py::object err = py::reinterpret_borrow<py::object>(infeasible)(e.what());
+      err.attr("s") = e.s();
+      err.attr("grid_index") = e.grid_index();
+      err.attr("field") = e.field();
+      err.attr("joint") = e.index();
+      PyErr_SetObject(infeasible, err.ptr());
+    }
+  });
+
+  py::class_<Path>(m, "JointPath",
+                   "A path q(s) through waypoints Q (k, n) at increasing s (k,): a cubic spline per joint, not-a-knot "
+                   "ends as scipy.interpolate.CubicSpline's default (or natural).")
+      .def(py::init([](const Array& s, const Array& Q, const std::string& end) {
+             const Eigen::VectorXd sv = knots_arg(s, "s");
+             return Path(sv, rows_arg(Q, "Q", sv.size()), end_arg(end));
+           }),
+           py::arg("s"), py::arg("Q"), py::kw_only(), py::arg("end") = "not-a-knot")
+      .def("__call__", &path_call, py::arg("s"), py::arg("derivative") = 0,
+           "q(s), q'(s) or q''(s) (derivative 0, 1, 2): shape (n,) for a number, (m, n) for m values of s.")
+      .def_property_readonly("n", &Path::n, "number of joints")
+      .def_property_readonly("knots", [](const Path& p) { return Eigen::VectorXd(p.knots()); }, "s of the waypoints");
+
+  py::class_<TimingResult>(m, "TimeOptimalResult",
+                           "The time-optimal motion along a path, sampled at the grid points (row i at s[i]); "
+                           "s_ddot is constant between grid points.")
+      .def_readonly("duration", &TimingResult::duration, "traversal time [s]")
+      .def_property_readonly("t", [](const TimingResult& r) { return r.t; }, "time at each grid point [s] (grid+1,)")
+      .def_property_readonly("s", [](const TimingResult& r) { return r.s; }, "grid points (grid+1,)")
+      .def_property_readonly("sd", [](const TimingResult& r) { return r.sd; }, "the profile s_dot(s) [1/s] (grid+1,)")
+      .def_property_readonly("sdd", [](const TimingResult& r) { return r.sdd; },
+                             "s_ddot of the interval that starts at s[i] (the last: of the last interval) (grid+1,)")
+      .def_property_readonly("mvc", [](const TimingResult& r) { return r.mvc; },
+                             "maximum velocity curve: the largest s_dot some s_ddot admits at s[i] (inf: unbounded)")
+      .def_property_readonly(
+          "controllable",
+          [](const TimingResult& r) {
+            Eigen::MatrixXd c(r.s.size(), 2);
+            c << r.controllable_lo, r.controllable_hi;
+            return c;
+          },
+          "the controllable sets: from s_dot in [lo, hi] at s[i] the end is reachable (grid+1, 2)")
+      .def_property_readonly("q", [](const TimingResult& r) { return r.q; }, "joint angles [rad] (grid+1, n)")
+      .def_property_readonly("qd", [](const TimingResult& r) { return r.qd; }, "joint velocities [rad/s] (grid+1, n)")
+      .def_property_readonly("qdd", [](const TimingResult& r) { return r.qdd; },
+                             "joint accelerations [rad/s^2] (grid+1, n)")
+      .def_property_readonly("tau", [](const TimingResult& r) { return r.tau; }, "joint torques [N m] (grid+1, n)")
+      .def_readonly("friction_iterations", &TimingResult::friction_iterations,
+                    "linearisations of the viscous friction torque solved (0 without friction)")
+      .def("__repr__", [](const TimingResult& r) {
+        return "nrplanar.TimeOptimalResult(duration=" + detail::num(r.duration) + " s, grid=" +
+               std::to_string(r.s.size() - 1) + ")";
+      });
+
+  m.def(
+      "time_optimal",
+      [](PyModel& p, const Array& s, const Array& Q, const py::object& qd_max, const py::object& qdd_max,
+         const py::object& tau_max, int grid, const std::string& discretization, double sd_start, double sd_end) {
+        const long n = p.model.n();
+        const Eigen::VectorXd sv = knots_arg(s, "s");
+        const Path path(sv, rows_arg(Q, "Q", sv.size(), n));
+        PathLimits<double> limits;
+        limits.qd_max = limit_arg(qd_max, "qd_max", n);
+        limits.qdd_max = limit_arg(qdd_max, "qdd_max", n);
+        limits.tau_max = limit_arg(tau_max, "tau_max", n);
+        TimeOptimalOptions options;
+        options.grid = grid;
+        options.discretization = discretization_arg(discretization);
+        options.sd_start = sd_start;
+        options.sd_end = sd_end;
+        py::gil_scoped_release release;
+        return time_optimal(p.model, path, limits, options);
+      },
+      R"doc(The fastest motion along the joint path through the waypoints Q (k, n) at s (k,), increasing, under
+per-joint limits |qd| <= qd_max [rad/s], |qdd| <= qdd_max [rad/s^2], |tau| <= tau_max [N m] (None: no limit; tau
+through the model, friction included), from rest to rest (sd_start, sd_end), by reachability analysis (TOPP-RA).
+
+The path is the not-a-knot cubic spline through the waypoints (scipy.interpolate.CubicSpline's default); the grid
+has `grid` intervals, uniform in s. discretization: "interpolation" (limits at both ends of every interval) or
+"collocation" (at its start). Raises InfeasiblePathError (a ValueError with .s, .grid_index, .field, .joint) where
+the limits fail along the path.)doc",
+      py::arg("model"), py::arg("s"), py::arg("Q"), py::kw_only(), py::arg("qd_max") = py::none(),
+      py::arg("qdd_max") = py::none(), py::arg("tau_max") = py::none(), py::arg("grid") = 1000,
+      py::arg("discretization") = "interpolation", py::arg("sd_start") = 0.0, py::arg("sd_end") = 0.0);
+}
+
+}  // namespace nrplanar::python
