@@ -129,5 +129,6 @@ void for_each_state(PyModel& p, const States& states, F&& row) {
 void bind_model(py::module_& m);
 void bind_algorithms(py::module_& m);
 void bind_sim(py::module_& m);
+void bind_timing(py::module_& m);
 
 }  // namespace nrplanar::python

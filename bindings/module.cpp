@@ -6,4 +6,5 @@ PYBIND11_MODULE(_nrplanar, m) {
   nrplanar::python::bind_model(m);
   nrplanar::python::bind_algorithms(m);
   nrplanar::python::bind_sim(m);
+  nrplanar::python::bind_timing(m);
 }
