@@ -127,17 +127,20 @@ class TimeOptimal {
     catalog::check(opt_);
     const int n = model.n();
     const long G = opt_.grid + 1;
+    if (limits_.qd_max.size() == 0 && limits_.qdd_max.size() == 0 && limits_.tau_max.size() == 0)
+      detail::fail("limits", "give at least one of qd_max, qdd_max, tau_max");
     const int samples = opt_.discretization == Discretization::interpolation ? 2 : 1;
-    cap_ = samples * n * (1 + (model.friction() != Friction::none ? 3 : 1));
-    for (Columns* m : {&Q_, &dQ_, &ddQ_, &A_, &B_, &C_, &F_}) m->setZero(n, G);
-    for (MatrixX* m : {&up_p_, &up_q_, &lo_p_, &lo_q_}) m->setZero(cap_, G);
-    up_label_.setZero(cap_, G);
-    lo_label_.setZero(cap_, G);
-    n_up_.setZero(G);
-    n_lo_.setZero(G);
-    n_up_c_.setZero(G);
-    n_lo_c_.setZero(G);
-    for (VectorX* v : {&S_, &xlo_, &xhi_, &xhi_c_, &kl_, &ku_, &x_, &u_, &xhat_, &x_prev_}) v->setZero(G);
+    cap_int_ = samples * (limits_.qdd_max.size() + limits_.tau_max.size());
+    cap_one_ = model.friction() != Friction::none ? samples * 3 * limits_.tau_max.size() : 0;
+    for (Columns* m : {&Q_, &dQ_, &ddQ_, &A_, &B_, &C_, &F_}) m->resize(n, G);  // written before read
+    for (MatrixX* m : {&ic_, &iw_, &iq_}) m->resize(cap_int_, G);
+    for (MatrixX* m : {&up_p_, &up_q_, &lo_p_, &lo_q_}) m->resize(cap_one_, G);
+    int_label_.resize(cap_int_, G);
+    up_label_.resize(cap_one_, G);
+    lo_label_.resize(cap_one_, G);
+    for (auto* v : {&n_int_, &n_up_, &n_lo_, &n_int_c_, &n_up_c_, &n_lo_c_}) v->setZero(G);
+    for (VectorX* v : {&S_, &xlo_, &xhi_, &xhi_c_, &p_scale_, &q_scale_, &kl_, &ku_, &x_, &u_, &xhat_, &x_prev_})
+      v->setZero(G);
     xhi_label_.setZero(G);
     q_.setZero(n);
     dq_.setZero(n);
@@ -145,8 +148,8 @@ class TimeOptimal {
     zero_.setZero(n);
     tmp_.setZero(n);
     auto& r = result_;
-    for (VectorX* v : {&r.s, &r.t, &r.sd, &r.sdd, &r.mvc, &r.controllable_lo, &r.controllable_hi}) v->setZero(G);
-    for (auto* m : {&r.q, &r.qd, &r.qdd, &r.tau}) m->setZero(G, n);
+    for (VectorX* v : {&r.s, &r.t, &r.sd, &r.sdd, &r.mvc, &r.controllable_lo, &r.controllable_hi}) v->resize(G);
+    for (auto* m : {&r.q, &r.qd, &r.qdd, &r.tau}) m->resize(G, n);
   }
 
   /// \brief The time-optimal parameterisation of `path` (n coordinates, s from path.s_begin() to path.s_end()).
@@ -183,7 +186,8 @@ class TimeOptimal {
     return result_;
   }
 
-  const Result& result() const { return result_; }
+  const Result& result() const& { return result_; }  ///< the last solve's result
+  Result result() && { return std::move(result_); }   ///< the same, moved out of a solver that is done
   const PathLimits<Scalar>& limits() const { return limits_; }
   const TimeOptimalOptions& options() const { return opt_; }
 
@@ -216,7 +220,44 @@ class TimeOptimal {
     F_.col(i) = tmp_;
   }
 
-  // One half-plane A u + B x_e <= C of stage i, x_e = x + kappa u the x where it is sampled.
+  // A symmetric limit |A u + B x_e + C| <= l of stage i, sampled at x_e = x + kappa u.
+  void add_interval(long i, Scalar A, const Scalar& B, const Scalar& C, const Scalar& l, const Scalar& kappa,
+                    int label) {
+    using std::abs;
+    A += kappa * B;
+    if (A == Scalar(0)) {  // |B x + C| <= l: bounds on x
+      add(i, Scalar(0), B, l - C, Scalar(0), label);
+      add(i, Scalar(0), -B, l + C, Scalar(0), label);
+      return;
+    }
+    const long k = n_int_(i)++;
+    const Scalar r = Scalar(1) / A;
+    ic_(k, i) = -C * r;
+    iw_(k, i) = l * abs(r);
+    iq_(k, i) = -B * r;
+    int_label_(k, i) = label;
+  }
+
+  // The limits |A_j u + B_j x_e + C_j| <= l_j of all joints at once (vectorised when no A_j + kappa B_j is zero).
+  template <typename DA, typename DB, typename DC>
+  void add_intervals(long i, const DA& A, const DB& B, const DC& C, const VectorX& l, const Scalar& kappa,
+                     int label) {
+    const int n = model_.n();
+    tmp_ = A + kappa * B;
+    if ((tmp_.array() == Scalar(0)).any()) {
+      for (int j = 0; j < n; ++j) add_interval(i, A(j), B(j), C(j), l(j), kappa, label + j);
+      return;
+    }
+    const long k = n_int_(i);
+    tmp_ = tmp_.cwiseInverse();
+    ic_.col(i).segment(k, n) = -C.cwiseProduct(tmp_);
+    iw_.col(i).segment(k, n) = l.cwiseProduct(tmp_.cwiseAbs());
+    iq_.col(i).segment(k, n) = -B.cwiseProduct(tmp_);
+    int_label_.col(i).segment(k, n) = Eigen::VectorXi::LinSpaced(n, label, label + n - 1);
+    n_int_(i) += n;
+  }
+
+  // One half-plane A u + B x_e <= C of stage i, x_e = x + kappa u.
   void add(long i, Scalar A, const Scalar& B, const Scalar& C, const Scalar& kappa, int label) {
     A += kappa * B;
     if (A > Scalar(0)) {
@@ -224,11 +265,13 @@ class TimeOptimal {
       up_p_(k, i) = C / A;
       up_q_(k, i) = -B / A;
       up_label_(k, i) = label;
+      scale(i, up_p_(k, i), up_q_(k, i));
     } else if (A < Scalar(0)) {
       const long k = n_lo_(i)++;
       lo_p_(k, i) = C / A;
       lo_q_(k, i) = -B / A;
       lo_label_(k, i) = label;
+      scale(i, lo_p_(k, i), lo_q_(k, i));
     } else if (B > Scalar(0)) {
       if (C / B < xhi_(i)) { xhi_(i) = C / B; xhi_label_(i) = label; }
     } else if (B < Scalar(0)) {
@@ -239,15 +282,17 @@ class TimeOptimal {
     }
   }
 
+  void scale(long i, const Scalar& p, const Scalar& q) {
+    using std::abs;
+    if (abs(p) > p_scale_(i)) p_scale_(i) = abs(p);
+    if (abs(q) > q_scale_(i)) q_scale_(i) = abs(q);
+  }
+
   // The torque limit of joint j sampled at grid point g, friction linearised at xhat(g) when it is on.
   void add_torque(long i, long g, int j, const Scalar& kappa) {
     const Scalar tmax = limits_.tau_max(j), a = A_(j, g), b = B_(j, g), c = C_(j, g), f = F_(j, g);
     const int label = torque * model_.n() + j;
-    if (!use_friction_ || f == Scalar(0)) {
-      add(i, a, b, tmax - c, kappa, label);
-      add(i, -a, -b, tmax + c, kappa, label);
-      return;
-    }
+    if (!use_friction_ || f == Scalar(0)) return add_interval(i, a, b, c, tmax, kappa, label);
     using std::sqrt;
     const Scalar r = sqrt(xhat_(g));
     // sqrt(x) <= r/2 + x/(2r) (tangent at x^ = r^2); sqrt(x) >= min(x/r, 2r/3 + x/(3r), 2r) (chords, then level).
@@ -266,8 +311,8 @@ class TimeOptimal {
   // Every half-plane of stage i: its limits at s_i, and with interpolation also at s_{i+1} with x + 2 delta u.
   void build_stage(long i) {
     const int n = model_.n();
-    n_up_(i) = n_lo_(i) = 0;
-    xlo_(i) = Scalar(0);
+    n_int_(i) = n_up_(i) = n_lo_(i) = 0;
+    xlo_(i) = p_scale_(i) = q_scale_(i) = Scalar(0);
     xhi_(i) = inf();
     xhi_label_(i) = -1;
     for (int j = 0; j < limits_.qd_max.size(); ++j)  // |q'_j| sqrt(x) <= qd_max_j
@@ -279,54 +324,67 @@ class TimeOptimal {
     for (int sample = 0; sample < (two ? 2 : 1); ++sample) {
       const long g = i + sample;
       const Scalar kappa = sample ? Scalar(2) * delta_ : Scalar(0);
-      for (int j = 0; j < limits_.qdd_max.size(); ++j) {  // |q'_j u + q''_j x| <= qdd_max_j
-        add(i, dQ_(j, g), ddQ_(j, g), limits_.qdd_max(j), kappa, acceleration * n + j);
-        add(i, -dQ_(j, g), -ddQ_(j, g), limits_.qdd_max(j), kappa, acceleration * n + j);
-      }
-      for (int j = 0; j < limits_.tau_max.size(); ++j) add_torque(i, g, j, kappa);
+      if (limits_.qdd_max.size() > 0)  // |q'_j u + q''_j x| <= qdd_max_j
+        add_intervals(i, dQ_.col(g), ddQ_.col(g), zero_, limits_.qdd_max, kappa, acceleration * n);
+      if (limits_.tau_max.size() > 0 && !use_friction_)  // |a_j u + b_j x + c_j| <= tau_max_j
+        add_intervals(i, A_.col(g), B_.col(g), C_.col(g), limits_.tau_max, kappa, torque * n);
+      else
+        for (int j = 0; j < limits_.tau_max.size(); ++j) add_torque(i, g, j, kappa);
       if (sample == 0) {
+        n_int_c_(i) = n_int_(i);
         n_up_c_(i) = n_up_(i);
         n_lo_c_(i) = n_lo_(i);
         xhi_c_(i) = xhi_(i);
       }
     }
+    const long m = n_int_(i);
+    if (m > 0) {
+      scale(i, (ic_.col(i).head(m).cwiseAbs() + iw_.col(i).head(m)).maxCoeff(), iq_.col(i).head(m).cwiseAbs().maxCoeff());
+    }
   }
 
   detail::StageLp<Scalar> stage(long i, bool collocation_only = false) const {
     detail::StageLp<Scalar> lp;
+    lp.c = ic_.col(i).data();
+    lp.w = iw_.col(i).data();
+    lp.q = iq_.col(i).data();
     lp.up_p = up_p_.col(i).data();
     lp.up_q = up_q_.col(i).data();
     lp.lo_p = lo_p_.col(i).data();
     lp.lo_q = lo_q_.col(i).data();
+    lp.n_int = collocation_only ? n_int_c_(i) : n_int_(i);
     lp.n_up = collocation_only ? n_up_c_(i) : n_up_(i);
     lp.n_lo = collocation_only ? n_lo_c_(i) : n_lo_(i);
     lp.x_min = xlo_(i);
     lp.x_max = collocation_only ? xhi_c_(i) : xhi_(i);
+    lp.p_scale = p_scale_(i);
+    lp.q_scale = q_scale_(i);
     return lp;
   }
 
-  // The backward pass (controllable sets) and the forward pass (greedy profile) on the current half-planes.
+  // The backward pass (controllable sets, and the maximum velocity curve while the stage is at hand) and the
+  // forward pass (greedy profile) on the current half-planes.
   void solve_linear() {
     using Status = typename detail::StageLp<Scalar>::Status;
+    using Line = typename detail::StageLp<Scalar>::Line;
     const long last = opt_.grid;
     const Scalar x_end = Scalar(opt_.sd_end * opt_.sd_end), x_start = Scalar(opt_.sd_start * opt_.sd_start);
-    for (long i = 0; i <= last; ++i) build_stage(i);
-    long kU, kL;
-    {
-      const auto lp = stage(last);
-      const Scalar U = lp.upper(x_end, kU), L = lp.lower(x_end, kL);
-      using std::abs;
-      if (!(x_end >= lp.x_min && x_end <= lp.x_max) || U - L < Scalar(-1e-12) * (abs(U) + abs(L)))
-        fail_endpoint(last, x_end, "end");
-    }
+    build_stage(last);
+    if (!stage(last).admits(x_end)) fail_endpoint(last, x_end, "end");
     kl_(last) = ku_(last) = x_end;
+    mvc(last);
+    Line up, lo, up_min, lo_min;  // the active pair of the last stage: the guess for this one
     for (long i = last - 1; i >= 0; --i) {
+      build_stage(i);
+      mvc(i);
       auto lp = stage(i);
       lp.set_next(kl_(i + 1), ku_(i + 1), delta_);
-      Scalar hi, lo;
-      if (lp.max_x(hi, kU, kL) != Status::ok || lp.min_x(lo, kU, kL) != Status::ok) fail_stage(i, kU, kL);
-      kl_(i) = lo;
-      ku_(i) = hi;
+      Scalar hi, lo_x;
+      const Status sh = lp.max_x(hi, up, lo);
+      if (sh == Status::infeasible) fail_stage(i, up, lo);
+      if (lp.min_x(lo_x, up_min, lo_min) != Status::ok) fail_stage(i, up_min, lo_min);
+      kl_(i) = lo_x;
+      ku_(i) = sh == Status::unbounded ? inf() : hi;
     }
     if (x_start < kl_(0) * Scalar(1 - 1e-12) || x_start > ku_(0) * Scalar(1 + 1e-12) + Scalar(1e-300))
       fail_endpoint(0, x_start, "start");
@@ -334,8 +392,8 @@ class TimeOptimal {
     for (long i = 0; i < last; ++i) {
       auto lp = stage(i);
       lp.set_next(kl_(i + 1), ku_(i + 1), delta_);
-      Scalar u = lp.upper(x_(i), kU);
-      const Scalar L = lp.lower(x_(i), kL);
+      Scalar u, L;
+      lp.bounds(x_(i), u, L);
       if (u < L) u = L;  // rounding only: x_i is in K_i
       Scalar x1 = x_(i) + Scalar(2) * delta_ * u;
       if (x1 > ku_(i + 1)) x1 = ku_(i + 1);
@@ -344,6 +402,14 @@ class TimeOptimal {
       u_(i) = (x1 - x_(i)) / (Scalar(2) * delta_);
     }
     u_(last) = u_(last - 1);
+  }
+
+  // The maximum velocity curve at grid point i: the largest x that the limits at s_i admit with some u.
+  void mvc(long i) {
+    using Status = typename detail::StageLp<Scalar>::Status;
+    Scalar m;
+    const auto status = stage(i, true).max_x(m, mvc_up_, mvc_lo_);
+    result_.mvc(i) = status == Status::unbounded ? inf() : status == Status::ok ? root(m) : Scalar(0);
   }
 
   void fill_result() {
@@ -356,10 +422,6 @@ class TimeOptimal {
       r.sdd(i) = u_(i);
       r.controllable_lo(i) = root(kl_(i));
       r.controllable_hi(i) = root(ku_(i));
-      Scalar m;
-      long kU, kL;
-      const auto status = stage(i, true).max_x(m, kU, kL);
-      r.mvc(i) = status == detail::StageLp<Scalar>::Status::unbounded ? inf() : root(m);
     }
     for (long i = 0; i + 1 < G; ++i) {
       const Scalar v = r.sd(i) + r.sd(i + 1);
@@ -426,26 +488,33 @@ class TimeOptimal {
     fail("path", lead + " (no admissible s_ddot)", -1, i);
   }
 
-  [[noreturn]] void fail_stage(long i, long kU, long kL) const {
+  int label_of(long i, const typename detail::StageLp<Scalar>::Line& l, bool upper) const {
+    using Source = typename detail::StageLp<Scalar>::Source;
+    if (l.source == Source::interval) return int_label_(l.index, i);
+    if (l.source == Source::single) return upper ? up_label_(l.index, i) : lo_label_(l.index, i);
+    return -1;
+  }
+
+  [[noreturn]] void fail_stage(long i, const typename detail::StageLp<Scalar>::Line& up,
+                               const typename detail::StageLp<Scalar>::Line& lo) const {
     using Status = typename detail::StageLp<Scalar>::Status;
     Scalar m;
-    long aU, aL;
-    const bool alone = stage(i).max_x(m, aU, aL) == Status::infeasible;  // infeasible even without the future
-    if (alone) {
+    typename detail::StageLp<Scalar>::Line aU, aL;
+    if (stage(i).max_x(m, aU, aL) == Status::infeasible) {  // infeasible even without the future
       Scalar excess;
       const long j = gravity_joint(i, excess);
       if (j >= 0) fail_gravity(i, j, "no path velocity satisfies the limits");
-      const int a = aU >= 0 ? up_label_(aU, i) : -1, b = aL >= 0 ? lo_label_(aL, i) : -1;
+      const int a = label_of(i, aU, true), b = label_of(i, aL, false);
       const int blame = a >= 0 ? a : b;
       static const char* fields[] = {"tau_max", "qdd_max", "qd_max"};
       fail(blame >= 0 ? fields[blame / model_.n()] : "path",
            "no path velocity satisfies the limits (" + label_text(a) + " against " + label_text(b) + ")",
            blame >= 0 ? blame % model_.n() : -1, i);
     }
-    const int a = kU >= 0 ? up_label_(kU, i) : -1, b = kL >= 0 ? lo_label_(kL, i) : -1;
     fail("path", "the limits cannot carry the arm along the path: no admissible path velocity leads on to s_dot in [" +
                      detail::num(value_of(root(kl_(i + 1)))) + ", " + detail::num(value_of(root(ku_(i + 1)))) +
-                     "] at the next grid point (" + label_text(a) + " against " + label_text(b) + ")",
+                     "] at the next grid point (" + label_text(label_of(i, up, true)) + " against " +
+                     label_text(label_of(i, lo, false)) + ")",
          -1, i);
   }
 
@@ -453,16 +522,18 @@ class TimeOptimal {
   Data<Scalar, N> data_;
   PathLimits<Scalar> limits_;
   TimeOptimalOptions opt_;
-  long cap_ = 0;
+  long cap_int_ = 0, cap_one_ = 0;
   Scalar delta_ = Scalar(0);
   bool has_friction_ = false, use_friction_ = false;
   Columns Q_, dQ_, ddQ_, A_, B_, C_, F_;               // per grid point (dim n x (grid+1))
-  MatrixX up_p_, up_q_, lo_p_, lo_q_;                  // the stages' lines, one column per stage
-  Eigen::MatrixXi up_label_, lo_label_;                // kind * n + joint of every line
-  Eigen::Matrix<long, Eigen::Dynamic, 1> n_up_, n_lo_, n_up_c_, n_lo_c_;
-  VectorX S_, xlo_, xhi_, xhi_c_, kl_, ku_, x_, u_, xhat_, x_prev_;
+  MatrixX ic_, iw_, iq_;                               // the stages' intervals of u, one column per stage
+  MatrixX up_p_, up_q_, lo_p_, lo_q_;                  // the stages' single lines (friction)
+  Eigen::MatrixXi int_label_, up_label_, lo_label_;    // kind * n + joint of every interval and line
+  Eigen::Matrix<long, Eigen::Dynamic, 1> n_int_, n_up_, n_lo_, n_int_c_, n_up_c_, n_lo_c_;
+  VectorX S_, xlo_, xhi_, xhi_c_, p_scale_, q_scale_, kl_, ku_, x_, u_, xhat_, x_prev_;
   Eigen::VectorXi xhi_label_;
   Vector q_, dq_, ddq_, zero_, tmp_;
+  typename detail::StageLp<Scalar>::Line mvc_up_, mvc_lo_;  // the active pair of the last MVC point
   Result result_;
 };
 
@@ -472,7 +543,8 @@ template <typename Scalar, int N>
 TimeOptimalResult<Scalar, N> time_optimal(const Model<Scalar, N>& model, const JointPath<Scalar, N>& path,
                                           const PathLimits<Scalar>& limits, const TimeOptimalOptions& options = {}) {
   TimeOptimal<Scalar, N> solver(model, limits, options);
-  return solver.solve(path);
+  solver.solve(path);
+  return std::move(solver).result();
 }
 
 }  // namespace nrplanar
