@@ -223,3 +223,86 @@ TEST_CASE("random arms: feasible, bang-bang, maximal at every grid point, and ev
     }
   }
 }
+
+TEST_CASE("fixed N equals dynamic N, float runs, and the solver is reusable for other paths") {
+  std::mt19937 rng(8);
+  const Modeld model = random_model(3, rng);
+  const auto path = random_path(3, 5, rng);
+  const auto lim = limits(3, 2.0, 6.0, 200.0);
+  const auto opt = options(200, Discretization::interpolation);
+  const auto dyn = nrplanar::time_optimal(model, path, lim, opt);
+  const auto fmodel = fixed<3>(model);
+  MatX W(5, 3);
+  for (long i = 0; i < 5; ++i) W.row(i) = path(path.knots()(i)).transpose();
+  const JointPath<double, 3> fixed_path(path.knots(), W);
+  nrplanar::TimeOptimal<double, 3> fsolver(fmodel, lim, opt);
+  const auto& fix = fsolver.solve(fixed_path);
+  CHECK(fix.duration == Approx(dyn.duration).epsilon(1e-13));
+  CHECK((fix.sd - dyn.sd).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK((fix.tau - dyn.tau).cwiseAbs().maxCoeff() < 1e-9);
+  const auto other = random_path(3, 5, rng);
+  const double T_other = nrplanar::time_optimal(model, other, lim, opt).duration;
+  nrplanar::TimeOptimal<double> solver(model, lim, opt);
+  CHECK(solver.solve(path).duration == dyn.duration);
+  CHECK(solver.solve(other).duration == T_other);
+  const auto fl = nrplanar::time_optimal(model.cast<float>(), JointPath<float>(path.knots().cast<float>(), W.cast<float>()),
+                                         PathLimits<float>{lim.qd_max.cast<float>(), lim.qdd_max.cast<float>(),
+                                                           lim.tau_max.cast<float>()},
+                                         opt);
+  CHECK(fl.duration == Approx(dyn.duration).epsilon(1e-4));
+}
+
+TEST_CASE("infeasible requests name the limit, the joint and where along the path") {
+  // One link swinging from hanging down (q = -pi/2) through horizontal to straight up: at q = 0 gravity needs
+  // g0 (m Lc) = 9.81 N m; with tau_max = 8 N m and |qdd| <= 1 rad/s^2 no motion passes there.
+  const Modeld arm(v1(1.0), v1(0.5), v1(2.0), v1(0.1), v1(0.0), 0.0, 9.81);
+  const JointPath<double> swing((VecX(2) << 0.0, 1.0).finished(), (MatX(2, 1) << -M_PI / 2, M_PI / 2).finished());
+  const int grid = 100;
+  try {
+    nrplanar::time_optimal(arm, swing, limits(1, 0, 1.0, 8.0), options(grid, Discretization::collocation));
+    FAIL("no error");
+  } catch (const nrplanar::InfeasiblePathError& e) {
+    INFO(e.what());
+    CHECK(e.field() == "tau_max");
+    CHECK(e.index() == 0);
+    // |g(q(s))| = 9.81 cos(pi (s - 1/2)) exceeds 8 + J qdd_max = 8.6 for |s - 1/2| < 0.1595: the backward pass
+    // meets the last grid point of that range
+    CHECK(e.s() == Approx(0.65).margin(1e-15));
+    CHECK(e.s() == Approx(e.grid_index() / double(grid)).margin(1e-15));
+    CHECK_THAT(e.what(), Catch::Contains("joint 0 cannot hold the arm against gravity") &&
+                             Catch::Contains("grid index " + std::to_string(e.grid_index()) + " of 100"));
+  }
+  // at rest at the end, straight out: |g| = 9.81 > 9 everywhere near s = 1
+  const JointPath<double> out((VecX(2) << 0.0, 1.0).finished(), (MatX(2, 1) << -M_PI / 2, 0.0).finished());
+  CHECK_THROWS_WITH(nrplanar::time_optimal(arm, out, limits(1, 0, 0, 9.0), options(50, Discretization::interpolation)),
+                    Catch::Contains("joint 0 cannot hold the arm against gravity") && Catch::Contains("s = 1 (grid index 50"));
+  // the end velocity is above the velocity limit
+  auto o = options(50, Discretization::interpolation);
+  o.sd_end = 2.0;
+  try {
+    nrplanar::time_optimal(one_link(), straight(1.0), limits(1, 1.0, 5.0, 0), o);
+    FAIL("no error");
+  } catch (const nrplanar::InfeasiblePathError& e) {
+    CHECK(e.grid_index() == 50);
+    CHECK_THAT(e.what(), Catch::Contains("cannot end with s_dot = 2"));
+  }
+  // starting faster than the acceleration limit can brake before the end
+  o.sd_end = 0;
+  o.sd_start = 5.0;
+  try {
+    nrplanar::time_optimal(one_link(), straight(1.0), limits(1, 0, 5.0, 0), o);
+    FAIL("no error");
+  } catch (const nrplanar::InfeasiblePathError& e) {
+    CHECK(e.grid_index() == 0);
+    CHECK_THAT(e.what(), Catch::Contains("cannot start with s_dot = 5") && Catch::Contains("[0, 3.16"));
+  }
+  // bad limits and options
+  PathLimits<double> negative;
+  negative.tau_max = v1(-1.0);
+  CHECK_THROWS_WITH(nrplanar::TimeOptimal<double>(one_link(), negative), Catch::Contains("tau_max[0]: must be > 0, got -1"));
+  CHECK_THROWS_WITH(nrplanar::TimeOptimal<double>(one_link(), limits(2, 0, 0, 1.0)), Catch::Contains("expected 1 entries"));
+  CHECK_THROWS_WITH(nrplanar::TimeOptimal<double>(one_link(), PathLimits<double>{}),
+                    Catch::Contains("give at least one of qd_max, qdd_max, tau_max"));
+  CHECK_THROWS_WITH(nrplanar::TimeOptimal<double>(one_link(), limits(1, 1, 0, 0), options(1, Discretization::collocation)),
+                    Catch::Contains("grid: must be >= 2"));
+}

@@ -192,7 +192,11 @@ struct StageLp {
     if (maximise) {
       const Scalar r = asymptotic_root();
       if (r < x) x = r;
-      if (x == inf()) return Status::unbounded;  // D non-decreasing; min_x tells whether anything is admissible
+      if (x == inf()) {  // D non-decreasing: unbounded if anything is admissible at all
+        Scalar m;
+        Line a, b;
+        return extreme(false, m, a, b) == Status::ok ? Status::unbounded : Status::infeasible;
+      }
     }
     for (int it = 0; it < 200; ++it) {
       Scalar U, L;

@@ -106,6 +106,9 @@ struct TimeOptimalResult {
 /// profile satisfies the new approximation (exact at x^), so the profiles never get slower; the iteration stops when
 /// s_dot changes by less than friction_tolerance times its largest value.
 ///
+/// At a start or end at rest the torque limits must hold the arm against gravity (|g(q)| <= tau_max), where it
+/// waits before and after the motion.
+///
 /// \note Pham, H. and Pham, Q.-C., A new approach to time-optimal path parameterization based on reachability
 ///       analysis, IEEE Trans. Robotics 34(3), 2018. Time between grid points from constant s_ddot (their eq. 14).
 template <typename Scalar, int N = Eigen::Dynamic>
@@ -370,7 +373,7 @@ class TimeOptimal {
     const long last = opt_.grid;
     const Scalar x_end = Scalar(opt_.sd_end * opt_.sd_end), x_start = Scalar(opt_.sd_start * opt_.sd_start);
     build_stage(last);
-    if (!stage(last).admits(x_end)) fail_endpoint(last, x_end, "end");
+    if (!stage(last).admits(x_end) || (x_end == Scalar(0) && !holds(last))) fail_endpoint(last, x_end, "end");
     kl_(last) = ku_(last) = x_end;
     mvc(last);
     Line up, lo, up_min, lo_min;  // the active pair of the last stage: the guess for this one
@@ -386,7 +389,8 @@ class TimeOptimal {
       kl_(i) = lo_x;
       ku_(i) = sh == Status::unbounded ? inf() : hi;
     }
-    if (x_start < kl_(0) * Scalar(1 - 1e-12) || x_start > ku_(0) * Scalar(1 + 1e-12) + Scalar(1e-300))
+    if (x_start < kl_(0) * Scalar(1 - 1e-12) || x_start > ku_(0) * Scalar(1 + 1e-12) + Scalar(1e-300) ||
+        (x_start == Scalar(0) && !holds(0)))
       fail_endpoint(0, x_start, "start");
     x_(0) = x_start;
     for (long i = 0; i < last; ++i) {
@@ -402,6 +406,12 @@ class TimeOptimal {
       u_(i) = (x1 - x_(i)) / (Scalar(2) * delta_);
     }
     u_(last) = u_(last - 1);
+  }
+
+  // At rest at grid point i the torque limits hold the arm against gravity.
+  bool holds(long i) const {
+    Scalar excess;
+    return gravity_joint(i, excess) < 0;
   }
 
   // The maximum velocity curve at grid point i: the largest x that the limits at s_i admit with some u.
