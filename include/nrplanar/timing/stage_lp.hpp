@@ -142,11 +142,13 @@ struct StageLp {
   Scalar slope_lo(const Line& l) const { return l.source == Source::single ? lo_q[l.index] : slope(l); }
   Scalar value_up(const Line& l, const Scalar& x) const {
     if (l.source == Source::next) return next_up + next_q * x;
-    return l.source == Source::interval ? c[l.index] + w[l.index] + q[l.index] * x : up_p[l.index] + up_q[l.index] * x;
+    if (l.source == Source::interval) return c[l.index] + w[l.index] + q[l.index] * x;
+    return up_p[l.index] + up_q[l.index] * x;
   }
   Scalar value_lo(const Line& l, const Scalar& x) const {
     if (l.source == Source::next) return next_lo + next_q * x;
-    return l.source == Source::interval ? c[l.index] - w[l.index] + q[l.index] * x : lo_p[l.index] + lo_q[l.index] * x;
+    if (l.source == Source::interval) return c[l.index] - w[l.index] + q[l.index] * x;
+    return lo_p[l.index] + lo_q[l.index] * x;
   }
   bool valid(const Line& l, bool upper) const {
     if (l.source == Source::next) return has_next && (!upper || has_next_up);
