@@ -1,5 +1,5 @@
 // Time-optimal motion along a path: the spline joint path, TOPP-RA and the redundancy-aware joint path.
-#include <nrplanar/timing/time_optimal.hpp>
+#include <nrplanar/timing/redundant_path.hpp>
 
 #include "bindings.hpp"
 
@@ -9,6 +9,10 @@ namespace {
 
 using Path = JointPath<double>;
 using TimingResult = TimeOptimalResult<double>;
+using Redundant = RedundantTiming<Eigen::Dynamic>;
+
+PathLimits<double> limits_args(const py::object& qd_max, const py::object& qdd_max, const py::object& tau_max, long n);
+TimeOptimalOptions timing_args(int grid, const std::string& discretization, double sd_start, double sd_end);
 
 /// A (k,) float64 argument of finite values.
 Eigen::VectorXd knots_arg(const Array& s, const char* name) {
@@ -17,10 +21,10 @@ Eigen::VectorXd knots_arg(const Array& s, const char* name) {
   return Eigen::Map<const Eigen::VectorXd>(s.data(), s.shape(0));
 }
 
-/// A (k, n) float64 argument of finite values, n = -1 for any.
+/// A (k, n) float64 argument of finite values, k or n = -1 for any.
 Eigen::MatrixXd rows_arg(const Array& Q, const char* name, long k, long n = -1) {
-  if (Q.ndim() != 2 || Q.shape(0) != k || (n >= 0 && Q.shape(1) != n))
-    throw py::value_error(std::string(name) + ": expected shape (" + std::to_string(k) + ", " +
+  if (Q.ndim() != 2 || (k >= 0 && Q.shape(0) != k) || (n >= 0 && Q.shape(1) != n))
+    throw py::value_error(std::string(name) + ": expected shape (" + (k >= 0 ? std::to_string(k) : std::string("m")) + ", " +
                           (n >= 0 ? std::to_string(n) : std::string("n")) + "), got " + shape_of(Q));
   check_finite(Q, name);
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -59,6 +63,23 @@ py::array_t<double> path_call(const Path& p, const Array& s, int derivative) {
     out.set(i, v[derivative]);
   }
   return out.array();
+}
+
+PathLimits<double> limits_args(const py::object& qd_max, const py::object& qdd_max, const py::object& tau_max, long n) {
+  PathLimits<double> limits;
+  limits.qd_max = limit_arg(qd_max, "qd_max", n);
+  limits.qdd_max = limit_arg(qdd_max, "qdd_max", n);
+  limits.tau_max = limit_arg(tau_max, "tau_max", n);
+  return limits;
+}
+
+TimeOptimalOptions timing_args(int grid, const std::string& discretization, double sd_start, double sd_end) {
+  TimeOptimalOptions options;
+  options.grid = grid;
+  options.discretization = discretization_arg(discretization);
+  options.sd_start = sd_start;
+  options.sd_end = sd_end;
+  return options;
 }
 
 }  // namespace
@@ -130,15 +151,8 @@ void bind_timing(py::module_& m) {
         const long n = p.model.n();
         const Eigen::VectorXd sv = knots_arg(s, "s");
         const Path path(sv, rows_arg(Q, "Q", sv.size(), n));
-        PathLimits<double> limits;
-        limits.qd_max = limit_arg(qd_max, "qd_max", n);
-        limits.qdd_max = limit_arg(qdd_max, "qdd_max", n);
-        limits.tau_max = limit_arg(tau_max, "tau_max", n);
-        TimeOptimalOptions options;
-        options.grid = grid;
-        options.discretization = discretization_arg(discretization);
-        options.sd_start = sd_start;
-        options.sd_end = sd_end;
+        const PathLimits<double> limits = limits_args(qd_max, qdd_max, tau_max, n);
+        const TimeOptimalOptions options = timing_args(grid, discretization, sd_start, sd_end);
         py::gil_scoped_release release;
         return time_optimal(p.model, path, limits, options);
       },
@@ -153,6 +167,54 @@ the limits fail along the path.)doc",
       py::arg("model"), py::arg("s"), py::arg("Q"), py::kw_only(), py::arg("qd_max") = py::none(),
       py::arg("qdd_max") = py::none(), py::arg("tau_max") = py::none(), py::arg("grid") = 1000,
       py::arg("discretization") = "interpolation", py::arg("sd_start") = 0.0, py::arg("sd_end") = 0.0);
+
+  py::class_<Redundant>(m, "RedundantTiming",
+                        "The fastest joint path along a tip path that a smooth self-motion gives, and the "
+                        "minimum-norm joint path, each timed optimally.")
+      .def_readonly("duration_min_norm", &Redundant::duration_min_norm, "duration of the minimum-norm path [s]")
+      .def_readonly("duration", &Redundant::duration, "duration of the optimised path [s] (<= duration_min_norm)")
+      .def_property_readonly("saving", [](const Redundant& r) { return 1 - r.duration / r.duration_min_norm; },
+                             "1 - duration / duration_min_norm")
+      .def_readonly("parameters", &Redundant::parameters, "self-motion parameters p[k n + j] (n basis,)")
+      .def_readonly("path", &Redundant::path, "the optimised joint path (JointPath)")
+      .def_readonly("path_min_norm", &Redundant::path_min_norm, "the minimum-norm joint path (JointPath)")
+      .def_readonly("result", &Redundant::result, "time-optimal motion along the optimised path")
+      .def_readonly("result_min_norm", &Redundant::result_min_norm, "time-optimal motion along the minimum-norm path")
+      .def_readonly("tip_error", &Redundant::tip_error, "largest tip distance from the tip path along either path [m]")
+      .def_readonly("iterations", &Redundant::iterations, "quasi-Newton iterations")
+      .def_readonly("evaluations", &Redundant::evaluations, "durations evaluated")
+      .def("__repr__", [](const Redundant& r) {
+        return "nrplanar.RedundantTiming(duration=" + detail::num(r.duration) + " s, minimum norm " +
+               detail::num(r.duration_min_norm) + " s)";
+      });
+
+  m.def(
+      "time_optimal_redundant",
+      [](PyModel& p, const Array& points, const Array& q0, const py::object& qd_max, const py::object& qdd_max,
+         const py::object& tau_max, int grid, const std::string& discretization, int basis, int waypoints,
+         int iterations) {
+        const long n = p.model.n();
+        const Eigen::MatrixXd P = rows_arg(points, "points", -1, 2);
+        const PathLimits<double> limits = limits_args(qd_max, qdd_max, tau_max, n);
+        const TimeOptimalOptions timing = timing_args(grid, discretization, 0.0, 0.0);
+        NullSpaceOptions options;
+        options.basis = basis;
+        options.waypoints = waypoints;
+        options.iterations = iterations;
+        const Eigen::VectorXd start = vector_arg(q0, "q0", n);
+        py::gil_scoped_release release;
+        const Eigen::Matrix<double, 2, Eigen::Dynamic> pts = P.transpose();
+        return redundancy_aware_timing(p.model, spline_through(pts), start, limits, timing, options);
+      },
+      R"doc(Time-optimal motion of a redundant arm along the tip path through `points` (m, 2) [m] (the natural cubic
+spline in chord length, as SplinePathTask), with the joint path chosen for speed: the minimum-norm closed-loop
+inverse kinematics solution from q0 (n,) plus a self-motion of `basis` Bernstein polynomials per joint, optimised by
+BFGS with the exact gradient of the duration (forward AutoDiff through the construction and TOPP-RA). Limits as in
+time_optimal. Returns a RedundantTiming: both paths, their durations and motions; never slower than minimum norm.)doc",
+      py::arg("model"), py::arg("points"), py::arg("q0"), py::kw_only(), py::arg("qd_max") = py::none(),
+      py::arg("qdd_max") = py::none(), py::arg("tau_max") = py::none(), py::arg("grid") = 1000,
+      py::arg("discretization") = "interpolation", py::arg("basis") = 6, py::arg("waypoints") = 2001,
+      py::arg("iterations") = 40);
 }
 
 }  // namespace nrplanar::python
