@@ -15,6 +15,8 @@ from ._nrplanar import (ClikControl, CircleTask, ComputedTorqueControl, Conditio
 from ._nrplanar import (aba, aba_derivatives, center_of_mass, coriolis_matrix, crba, energy, forward_dynamics,
                         gravity, jacobian_com, kinematics, kinetic_energy, nonlinear_effects, potential_energy, rnea,
                         rnea_derivatives)
+from ._nrplanar import (InfeasiblePathError, JointPath, RedundantTiming, TimeOptimalResult, time_optimal,
+                        time_optimal_redundant)
 
 from .result import Result
 from .runfile import example_arm
@@ -27,5 +29,7 @@ __all__ = ["Model", "kinmodel", "dynmodel", "joint_positions",
            "simulate", "simulate_kinematic", "simulate_many", "Result", "example_arm", "SimulationResult", "SimulationError", "Controller", "Task", "Criterion",
            "PdGravityControl", "ComputedTorqueControl", "PseudoinverseControl", "DampedLeastSquaresControl",
            "OperationalSpaceControl", "MinimumTorqueControl", "ClikControl", "PointTask", "LineTask", "CircleTask",
-           "SplinePathTask", "Manipulability", "ConditionNumber", "DynamicManipulability", "JointLimitDistance"]
+           "SplinePathTask", "Manipulability", "ConditionNumber", "DynamicManipulability", "JointLimitDistance",
+           "time_optimal", "time_optimal_redundant", "JointPath", "TimeOptimalResult", "RedundantTiming",
+           "InfeasiblePathError"]
 __version__ = "0.1.0"
