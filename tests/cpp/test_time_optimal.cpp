@@ -19,12 +19,11 @@ using nrplanar::PathLimits;
 using nrplanar::TimeOptimalOptions;
 
 namespace {
-using Vec1 = Eigen::Matrix<double, 1, 1>;
-Vec1 v1(double x) { return Vec1(x); }
+VecX v1(double x) { return VecX::Constant(1, x); }
 
 // One link in a horizontal plane (g0 = 0): inertia about the joint J = I + m Lc^2.
 Modeld one_link(double friction = 0.0) {
-  return Modeld(v1(1.0), v1(0.5), v1(2.0), v1(0.1), v1(friction), 0.0, 0.0);
+  return Modeld(v1(1.0), v1(0.5), v1(2.0), v1(0.1), MatX::Constant(1, 1, friction), 0.0, 0.0);
 }
 constexpr double J1 = 0.1 + 2.0 * 0.25;
 
@@ -255,7 +254,7 @@ TEST_CASE("fixed N equals dynamic N, float runs, and the solver is reusable for 
 TEST_CASE("infeasible requests name the limit, the joint and where along the path") {
   // One link swinging from hanging down (q = -pi/2) through horizontal to straight up: at q = 0 gravity needs
   // g0 (m Lc) = 9.81 N m; with tau_max = 8 N m and |qdd| <= 1 rad/s^2 no motion passes there.
-  const Modeld arm(v1(1.0), v1(0.5), v1(2.0), v1(0.1), v1(0.0), 0.0, 9.81);
+  const Modeld arm(v1(1.0), v1(0.5), v1(2.0), v1(0.1), MatX::Zero(1, 1), 0.0, 9.81);
   const JointPath<double> swing((VecX(2) << 0.0, 1.0).finished(), (MatX(2, 1) << -M_PI / 2, M_PI / 2).finished());
   const int grid = 100;
   try {
