@@ -1,22 +1,13 @@
 // TimeOptimal::solve allocates nothing once the solver is set up (fixed and dynamic N, with friction), and
-// TimedPath's queries allocate nothing either. EIGEN_RUNTIME_NO_MALLOC with a throwing eigen_assert (see
-// test_no_malloc.cpp), defined before any Eigen include.
-#define EIGEN_RUNTIME_NO_MALLOC
-#include <stdexcept>
-#define eigen_assert(x) \
-  do {                  \
-    if (!(x)) throw std::runtime_error(#x); \
-  } while (0)
+// TimedPath's queries allocate nothing either.
+#include "no_malloc.hpp"  // first: before any Eigen include
 
 #include <catch2/catch.hpp>
 
 #include <nrplanar/timing/timed_path.hpp>
 
 namespace {
-struct NoMalloc {
-  NoMalloc() { Eigen::internal::set_is_malloc_allowed(false); }
-  ~NoMalloc() { Eigen::internal::set_is_malloc_allowed(true); }
-};
+using nomalloc::NoMalloc;
 
 template <int N>
 void check(int n) {
