@@ -144,7 +144,6 @@ class TimeOptimal {
     for (auto* v : {&n_int_, &n_up_, &n_lo_, &n_int_c_, &n_up_c_, &n_lo_c_}) v->setZero(G);
     for (VectorX* v : {&S_, &xlo_, &xhi_, &xhi_c_, &p_scale_, &q_scale_, &kl_, &ku_, &x_, &u_, &xhat_, &x_prev_})
       v->setZero(G);
-    xhi_label_.setZero(G);
     q_.setZero(n);
     dq_.setZero(n);
     ddq_.setZero(n);
@@ -195,7 +194,7 @@ class TimeOptimal {
   const TimeOptimalOptions& options() const { return opt_; }
 
  private:
-  enum Kind { torque = 0, acceleration = 1, velocity = 2, next = 3 };
+  enum Kind { torque = 0, acceleration = 1 };  // line labels: kind * n + joint
 
   static Scalar inf() { return Scalar(std::numeric_limits<double>::infinity()); }
   static Scalar root(const Scalar& x) {  // sqrt with a finite derivative at 0 (AutoDiff)
@@ -276,12 +275,11 @@ class TimeOptimal {
       lo_label_(k, i) = label;
       scale(i, lo_p_(k, i), lo_q_(k, i));
     } else if (B > Scalar(0)) {
-      if (C / B < xhi_(i)) { xhi_(i) = C / B; xhi_label_(i) = label; }
+      if (C / B < xhi_(i)) xhi_(i) = C / B;
     } else if (B < Scalar(0)) {
       if (C / B > xlo_(i)) xlo_(i) = C / B;
     } else if (C < Scalar(0)) {
       xlo_(i) = inf();  // 0 <= C < 0: the stage admits nothing
-      xhi_label_(i) = label;
     }
   }
 
@@ -317,11 +315,10 @@ class TimeOptimal {
     n_int_(i) = n_up_(i) = n_lo_(i) = 0;
     xlo_(i) = p_scale_(i) = q_scale_(i) = Scalar(0);
     xhi_(i) = inf();
-    xhi_label_(i) = -1;
     for (int j = 0; j < limits_.qd_max.size(); ++j)  // |q'_j| sqrt(x) <= qd_max_j
       if (dQ_(j, i) != Scalar(0)) {
         const Scalar v = limits_.qd_max(j) / dQ_(j, i), bound = v * v;
-        if (bound < xhi_(i)) { xhi_(i) = bound; xhi_label_(i) = velocity * n + j; }
+        if (bound < xhi_(i)) xhi_(i) = bound;
       }
     const bool two = opt_.discretization == Discretization::interpolation && i < opt_.grid;
     for (int sample = 0; sample < (two ? 2 : 1); ++sample) {
@@ -457,7 +454,7 @@ class TimeOptimal {
 
   std::string label_text(int label) const {
     if (label < 0) return "the next grid point's admissible range";
-    static const char* kinds[] = {"torque limit", "acceleration limit", "velocity limit"};
+    static const char* kinds[] = {"torque limit", "acceleration limit"};
     return std::string("the ") + kinds[label / model_.n()] + " of joint " + std::to_string(label % model_.n());
   }
 
@@ -516,7 +513,7 @@ class TimeOptimal {
       if (j >= 0) fail_gravity(i, j, "no path velocity satisfies the limits");
       const int a = label_of(i, aU, true), b = label_of(i, aL, false);
       const int blame = a >= 0 ? a : b;
-      static const char* fields[] = {"tau_max", "qdd_max", "qd_max"};
+      static const char* fields[] = {"tau_max", "qdd_max"};
       fail(blame >= 0 ? fields[blame / model_.n()] : "path",
            "no path velocity satisfies the limits (" + label_text(a) + " against " + label_text(b) + ")",
            blame >= 0 ? blame % model_.n() : -1, i);
@@ -541,7 +538,6 @@ class TimeOptimal {
   Eigen::MatrixXi int_label_, up_label_, lo_label_;    // kind * n + joint of every interval and line
   Eigen::Matrix<long, Eigen::Dynamic, 1> n_int_, n_up_, n_lo_, n_int_c_, n_up_c_, n_lo_c_;
   VectorX S_, xlo_, xhi_, xhi_c_, p_scale_, q_scale_, kl_, ku_, x_, u_, xhat_, x_prev_;
-  Eigen::VectorXi xhi_label_;
   Vector q_, dq_, ddq_, zero_, tmp_;
   typename detail::StageLp<Scalar>::Line mvc_up_, mvc_lo_;  // the active pair of the last MVC point
   Result result_;
