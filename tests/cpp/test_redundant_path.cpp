@@ -87,3 +87,24 @@ TEST_CASE("the optimised joint path is faster and never slower than the minimum-
   // the start is the same configuration, on the tip path
   CHECK((r.result.q.row(0) - r.result_min_norm.q.row(0)).norm() < 1e-15);
 }
+
+TEST_CASE("bad settings of the self-motion are refused by name") {
+  const Fig3 f;
+  nrplanar::NullSpaceOptions o;
+  o.basis = 0;
+  CHECK_THROWS_WITH(nrplanar::NullSpacePath<double>(f.arm, f.tip, f.q0, o), Catch::Contains("basis: must be in [1, 32]"));
+  o.basis = 9;  // 4 joints x 9 > 32 derivatives
+  CHECK_THROWS_WITH(nrplanar::redundancy_aware_timing(f.arm, f.tip, f.q0, f.lim, {}, o),
+                    Catch::Contains("36 parameters, at most 32"));
+  const auto two = nrplanar::Modeld::uniform(2, 0.8);
+  CHECK_THROWS_WITH(nrplanar::NullSpacePath<double>(two, f.tip, VecX::Zero(2)), Catch::Contains("at least 3 joints"));
+  CHECK_THROWS_WITH(nrplanar::spline_through(Eigen::Matrix<double, 2, Eigen::Dynamic>(Eigen::Matrix2d::Ones())),
+                    Catch::Contains("points 0 and 1 coincide"));
+  const auto rows = nrplanar::catalog::describe<nrplanar::NullSpaceOptions>();
+  CHECK(rows.size() == 5);
+  CHECK(rows[0].name == "basis");
+  const auto limits = nrplanar::catalog::describe<nrplanar::PathLimits<double>>();
+  CHECK(limits[2].name == "tau_max");
+  CHECK(limits[2].unit == "N m");
+  CHECK(limits[2].type == nrplanar::catalog::Type::joints);
+}
