@@ -51,7 +51,7 @@ TEST_CASE("the AutoDiff gradient of the duration equals central finite differenc
   using AD = nrplanar::detail::DurationAD;
   const nrplanar::NullSpacePath<double> paths(f.arm, f.tip, f.q0, o);
   const auto arm_ad = f.arm.cast<AD>();
-  const nrplanar::NullSpacePath<AD> paths_ad(arm_ad, f.tip.cast<AD>(), paths.start().cast<AD>(), o);
+  const nrplanar::NullSpacePath<AD> paths_ad(arm_ad, f.tip, paths.start().cast<AD>(), o);
   const nrplanar::PathLimits<AD> lim_ad{f.lim.qd_max.cast<AD>(), f.lim.qdd_max.cast<AD>(), f.lim.tau_max.cast<AD>()};
   const int P = paths.parameters();
   const VecX p = 0.2 * VecX::LinSpaced(P, -1, 1);

@@ -66,14 +66,6 @@ class JointPath {
   const Scalar& s_end() const { return s_(s_.size() - 1); }  ///< s_{k-1}
   const Knots& knots() const { return s_; }               ///< s (dim k)
 
-  /// The same path on another scalar type (AutoDiff, float): the coefficients converted, not refitted.
-  template <typename NewScalar>
-  JointPath<NewScalar, N> cast() const {
-    return JointPath<NewScalar, N>(s_.template cast<NewScalar>(), c0_.template cast<NewScalar>(),
-                                   c1_.template cast<NewScalar>(), c2_.template cast<NewScalar>(),
-                                   c3_.template cast<NewScalar>());
-  }
-
   /// q(s), q'(s) = dq/ds and q''(s) into preallocated vectors (dim n each); allocation-free, O(log k).
   template <typename D0, typename D1, typename D2>
   void eval(const Scalar& s, Eigen::MatrixBase<D0>& q, Eigen::MatrixBase<D1>& dq, Eigen::MatrixBase<D2>& ddq) const {
@@ -100,11 +92,6 @@ class JointPath {
     }
     return lo;
   }
-
-  /// From the knots and the interval coefficients (cast()): q = c0 + c1 t + c2 t^2 + c3 t^3 on interval i.
-  JointPath(const Knots& s, const Coefficients& c0, const Coefficients& c1, const Coefficients& c2,
-            const Coefficients& c3)
-      : s_(s), c0_(c0), c1_(c1), c2_(c2), c3_(c3) {}
 
  private:
   // Knot slopes by Thomas' algorithm on the rows (lower l, diagonal d, upper u, right-hand side r), then the

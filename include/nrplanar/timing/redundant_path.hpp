@@ -62,7 +62,8 @@ struct NullSpaceOptions {
 /// The ODE is integrated by the classical Runge-Kutta method on `waypoints` equal steps from q0 (first moved onto
 /// x(s_0)); each waypoint is then projected onto the tip path by Newton steps q += J^+ (x(s_k) - p(q)) (min-norm:
 /// the self-motion is kept), and the joint path is the not-a-knot spline through the waypoints. z = 0 gives the
-/// minimum-norm path. Any Scalar (the duration's gradient is taken with AutoDiff through this construction).
+/// minimum-norm path. Any Scalar (the duration's gradient is taken with AutoDiff through this construction); the tip
+/// path and s are data, in double.
 /// \note Siciliano, Sciavicco, Villani, Oriolo, Robotics, ch. 3.7 (closed-loop inverse kinematics, null space).
 template <typename Scalar, int N = Eigen::Dynamic>
 class NullSpacePath {
@@ -75,7 +76,7 @@ class NullSpacePath {
   /// \param tip   the tip path x(s) [m]
   /// \param q0    a configuration near the start of the path [rad] (dim n)
   /// \throws ParameterError for bad options; SingularityError when the arm is singular on the way.
-  NullSpacePath(const Model<Scalar, N>& model, const JointPath<Scalar, 2>& tip, const Vector& q0,
+  NullSpacePath(const Model<Scalar, N>& model, const JointPath<double, 2>& tip, const Vector& q0,
                 const NullSpaceOptions& options = {})
       : model_(model), data_(model_), tip_(tip), opt_(options), q0_(q0) {
     catalog::check(opt_);
@@ -92,21 +93,21 @@ class NullSpacePath {
     detail::check_size("p", p.size(), parameters());
     const long k = opt_.waypoints;
     const int n = model_.n();
-    const Scalar s0 = tip_.s_begin(), h = (tip_.s_end() - s0) / Scalar(k - 1);
+    const double s0 = tip_.s_begin(), h = (tip_.s_end() - s0) / double(k - 1);
     VectorX s(k);
     Eigen::Matrix<Scalar, Eigen::Dynamic, N> Q(k, n);
     Vector q = q0_, k1(n), k2(n), k3(n), k4(n);
     s(0) = s0;
     Q.row(0) = q.transpose();
     for (long i = 1; i < k; ++i) {
-      const Scalar a = s0 + Scalar(i - 1) * h;
+      const double a = s0 + double(i - 1) * h, si = i + 1 == k ? tip_.s_end() : s0 + double(i) * h;
       rate(a, q, p, k1);
-      rate(a + h / Scalar(2), Vector(q + h / Scalar(2) * k1), p, k2);
-      rate(a + h / Scalar(2), Vector(q + h / Scalar(2) * k2), p, k3);
-      rate(a + h, Vector(q + h * k3), p, k4);
-      q += h / Scalar(6) * (k1 + Scalar(2) * (k2 + k3) + k4);
-      s(i) = i + 1 == k ? tip_.s_end() : s0 + Scalar(i) * h;
-      project(s(i), q);
+      rate(a + h / 2, Vector(q + Scalar(h / 2) * k1), p, k2);
+      rate(a + h / 2, Vector(q + Scalar(h / 2) * k2), p, k3);
+      rate(a + h, Vector(q + Scalar(h) * k3), p, k4);
+      q += Scalar(h / 6) * (k1 + Scalar(2) * (k2 + k3) + k4);
+      s(i) = Scalar(si);
+      project(si, q);
       Q.row(i) = q.transpose();
     }
     return JointPath<Scalar, N>(s, Q);
@@ -117,37 +118,33 @@ class NullSpacePath {
   double tip_error(const JointPath<Scalar, N>& path, int per_interval = 10) const {
     const long m = (path.waypoints() - 1) * per_interval;
     double worst = 0;
-    Vector2 x, dx, ddx;
+    Eigen::Vector2d x, dx, ddx;
     for (long i = 0; i <= m; ++i) {
-      const Scalar s = path.s_begin() + (path.s_end() - path.s_begin()) * Scalar(i) / Scalar(m);
+      const double s = tip_.s_begin() + (tip_.s_end() - tip_.s_begin()) * double(i) / double(m);
       tip_.eval(s, x, dx, ddx);
-      fast_kinematics(model_, data_, path(s), Vector::Zero(model_.n()));
-      worst = std::max(worst, value_of((data_.x - x).norm()));
+      fast_kinematics(model_, data_, path(Scalar(s)), Vector::Zero(model_.n()));
+      worst = std::max(worst, (Eigen::Vector2d(value_of(data_.x(0)), value_of(data_.x(1))) - x).norm());
     }
     return worst;
   }
 
  private:
   // q' at s: J^+ (x' + K e) + (I - J^+ J) z(s).
-  void rate(const Scalar& s, const Vector& q, const VectorX& p, Vector& out) const {
+  void rate(double s, const Vector& q, const VectorX& p, Vector& out) const {
     const int n = model_.n();
-    Vector2 x, dx, ddx;
+    Eigen::Vector2d x, dx, ddx;
     tip_.eval(s, x, dx, ddx);
     fast_kinematics(model_, data_, q, Vector::Zero(n));
     const Eigen::Matrix<Scalar, N, 2> Jp = pinv();
     Vector z = Vector::Zero(n);
-    const Scalar sigma = (s - tip_.s_begin()) / (tip_.s_end() - tip_.s_begin());
+    const double sigma = (s - tip_.s_begin()) / (tip_.s_end() - tip_.s_begin());
     const int d = opt_.basis - 1;
-    const Scalar rest = Scalar(1) - sigma;
     double binom = 1;
     for (int k = 0; k <= d; ++k) {  // Bernstein B_{k,d}(sigma) = C(d, k) sigma^k (1 - sigma)^(d - k)
-      Scalar b(binom);
-      for (int e = 0; e < k; ++e) b *= sigma;
-      for (int e = k; e < d; ++e) b *= rest;
-      z += b * p.segment(k * n, n);
+      z += Scalar(binom * std::pow(sigma, k) * std::pow(1 - sigma, d - k)) * p.segment(k * n, n);
       binom = binom * (d - k) / (k + 1);
     }
-    const Vector2 v = dx + Scalar(opt_.gain) * (x - data_.x);
+    const Vector2 v = dx.cast<Scalar>() + Scalar(opt_.gain) * (x.cast<Scalar>() - data_.x);
     out = Jp * v + z - Jp * (data_.J * z);
   }
 
@@ -157,13 +154,14 @@ class NullSpacePath {
     return data_.J.transpose() * detail::checked_inverse2(A, 1e-6, "redundancy-aware timing");
   }
 
-  // Newton steps q += J^+ (x(s) - p(q)) until the tip is on the path (and one more, for the derivatives).
-  void project(const Scalar& s, Vector& q) const {
-    Vector2 x, dx, ddx;
+  // Newton steps q += J^+ (x(s) - p(q)) until the tip is on the path, and one more: with AutoDiff it carries the
+  // implicit derivative of the projection (the map is linear in the task-space error there).
+  void project(double s, Vector& q) const {
+    Eigen::Vector2d x, dx, ddx;
     tip_.eval(s, x, dx, ddx);
-    for (int it = 0, extra = 0; it < 50 && extra < 2; ++it) {
+    for (int it = 0, extra = 0; it < 50 && extra < 1; ++it) {
       fast_kinematics(model_, data_, q, Vector::Zero(model_.n()));
-      const Vector2 e = x - data_.x;
+      const Vector2 e = x.cast<Scalar>() - data_.x;
       if (value_of(e.norm()) < 1e-14) ++extra;
       q += pinv() * e;
     }
@@ -171,7 +169,7 @@ class NullSpacePath {
 
   Model<Scalar, N> model_;
   mutable Data<Scalar, N> data_;
-  JointPath<Scalar, 2> tip_;
+  JointPath<double, 2> tip_;
   NullSpaceOptions opt_;
   Vector q0_;
 };
@@ -233,7 +231,7 @@ RedundantTiming<N> redundancy_aware_timing(const Model<double, N>& model, const 
     detail::fail("basis", "n basis = " + std::to_string(P) + " parameters, at most 32 are supported");
   // the same construction in AutoDiff, every derivative vector of one fixed size
   const Model<AD, N> model_ad = model.template cast<AD>();
-  const NullSpacePath<AD, N> paths_ad(model_ad, tip.template cast<AD>(), paths.start().template cast<AD>(), options);
+  const NullSpacePath<AD, N> paths_ad(model_ad, tip, paths.start().template cast<AD>(), options);
   PathLimits<AD> limits_ad{limits.qd_max.template cast<AD>(), limits.qdd_max.template cast<AD>(),
                            limits.tau_max.template cast<AD>()};
   RedundantTiming<N> out{0, 0, VectorX::Zero(P), paths.joint_path(VectorX::Zero(P)), paths.joint_path(VectorX::Zero(P)),
@@ -251,8 +249,9 @@ RedundantTiming<N> redundancy_aware_timing(const Model<double, N>& model, const 
     return T.value();
   };
   VectorX p = VectorX::Zero(P), g(P), g_new(P);
-  double T = gradient(p, g);
+  double T = value(p);  // the durations compared are all from the same (double) evaluation
   out.duration_min_norm = T;
+  gradient(p, g);
   if (!std::isfinite(T)) detail::fail("tip", "the minimum-norm joint path cannot be timed within the limits");
   Eigen::MatrixXd Hinv = Eigen::MatrixXd::Identity(P, P);
   for (int it = 0; it < options.iterations; ++it) {
