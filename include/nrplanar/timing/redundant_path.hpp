@@ -162,7 +162,7 @@ class NullSpacePath {
     for (int it = 0, extra = 0; it < 50 && extra < 1; ++it) {
       fast_kinematics(model_, data_, q, Vector::Zero(model_.n()));
       const Vector2 e = x.cast<Scalar>() - data_.x;
-      if (value_of(e.norm()) < 1e-14) ++extra;
+      if (value_of(e.norm()) < 1e-14 * (1 + x.norm())) ++extra;
       q += pinv() * e;
     }
   }
