@@ -85,17 +85,23 @@ TimeOptimalOptions timing_args(int grid, const std::string& discretization, doub
 }  // namespace
 
 void bind_timing(py::module_& m) {
-  static PyObject* infeasible =
-      py::exception<InfeasiblePathError>(m, "InfeasiblePathError", PyExc_ValueError).release().ptr();
+  // A ParameterError (bind_catalog runs first) that also says where along the path: .s and .grid_index.
+  static PyObject* infeasible = PyErr_NewExceptionWithDoc(
+      "nrplanar._nrplanar.InfeasiblePathError",
+      "Limits that a path cannot meet: .field the limit at fault ('tau_max', 'qdd_max', or 'path'), .index the "
+      "joint (None: no single joint), .s the path parameter and .grid_index the grid point where it fails.",
+      m.attr("ParameterError").ptr(), nullptr);
+  m.attr("InfeasiblePathError") = py::reinterpret_borrow<py::object>(infeasible);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const InfeasiblePathError& e) {
       py::object err = py::reinterpret_borrow<py::object>(infeasible)(e.what());
+      err.attr("kind") = py::none();
+      err.attr("field") = e.field();
+      err.attr("index") = e.index() >= 0 ? py::object(py::int_(e.index())) : py::object(py::none());
       err.attr("s") = e.s();
       err.attr("grid_index") = e.grid_index();
-      err.attr("field") = e.field();
-      err.attr("joint") = e.index();
       PyErr_SetObject(infeasible, err.ptr());
     }
   });
@@ -162,7 +168,7 @@ through the model, friction included), from rest to rest (sd_start, sd_end), by 
 
 The path is the not-a-knot cubic spline through the waypoints (scipy.interpolate.CubicSpline's default); the grid
 has `grid` intervals, uniform in s. discretization: "interpolation" (limits at both ends of every interval) or
-"collocation" (at its start). Raises InfeasiblePathError (a ValueError with .s, .grid_index, .field, .joint) where
+"collocation" (at its start). Raises InfeasiblePathError (a ParameterError with .field, .index, .s, .grid_index) where
 the limits fail along the path.)doc",
       py::arg("model"), py::arg("s"), py::arg("Q"), py::kw_only(), py::arg("qd_max") = py::none(),
       py::arg("qdd_max") = py::none(), py::arg("tau_max") = py::none(), py::arg("grid") = 1000,

@@ -144,10 +144,10 @@ def test_infeasible_requests_name_where_they_fail():
     with pytest.raises(nrplanar.InfeasiblePathError) as e:
         nrplanar.time_optimal(arm, swing["s"], swing["Q"], qdd_max=[1.0], tau_max=[8.0], grid=100,
                               discretization="collocation")
-    assert e.value.field == "tau_max" and e.value.joint == 0
+    assert e.value.field == "tau_max" and e.value.index == 0
     assert e.value.s == pytest.approx(0.65) and e.value.grid_index == 65
     assert "joint 0 cannot hold the arm against gravity" in str(e.value) and "s = 0.65 (grid index 65 of 100)" in str(e.value)
-    assert isinstance(e.value, ValueError)
+    assert isinstance(e.value, nrplanar.ParameterError) and isinstance(e.value, ValueError)
     with pytest.raises(nrplanar.InfeasiblePathError, match=r"cannot end with s_dot = 0: joint 0 cannot hold"):
         nrplanar.time_optimal(arm, [0.0, 1.0], [[-np.pi / 2], [0.0]], tau_max=[9.0], grid=50)
     with pytest.raises(ValueError, match=r"tau_max\[0\]: must be > 0, got -1"):
