@@ -18,7 +18,7 @@ def test_every_public_name_is_in_the_stub_with_its_argument_names():
     stubbed = {node.name: node for node in tree.body if isinstance(node, (ast.FunctionDef, ast.ClassDef))}
     exceptions = [n for n in dir(_nrplanar) if isinstance(getattr(_nrplanar, n), type)
                   and issubclass(getattr(_nrplanar, n), BaseException)]
-    assert exceptions == ["ParameterError", "SimulationError"]  # made at import, so stubgen leaves them out
+    assert exceptions == ["InfeasiblePathError", "ParameterError", "SimulationError"]  # made at import: not stubbed
     for name in (n for n in dir(_nrplanar) if not n.startswith("_") and n not in exceptions):
         assert name in stubbed, f"{name} is missing from {STUB.name}; regenerate it with make stubs"
         obj = getattr(_nrplanar, name)
