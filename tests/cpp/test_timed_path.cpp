@@ -80,7 +80,11 @@ TEST_CASE("between grid times its derivatives are those of q(s(t)), and the tip 
 TEST_CASE("a computed-torque simulation tracks the time-optimal motion within the torque limits") {
   const Case c;
   const nrplanar::TimedPath<double> timed(c.model, c.path, c.r);
-  nrplanar::ComputedTorqueControl<double> ctc(c.model, timed.q_r(0.0), 400.0, 40.0);
+  nrplanar::ComputedTorqueControl<double>::Params gains;
+  gains.q_ref = timed.q_r(0.0);
+  gains.Kp = 400.0;
+  gains.Kv = 40.0;
+  nrplanar::ComputedTorqueControl<double> ctc(c.model, gains);
   VecX q(3), qd(3), qdd(3);
   nrplanar::sim::Options o;
   o.t_end = c.r.duration;
