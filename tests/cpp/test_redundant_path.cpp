@@ -108,3 +108,18 @@ TEST_CASE("bad settings of the self-motion are refused by name") {
   CHECK(limits[2].unit == "N m");
   CHECK(limits[2].type == nrplanar::catalog::Type::joints);
 }
+
+TEST_CASE("a tip path out of reach is refused naming where along it") {
+  const Fig3 f;
+  Eigen::Matrix<double, 2, Eigen::Dynamic> far(2, 3);
+  far << 1.2, 1.5, 2.2, 0.2, 0.3, 0.4;  // the arm reaches 1.8 m
+  const auto tip = nrplanar::spline_through(far);
+  try {
+    nrplanar::redundancy_aware_timing(f.arm, tip, f.q0, f.lim);
+    FAIL("no error");
+  } catch (const nrplanar::ParameterError& e) {
+    INFO(e.what());
+    CHECK(e.field() == "tip");
+    CHECK_THAT(e.what(), Catch::Contains("cannot follow the tip path at s = ") && Catch::Contains("(waypoint "));
+  }
+}

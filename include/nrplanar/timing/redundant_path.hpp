@@ -75,7 +75,7 @@ class NullSpacePath {
   /// \param model the arm (n joints)
   /// \param tip   the tip path x(s) [m]
   /// \param q0    a configuration near the start of the path [rad] (dim n)
-  /// \throws ParameterError for bad options; SingularityError when the arm is singular on the way.
+  /// \throws ParameterError for bad options, or naming s where the arm cannot follow the tip path.
   NullSpacePath(const Model<Scalar, N>& model, const JointPath<double, 2>& tip, const Vector& q0,
                 const NullSpaceOptions& options = {})
       : model_(model), data_(model_), tip_(tip), opt_(options), q0_(q0) {
@@ -101,13 +101,17 @@ class NullSpacePath {
     Q.row(0) = q.transpose();
     for (long i = 1; i < k; ++i) {
       const double a = s0 + double(i - 1) * h, si = i + 1 == k ? tip_.s_end() : s0 + double(i) * h;
-      rate(a, q, p, k1);
-      rate(a + h / 2, Vector(q + Scalar(h / 2) * k1), p, k2);
-      rate(a + h / 2, Vector(q + Scalar(h / 2) * k2), p, k3);
-      rate(a + h, Vector(q + Scalar(h) * k3), p, k4);
-      q += Scalar(h / 6) * (k1 + Scalar(2) * (k2 + k3) + k4);
+      try {
+        rate(a, q, p, k1);
+        rate(a + h / 2, Vector(q + Scalar(h / 2) * k1), p, k2);
+        rate(a + h / 2, Vector(q + Scalar(h / 2) * k2), p, k3);
+        rate(a + h, Vector(q + Scalar(h) * k3), p, k4);
+        q += Scalar(h / 6) * (k1 + Scalar(2) * (k2 + k3) + k4);
+        project(si, q, i);
+      } catch (const SingularityError&) {
+        project_failed(si, i);
+      }
       s(i) = Scalar(si);
-      project(si, q);
       Q.row(i) = q.transpose();
     }
     return JointPath<Scalar, N>(s, Q);
@@ -156,15 +160,23 @@ class NullSpacePath {
 
   // Newton steps q += J^+ (x(s) - p(q)) until the tip is on the path, and one more: with AutoDiff it carries the
   // implicit derivative of the projection (the map is linear in the task-space error there).
-  void project(double s, Vector& q) const {
+  void project(double s, Vector& q, long waypoint = 0) const {
     Eigen::Vector2d x, dx, ddx;
     tip_.eval(s, x, dx, ddx);
-    for (int it = 0, extra = 0; it < 50 && extra < 1; ++it) {
+    int extra = 0;
+    for (int it = 0; it < 50 && extra < 1; ++it) {
       fast_kinematics(model_, data_, q, Vector::Zero(model_.n()));
       const Vector2 e = x.cast<Scalar>() - data_.x;
       if (value_of(e.norm()) < 1e-14 * (1 + x.norm())) ++extra;
       q += pinv() * e;
     }
+    if (extra == 0) project_failed(s, waypoint);
+  }
+
+  [[noreturn]] void project_failed(double s, long waypoint) const {
+    detail::fail("tip", "the arm cannot follow the tip path at s = " + detail::num(s) +
+                            " (waypoint " + std::to_string(waypoint) + ")" +
+                            ": out of reach or through a singular configuration");
   }
 
   Model<Scalar, N> model_;
@@ -201,9 +213,7 @@ Scalar duration_of(const Model<Scalar, N>& model, const NullSpacePath<Scalar, N>
   try {
     TimeOptimal<Scalar, N> solver(model, limits, options);
     return solver.solve(paths.joint_path(p)).duration;
-  } catch (const InfeasiblePathError&) {
-    return Scalar(std::numeric_limits<double>::infinity());
-  } catch (const SingularityError&) {
+  } catch (const ParameterError&) {  // InfeasiblePathError, or the tip path out of the arm's reach
     return Scalar(std::numeric_limits<double>::infinity());
   }
 }
@@ -248,11 +258,12 @@ RedundantTiming<N> redundancy_aware_timing(const Model<double, N>& model, const 
     g = T.derivatives().head(P);
     return T.value();
   };
+  // the minimum-norm path outside the guard of duration_of: where it cannot be built or timed, say where
+  out.result_min_norm = time_optimal(model, out.path_min_norm, limits, timing);
   VectorX p = VectorX::Zero(P), g(P), g_new(P);
   double T = value(p);  // the durations compared are all from the same (double) evaluation
   out.duration_min_norm = T;
   gradient(p, g);
-  if (!std::isfinite(T)) detail::fail("tip", "the minimum-norm joint path cannot be timed within the limits");
   Eigen::MatrixXd Hinv = Eigen::MatrixXd::Identity(P, P);
   for (int it = 0; it < options.iterations; ++it) {
     VectorX d = -Hinv * g;
@@ -286,7 +297,6 @@ RedundantTiming<N> redundancy_aware_timing(const Model<double, N>& model, const 
   out.duration = T;
   out.parameters = p;
   out.path = paths.joint_path(p);
-  out.result_min_norm = time_optimal(model, out.path_min_norm, limits, timing);
   out.result = time_optimal(model, out.path, limits, timing);
   out.tip_error = std::max(paths.tip_error(out.path), paths.tip_error(out.path_min_norm));
   return out;
