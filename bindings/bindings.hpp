@@ -138,5 +138,6 @@ void bind_algorithms(py::module_& m);
 void bind_sim(py::module_& m);
 void bind_world(py::module_& m);
 void bind_identification(py::module_& m);
+void bind_timing(py::module_& m);
 
 }  // namespace nrplanar::python

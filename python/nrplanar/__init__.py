@@ -17,6 +17,8 @@ from ._nrplanar import (ExcitationError, Identification, base_map, base_paramete
 from . import kinds, viewer
 from .kinds import *  # noqa: F401,F403  the controllers, tasks and criteria of the catalog
 from .arms import example_arm
+from ._nrplanar import (InfeasiblePathError, JointPath, RedundantTiming, TimeOptimalResult, time_optimal,
+                        time_optimal_redundant)
 from .excitation import FourierTrajectory, excitation_trajectory, stacked_condition
 from .result import Result
 from .simulation import simulate, simulate_kinematic
@@ -32,4 +34,6 @@ __all__ = ["Model", "kinmodel", "dynmodel", "joint_positions",
            "simulate", "simulate_kinematic", "simulate_many", "Result", "example_arm", "SolverOptions", "Limits",
            "SimulationResult", "SimulationError", "CollisionError", "ParameterError", "Controller", "Task", "Criterion",
            "viewer", "show", "gallery", "report",
+           "time_optimal", "time_optimal_redundant", "JointPath", "TimeOptimalResult", "RedundantTiming",
+           "InfeasiblePathError",
            *kinds.__all__]

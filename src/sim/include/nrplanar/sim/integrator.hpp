@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <exception>
 #include <memory>
 #include <sstream>
@@ -157,6 +158,8 @@ class Integrator {
     const sunindextype n = y.size();
     y_.reset(N_VMake_Serial(n, y.data(), ctx));
     if (!y_) fail_alloc("N_VMake_Serial");
+    out_.reset(N_VMake_Serial(n, y.data(), ctx));  // re-pointed at the caller's buffer by interpolate()
+    if (!out_) fail_alloc("N_VMake_Serial");
     mem_.reset(CVodeCreate(o.method == Method::bdf ? CV_BDF : CV_ADAMS, ctx));
     if (!mem_) fail_alloc("CVodeCreate");
 #if SUNDIALS_VERSION_MAJOR < 7
@@ -190,15 +193,23 @@ class Integrator {
     }
   }
 
-  /// Advances towards tout without passing tstop; returns CVODE's flag (negative: failure; CV_ROOT_RETURN: an event,
-  /// see roots_found()) and the time reached.
-  int advance(double tout, double tstop, double& t) {
-    check(CVodeSetStopTime(mem_.get(), tstop), "CVodeSetStopTime");
+  /// One internal step towards tstop (never past it); returns CVODE's flag (negative: failure; CV_ROOT_RETURN: an
+  /// event, at the time it happened, see roots_found(); CV_TSTOP_RETURN: tstop reached) and the time reached.
+  /// Stepping alone, and interpolating the outputs afterwards (interpolate()), keeps the steps independent of the
+  /// output times: a run with other output times follows the same trajectory.
+  int step(double tstop, double& t) {
+    if (tstop != tstop_) check(CVodeSetStopTime(mem_.get(), tstop), "CVodeSetStopTime");
+    tstop_ = tstop;
     sunrealtype tret = t;
-    const int flag = CVode(mem_.get(), tout, y_.get(), &tret, CV_NORMAL);
+    const int flag = CVode(mem_.get(), tstop, y_.get(), &tret, CV_ONE_STEP);
     t = tret;
     if (flag == CV_ROOT_RETURN) check(CVodeGetRootInfo(mem_.get(), found_.data()), "CVodeGetRootInfo");
     return flag;
+  }
+  /// The state at t within the last step, from CVODE's interpolating polynomial, into `out` (dim of the state).
+  void interpolate(double t, Eigen::VectorXd& out) {
+    N_VSetArrayPointer(out.data(), out_.get());
+    check(CVodeGetDky(mem_.get(), t, 0, out_.get()), "CVodeGetDky");
   }
   /// After CV_ROOT_RETURN: for each event function, +1 or -1 if it crossed zero (rising, falling), else 0.
   const std::vector<int>& roots_found() const { return found_; }
@@ -208,6 +219,7 @@ class Integrator {
   void reinit(double t) {
     base_ = stats();
     check(CVodeReInit(mem_.get(), t, y_.get()), "CVodeReInit");
+    tstop_ = std::numeric_limits<double>::quiet_NaN();  // set again at the next step
     ++base_.reinits;
   }
 
@@ -255,8 +267,9 @@ class Integrator {
   std::string message_;
   Stats base_;
   std::vector<int> found_;
+  double tstop_ = std::numeric_limits<double>::quiet_NaN();
   std::unique_ptr<std::remove_pointer_t<SUNContext>, detail::ContextDeleter> ctx_;
-  std::unique_ptr<std::remove_pointer_t<N_Vector>, detail::VectorDeleter> y_;
+  std::unique_ptr<std::remove_pointer_t<N_Vector>, detail::VectorDeleter> y_, out_;
   std::unique_ptr<std::remove_pointer_t<SUNMatrix>, detail::MatrixDeleter> A_;
   std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, detail::LinearSolverDeleter> LS_;
   std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, detail::NonlinearSolverDeleter> NLS_;

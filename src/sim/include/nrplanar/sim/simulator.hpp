@@ -453,23 +453,36 @@ class DynamicLoop final : public ClosedLoop {
     out = out_ - qdd_;
   }
 
-  /// Joint i meets its stop with velocity qd_i (side +1: the lower stop, the joint moving down; -1 the upper):
-  /// the generalised impulse along e_i that turns qd_i into -e qd_i loses (1 - e^2) of the kinetic energy of the
-  /// normal motion, qd_i^2 / (2 (H^-1)_ii); a rebound slower than rest_velocity rests on the stop instead.
+  /// Joint i meets its stop with velocity qd_i (side +1: the lower stop, the joint moving down; -1 the upper): a
+  /// generalised impulse H^-1 S^T Lambda on joint i and on the joints resting on their stops (S selects them) turns
+  /// qd_i into -e qd_i and keeps the resting ones at rest. With no joint resting, this loses (1 - e^2) of the
+  /// kinetic energy of the normal motion, qd_i^2 / (2 (H^-1)_ii). A rebound slower than rest_velocity rests on the
+  /// stop instead (e = 0, and the joint is held there until its stop would have to pull).
   void impact(double t, double* y, int i, int side, Result& r) {
     const Limits& l = plant_.limits;
     const double v = qd_(i);
     if (v * side >= 0) return;  // not moving into the stop
+    const bool rest = std::abs(l.restitution * v) < l.rest_velocity;
+    std::vector<int> held{i};  // allocation, but only at an impact
+    for (int j = 0; j < n_; ++j)
+      if (locked_[j] && j != i) held.push_back(j);
+    const int k = static_cast<int>(held.size());
     crba(model_, H_, q_);
-    Eigen::VectorXd h = H_.H.llt().solve(VectorXd::Unit(n_, i));  // H^-1 e_i; allocates, but only at an impact
-    const double w = h(i), e = l.restitution;
-    const bool rest = std::abs(e * v) < l.rest_velocity;
-    const double gain = (rest ? 1.0 : 1.0 + e) * v / w;
-    qd_ -= gain * h;
-    if (rest) qd_(i) = 0.0;  // exactly: the joint rests
+    const Eigen::LLT<MatrixXd> llt(H_.H);
+    MatrixXd HinvSt(n_, k);
+    for (int a = 0; a < k; ++a) HinvSt.col(a) = llt.solve(VectorXd::Unit(n_, held[a]));
+    MatrixXd A(k, k);
+    VectorXd change(k);
+    for (int a = 0; a < k; ++a) {
+      for (int b = 0; b < k; ++b) A(a, b) = HinvSt(held[a], b);
+      change(a) = (a == 0 ? -(rest ? 0.0 : l.restitution) * v : 0.0) - qd_(held[a]);
+    }
+    const double before = 0.5 * qd_.dot(H_.H * qd_);
+    qd_ += HinvSt * A.llt().solve(change);
+    for (int a = 0; a < k; ++a)
+      if (a > 0 || rest) qd_(held[a]) = 0.0;  // exactly: these joints rest
     Eigen::Map<VectorXd>(y + n_, n_) = qd_;
-    const double lost = 0.5 * (rest ? 1.0 : 1.0 - e * e) * v * v / w;
-    r.events.push_back({t, Event::Kind::impact, i, -1, lost});
+    r.events.push_back({t, Event::Kind::impact, i, -1, before - 0.5 * qd_.dot(H_.H * qd_)});
     if (rest) {
       locked_[i] = side;
       r.events.push_back({t, Event::Kind::rest, i});
@@ -597,6 +610,7 @@ inline Result run(ClosedLoop& sys, VectorXd y, const Options& o) {
     shrink(r, row);
     finish_stats();
     std::string solver = cv && flag != 0 && !sys.dead ? cv->message() : std::string();  // dead: the cause is ours
+    if (flag == CV_TOO_MUCH_WORK && solver.empty()) solver = why;  // counted by the driver, not CVODES
     std::ostringstream os;
     os << "simulation failed at t = " << str17(t) << ": " << why;
     if (flag != 0) os << " (CVODE flag " << flag << (solver.empty() ? "" : ", " + solver) << ")";
@@ -631,36 +645,11 @@ inline Result run(ClosedLoop& sys, VectorXd y, const Options& o) {
   if (sys.collision.link >= 0) collide();
   cv = std::make_unique<Integrator>(sys, y, o, o.t0);
   const long max_ticks = sampled ? static_cast<long>((o.t_end - o.t0) / o.control_period) + 2 : 0;
-  int events_here = 0;  // event stops in a row without progress in time
-  double last_event = std::numeric_limits<double>::quiet_NaN();
-  for (double tout : outs) {
-    for (;;) {
-      if (sampled && tick <= max_ticks && (t >= next_tick() || same(t, next_tick()))) {
-        guarded([&] { sys.tick(t, y.data()); });
-        cv->reinit(t);
-        ++tick;
-        continue;
-      }
-      if (t >= tout || same(t, tout)) break;
-      const double stop = std::min(next_tick(), o.t_end);
-      const double target = same(tout, stop) ? stop : std::min(tout, stop);
-      sys.error = nullptr;
-      sys.error_what.clear();
-      const int flag = cv->advance(target, stop, t);
-      if (flag == CV_ROOT_RETURN) {
-        events_here = t == last_event ? events_here + 1 : 0;
-        last_event = t;
-        if (events_here > 100) fail("the events do not resolve: more than 100 at the same instant", 0, nullptr);
-        guarded([&] { sys.on_roots(t, y.data(), cv->roots_found(), r); });
-        if (sys.collision.link >= 0) collide();
-        cv->reinit(t);
-        continue;
-      }
-      if (flag < 0)  // an unrecoverable right-hand side is CV_RHSFUNC_FAIL, whatever CVODES made of it
-        fail(!sys.error_what.empty() ? sys.error_what : Integrator::flag_name(flag), sys.dead ? CV_RHSFUNC_FAIL : flag,
-             sys.error);
-    }
-    guarded([&] { sys.record(tout, y.data(), r, row, false); });
+  std::size_t next_out = 0;
+  VectorXd y_out(y.size());
+  // An output sample at tout, from the state y_at (the step's interpolation, or y itself at a stop).
+  auto output = [&](double tout, const double* y_at) {
+    guarded([&] { sys.record(tout, y_at, r, row, false); });
     ++row;
     if (o.observer) {
       finish_stats();
@@ -671,6 +660,58 @@ inline Result run(ClosedLoop& sys, VectorXd y, const Options& o) {
     if (o.interrupt && o.interrupt()) {
       sys.interrupted = true;
       fail("interrupted", 0, nullptr);
+    }
+  };
+  long steps = 0;  // internal steps since the last output, tick or event
+  // Every output at or before `until` (the time the integration reached; before it only, when `inclusive` is
+  // false): by interpolation inside the last step, exactly at a stop (a tick, an event, t_end) where the state is y.
+  auto outputs_until = [&](double until, bool at_stop, bool inclusive) {
+    while (next_out < outs.size() &&
+           (same(outs[next_out], until) ? inclusive : outs[next_out] < until)) {
+      const double tout = outs[next_out++];
+      if (at_stop && same(tout, until)) {
+        output(tout, y.data());
+      } else {
+        cv->interpolate(tout, y_out);
+        output(tout, y_out.data());
+      }
+      steps = 0;
+    }
+  };
+  auto tick_due = [&] { return sampled && tick <= max_ticks && (t >= next_tick() || same(t, next_tick())); };
+  int events_here = 0;  // event stops in a row without progress in time
+  double last_event = std::numeric_limits<double>::quiet_NaN();
+  while (next_out < outs.size()) {
+    if (tick_due()) {  // the input changes here: the outputs at this instant show the new one
+      guarded([&] { sys.tick(t, y.data()); });
+      cv->reinit(t);
+      ++tick;
+      steps = 0;
+      continue;
+    }
+    outputs_until(t, true, true);  // outputs at the current instant (the start, a tick)
+    if (next_out == outs.size()) break;
+    const double stop = std::min(next_tick(), o.t_end);
+    sys.error = nullptr;
+    sys.error_what.clear();
+    const int flag = cv->step(stop, t);
+    if (flag < 0) {  // an unrecoverable right-hand side is CV_RHSFUNC_FAIL, whatever CVODES made of it
+      fail(!sys.error_what.empty() ? sys.error_what : Integrator::flag_name(flag), sys.dead ? CV_RHSFUNC_FAIL : flag,
+           sys.error);
+    }
+    if (++steps > o.max_steps)
+      fail("more than max_steps = " + std::to_string(o.max_steps) + " internal steps without an output sample, a "
+           "tick or an event", CV_TOO_MUCH_WORK, nullptr);
+    const bool at_stop = flag == CV_TSTOP_RETURN || flag == CV_ROOT_RETURN || same(t, stop);
+    outputs_until(t, at_stop, !tick_due());
+    if (flag == CV_ROOT_RETURN) {
+      steps = 0;
+      events_here = t == last_event ? events_here + 1 : 0;
+      last_event = t;
+      if (events_here > 100) fail("the events do not resolve: more than 100 at the same instant", 0, nullptr);
+      guarded([&] { sys.on_roots(t, y.data(), cv->roots_found(), r); });
+      if (sys.collision.link >= 0) collide();
+      cv->reinit(t);
     }
   }
   shrink(r, row);
