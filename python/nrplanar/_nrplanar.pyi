@@ -7,7 +7,7 @@ from nrplanar import ExcitationError
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['CollisionError', 'Controller', 'Criterion', 'ExcitationError', 'Identification', 'Limits', 'Model', 'ParameterError', 'SimulationError', 'SimulationResult', 'SolverOptions', 'Task', 'aba', 'aba_derivatives', 'base_map', 'base_parameters', 'center_of_mass', 'clearance', 'coriolis_matrix', 'crba', 'dynmodel', 'energy', 'forward_dynamics', 'gravity', 'identify', 'jacobian_com', 'joint_positions', 'kinematics', 'kinetic_energy', 'kinmodel', 'nonlinear_effects', 'parameter_names', 'potential_energy', 'regressor', 'rnea', 'rnea_derivatives', 'simulate', 'simulate_kinematic', 'standard_parameters']
+__all__: list[str] = ['CollisionError', 'Controller', 'Criterion', 'ExcitationError', 'Identification', 'InfeasiblePathError', 'JointPath', 'Limits', 'Model', 'ParameterError', 'RedundantTiming', 'SimulationError', 'SimulationResult', 'SolverOptions', 'Task', 'TimeOptimalResult', 'aba', 'aba_derivatives', 'base_map', 'base_parameters', 'center_of_mass', 'clearance', 'coriolis_matrix', 'crba', 'dynmodel', 'energy', 'forward_dynamics', 'gravity', 'identify', 'jacobian_com', 'joint_positions', 'kinematics', 'kinetic_energy', 'kinmodel', 'nonlinear_effects', 'parameter_names', 'potential_energy', 'regressor', 'rnea', 'rnea_derivatives', 'simulate', 'simulate_kinematic', 'standard_parameters', 'time_optimal', 'time_optimal_redundant']
 class Model:
     """
     An n-R arm given link by link: link i has length L[i], its centre of mass at Lc[i] from joint i, mass m[i] and moment of inertia I[i] about its centre of mass; B is the viscous friction, m_load a point mass at the tip, g0 the gravity along -y.
@@ -509,6 +509,157 @@ class Identification:
         """
         estimates (p,) [kg m^2, kg m, N m s/rad]
         """
+class InfeasiblePathError(ParameterError):
+    """
+    Limits that a path cannot meet: .field the limit at fault ('tau_max', 'qdd_max', or 'path'), .index the joint (None: no single joint), .s the path parameter and .grid_index the grid point where it fails.
+    """
+class JointPath:
+    """
+    A path q(s) through waypoints Q (k, n) at increasing s (k,): a cubic spline per joint, not-a-knot ends as scipy.interpolate.CubicSpline's default (or natural).
+    """
+    def __call__(self, s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], derivative: typing.SupportsInt | typing.SupportsIndex = 0) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        q(s), q'(s) or q''(s) (derivative 0, 1, 2): shape (n,) for a number, (m, n) for m values of s.
+        """
+    def __init__(self, s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], Q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, end: str = 'not-a-knot') -> None:
+        ...
+    @property
+    def knots(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        s of the waypoints
+        """
+    @property
+    def n(self) -> int:
+        """
+        number of joints
+        """
+class TimeOptimalResult:
+    """
+    The time-optimal motion along a path, sampled at the grid points (row i at s[i]); s_ddot is constant between grid points.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def controllable(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        the controllable sets: from s_dot in [lo, hi] at s[i] the end is reachable (grid+1, 2)
+        """
+    @property
+    def duration(self) -> float:
+        """
+        traversal time [s]
+        """
+    @property
+    def friction_iterations(self) -> int:
+        """
+        linearisations of the viscous friction torque solved (0 without friction)
+        """
+    @property
+    def mvc(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        maximum velocity curve: the largest s_dot some s_ddot admits at s[i] (inf: unbounded)
+        """
+    @property
+    def q(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        joint angles [rad] (grid+1, n)
+        """
+    @property
+    def qd(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        joint velocities [rad/s] (grid+1, n)
+        """
+    @property
+    def qdd(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        joint accelerations [rad/s^2] (grid+1, n)
+        """
+    @property
+    def s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        grid points (grid+1,)
+        """
+    @property
+    def sd(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        the profile s_dot(s) [1/s] (grid+1,)
+        """
+    @property
+    def sdd(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        s_ddot of the interval that starts at s[i] (the last: of the last interval) (grid+1,)
+        """
+    @property
+    def t(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        time at each grid point [s] (grid+1,)
+        """
+    @property
+    def tau(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        joint torques [N m] (grid+1, n)
+        """
+class RedundantTiming:
+    """
+    The fastest joint path along a tip path that a smooth self-motion gives, and the minimum-norm joint path, each timed optimally.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def duration(self) -> float:
+        """
+        duration of the optimised path [s] (<= duration_min_norm)
+        """
+    @property
+    def duration_min_norm(self) -> float:
+        """
+        duration of the minimum-norm path [s]
+        """
+    @property
+    def evaluations(self) -> int:
+        """
+        durations evaluated
+        """
+    @property
+    def iterations(self) -> int:
+        """
+        quasi-Newton iterations
+        """
+    @property
+    def parameters(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        self-motion parameters p[k n + j] (n basis,)
+        """
+    @property
+    def path(self) -> JointPath:
+        """
+        the optimised joint path (JointPath)
+        """
+    @property
+    def path_min_norm(self) -> JointPath:
+        """
+        the minimum-norm joint path (JointPath)
+        """
+    @property
+    def result(self) -> TimeOptimalResult:
+        """
+        time-optimal motion along the optimised path
+        """
+    @property
+    def result_min_norm(self) -> TimeOptimalResult:
+        """
+        time-optimal motion along the minimum-norm path
+        """
+    @property
+    def saving(self) -> float:
+        """
+        1 - duration / duration_min_norm
+        """
+    @property
+    def tip_error(self) -> float:
+        """
+        largest tip distance from the tip path along either path [m]
+        """
 def _build(group: str, name: str, model: typing.Any, params: dict) -> typing.Any:
     """
     Build a kind's native object from its parameters (a dict of keywords).
@@ -727,5 +878,24 @@ def standard_parameters(model: Model, *, friction: typing.Any = None) -> typing.
     ZZ_i = I_i + m_i Lc_i^2 [kg m^2], MX_i = m_i Lc_i [kg m], M_i = m_i [kg], m_load [kg], then the friction entries.
     friction: which friction entries are parameters: None (those of model.B), 'none', 'diagonal' (B_ii) or 'full'
     (B_ij, i <= j).
+    """
+def time_optimal(model: Model, s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], Q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, qd_max: typing.Any = None, qdd_max: typing.Any = None, tau_max: typing.Any = None, grid: typing.SupportsInt | typing.SupportsIndex = 1000, discretization: str = 'interpolation', sd_start: typing.SupportsFloat | typing.SupportsIndex = 0.0, sd_end: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> TimeOptimalResult:
+    """
+    The fastest motion along the joint path through the waypoints Q (k, n) at s (k,), increasing, under
+    per-joint limits |qd| <= qd_max [rad/s], |qdd| <= qdd_max [rad/s^2], |tau| <= tau_max [N m] (None: no limit; tau
+    through the model, friction included), from rest to rest (sd_start, sd_end), by reachability analysis (TOPP-RA).
+    
+    The path is the not-a-knot cubic spline through the waypoints (scipy.interpolate.CubicSpline's default); the grid
+    has `grid` intervals, uniform in s. discretization: "interpolation" (limits at both ends of every interval) or
+    "collocation" (at its start). Raises InfeasiblePathError (a ParameterError with .field, .index, .s, .grid_index) where
+    the limits fail along the path.
+    """
+def time_optimal_redundant(model: Model, points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, qd_max: typing.Any = None, qdd_max: typing.Any = None, tau_max: typing.Any = None, grid: typing.SupportsInt | typing.SupportsIndex = 1000, discretization: str = 'interpolation', basis: typing.SupportsInt | typing.SupportsIndex = 6, waypoints: typing.SupportsInt | typing.SupportsIndex = 2001, iterations: typing.SupportsInt | typing.SupportsIndex = 40) -> RedundantTiming:
+    """
+    Time-optimal motion of a redundant arm along the tip path through `points` (m, 2) [m] (the natural cubic
+    spline in chord length, as SplinePathTask), with the joint path chosen for speed: the minimum-norm closed-loop
+    inverse kinematics solution from q0 (n,) plus a self-motion of `basis` Bernstein polynomials per joint, optimised by
+    BFGS with the exact gradient of the duration (forward AutoDiff through the construction and TOPP-RA). Limits as in
+    time_optimal. Returns a RedundantTiming: both paths, their durations and motions; never slower than minimum norm.
     """
 __version__: str = '0.1.0'

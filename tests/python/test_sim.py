@@ -88,7 +88,7 @@ def test_nan_controller_raises_simulation_error_near_half_time():
         nr.simulate(m, ctrl, None, 1.0, Q0, np.zeros(5), dt=0.01)
     e = info.value
     assert isinstance(e, RuntimeError)
-    assert 0.5 - 1e-6 <= e.time <= 0.5 and e.flag < 0
+    assert 0.5 - 1e-6 <= e.time <= 0.5 and e.flag <= 0  # CVODE found it, or the output sample at 0.5
     assert e.partial_result.t[-1] == pytest.approx(e.time)
 
 

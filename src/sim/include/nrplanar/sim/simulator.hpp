@@ -649,18 +649,21 @@ inline Result run(ClosedLoop& sys, VectorXd y, const Options& o) {
   VectorXd y_out(y.size());
   // An output sample at tout, from the state y_at (the step's interpolation, or y itself at a stop).
   auto output = [&](double tout, const double* y_at) {
+    const double reached = t;
+    t = tout;  // a failure here ends the run on this sample (the partial result is the full one's first rows)
     guarded([&] { sys.record(tout, y_at, r, row, false); });
     ++row;
+    bool go = true;
     if (o.observer) {
       finish_stats();
-      bool go = true;
       guarded([&] { go = o.observer(r, row); });
-      if (!go) fail("stopped by the observer", 0, nullptr);
     }
-    if (o.interrupt && o.interrupt()) {
-      sys.interrupted = true;
-      fail("interrupted", 0, nullptr);
+    const bool interrupted = go && o.interrupt && o.interrupt();
+    if (!go || interrupted) {
+      sys.interrupted = interrupted;
+      fail(interrupted ? "interrupted" : "stopped by the observer", 0, nullptr);
     }
+    t = reached;
   };
   long steps = 0;  // internal steps since the last output, tick or event
   // Every output at or before `until` (the time the integration reached; before it only, when `inclusive` is
@@ -700,8 +703,8 @@ inline Result run(ClosedLoop& sys, VectorXd y, const Options& o) {
            sys.error);
     }
     if (++steps > o.max_steps)
-      fail("more than max_steps = " + std::to_string(o.max_steps) + " internal steps without an output sample, a "
-           "tick or an event", CV_TOO_MUCH_WORK, nullptr);
+      fail("too much work (CV_TOO_MUCH_WORK): more than max_steps = " + std::to_string(o.max_steps) +
+           " internal steps without an output sample, a tick or an event", CV_TOO_MUCH_WORK, nullptr);
     const bool at_stop = flag == CV_TSTOP_RETURN || flag == CV_ROOT_RETURN || same(t, stop);
     outputs_until(t, at_stop, !tick_due());
     if (flag == CV_ROOT_RETURN) {
