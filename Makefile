@@ -6,11 +6,14 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 OUT ?= out
 APT_PACKAGES := cmake ninja-build g++ make libeigen3-dev libsundials-dev catch2 libbenchmark-dev \
-  xvfb xauth imagemagick
-PY_PACKAGES := numpy pytest hypothesis matplotlib scikit-build-core pybind11 "dask[distributed]" tqdm
+  xvfb xauth imagemagick chromium
+# The tests' references and optional routes: scipy (identification, timing), toppra (the time-optimal reference),
+# playwright driving the system chromium (the viewer), nbclient and ipykernel (the notebook), dask (studies).
+PY_PACKAGES := numpy pytest hypothesis matplotlib scikit-build-core pybind11 "dask[distributed]" tqdm scipy toppra \
+  playwright nbclient nbformat ipykernel
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps python stubs main bench bench-python test test-cpp test-asan test-python clean
+.PHONY: all deps python stubs main bench bench-python build-dev test test-cpp test-asan test-python clean
 all: main
 
 deps:  ## Debian packages, installed only when one is missing
@@ -51,16 +54,21 @@ bench-python: deps  ## per-call cost from Python beside Pinocchio's bindings and
 	build/pybench-venv/bin/pip install -q --no-build-isolation .
 	build/pybench-venv/bin/nrplanar bench
 
-test-cpp: deps
-	cmake --workflow --preset dev
+build-dev: deps $(VENV)/.ready  ## one build: the C++ tests, the examples and the Python module (build/dev/python)
+	cmake --preset dev -DNRPLANAR_BUILD_PYTHON=ON -DPython_EXECUTABLE=$(abspath $(PY)) >/dev/null
+	cmake --build --preset dev
 
-test-asan: deps
+test-cpp: build-dev
+	ctest --preset dev
+
+test-asan: deps  ## the C++ tests again under ASan and UBSan (a second full build, so not part of make test)
 	cmake --workflow --preset asan
 
-test-python: python  ## under a virtual display, so that the window test runs too
-	cd tests/python && xvfb-run -a -s "-screen 0 1280x800x24" ../../$(PY) -m pytest
+test-python: build-dev  ## the module of that build, under a virtual display so that the window test runs too
+	cd tests/python && NRPLANAR_REQUIRE_BROWSER=1 PYTHONPATH=$(abspath build/dev/python) \
+	  xvfb-run -a -s "-screen 0 1280x800x24" ../../$(PY) -m pytest
 
-test: test-cpp test-asan test-python  ## everything CI runs
+test: test-cpp test-python  ## everything CI runs
 
 stubs: python  ## regenerate the type stubs and the README's catalog table from the compiled module
 	$(PY) -m pip install -q pybind11-stubgen

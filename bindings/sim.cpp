@@ -23,15 +23,27 @@ VectorXd returned_vector(const py::object& out, const std::string& what, long n)
   return vector_of(out, what, n, false);
 }
 
+/// True once the interpreter shuts down: a daemon thread still simulating must not take the GIL then (Python ends
+/// the thread from inside the acquisition), so its callbacks stop the run instead.
+bool finalizing() {
+#if PY_VERSION_HEX >= 0x030D0000
+  return Py_IsFinalizing();
+#else
+  return _Py_IsFinalizing();
+#endif
+}
+
 /// observer(t, q, x, steps) -> False to stop, called after every output sample. The simulation may run without
 /// the GIL, so the call takes it, and so does the release of the Python object, wherever the last copy dies.
 sim::Observer observer_from(const py::object& f) {
   if (!PyCallable_Check(f.ptr())) throw py::type_error("observer: expected a callable (t, q, x, steps) -> bool, got " + describe(f));
   const std::shared_ptr<py::object> fn(new py::object(f), [](py::object* p) {
+    if (finalizing()) return;  // left to the interpreter's end: taking the GIL now would end this thread
     py::gil_scoped_acquire gil;
     delete p;
   });
   return [fn](const sim::Result& r, long rows) {
+    if (finalizing()) return false;  // no GIL to take: the interpreter is going away, and the run with it
     py::gil_scoped_acquire gil;
     const long k = rows - 1;
     const py::object go = (*fn)(r.t(k), VectorXd(r.q.row(k).transpose()), Vector2d(r.x.row(k).transpose()),
@@ -50,9 +62,16 @@ struct PendingSignal {
   bool set = false;
 };
 
-sim::Interrupt interrupt_into(const std::shared_ptr<PendingSignal>& pending) {
-  return [pending]() {
+sim::Interrupt interrupt_into(const std::shared_ptr<PendingSignal>& pending, const py::object& cancel) {
+  const std::shared_ptr<py::object> token(new py::object(cancel), [](py::object* p) {
+    if (finalizing()) return;
     py::gil_scoped_acquire gil;
+    delete p;
+  });
+  return [pending, token]() {
+    if (finalizing()) return true;
+    py::gil_scoped_acquire gil;
+    if (!token->is_none() && py::cast<bool>(token->attr("is_set")())) return true;  // cancelled by the study
     if (PyErr_CheckSignals() == 0) return false;
     PyObject *type, *value, *trace;
     PyErr_Fetch(&type, &value, &trace);
@@ -156,9 +175,11 @@ const PyController& builtin(const py::object& controller, long n, bool kinematic
 /// Runs `run` without the GIL when no Python callable is involved; a signal (Ctrl-C) reaches it through the
 /// interrupt, which looks every few milliseconds of wall time.
 template <typename Run>
-sim::Result run_released(bool python_involved, sim::Options& o, Run&& run) {
+sim::Result run_released(bool python_involved, sim::Options& o, const py::object& cancel, Run&& run) {
+  if (!cancel.is_none() && !py::hasattr(cancel, "is_set"))
+    throw py::type_error("cancel: expected None or an object with is_set() (a threading.Event), got " + describe(cancel));
   auto pending = std::make_shared<PendingSignal>();
-  o.interrupt = interrupt_into(pending);
+  o.interrupt = interrupt_into(pending, cancel);
   try {
     if (python_involved) return run();
     py::gil_scoped_release release;
@@ -172,7 +193,8 @@ sim::Result run_released(bool python_involved, sim::Options& o, Run&& run) {
 
 sim::Result run_dynamic(PyModel& p, const py::object& controller, const py::object& task, const py::object& q0,
                         const py::object& qd0, const py::object& options, const py::object& observer,
-                        const py::object& limits, const py::object& obstacles, double link_radius) {
+                        const py::object& limits, const py::object& obstacles, double link_radius,
+                        const py::object& cancel) {
   const long n = p.model.n();
   const VectorXd q = vector_of(q0, "q0", n), qd = vector_of(qd0, "qd0", n);
   sim::Options o = options_of(options, observer);
@@ -192,12 +214,12 @@ sim::Result run_dynamic(PyModel& p, const py::object& controller, const py::obje
     throw py::type_error("controller: expected a built-in controller or a callable (t, q, qd) -> tau, got " +
                          describe(controller));
   }
-  return run_released(python_involved, o, [&] { return sim::simulate(p.model, ctrl, task_fn, q, qd, o, plant); });
+  return run_released(python_involved, o, cancel, [&] { return sim::simulate(p.model, ctrl, task_fn, q, qd, o, plant); });
 }
 
 sim::Result run_kinematic(PyModel& p, const py::object& controller, const py::object& task, const py::object& q0,
                           const py::object& options, const py::object& observer, const py::object& limits,
-                          const py::object& obstacles, double link_radius) {
+                          const py::object& obstacles, double link_radius, const py::object& cancel) {
   const long n = p.model.n();
   const VectorXd q = vector_of(q0, "q0", n);
   sim::Options o = options_of(options, observer);
@@ -216,7 +238,8 @@ sim::Result run_kinematic(PyModel& p, const py::object& controller, const py::ob
   } else {
     throw py::type_error("controller: expected ClikControl or a callable (t, q) -> qd, got " + describe(controller));
   }
-  return run_released(python_involved, o, [&] { return sim::simulate_kinematic(p.model, ctrl, task_fn, q, o, plant); });
+  return run_released(python_involved, o, cancel,
+                      [&] { return sim::simulate_kinematic(p.model, ctrl, task_fn, q, o, plant); });
 }
 
 /// A read-only numpy view of a member of the record, kept alive by the record.
@@ -313,16 +336,17 @@ nrplanar.simulate() is the function to call: it fills in defaults, accepts the o
 nrplanar.Result. Here: model, controller (a built-in controller or a callable (t, q, qd) -> tau), task (None, a
 built-in task or a callable t -> (x, xd, xdd)), q0 [rad] (n,), qd0 [rad/s] (n,), options (SolverOptions),
 observer (None or a callable (t, q, x, steps) -> bool called after every output sample; False stops the run),
-limits (None or a Limits), obstacles (None or a list), link_radius [m] (the links' capsule radius).)doc",
+limits (None or a Limits), obstacles (None or a list), link_radius [m] (the links' capsule radius), cancel
+(None or a threading.Event: set, it stops the run within milliseconds, as Ctrl-C does).)doc",
         py::arg("model"), py::arg("controller"), py::arg("task"), py::arg("q0"), py::arg("qd0"), py::arg("options"),
         py::arg("observer") = py::none(), py::arg("limits") = py::none(), py::arg("obstacles") = py::none(),
-        py::arg("link_radius") = 0.0);
+        py::arg("link_radius") = 0.0, py::arg("cancel") = py::none());
   m.def("simulate_kinematic", &run_kinematic, R"doc(Kinematic closed-loop simulation (state q, input qd); returns the native record.
 
 controller: a kinematic built-in controller (ClikControl) or a callable (t, q) -> qd; the rest as for simulate.)doc",
         py::arg("model"), py::arg("controller"), py::arg("task"), py::arg("q0"), py::arg("options"),
         py::arg("observer") = py::none(), py::arg("limits") = py::none(), py::arg("obstacles") = py::none(),
-        py::arg("link_radius") = 0.0);
+        py::arg("link_radius") = 0.0, py::arg("cancel") = py::none());
 }
 
 }  // namespace nrplanar::python

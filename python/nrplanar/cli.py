@@ -31,7 +31,15 @@ def _run(args) -> int:
     if args.no_figure:
         run.output["figure"] = False
     wall = time.perf_counter()
-    result = study.simulate_run(run)
+    try:
+        result = study.simulate_run(run)
+    except BaseException as exc:  # a failure, Ctrl-C: what was computed is kept, beside the outputs
+        partial = getattr(exc, "partial_result", None)
+        if partial is not None and hasattr(partial, "save") and len(partial.t):
+            partial.meta["error"] = f"{type(exc).__name__}: {exc}"
+            for path in runfile.write_outputs(run, partial, args.out, partial=True):
+                print(f"wrote {path} (the partial result)", file=sys.stderr)
+        raise
     wall = time.perf_counter() - wall
     written = runfile.write_outputs(run, result, args.out)
     s = result.stats
@@ -112,6 +120,9 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     try:
         return args.func(args)
+    except KeyboardInterrupt:
+        print("nrplanar: interrupted", file=sys.stderr)
+        return 130
     except (ValueError, RuntimeError, OSError) as e:
         print(f"nrplanar: error: {e}", file=sys.stderr)
         return 2

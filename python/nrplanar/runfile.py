@@ -88,12 +88,15 @@ def dumps(run: Run | dict) -> str:
     return "\n".join(lines)
 
 
-def write_outputs(run: Run, result, out_dir=None) -> list:
+def write_outputs(run: Run, result, out_dir=None, *, partial: bool = False) -> list:
     """Write what the [output] section asks for (results, the figure, the animation) into `out_dir` (default: the
-    section's dir); every file goes through a temporary name, so a failure leaves no half-written file."""
+    section's dir); every file goes through a temporary name, so a failure leaves no half-written file. The partial
+    result of a failed run is written as NAME.partial.npz (.csv) alone."""
     out = run.output
     folder = os.fspath(out_dir if out_dir is not None else out["dir"])
     base = os.path.join(folder, out["name"])
+    if partial:
+        return [result.save(f"{base}.partial.{fmt}") for fmt in out["formats"]]
     written = [result.save(f"{base}.{fmt}") for fmt in out["formats"]]
     if out["figure"]:
         import matplotlib

@@ -102,7 +102,7 @@ def obstacle_meta(obstacles) -> list:
 
 def simulate(model, controller, task=None, t_end: float | None = None, q0=None, qd0=None, *, options=None,
              limits=None, obstacles=None, link_radius: float = 0.0, observer=None, progress: bool | None = None,
-             kinematic: bool | None = None, **keywords) -> Result:
+             kinematic: bool | None = None, cancel=None, **keywords) -> Result:
     """Simulate the closed loop from t0 (default 0) to `t_end` [s] and return a :class:`Result`.
 
     model       nrplanar.Model
@@ -121,6 +121,7 @@ def simulate(model, controller, task=None, t_end: float | None = None, q0=None, 
                 Limits (tau_max, q_min, q_max, qd_max, stop, ...): the same as giving it in `options` or `limits`
     observer    ``(t, q, x, steps) -> bool``, called after every output sample; False stops the run
     progress    a tqdm bar of simulated time for runs longer than a second; default: on when stderr is a terminal
+    cancel      a ``threading.Event``: once set, the run stops within milliseconds (SimulationError, interrupted)
 
     A controller's own exception propagates as itself, a solver failure as :class:`SimulationError`, a collision
     as :class:`CollisionError`, Ctrl-C as KeyboardInterrupt; all carry ``partial_result``, the Result up to there.
@@ -147,10 +148,11 @@ def simulate(model, controller, task=None, t_end: float | None = None, q0=None, 
         if kinematic:
             if qd0 is not None:
                 raise TypeError("qd0: the controller is kinematic (its state is q alone); leave qd0 out")
-            native = _nrplanar.simulate_kinematic(model, controller, task, q0, opts, chained, plant, world, link_radius)
+            native = _nrplanar.simulate_kinematic(model, controller, task, q0, opts, chained, plant, world, link_radius,
+                                                  cancel)
         else:
             native = _nrplanar.simulate(model, controller, task, q0, np.zeros(n) if qd0 is None else qd0, opts,
-                                        chained, plant, world, link_radius)
+                                        chained, plant, world, link_radius, cancel)
     except BaseException as exc:  # KeyboardInterrupt too: whatever stopped the run carries the Result so far
         _convert_partial(exc, meta)
         raise

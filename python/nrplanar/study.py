@@ -6,26 +6,27 @@ from __future__ import annotations
 
 import concurrent.futures
 import os
+import threading
 
 from . import build
 from .schema import Run
 from .simulation import progress_bar, simulate
 
 
-def simulate_run(run: Run, observer=None, progress=None):
+def simulate_run(run: Run, observer=None, progress=None, cancel=None):
     """Build the arm, task and controller of a checked run and simulate it; returns a Result whose metadata holds
     the run. Without t_end the run lasts as long as the task's motion; a kinematic controller integrates q only.
     `observer` and `progress` are passed on to :func:`nrplanar.simulate` (live displays, Pause and Stop; a bar)."""
     objects = build.objects(run)
-    return simulate_objects(objects, run, observer=observer, progress=progress)
+    return simulate_objects(objects, run, observer=observer, progress=progress, cancel=cancel)
 
 
-def simulate_objects(objects: build.Objects, run: Run | None = None, observer=None, progress=None):
+def simulate_objects(objects: build.Objects, run: Run | None = None, observer=None, progress=None, cancel=None):
     """Simulate what :func:`nrplanar.build.objects` built (the window builds once, then runs this)."""
     try:
         result = simulate(objects.model, objects.controller, objects.task, None, objects.q0, objects.qd0,
                           options=objects.options, observer=observer, progress=progress,
-                          kinematic=objects.kinematic)
+                          kinematic=objects.kinematic, cancel=cancel)
     except BaseException as exc:
         partial = getattr(exc, "partial_result", None)
         if run is not None and partial is not None and hasattr(partial, "meta"):
@@ -36,13 +37,14 @@ def simulate_objects(objects: build.Objects, run: Run | None = None, observer=No
     return result
 
 
-def run_one(run):
+def run_one(run, cancel=None):
     """Simulate one study item: a :class:`nrplanar.schema.Run` or a dict of :func:`nrplanar.simulate` arguments.
 
-    A module-level function, so that process pools and cluster executors can send it to their workers."""
+    A module-level function, so that process pools and cluster executors can send it to their workers; `cancel`
+    (a threading.Event, for the thread pool) stops it early."""
     if isinstance(run, Run):
-        return simulate_run(run, progress=False)
-    return simulate(**{"progress": False, **run})
+        return simulate_run(run, progress=False, cancel=cancel)
+    return simulate(**{"progress": False, **run, **({"cancel": cancel} if cancel is not None else {})})
 
 
 def simulate_many(runs, *, workers: int | None = None, executor: concurrent.futures.Executor | None = None,
@@ -57,13 +59,17 @@ def simulate_many(runs, *, workers: int | None = None, executor: concurrent.futu
                 ``client.get_executor()``, ...); it is not shut down here
     progress    a tqdm progress bar; default: on when stderr is a terminal
     return_exceptions  put a failed run's exception in its place instead of raising the first one
+
+    Ctrl-C (or the first failure, without return_exceptions) stops the runs of the default pool within
+    milliseconds: they share a cancel event that every run polls.
     """
     runs = list(runs)
     own = executor is None
     pool = concurrent.futures.ThreadPoolExecutor(max_workers=workers or os.cpu_count()) if own else executor
+    cancel = threading.Event() if own else None  # a thread pool's runs can see it; another process's cannot
     bar = progress_bar(progress, total=len(runs), unit="run")
     try:
-        futures = [pool.submit(run_one, r) for r in runs]
+        futures = [pool.submit(run_one, r, cancel) if own else pool.submit(run_one, r) for r in runs]
         index = {f: i for i, f in enumerate(futures)}
         results: list = [None] * len(runs)
         for f in concurrent.futures.as_completed(futures):
@@ -79,6 +85,10 @@ def simulate_many(runs, *, workers: int | None = None, executor: concurrent.futu
             if bar is not None:
                 bar.update()
         return results
+    except BaseException:
+        if cancel is not None:
+            cancel.set()
+        raise
     finally:
         if bar is not None:
             bar.close()

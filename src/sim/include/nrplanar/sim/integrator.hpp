@@ -1,9 +1,13 @@
 /// @file sim/integrator.hpp
 /// CVODES behind RAII: one integrator over a state buffer it does not own, every SUNDIALS call checked, and C
-/// callbacks that never let an exception out (they store it and return CVODE's failure code; the driver rethrows).
+/// callbacks that let no exception out (they store it and return CVODE's failure code; the driver rethrows), but
+/// the forced unwinding of a thread being ended.
 #pragma once
 
 #include <cmath>
+#if defined(__GLIBCXX__)
+#include <cxxabi.h>
+#endif
 #include <cstdlib>
 #include <limits>
 #include <exception>
@@ -64,14 +68,27 @@ inline std::string str17(double v) {
   return os.str();
 }
 
-inline int rhs_callback(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data) noexcept {
+// The callbacks catch every exception but one: the forced unwinding of a thread that its runtime ends (a daemon
+// thread of an interpreter shutting down), which must pass on up the thread's stack.
+#if defined(__GLIBCXX__)
+#define NRPLANAR_PASS_FORCED_UNWIND \
+  catch (abi::__forced_unwind&) {   \
+    throw;                          \
+  }
+#else
+#define NRPLANAR_PASS_FORCED_UNWIND
+#endif
+
+inline int rhs_callback(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data) {
   auto* sys = static_cast<Integrable*>(user_data);
   // After an unrecoverable failure CVODES's fixed-point iteration (6.4) keeps trying until max_steps instead of
   // returning CV_RHSFUNC_FAIL: answer those tries at once, and let the driver report the failure.
   if (sys->dead) return -1;
   try {
     sys->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
-  } catch (const Nonfinite& e) {
+  }
+  NRPLANAR_PASS_FORCED_UNWIND
+  catch (const Nonfinite& e) {
     sys->error = std::current_exception();
     sys->error_what = e.what();
     return ++sys->nonfinite_count < Integrable::kMaxNonfinite ? 1 : -1;
@@ -96,12 +113,14 @@ inline int rhs_callback(sunrealtype t, N_Vector y, N_Vector ydot, void* user_dat
   return 0;
 }
 
-inline int root_callback(sunrealtype t, N_Vector y, sunrealtype* g, void* user_data) noexcept {
+inline int root_callback(sunrealtype t, N_Vector y, sunrealtype* g, void* user_data) {
   auto* sys = static_cast<Integrable*>(user_data);
   try {
     sys->roots(t, N_VGetArrayPointer(y), g);
     return 0;
-  } catch (const std::exception& e) {
+  }
+  NRPLANAR_PASS_FORCED_UNWIND
+  catch (const std::exception& e) {
     sys->error = std::current_exception();
     sys->error_what = e.what();
   } catch (...) {

@@ -575,7 +575,8 @@ class KinematicLoop final : public ClosedLoop {
   VectorXd q_, qd_;
 };
 
-inline void shrink(Result& r, long rows) {
+/// The result with `rows` rows, the first ones kept (it grows as the samples come, and shrinks to them at the end).
+inline void resize_rows(Result& r, long rows) {
   r.t.conservativeResize(rows);
   if (r.clearance.size()) r.clearance.conservativeResize(rows);
   for (auto* m : {&r.q, &r.qd, &r.qdd, &r.tau, &r.tau_applied, &r.x, &r.xd, &r.x_ref, &r.xd_ref, &r.error})
@@ -594,8 +595,14 @@ inline Result run(ClosedLoop& sys, VectorXd y, const Options& o) {
   const double tie = o.resolution() / 16;
   auto same = [tie](double a, double b) { return std::abs(a - b) <= tie; };
   Result r;
-  sys.allocate(r, static_cast<long>(outs.size()) + 1);  // + 1: room for the last state of a failed run
+  // Rows for the first samples, then twice as many each time they run out (up to all the output times and the
+  // last state of a failed run): a long run's result takes memory as its samples come, not all up front.
+  const long max_rows = static_cast<long>(outs.size()) + 1;
+  sys.allocate(r, std::min<long>(max_rows, 1024));
   long row = 0;
+  auto room = [&] {
+    if (row >= r.t.size()) resize_rows(r, std::min<long>(2 * r.t.size(), max_rows));
+  };
   double t = o.t0;
   long tick = 0;
   auto next_tick = [&] { return sampled ? o.t0 + static_cast<double>(tick) * o.control_period : o.t_end; };
@@ -606,8 +613,9 @@ inline Result run(ClosedLoop& sys, VectorXd y, const Options& o) {
     r.stats.controller_calls = sys.controller_calls;
   };
   auto fail = [&](const std::string& why, int flag, std::exception_ptr cause) {
+    room();
     if (row == 0 || r.t(row - 1) < t) sys.record(t, y.data(), r, row++, true);
-    shrink(r, row);
+    resize_rows(r, row);
     finish_stats();
     std::string solver = cv && flag != 0 && !sys.dead ? cv->message() : std::string();  // dead: the cause is ours
     if (flag == CV_TOO_MUCH_WORK && solver.empty()) solver = why;  // counted by the driver, not CVODES
@@ -617,8 +625,9 @@ inline Result run(ClosedLoop& sys, VectorXd y, const Options& o) {
     throw SimulationError(os.str(), t, flag, solver, std::move(r), std::move(cause), sys.interrupted);
   };
   auto collide = [&] {
+    room();
     if (row == 0 || r.t(row - 1) < t) sys.record(t, y.data(), r, row++, true);
-    shrink(r, row);
+    resize_rows(r, row);
     finish_stats();
     const auto& c = sys.collision;
     std::ostringstream os;
@@ -651,6 +660,7 @@ inline Result run(ClosedLoop& sys, VectorXd y, const Options& o) {
   auto output = [&](double tout, const double* y_at) {
     const double reached = t;
     t = tout;  // a failure here ends the run on this sample (the partial result is the full one's first rows)
+    room();
     guarded([&] { sys.record(tout, y_at, r, row, false); });
     ++row;
     bool go = true;
@@ -717,7 +727,7 @@ inline Result run(ClosedLoop& sys, VectorXd y, const Options& o) {
       cv->reinit(t);
     }
   }
-  shrink(r, row);
+  resize_rows(r, row);
   finish_stats();
   return r;
 }

@@ -1,8 +1,17 @@
 """nrplanar.simulate and simulate_kinematic: results against the closed-loop laws, built-in and Python controllers
 giving the same run, errors carrying the partial result."""
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+
 import numpy as np
 import pytest
 
+import nrplanar
 import nrplanar as nr
 
 
@@ -215,3 +224,146 @@ def test_paper_examples_write_their_figures(tmp_path, script):
     result = module.main(["--out", str(tmp_path)])
     assert (tmp_path / f"{script}.png").stat().st_size > 10_000
     assert np.max(np.linalg.norm(result.error, axis=1)) <= 1e-7
+
+
+# the observer: called at every output sample, it can watch, pause and stop a run ----------------------------
+def pd(arm):
+    return nrplanar.PdGravityControl(arm, np.full(arm.n, 0.4), Kp=50.0, Kd=10.0)
+
+
+def test_observer_sees_every_sample_of_the_result():
+    arm = nrplanar.Model.uniform(3)
+    seen = []
+    r = nrplanar.simulate(arm, pd(arm), None, 0.5, np.zeros(3), dt=0.05,
+                          observer=lambda t, q, x, steps: seen.append((t, q.copy(), x.copy(), steps)))
+    assert [s[0] for s in seen] == list(r.t)
+    np.testing.assert_array_equal(np.array([s[1] for s in seen]), r.q)
+    np.testing.assert_array_equal(np.array([s[2] for s in seen]), r.x)
+    steps = [s[3] for s in seen]
+    assert steps == sorted(steps) and steps[-1] == r.stats["steps"]
+    assert "observer" not in r.meta["options"]
+
+
+def test_observer_stops_the_run_and_the_partial_result_is_kept():
+    arm = nrplanar.Model.uniform(3)
+    with pytest.raises(nrplanar.SimulationError, match="stopped by the observer") as info:
+        nrplanar.simulate(arm, pd(arm), None, 1.0, np.zeros(3), dt=0.05, observer=lambda t, q, x, s: t < 0.3)
+    partial = info.value.partial_result
+    full = nrplanar.simulate(arm, pd(arm), None, 1.0, np.zeros(3), dt=0.05)
+    assert partial.t[-1] == pytest.approx(0.3)
+    np.testing.assert_array_equal(partial.q, full.q[: len(partial.t)])
+
+
+def test_observer_exception_propagates_with_the_partial_result():
+    arm = nrplanar.Model.uniform(2)
+
+    def observer(t, q, x, steps):
+        if t >= 0.2:
+            raise ArithmeticError("watching failed")
+
+    with pytest.raises(ArithmeticError) as info:
+        nrplanar.simulate(arm, pd(arm), None, 1.0, np.zeros(2), dt=0.1, observer=observer)
+    assert info.value.partial_result.t[-1] == pytest.approx(0.2)
+
+
+def test_a_blocking_observer_pauses_the_run_while_other_threads_go_on():
+    arm = nrplanar.Model.uniform(3)
+    go = threading.Event()
+    out = {}
+
+    def observer(t, q, x, steps):
+        if t >= 0.2:
+            go.wait()  # Pause: the simulating thread waits here
+
+    worker = threading.Thread(target=lambda: out.update(r=nrplanar.simulate(
+        arm, pd(arm), None, 0.5, np.zeros(3), dt=0.05, observer=observer)))
+    worker.start()
+    time.sleep(0.2)
+    assert worker.is_alive() and "r" not in out  # paused
+    go.set()
+    worker.join(timeout=10)
+    assert len(out["r"]) == 11
+
+
+def test_progress_bar_leaves_the_numbers_alone_and_chains_the_observer(capsys):
+    arm = nrplanar.Model.uniform(3)
+    seen = []
+    plain = nrplanar.simulate(arm, pd(arm), None, 0.5, np.zeros(3), dt=0.05, progress=False)
+    with_bar = nrplanar.simulate(arm, pd(arm), None, 0.5, np.zeros(3), dt=0.05, progress=True,
+                                 observer=lambda t, q, x, steps: seen.append(t))
+    np.testing.assert_array_equal(with_bar.q, plain.q)
+    assert seen == list(plain.t)
+    with pytest.raises(nrplanar.SimulationError, match="stopped by the observer"):
+        nrplanar.simulate(arm, pd(arm), None, 0.5, np.zeros(3), dt=0.05, progress=True,
+                          observer=lambda t, q, x, steps: t < 0.2)
+
+
+# runs that can always be stopped -----------------------------------------------------------------------------
+LONG_RUN = textwrap.dedent("""
+    import sys, numpy as np, nrplanar
+    arm = nrplanar.Model.uniform(4, friction=0.1)
+    c = nrplanar.PdGravityControl(arm, np.full(4, 0.5), Kp=50.0, Kd=10.0)
+    print("started", flush=True)
+    try:
+        nrplanar.simulate(arm, c, None, 1e5, np.zeros(4), dt=1e-3, progress=False)
+    except KeyboardInterrupt as e:
+        print("interrupted at", e.partial_result.t[-1], len(e.partial_result.t), flush=True)
+        sys.exit(3)
+""")
+
+
+def interrupt_after_start(proc, wait=1.0):
+    assert proc.stdout.readline().strip() == "started"
+    time.sleep(wait)
+    sent = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=30)
+    return out, err, time.monotonic() - sent
+
+
+def test_ctrl_c_stops_a_run_without_python_callbacks_promptly_with_its_partial_result():
+    proc = subprocess.Popen([sys.executable, "-c", LONG_RUN], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+    out, err, took = interrupt_after_start(proc)
+    assert proc.returncode == 3, err
+    words = out.split()
+    assert words[0] == "interrupted" and 0 < float(words[2]) < 1e5 and int(words[3]) > 1
+    assert took < 5.0  # without the poll it would run on for hours: the bound only tells "stopped", not "fast"
+
+
+def test_ctrl_c_stops_simulate_many_on_threads():
+    script = LONG_RUN.replace(
+        "nrplanar.simulate(arm, c, None, 1e5, np.zeros(4), dt=1e-3, progress=False)",
+        "nrplanar.simulate_many([dict(model=arm, controller=c, t_end=1e5, q0=np.zeros(4), dt=1e-3)] * 4, workers=2, "
+        "progress=False)").replace('print("interrupted at", e.partial_result.t[-1], len(e.partial_result.t), '
+                                   'flush=True)', 'print("interrupted at 1 2", flush=True)')
+    proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    out, err, took = interrupt_after_start(proc)
+    assert proc.returncode == 3, err
+    assert took < 5.0
+
+
+def test_a_cancel_event_stops_a_run():
+    arm = nr.Model.uniform(3)
+    cancel = threading.Event()
+    threading.Timer(0.2, cancel.set).start()
+    with pytest.raises(nr.SimulationError, match="interrupted") as info:
+        nr.simulate(arm, nr.PdGravityControl(arm, np.zeros(3)), None, 1e5, np.full(3, 0.3), dt=0.01, cancel=cancel)
+    assert 0 < info.value.partial_result.t[-1] < 1e5
+
+
+def test_a_daemon_thread_inside_a_run_at_exit_does_not_abort_the_interpreter():
+    script = textwrap.dedent("""
+        import threading, numpy as np, nrplanar
+        arm = nrplanar.Model.uniform(4, friction=0.1)
+        c = nrplanar.PdGravityControl(arm, np.full(4, 0.5))
+        for kw in (dict(observer=lambda *a: True), dict(progress=True)):
+            threading.Thread(target=nrplanar.simulate, args=(arm, c, None, 1e5, np.zeros(4)), kwargs=kw,
+                             daemon=True).start()
+        import time; time.sleep(0.5)
+        print("main ends", flush=True)
+    """)
+    for attempt in range(3):
+        done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
+        assert done.returncode == 0, done.stderr
+        assert "terminate called" not in done.stderr and done.stdout.strip() == "main ends"
