@@ -18,7 +18,7 @@ namespace nrplanar {
 /// \param q     joint angles [rad] (dim n)
 /// \param qd    joint velocities [rad/s] (dim n)
 /// \param tau   joint torques [N m] (dim n)
-/// \return data.qdd [rad/s^2] (dim n); also data.v, data.a, data.c, data.pA, data.IA, data.u.
+/// \return data.qdd [rad/s^2] (dim n); also data.v, data.a, data.c, data.pA, data.IA, data.u and data.UD.
 /// \throws std::invalid_argument when a joint carries no inertia (nothing beyond it has mass off its axis or a
 ///         moment of inertia): H is singular there and qdd undefined.
 /// \note aba(q, qd, rnea(q, qd, qdd)) = qdd, and aba = forward_dynamics (Cholesky of H) up to rounding.
@@ -30,49 +30,57 @@ const typename Data<Scalar, N>::Vector& aba(const Model<Scalar, N>& model, Data<
                                             const Eigen::MatrixBase<Dq>& q, const Eigen::MatrixBase<Dqd>& qd,
                                             const Eigen::MatrixBase<Dtau>& tau) {
   using Vector3 = detail::Vector3<Scalar>;
+  using Matrix3 = detail::Matrix3<Scalar>;
   detail::check_joint_vector(model, data, "q", q);
   detail::check_joint_vector(model, data, "qd", qd);
   detail::check_joint_vector(model, data, "tau", tau);
   detail::update_joint_sincos(data, q);
   const int n = model.n();
-  data.u.setZero();
-  detail::add_friction(model, qd, data.u);
-  data.u = tau - data.u;  // coefficient-wise, so no temporary
+  data.u = tau;
+  detail::add_friction(model, -qd, data.u);  // tau - B qd
 
   Vector3 v = Vector3::Zero();
   for (int i = 0; i < n; ++i) {  // pass 1: velocities and the bias terms of each link on its own
     v = detail::joint_transform(model, data, i).apply(v);
     v(0) += qd(i);
-    const detail::LinkInertia<Scalar> I = detail::link_inertia(model, i);
     data.v.col(i) = v;
-    data.c.col(i) = qd(i) * detail::cross_axis(v);
-    data.IA.template middleCols<3>(3 * i) = I.matrix();
-    data.pA.col(i) = detail::cross_force(v, I * v);
+    data.c.col(i) << Scalar(0), qd(i) * v(2), -qd(i) * v(1);  // qd_i v_i x S
+    data.pA.col(i) = detail::link_inertia(model, i).bias_force(v);
   }
+  Matrix3 IA = Matrix3::Zero();  // what the links beyond i contribute to IA_i, then IA_i itself
+  Vector3 pA = Vector3::Zero();
   for (int i = n - 1; i >= 0; --i) {  // pass 2: articulated inertias and bias forces, tip to base
-    const auto IA = data.IA.template middleCols<3>(3 * i);
+    detail::link_inertia(model, i).add_to(IA);
+    pA += data.pA.col(i);
+    data.IA.template middleCols<3>(3 * i) = IA;
+    data.pA.col(i) = pA;
     if (!(value_of(IA(0, 0)) > 0))  // nothing to accelerate: H is singular, qdd undefined
       detail::fail("aba", "joint " + std::to_string(i + 1) + " carries no inertia (the links beyond it have no mass "
                    "off its axis and no moment of inertia), so H is singular");
-    data.u(i) -= data.pA(0, i);
+    // U = IA S = IA.col(0), D = U_0; pass 3 needs U_1 / D, U_2 / D and u / D, kept so that it divides nothing
+    const Scalar ui = data.u(i) - pA(0), invD = Scalar(1) / IA(0, 0);
+    const Scalar u1 = IA(1, 0) * invD, u2 = IA(2, 0) * invD, uD = ui * invD;
+    data.u(i) = ui;
+    data.UD.col(i) << u1, u2, uD;
     if (i == 0) break;
     // Ia = IA - U U^T / D has a zero first row and column (S^T Ia = 0), so only its 2 x 2 block [a b; b e] is
-    // formed; c_i = [0, c1, c2] and U_0 / D = 1 shorten pa = pA + Ia c + U u / D the same way.
-    const Scalar u1 = IA(1, 0) / IA(0, 0), u2 = IA(2, 0) / IA(0, 0);
+    // formed; c_i = [0, c1, c2] and U / D shorten pa = pA + Ia c + U u / D the same way.
     const Scalar a = IA(1, 1) - u1 * IA(1, 0), b = IA(2, 1) - u1 * IA(2, 0), e = IA(2, 2) - u2 * IA(2, 0);
-    const Scalar c1 = data.c(1, i), c2 = data.c(2, i), ui = data.u(i);
-    const Vector3 pa(data.pA(0, i) + ui, data.pA(1, i) + a * c1 + b * c2 + u1 * ui,
-                     data.pA(2, i) + b * c1 + e * c2 + u2 * ui);
+    const Scalar c1 = data.c(1, i), c2 = data.c(2, i);
+    const Vector3 pa(pA(0) + ui, pA(1) + a * c1 + b * c2 + IA(1, 0) * uD, pA(2) + b * c1 + e * c2 + IA(2, 0) * uD);
     const detail::PlanarTransform<Scalar> X = detail::joint_transform(model, data, i);
-    data.IA.template middleCols<3>(3 * (i - 1)) += X.congruence_projected(a, b, e);
-    data.pA.col(i - 1) += X.apply_transpose(pa);
+    IA = X.congruence_projected(a, b, e);  // X_i^T Ia X_i, what link i passes to its parent
+    pA = X.apply_transpose(pa);
   }
   Vector3 a(Scalar(0), Scalar(0), model.g0());  // gravity as an upward acceleration of the base
   for (int i = 0; i < n; ++i) {                  // pass 3: accelerations, base to tip
-    a = detail::joint_transform(model, data, i).apply(a) + data.c.col(i);
-    const auto U = data.IA.template middleCols<3>(3 * i).col(0);
-    data.qdd(i) = (data.u(i) - U.dot(a)) / U(0);
-    a(0) += data.qdd(i);
+    a = detail::joint_transform(model, data, i).apply(a);
+    a(1) += data.c(1, i);
+    a(2) += data.c(2, i);  // a' = X_i a_{i-1} + c_i
+    // qdd_i = (u_i - U^T a') / D, so a_i(0) = a'(0) + qdd_i = u_i / D - (U_1 a'(1) + U_2 a'(2)) / D
+    const Scalar a0 = data.UD(2, i) - data.UD(0, i) * a(1) - data.UD(1, i) * a(2);
+    data.qdd(i) = a0 - a(0);
+    a(0) = a0;
     data.a.col(i) = a;
   }
   return data.qdd;

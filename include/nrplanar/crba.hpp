@@ -6,12 +6,35 @@
 
 namespace nrplanar {
 
+namespace detail {
+/// One step of crba's walk down the chain: the columns F_i = [Fn_i, Fx_i, Fy_i] of links i = j..n-1, expressed in
+/// frame j, go to frame j-1 by X_j^T (PlanarTransform::apply_transpose), and their moments S^T F_i are entries
+/// H(i, j-1) and H(j-1, i): Fn holds H's column j and receives nothing, Fn_parent is H's column j-1 and Hrow its
+/// row j-1 (stride `stride`). No two pointers reach the same entry, so the loop vectorises without checks.
+template <typename Scalar>
+void crba_walk(const PlanarTransform<Scalar>& X, int j, int n, int stride, const Scalar* __restrict Fn,
+               Scalar* __restrict Fn_parent, Scalar* __restrict Hrow, Scalar* __restrict Fx, Scalar* __restrict Fy) {
+  for (int i = j; i < n; ++i) {
+    const Scalar fx = X.c * Fx[i] - X.s * Fy[i];
+    const Scalar fy = X.s * Fx[i] + X.c * Fy[i];
+    const Scalar moment = Fn[i] + X.d * fy;
+    Fn_parent[i] = moment;
+    Hrow[i * stride] = moment;
+    Fx[i] = fx;
+    Fy[i] = fy;
+  }
+}
+}  // namespace detail
+
 /// \brief The inertia matrix H(q) of tau = H qdd + h + B qd + g (paper eq. 7) by the composite-rigid-body
 /// algorithm, O(n^2).
 ///
-/// Backward pass i = n..1: the composite inertia of links i..n (and the load) in frame i,
-/// Ic_i = I_i + X_{i+1}^T Ic_{i+1} X_{i+1}; then F = Ic_i S gives H_ii = S^T F, and walking F down the chain,
-/// F <- X_j^T F, gives H_ij = H_ji = S^T F for j = i-1..1.
+/// Backward pass j = n..1: the composite inertia of links j..n (and the load) in frame j,
+/// Ic_j = I_j + X_{j+1}^T Ic_{j+1} X_{j+1}, whose first column F_j = Ic_j S gives H_jj = S^T F_j. Each F_i then
+/// walks down the chain, F_i <- X_j^T F_i, and gives H_i,j-1 = S^T F_i (RBDA Table 6.2). Here the walk is done for
+/// all the links beyond j at once: at step j every F_i, i >= j, is expressed in frame j and one transform X_j^T
+/// takes them all to frame j-1, a loop over i that vectorises and writes H's column j-1 contiguously and its row
+/// j-1 (the moment S^T F_i lives in H itself, the force parts in data.Fxy).
 ///
 /// \param model the arm (n joints)
 /// \param data  workspace built for model
@@ -24,20 +47,21 @@ template <typename Scalar, int N, typename Dq>
 const typename Data<Scalar, N>::Matrix& crba(const Model<Scalar, N>& model, Data<Scalar, N>& data,
                                              const Eigen::MatrixBase<Dq>& q) {
   using Matrix3 = detail::Matrix3<Scalar>;
-  using Vector3 = detail::Vector3<Scalar>;
   detail::check_joint_vector(model, data, "q", q);
   detail::update_joint_sincos(data, q);
   const int n = model.n();
+  Scalar* const Fx = data.Fxy.col(0).data();
+  Scalar* const Fy = data.Fxy.col(1).data();
   Matrix3 Ic = Matrix3::Zero();
-  for (int i = n - 1; i >= 0; --i) {
-    if (i + 1 < n) Ic = detail::joint_transform(model, data, i + 1).congruence_symmetric(Ic);
-    detail::link_inertia(model, i).add_to(Ic);
-    Vector3 F = Ic.col(0);
-    data.H(i, i) = F(0);
-    for (int j = i; j > 0; --j) {
-      F = detail::joint_transform(model, data, j).apply_transpose(F);
-      data.H(i, j - 1) = data.H(j - 1, i) = F(0);
-    }
+  for (int j = n - 1; j >= 0; --j) {
+    if (j + 1 < n) Ic = detail::joint_transform(model, data, j + 1).congruence_symmetric(Ic);
+    detail::link_inertia(model, j).add_to(Ic);
+    data.H(j, j) = Ic(0, 0);  // F_j = Ic_j S joins the walk
+    Fx[j] = Ic(1, 0);
+    Fy[j] = Ic(2, 0);
+    if (j == 0) break;
+    detail::crba_walk(detail::joint_transform(model, data, j), j, n, static_cast<int>(data.H.outerStride()),
+                      &data.H(0, j), &data.H(0, j - 1), &data.H(j - 1, 0), Fx, Fy);
   }
   return data.H;
 }

@@ -76,6 +76,10 @@ struct Data {
   Matrix3N pA = Matrix3N::Zero(3, n);   ///< aba: articulated bias forces [N m, N] (dim 3 x n)
   Matrix33N IA = Matrix33N::Zero(3, 3 * n);  ///< aba: articulated inertias, block i = cols 3i..3i+2 (dim 3 x 3n)
   Vector u = Vector::Zero(n);           ///< aba: tau - B qd - bias, per joint [N m] (dim n)
+  Matrix3N UD = Matrix3N::Zero(3, n);   ///< aba: U_i(1) / D_i, U_i(2) / D_i [m, 1/m] and u_i / D_i [rad/s^2] with
+                                        ///< U_i = IA_i S, D_i = S^T U_i, per joint (dim 3 x n)
+  Eigen::Matrix<Scalar, N, 2> Fxy = Eigen::Matrix<Scalar, N, 2>::Zero(n, 2);  ///< crba: the force parts of
+                                        ///< Ic_i S walked down the chain, link i in row i [N] (dim n x 2)
   Matrix3N df = Matrix3N::Zero(3, n);   ///< derivatives: tangent of data.f along one direction (dim 3 x n)
   Matrix2N1 joints_vel = Matrix2N1::Zero(2, n + 1);  ///< velocities of the columns of data.joints [m/s] (dim 2 x (n+1))
 
@@ -104,13 +108,20 @@ bool check(const Model<Scalar, N>& model, const Data<Scalar, N>& data) {
 }
 
 namespace detail {
+/// The error of check_joint_vector, out of line so that the check itself inlines into every algorithm.
+[[noreturn]] inline void fail_joint_vector(int data_n, int model_n, const char* what, long rows, long cols) {
+  if (data_n != model_n) fail("data", "was built for a model with " + std::to_string(data_n) + " joints");
+  if (cols != 1) fail(what, "must be a column vector");
+  check_size(what, rows, model_n);
+  fail(what, "does not fit the model");  // unreachable: one of the above failed
+}
+
 /// Size checks shared by the algorithms: q-like arguments must have n entries.
 template <typename Scalar, int N, typename D>
 void check_joint_vector(const Model<Scalar, N>& model, const Data<Scalar, N>& data, const char* what,
                         const Eigen::MatrixBase<D>& v) {
-  if (!check(model, data)) fail("data", "was built for a model with " + std::to_string(data.n) + " joints");
-  if (v.cols() != 1) fail(what, "must be a column vector");
-  check_size(what, v.size(), model.n());
+  if (!check(model, data) || v.cols() != 1 || v.rows() != model.n())
+    fail_joint_vector(data.n, model.n(), what, static_cast<long>(v.rows()), static_cast<long>(v.cols()));
 }
 }  // namespace detail
 

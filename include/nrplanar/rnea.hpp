@@ -9,8 +9,7 @@ namespace nrplanar {
 
 namespace detail {
 /// The two passes of the RNEA without friction: out = H qdd + h + g. Leaves data.v, data.a and the joint
-/// forces data.f (after the backward pass: the force that link i-1 exerts on link i, in frame i) for the
-/// derivatives. Needs data.cq, data.sq.
+/// forces data.f (the force that link i-1 exerts on link i, in frame i) for the derivatives. Needs data.cq, data.sq.
 template <typename Scalar, int N, typename Dqd, typename Dqdd, typename Dout>
 void rnea_passes(const Model<Scalar, N>& model, Data<Scalar, N>& data, const Eigen::MatrixBase<Dqd>& qd,
                  const Eigen::MatrixBase<Dqdd>& qdd, Eigen::MatrixBase<Dout>& out) {
@@ -20,17 +19,21 @@ void rnea_passes(const Model<Scalar, N>& model, Data<Scalar, N>& data, const Eig
   for (int i = 0; i < n; ++i) {                           // forward: velocities, accelerations, net forces
     const PlanarTransform<Scalar> X = joint_transform(model, data, i);
     v = X.apply(v);
-    v(0) += qd(i);
-    a = X.apply(a) + qd(i) * cross_axis(v);
-    a(0) += qdd(i);
-    const LinkInertia<Scalar> I = link_inertia(model, i);
+    v(0) += qd(i);  // v_i = X_i v_{i-1} + S qd_i
+    a = X.apply(a);
+    a(0) += qdd(i);  // a_i = X_i a_{i-1} + S qdd_i + v_i x S qd_i, with v x S = [0, vy, -vx]
+    a(1) += qd(i) * v(2);
+    a(2) -= qd(i) * v(1);
     data.v.col(i) = v;
     data.a.col(i) = a;
-    data.f.col(i) = I * a + cross_force(v, I * v);
+    data.f.col(i) = link_inertia(model, i).net_force(v, a);  // I_i a_i + v_i x* I_i v_i
   }
-  for (int i = n - 1; i >= 0; --i) {  // backward: each link passes its joint force on to its parent
-    out(i) = data.f(0, i);
-    if (i > 0) data.f.col(i - 1) += joint_transform(model, data, i).apply_transpose(data.f.col(i));
+  Vector3<Scalar> F = data.f.col(n - 1);
+  out(n - 1) = F(0);
+  for (int i = n - 2; i >= 0; --i) {  // backward: f_i += X_{i+1}^T f_{i+1}, tau_i = S^T f_i
+    F = joint_transform(model, data, i + 1).apply_transpose(F) + data.f.col(i);
+    data.f.col(i) = F;
+    out(i) = F(0);
   }
 }
 }  // namespace detail
@@ -49,7 +52,7 @@ void rnea_passes(const Model<Scalar, N>& model, Data<Scalar, N>& data, const Eig
 /// \param qdd   joint accelerations [rad/s^2] (dim n)
 /// \return data.tau, the joint torques [N m] (dim n); also data.v, data.a, data.f of every link.
 /// \note rnea(q, qd, qdd) = crba(q) qdd + nonlinear_effects(q, qd), and rnea(q, 0, 0) = gravity(q).
-///       Cost (counted with OpCounter): 61 flops and one sin and cos per joint, plus 2n^2 + n flops for B qd.
+///       Cost (counted with OpCounter): 53 flops and one sin and cos per joint, plus 2n^2 + n flops for B qd.
 ///       Featherstone, RBDA, ch. 5.3 (Table 5.1), in the planar vectors of ch. 2.15.
 template <typename Scalar, int N, typename Dq, typename Dqd, typename Dqdd>
 const typename Data<Scalar, N>::Vector& rnea(const Model<Scalar, N>& model, Data<Scalar, N>& data,

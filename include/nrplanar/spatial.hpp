@@ -8,6 +8,7 @@
 #pragma once
 
 #include "data.hpp"
+#include "sincos.hpp"
 
 namespace nrplanar::detail {
 
@@ -44,32 +45,39 @@ struct PlanarTransform {
     return C;
   }
 
-  /// X^T A X for a symmetric A (a composite inertia): the first row and the 2 x 2 block turn by q (with
-  /// cos 2q = c^2 - s^2, sin 2q = 2 c s), then the shift by d updates the first row. 30 flops instead of 48.
+  /// The 2 x 2 block Xs^T [a b; b e] Xs of a congruence, Xs = [c s; -s c] the rotating part of X: its entries
+  /// (1,1), (1,2), (2,2). Written with the products of c and s, which do not depend on a, b, e, so that each entry
+  /// is two or three multiply-adds after its inputs: the recursions of crba and aba run through here (18 flops).
+  void rotate_block(const Scalar& a, const Scalar& b, const Scalar& e, Scalar& m11, Scalar& m12, Scalar& m22) const {
+    const Scalar cc = c * c, ss = s * s, cs = c * s;
+    const Scalar p = cs * (b + b);  // 2 c s b
+    m11 = cc * a + ss * e - p;
+    m22 = ss * a + cc * e + p;
+    m12 = cs * (a - e) + (cc - ss) * b;
+  }
+
+  /// X^T A X for a symmetric A (a composite inertia): the 2 x 2 block turns by q (rotate_block), then the shift by d
+  /// fills the first row, (X^T A X)_00 = A_00 + 2 d r_2 + d^2 m_22 with r = X^T-rotated first row (34 flops
+  /// instead of the 48 of congruence()).
   Matrix3<Scalar> congruence_symmetric(const Matrix3<Scalar>& A) const {
-    const Scalar c2 = c * c - s * s, s2 = Scalar(2) * c * s;
-    const Scalar mean = Scalar(0.5) * (A(1, 1) + A(2, 2)), half = Scalar(0.5) * (A(1, 1) - A(2, 2));
-    const Scalar t = half * c2 - A(2, 1) * s2;
-    const Scalar m11 = mean + t, m22 = mean - t, m12 = half * s2 + A(2, 1) * c2;
+    Scalar m11, m12, m22;
+    rotate_block(A(1, 1), A(2, 1), A(2, 2), m11, m12, m22);
     const Scalar r1 = c * A(0, 1) - s * A(0, 2), r2 = s * A(0, 1) + c * A(0, 2);
-    const Scalar m02 = r2 + d * m22, m01 = r1 + d * m12;
-    const Scalar m00 = A(0, 0) + d * (r2 + m02);  // A00 + 2 d r2 + d^2 m22
+    const Scalar m00 = (A(0, 0) + (d + d) * r2) + (d * d) * m22, m01 = r1 + d * m12, m02 = r2 + d * m22;
     Matrix3<Scalar> C;
     C << m00, m01, m02, m01, m11, m12, m02, m12, m22;
     return C;
   }
 
   /// X^T A X for A = [0 0 0; 0 a b; 0 b e], the shape of an articulated inertia once its own joint axis is
-  /// projected out (aba): the 2 x 2 block turns by q with cos 2q = c^2 - s^2, sin 2q = 2 c s, then the shift by d
-  /// fills the first row and column. 20 flops instead of the 48 of congruence().
+  /// projected out (aba): the 2 x 2 block turns by q (rotate_block), then the shift by d fills the first row and
+  /// column. 21 flops instead of the 48 of congruence().
   Matrix3<Scalar> congruence_projected(const Scalar& a, const Scalar& b, const Scalar& e) const {
-    const Scalar c2 = c * c - s * s, s2 = Scalar(2) * c * s;
-    const Scalar mean = Scalar(0.5) * (a + e), half = Scalar(0.5) * (a - e);
-    const Scalar t = half * c2 - b * s2;
-    const Scalar m11 = mean + t, m22 = mean - t, m12 = half * s2 + b * c2;
+    Scalar m11, m12, m22;
+    rotate_block(a, b, e, m11, m12, m22);
     const Scalar dm12 = d * m12, dm22 = d * m22;
     Matrix3<Scalar> C;
-    C << d * dm22, dm12, dm22, dm12, m11, m12, dm22, m12, m22;
+    C << (d * d) * m22, dm12, dm22, dm12, m11, m12, dm22, m12, m22;
     return C;
   }
 };
@@ -80,15 +88,11 @@ PlanarTransform<Scalar> joint_transform(const Model<Scalar, N>& model, const Dat
   return PlanarTransform<Scalar>{data.cq(i), data.sq(i), i > 0 ? model.L()(i - 1) : Scalar(0)};
 }
 
-/// data.cq, data.sq = cos q, sin q: the only trigonometry of the recursive algorithms (n sin, n cos).
+/// data.cq, data.sq = cos q, sin q: the only trigonometry of the recursive algorithms (n sin, n cos), in one
+/// vectorised pass for double (sincos.hpp).
 template <typename Scalar, int N, typename Dq>
 void update_joint_sincos(Data<Scalar, N>& data, const Eigen::MatrixBase<Dq>& q) {
-  using std::cos;
-  using std::sin;
-  for (int i = 0; i < data.n; ++i) {
-    data.cq(i) = cos(q(i));
-    data.sq(i) = sin(q(i));
-  }
+  sincos(q, data.sq, data.cq);
 }
 
 /// v x S for the joint axis S = [1, 0, 0] (crm(v) S): the velocity-product term of a revolute joint.
@@ -132,6 +136,22 @@ struct LinkInertia {
     return Vector3<Scalar>(J * v(0) + h * v(2), m * v(1), h * v(0) + m * v(2));
   }
 
+  /// v x* I v, the velocity-product (bias) force of a link moving at v = [omega, vx, vy]: with I v =
+  /// [J omega + h vy, m vx, h omega + m vy] the cross product collapses to [h omega vx, -omega (h omega + m vy),
+  /// m omega vx] (6 mul, 1 add instead of the 9 mul, 3 add of cross_force(v, I * v)).
+  Vector3<Scalar> bias_force(const Vector3<Scalar>& v) const {
+    const Scalar hw = h * v(0);
+    return Vector3<Scalar>(hw * v(1), -v(0) * (hw + m * v(2)), v(0) * (m * v(1)));
+  }
+
+  /// I a + v x* I v: the net force on a link with acceleration a and velocity v, the Newton-Euler equation of
+  /// RBDA eq. (5.9) (11 mul, 6 add instead of 14 mul, 8 add).
+  Vector3<Scalar> net_force(const Vector3<Scalar>& v, const Vector3<Scalar>& a) const {
+    const Scalar hw = h * v(0);
+    return Vector3<Scalar>(J * a(0) + h * a(2) + hw * v(1), m * a(1) - v(0) * (hw + m * v(2)),
+                           h * a(0) + m * a(2) + v(0) * (m * v(1)));
+  }
+
   Matrix3<Scalar> matrix() const {
     Matrix3<Scalar> I = Matrix3<Scalar>::Zero();
     I(0, 0) = J;
@@ -156,7 +176,8 @@ template <typename Scalar, int N>
 LinkInertia<Scalar> link_inertia(const Model<Scalar, N>& model, int i) {
   const Scalar& m = model.m()(i);
   const Scalar& lc = model.Lc()(i);
-  LinkInertia<Scalar> I{m, m * lc, model.I()(i) + m * lc * lc};
+  const Scalar h = m * lc;
+  LinkInertia<Scalar> I{m, h, model.I()(i) + h * lc};  // J = I_c + m l_c^2 about the joint (parallel axes)
   if (i == model.n() - 1) {
     const Scalar& ml = model.m_load();
     const Scalar& l = model.L()(i);

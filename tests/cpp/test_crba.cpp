@@ -96,7 +96,8 @@ TEST_CASE("crba with float, and with AutoDiff against central differences of dyn
     const MatX Hp = ref.H;
     nrplanar::dynmodel(model, ref, VecX(q - e * dir), VecX::Zero(n));
     const MatX dH = (Hp - ref.H) / (2 * e);
-    CHECK(close(values(aH), H, 0, "crba AutoDiff value"));
+    // double takes the vectorised sin and cos of sincos.hpp (within 2 ulp of libm), AutoDiff libm's
+    CHECK(close(values(aH), H, 1e-15, "crba AutoDiff value"));
     CHECK(close(derivatives(aH), dH, 1e-8, "crba AutoDiff dH vs central differences"));
   }
 }
