@@ -8,6 +8,11 @@
 
 namespace nrplanar {
 
+namespace detail {
+/// The number of per-joint terms rnea_derivatives keeps in Data::Dw (detail::DerivativeTerm in derivatives.hpp).
+inline constexpr int derivative_terms = 27;
+}  // namespace detail
+
 /// Workspace and results for one thread. Building it is the only step that allocates (dynamic N);
 /// every algorithm afterwards writes into the members below and allocates nothing.
 template <typename Scalar_, int N_ = Eigen::Dynamic>
@@ -80,7 +85,6 @@ struct Data {
                                         ///< U_i = IA_i S, D_i = S^T U_i, per joint (dim 3 x n)
   Eigen::Matrix<Scalar, N, 2> Fxy = Eigen::Matrix<Scalar, N, 2>::Zero(n, 2);  ///< crba: the force parts of
                                         ///< Ic_i S walked down the chain, link i in row i [N] (dim n x 2)
-  Matrix3N df = Matrix3N::Zero(3, n);   ///< derivatives: tangent of data.f along one direction (dim 3 x n)
   Matrix2N1 joints_vel = Matrix2N1::Zero(2, n + 1);  ///< velocities of the columns of data.joints [m/s] (dim 2 x (n+1))
 
   Vector tau = Vector::Zero(n);         ///< rnea: joint torques H qdd + h + B qd + g [N m] (dim n)
@@ -99,6 +103,14 @@ struct Data {
   Matrix dqdd_dq = Matrix::Zero(n, n);  ///< aba_derivatives: d qdd / dq [1/s^2] (dim n x n)
   Matrix dqdd_dqd = Matrix::Zero(n, n); ///< aba_derivatives: d qdd / dqd [1/s] (dim n x n)
   Matrix Minv = Matrix::Zero(n, n);     ///< aba_derivatives: d qdd / dtau = H^-1 [1/(kg m^2)] (dim n x n)
+  Eigen::Matrix<Scalar, N, detail::derivative_terms> Dw =
+      Eigen::Matrix<Scalar, N, detail::derivative_terms>::Zero(n, detail::derivative_terms);  ///< rnea_derivatives:
+                                        ///< per-joint terms in the base frame, detail::DerivativeTerm (dim n x 27)
+  Eigen::Matrix<Scalar, N, N3, Eigen::RowMajor> Wsolve =
+      Eigen::Matrix<Scalar, N, N3, Eigen::RowMajor>::Zero(n, 3 * n);  ///< aba_derivatives: the right-hand sides
+                                        ///< [-dtau/dq, -dtau/dqd, I] and their solutions, row-major (dim n x 3n)
+  Eigen::Matrix<Scalar, N3, 3> Psolve = Eigen::Matrix<Scalar, N3, 3>::Zero(3 * n, 3);  ///< aba_derivatives: the
+                                        ///< bias forces, then accelerations, of every right-hand side (dim 3n x 3)
 };
 
 /// True when `data` was built for a model of the same size.

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <nrplanar/derivatives.hpp>
 #include <nrplanar/dynmodel.hpp>
+#include <nrplanar/forward_dynamics.hpp>
 
 #include "recursive_common.hpp"
 
