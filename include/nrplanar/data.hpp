@@ -10,7 +10,7 @@ namespace nrplanar {
 
 namespace detail {
 /// The number of per-joint terms rnea_derivatives keeps in Data::Dw (detail::DerivativeTerm in derivatives.hpp).
-inline constexpr int derivative_terms = 27;
+inline constexpr int derivative_terms = 24;
 }  // namespace detail
 
 /// Workspace and results for one thread. Building it is the only step that allocates (dynamic N);
@@ -105,7 +105,7 @@ struct Data {
   Matrix Minv = Matrix::Zero(n, n);     ///< aba_derivatives: d qdd / dtau = H^-1 [1/(kg m^2)] (dim n x n)
   Eigen::Matrix<Scalar, N, detail::derivative_terms> Dw =
       Eigen::Matrix<Scalar, N, detail::derivative_terms>::Zero(n, detail::derivative_terms);  ///< rnea_derivatives:
-                                        ///< per-joint terms in the base frame, detail::DerivativeTerm (dim n x 27)
+                                        ///< per-joint terms in the base frame, detail::DerivativeTerm (dim n x 24)
   Eigen::Matrix<Scalar, N, N3, Eigen::RowMajor> Wsolve =
       Eigen::Matrix<Scalar, N, N3, Eigen::RowMajor>::Zero(n, 3 * n);  ///< aba_derivatives: the right-hand sides
                                         ///< [-dtau/dq, -dtau/dqd, I] and their solutions, row-major (dim n x 3n)

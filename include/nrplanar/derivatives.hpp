@@ -13,7 +13,6 @@ namespace detail {
 /// The columns of Data::Dw: per-joint terms of rnea_derivatives in the base frame (planar vectors [omega, vx, vy]
 /// and [n, fx, fy] taken at the base origin; S_i = [1, py_i, -px_i] is the axis of joint i there).
 enum DerivativeTerm : int {
-  kPhi, kCos, kSin,  // absolute angle of link i and its cos, sin
   kPx, kPy,          // position of joint i [m]
   kU1, kU2,          // u_j = S_j x v_{j-1} = [0, u1, u2]
   kW1, kW2,          // w_j = S_j x a_{j-1} - u_j x v_{j-1} = [0, w1, w2]
@@ -99,7 +98,8 @@ void aba_solve_in_place(const Model<Scalar, N>& model, Data<Scalar, N>& data, Ei
 /// \param qd    joint velocities [rad/s] (dim n)
 /// \param qdd   joint accelerations [rad/s^2] (dim n)
 /// \return data.dtau_dq [N m/rad] (dim n x n); also data.dtau_dqd [N m s/rad] (dim n x n) and data.tau = rnea.
-/// \note d tau / dqdd = crba(q). Cost: about 110 n flops for the passes and 8 n^2 for the entries (OpCounter).
+/// \note d tau / dqdd = crba(q). Cost (OpCounter, rnea included): 7.5 n^2 + 181.5 n - 4 flops and one sin and cos
+///       per joint, plus n for a diagonal B.
 ///       J. Carpentier and N. Mansard, "Analytical derivatives of rigid body dynamics algorithms", RSS 2018
 ///       (the same structure, in planar vectors); Featherstone, RBDA, ch. 2.15 and 5.3.
 template <typename Scalar, int N, typename Dq, typename Dqd, typename Dqdd>
@@ -111,14 +111,8 @@ const typename Data<Scalar, N>::Matrix& rnea_derivatives(const Model<Scalar, N>&
   rnea(model, data, q, qd, qdd);
   const int n = model.n();
   auto& D = data.Dw;
-  Scalar phi(0);
-  for (int i = 0; i < n; ++i) D(i, kPhi) = phi += q(i);
-  {
-    auto s = D.col(kSin);
-    auto c = D.col(kCos);
-    sincos(D.col(kPhi), s, c);
-  }
   Scalar px(0), py(0);                                     // joint i
+  Scalar C(1), S(0);                                       // cos, sin of the absolute angle of link i
   Vector3<Scalar> v = Vector3<Scalar>::Zero();             // v_{i-1}, the base's
   Vector3<Scalar> a(Scalar(0), Scalar(0), model.g0());     // a_{i-1}: gravity as an upward base acceleration
   for (int i = 0; i < n; ++i) {  // forward, base to tip
@@ -136,8 +130,13 @@ const typename Data<Scalar, N>::Matrix& rnea_derivatives(const Model<Scalar, N>&
     a(0) += qdd(i);  // a_i = a_{i-1} + S_i qdd_i + qd_i v_i x S_i
     a(1) += py * qdd(i) + qd(i) * (v(2) + v(0) * px);
     a(2) += qd(i) * (v(0) * py - v(1)) - px * qdd(i);
+    // phi_i = phi_{i-1} + q_i by rotating with the cos q_i, sin q_i of rnea: a few ulp whatever the size of the
+    // angles, which the sin and cos of a sum of large q_i are not
+    const Scalar Ci = C * data.cq(i) - S * data.sq(i);
+    S = S * data.cq(i) + C * data.sq(i);
+    C = Ci;
     // the inertia of link i about the base origin, [Jo -hy hx; -hy M 0; hx 0 M], with its centre of mass c
-    const Scalar C = D(i, kCos), S = D(i, kSin), m = model.m()(i), lc = model.Lc()(i);
+    const Scalar m = model.m()(i), lc = model.Lc()(i);
     const Scalar cx = px + lc * C, cy = py + lc * S;
     Scalar M = m, hx = m * cx, hy = m * cy, Jo = model.I()(i) + m * (cx * cx + cy * cy);
     px += model.L()(i) * C;
@@ -213,7 +212,8 @@ const typename Data<Scalar, N>::Matrix& rnea_derivatives(const Model<Scalar, N>&
 /// Mansard), so d qdd / dq = -H^-1 d tau / dq and d qdd / dqd = -H^-1 d tau / dqd with the rnea derivatives taken
 /// at qdd, and d qdd / dtau = H^-1. H^-1 is never multiplied: the 3n right-hand sides [-dtau/dq, -dtau/dqd, I] are
 /// solved at once with the articulated-body factors of the aba call (detail::aba_solve_in_place), O(n) each.
-/// Cost: aba O(n), rnea_derivatives O(n^2), 27 flops per joint and right-hand side, and two transposed copies.
+/// Cost (OpCounter): aba, rnea_derivatives and 27 flops per joint and right-hand side, 88.5 n^2 + 247.5 n - 41 flops
+/// in all without friction, two sin and cos and two divisions per joint; and the transposed copies in and out.
 ///
 /// \param model the arm (n joints); every joint must carry some inertia (H positive definite)
 /// \param data  workspace built for model
