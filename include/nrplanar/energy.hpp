@@ -10,15 +10,11 @@ namespace detail {
 /// Absolute angles, joint and centre-of-mass positions: data.phi, cphi, sphi, joints (2 x (n+1)), com, x.
 template <typename Scalar, int N, typename Dq>
 void update_positions(const Model<Scalar, N>& model, Data<Scalar, N>& data, const Eigen::MatrixBase<Dq>& q) {
-  using std::cos;
-  using std::sin;
   Scalar phi(0);
+  for (int i = 0; i < model.n(); ++i) data.phi(i) = phi += q(i);
+  sincos(data.phi, data.sphi, data.cphi);
   data.joints.col(0).setZero();
   for (int i = 0; i < model.n(); ++i) {
-    phi += q(i);
-    data.phi(i) = phi;
-    data.cphi(i) = cos(phi);
-    data.sphi(i) = sin(phi);
     const typename Data<Scalar, N>::Vector2 e(data.cphi(i), data.sphi(i));
     data.joints.col(i + 1) = data.joints.col(i) + model.L()(i) * e;
     data.com.col(i) = data.joints.col(i) + model.Lc()(i) * e;

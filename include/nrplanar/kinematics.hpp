@@ -3,6 +3,7 @@
 #pragma once
 
 #include "data.hpp"
+#include "sincos.hpp"
 
 namespace nrplanar {
 
@@ -26,22 +27,18 @@ namespace nrplanar {
 template <typename Scalar, int N, typename Dq, typename Dqd>
 const Data<Scalar, N>& fast_kinematics(const Model<Scalar, N>& model, Data<Scalar, N>& data,
                                        const Eigen::MatrixBase<Dq>& q, const Eigen::MatrixBase<Dqd>& qd) {
-  using std::cos;
-  using std::sin;
   using Vector2 = typename Data<Scalar, N>::Vector2;
   detail::check_joint_vector(model, data, "q", q);
   detail::check_joint_vector(model, data, "qd", qd);
   const int n = model.n();
   Scalar phi(0), phid(0);
+  for (int i = 0; i < n; ++i) data.phi(i) = phi += q(i);
+  detail::sincos(data.phi, data.sphi, data.cphi);  // one vectorised pass (double)
   data.joints.col(0).setZero();
   data.joints_vel.col(0).setZero();
   data.Jdqd.setZero();
   for (int i = 0; i < n; ++i) {  // base to tip
-    phi += q(i);
     phid += qd(i);
-    data.phi(i) = phi;
-    data.cphi(i) = cos(phi);
-    data.sphi(i) = sin(phi);
     const Vector2 e(data.cphi(i), data.sphi(i));
     const Vector2 ri = model.L()(i) * e;
     data.joints.col(i + 1) = data.joints.col(i) + ri;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "data.hpp"
+#include "sincos.hpp"
 
 namespace nrplanar {
 
@@ -22,20 +23,14 @@ namespace nrplanar {
 template <typename Scalar, int N, typename Dq, typename Dqd>
 void kinmodel(const Model<Scalar, N>& model, Data<Scalar, N>& data, const Eigen::MatrixBase<Dq>& q,
               const Eigen::MatrixBase<Dqd>& qd) {
-  using std::cos;
-  using std::sin;
   detail::check_joint_vector(model, data, "q", q);
   detail::check_joint_vector(model, data, "qd", qd);
   const int n = model.n();
   const auto& L = model.L();
 
   Scalar phi(0);
-  for (int i = 0; i < n; ++i) {  // eq. (2)
-    phi += q(i);
-    data.phi(i) = phi;
-    data.cphi(i) = cos(phi);
-    data.sphi(i) = sin(phi);
-  }
+  for (int i = 0; i < n; ++i) data.phi(i) = phi += q(i);  // eq. (2)
+  detail::sincos(data.phi, data.sphi, data.cphi);
   Scalar xi(0), yi(0);
   for (int i = n - 1; i >= 0; --i) {  // eq. (3), from the tip down to the base
     xi += L(i) * data.cphi(i);
