@@ -22,8 +22,8 @@ namespace nrplanar {
 /// \throws std::invalid_argument when a joint carries no inertia (nothing beyond it has mass off its axis or a
 ///         moment of inertia): H is singular there and qdd undefined.
 /// \note aba(q, qd, rnea(q, qd, qdd)) = qdd, and aba = forward_dynamics (Cholesky of H) up to rounding.
-///       Cost (counted with OpCounter): 110 flops and one sin and cos per joint, plus n, 3n or 2n^2 + 2n flops for
-///       tau - B qd (no, diagonal or full friction).
+///       Cost (counted with OpCounter): 101 flops and one sin and cos per joint (101 n - 37), plus 0, 2n or
+///       2n^2 + n flops for B qd (no, diagonal or full friction).
 ///       Featherstone, RBDA, ch. 7.3 (Table 7.1), in the planar vectors of ch. 2.15.
 template <typename Scalar, int N, typename Dq, typename Dqd, typename Dtau>
 const typename Data<Scalar, N>::Vector& aba(const Model<Scalar, N>& model, Data<Scalar, N>& data,

@@ -42,7 +42,8 @@ void crba_walk(const PlanarTransform<Scalar>& X, int j, int n, int stride, const
 /// \return data.H [kg m^2] (dim n x n), full and symmetric (both triangles are written).
 /// \note Equal to dynmodel's H (paper eqs. 8-11) and to the columns rnea(q, 0, e_j) - rnea(q, 0, 0) without
 ///       friction. H is positive definite when every joint carries some inertia. Cost (counted with OpCounter):
-///       about 35 flops and one sin and cos per joint plus 8 per entry below the diagonal. Featherstone, RBDA, ch. 6.2 (Table 6.2).
+///       42 flops and one sin and cos per joint and 8 per entry below the diagonal, 4 n^2 + 38 n - 28.
+///       Featherstone, RBDA, ch. 6.2 (Table 6.2).
 template <typename Scalar, int N, typename Dq>
 const typename Data<Scalar, N>::Matrix& crba(const Model<Scalar, N>& model, Data<Scalar, N>& data,
                                              const Eigen::MatrixBase<Dq>& q) {

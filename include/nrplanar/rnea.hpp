@@ -52,7 +52,8 @@ void rnea_passes(const Model<Scalar, N>& model, Data<Scalar, N>& data, const Eig
 /// \param qdd   joint accelerations [rad/s^2] (dim n)
 /// \return data.tau, the joint torques [N m] (dim n); also data.v, data.a, data.f of every link.
 /// \note rnea(q, qd, qdd) = crba(q) qdd + nonlinear_effects(q, qd), and rnea(q, 0, 0) = gravity(q).
-///       Cost (counted with OpCounter): 53 flops and one sin and cos per joint, plus 2n^2 + n flops for B qd.
+///       Cost (counted with OpCounter): 53 flops and one sin and cos per joint (53 n - 5), plus 0, 2n or
+///       2n^2 + n flops for B qd (no, diagonal or full friction).
 ///       Featherstone, RBDA, ch. 5.3 (Table 5.1), in the planar vectors of ch. 2.15.
 template <typename Scalar, int N, typename Dq, typename Dqd, typename Dqdd>
 const typename Data<Scalar, N>::Vector& rnea(const Model<Scalar, N>& model, Data<Scalar, N>& data,

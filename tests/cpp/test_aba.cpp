@@ -112,7 +112,7 @@ TEST_CASE("aba rejects arguments of the wrong size") {
   CHECK_THROWS_AS(nrplanar::aba(model, data, ok, ok, bad), std::invalid_argument);
 }
 
-TEST_CASE("aba is O(n): at most 110 flops and one sin and cos per joint besides tau - B qd") {
+TEST_CASE("aba is O(n): at most 101 flops and one sin and cos per joint besides B qd") {
   using C = nrplanar::OpCounter;
   const auto flops = [](int n) {
     const auto model = Modeld::uniform(n, 0.9, 1.3, 0.2, 0.4).cast<C>();
@@ -123,9 +123,9 @@ TEST_CASE("aba is O(n): at most 110 flops and one sin and cos per joint besides 
     const nrplanar::OpCounts all = nrplanar::OpCounts::snapshot();
     CHECK(all.sin == std::uint64_t(n));
     CHECK(all.cos == std::uint64_t(n));
-    return double(all.flops()) - 3.0 * n;  // tau - B qd with the diagonal B of uniform(): n mul, n add, n sub
+    return double(all.flops()) - 2.0 * n;  // tau - B qd with the diagonal B of uniform(): n mul, n add
   };
   const double f10 = flops(10), f20 = flops(20), f40 = flops(40);
-  CHECK((f20 - f10) / 10 <= 110);
+  CHECK((f20 - f10) / 10 <= 101);
   CHECK(f40 - f20 == Approx(2 * (f20 - f10)));  // linear in n
 }

@@ -1,6 +1,7 @@
 // The operation-counting scalar: hand-derived counts of small expressions, the same values as double through
-// kinmodel and dynmodel, and the closed-form operation counts of kinmodel and dynmodel derived loop by loop from
-// include/nrplanar/{kinmodel,dynmodel}.hpp (an independent route to the numbers the bench prints).
+// kinmodel and dynmodel, and the closed-form operation counts of kinmodel, dynmodel and the recursive algorithms
+// derived loop by loop from include/nrplanar/{kinmodel,dynmodel,rnea,aba,crba,derivatives}.hpp (an independent
+// route to the numbers the bench prints).
 #include <nrplanar/scalar/op_counter.hpp>
 
 #include <catch2/catch.hpp>
@@ -304,4 +305,70 @@ TEST_CASE("OpCounter: dynmodel's operation count matches the loop-by-loop deriva
     CHECK(measure<Eigen::Dynamic>(n, true, true) == dynmodel_counts(n));
   }
   CHECK(measure<5>(5, true, false) == dynmodel_counts(5));
+}
+
+// The recursive algorithms, loop by loop (flops only: + - * /; unary minus is not one). Shared pieces:
+//   PlanarTransform::apply, apply_transpose: 5 mul 3 add = 8 each; rotate_block: 18 (cc, ss, cs: 3; 2cs b: 2;
+//   m11, m22: 4 each; m12: 5); congruence_symmetric: 18 + r1, r2 (6) + m00 (6) + m01, m02 (4) = 34;
+//   congruence_projected: 18 + d m12, d m22, (d d) m22 = 22; link_inertia: h = m lc, J = I + h lc = 3, and for the
+//   last link the load (always added, also for m_load = 0): 1 + 2 + 3 = 6; LinkInertia::add_to: 5;
+//   bias_force: 6 mul 1 add = 7; net_force: 11 mul 6 add = 17; diagonal B qd: n mul n add.
+// rnea: forward per link: v = X v + S qd (9), a = X a + S qdd + qd v x S (8 + 1 + 4), link_inertia (3), net_force
+//   (17) = 42; backward for links n-1..1: X^T F + f (11); so 42 n + 6 + 11 (n - 1) = 53 n - 5, plus 2 n for B qd.
+std::uint64_t rnea_flops(std::uint64_t n) { return 53 * n - 5 + 2 * n; }
+// aba: tau - B qd (2 n); pass 1 per link: v (9), c = qd v x S (2), link_inertia (3 + 6), bias_force (7) = 21;
+//   pass 2 per link: link_inertia again (3 + 6), add_to (5), pA += (3), u_i, 1/D, U/D, u/D (5) = 16; for links
+//   n..2 also a, b, e (6), pa (1 + 6 + 6), congruence_projected (22), X^T pa (8) = 49; pass 3 per link: X a (8),
+//   + c (2), a0 (4), qdd (1) = 15; so 2n + 21 n + 16 n + 12 + 49 (n - 1) + 15 n = 103 n - 37.
+std::uint64_t aba_flops(std::uint64_t n) { return 103 * n - 37; }
+// crba: per link link_inertia (3 + 6 once) and add_to (5); links n-1..1 congruence_symmetric (34); the walk for
+//   j = n-1..1 moves the n - j columns below (8 each: fx 3, fy 3, moment 2): 8 n (n - 1) / 2;
+//   so 8 n + 6 + 34 (n - 1) + 4 n (n - 1) = 4 n^2 + 38 n - 28.
+std::uint64_t crba_flops(std::uint64_t n) { return 4 * n * n + 38 * n - 28; }
+// rnea_derivatives: rnea (53 n - 5 + 2 n); forward per link: the rotation to phi_i (6), u (4), w (8), v (5),
+//   a (1 + 6 + 6), c (4), h, Jo (7), p += (4), I v (11), I a + v x* I v (19), beta (6) = 87, the load (10) once;
+//   backward per link: the sums over j..n (9, links n-1..1), Y (11), Z (11), Ic S (4), gamma (4) = 30;
+//   entries: n (n + 1) / 2 on and above the diagonal at 4 + 4, n (n - 1) / 2 below at 3 + 4, 2 u_j (2 n);
+//   diagonal B: n. So 55 n - 5 + 87 n + 10 + 30 n + 9 (n - 1) + 4 n (n + 1) + 7 n (n - 1) / 2 + 2 n + n
+//   = (15 n^2 + 369 n - 8) / 2.
+std::uint64_t rnea_derivatives_flops(std::uint64_t n) { return (15 * n * n + 369 * n - 8) / 2; }
+// aba_derivatives: aba (103 n - 37), rnea_derivatives, and the solve of 3 n right-hand sides: backward per link
+//   1/D (1) and per right-hand side 14 (links n..2: u/D 2, pa 4, X^T 8) or 2 (link 1); forward per link and
+//   right-hand side: X a (8), a0 (4), x (1) = 13. So 103 n - 37 + rnea_derivatives + n + 3 n (14 (n - 1) + 2)
+//   + 39 n^2.
+std::uint64_t aba_derivatives_flops(std::uint64_t n) {
+  return 103 * n - 37 + rnea_derivatives_flops(n) + n + 3 * n * (14 * (n - 1) + 2) + 39 * n * n;
+}
+
+template <int N>
+void check_recursive_counts(int n) {
+  const auto model = nrplanar::Model<double, N>::uniform(n, 0.9, 1.3, 0.2, 0.4).template cast<C>();
+  nrplanar::Data<C, N> data(model);
+  Eigen::Matrix<C, N, 1> q(n);
+  for (int i = 0; i < n; ++i) q(i) = C(0.1 * i - 0.4);
+  const auto count = [&](auto&& run) {
+    OpCounts::reset();
+    run();
+    const OpCounts c = OpCounts::snapshot();
+    CHECK(c.sin == u64(n));
+    CHECK(c.cos == u64(n));
+    return c.flops();
+  };
+  INFO("n = " << n << (N == Eigen::Dynamic ? " (dynamic N)" : " (fixed N)"));
+  CHECK(count([&] { nrplanar::rnea(model, data, q, q, q); }) == rnea_flops(n));
+  CHECK(count([&] { nrplanar::aba(model, data, q, q, q); }) == aba_flops(n));
+  CHECK(count([&] { nrplanar::crba(model, data, q); }) == crba_flops(n));
+  CHECK(count([&] { nrplanar::rnea_derivatives(model, data, q, q, q); }) == rnea_derivatives_flops(n));
+  OpCounts::reset();
+  nrplanar::aba_derivatives(model, data, q, q, q);
+  const OpCounts ad = OpCounts::snapshot();
+  CHECK(ad.flops() == aba_derivatives_flops(n));
+  CHECK(ad.sin == u64(2 * n));  // aba's and rnea_derivatives' own rnea
+  CHECK(ad.div == u64(2 * n));  // one 1/D per link in aba and in the solve
+}
+
+TEST_CASE("OpCounter: rnea, aba, crba and the derivatives count as derived loop by loop", "[op_counter]") {
+  for (int n : {1, 2, 3, 4, 5, 10, 20, 50}) check_recursive_counts<Eigen::Dynamic>(n);
+  check_recursive_counts<1>(1);
+  check_recursive_counts<4>(4);
 }

@@ -114,7 +114,7 @@ TEST_CASE("rnea rejects arguments of the wrong size") {
   CHECK_THROWS_AS(nrplanar::rnea(model, other, ok, ok, ok), std::invalid_argument);
 }
 
-TEST_CASE("rnea is O(n): at most 61 flops and one sin and cos per joint besides B qd") {
+TEST_CASE("rnea is O(n): at most 53 flops and one sin and cos per joint besides B qd") {
   using C = nrplanar::OpCounter;
   const auto flops = [](int n) {
     const auto model = Modeld::uniform(n, 0.9, 1.3, 0.2, 0.4).cast<C>();
@@ -128,6 +128,6 @@ TEST_CASE("rnea is O(n): at most 61 flops and one sin and cos per joint besides 
     return double(all.flops()) - 2.0 * n;  // B qd with the diagonal B of uniform(): n mul, n add
   };
   const double f10 = flops(10), f20 = flops(20), f40 = flops(40);
-  CHECK((f20 - f10) / 10 <= 61);
+  CHECK((f20 - f10) / 10 <= 53);
   CHECK(f40 - f20 == Approx(2 * (f20 - f10)));  // linear in n
 }
