@@ -8,8 +8,8 @@ namespace {
 
 /// One float64 output of shape `shape` per state (a leading axis of k for a batch); compute(data, i) gives row i.
 template <typename F>
-py::array_t<double> per_state(PyModel& p, const States& s, std::vector<py::ssize_t> shape, F&& compute) {
-  Output out(s.batch(), std::move(shape));
+py::array_t<double> per_state(PyModel& p, const States& s, std::initializer_list<py::ssize_t> shape, F&& compute) {
+  Output out(s.batch(), shape);
   for_each_state(p, s, [&](Data<double>& d, long i) { out.set(i, compute(d, i)); });
   return out.array();
 }
@@ -17,9 +17,8 @@ py::array_t<double> per_state(PyModel& p, const States& s, std::vector<py::ssize
 /// A scalar per state: a Python float for a single call, an array (k,) for a batch.
 template <typename F>
 py::object scalar_per_state(PyModel& p, const States& s, F&& compute) {
-  const py::array_t<double> a = per_state(p, s, {}, std::forward<F>(compute));
-  if (s.batch() < 0) return py::float_(*a.data());
-  return a;
+  if (s.batch() < 0) return py::float_(compute(p.data, 0L));
+  return per_state(p, s, {}, std::forward<F>(compute));
 }
 
 constexpr const char* batch_note =
@@ -32,7 +31,7 @@ std::string doc(const std::string& text) { return text + batch_note; }
 void bind_algorithms(py::module_& m) {
   m.def(
       "rnea",
-      [](PyModel& p, const Array& q, const Array& qd, const Array& qdd) {
+      [](PyModel& p, const ArrayArg& q, const ArrayArg& qd, const ArrayArg& qdd) {
         const long n = p.model.n();
         const States s({{&q, "q"}, {&qd, "qd"}, {&qdd, "qdd"}}, n);
         return per_state(p, s, {n}, [&](Data<double>& d, long i) -> const Eigen::VectorXd& {
@@ -48,7 +47,7 @@ Returns tau (n,) joint torques [N m], tip load, friction and gravity included.)d
 
   m.def(
       "nonlinear_effects",
-      [](PyModel& p, const Array& q, const Array& qd) {
+      [](PyModel& p, const ArrayArg& q, const ArrayArg& qd) {
         const long n = p.model.n();
         const States s({{&q, "q"}, {&qd, "qd"}}, n);
         return per_state(p, s, {n}, [&](Data<double>& d, long i) -> const Eigen::VectorXd& {
@@ -63,7 +62,7 @@ q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s].)doc")
 
   m.def(
       "gravity",
-      [](PyModel& p, const Array& q) {
+      [](PyModel& p, const ArrayArg& q) {
         const long n = p.model.n();
         const States s({{&q, "q"}}, n);
         return per_state(p, s, {n}, [&](Data<double>& d, long i) -> const Eigen::VectorXd& {
@@ -75,7 +74,7 @@ q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s].)doc")
 
   m.def(
       "crba",
-      [](PyModel& p, const Array& q) {
+      [](PyModel& p, const ArrayArg& q) {
         const long n = p.model.n();
         const States s({{&q, "q"}}, n);
         return per_state(p, s, {n, n}, [&](Data<double>& d, long i) -> const Eigen::MatrixXd& {
@@ -90,7 +89,7 @@ q (n,) joint angles [rad].)doc")
 
   m.def(
       "aba",
-      [](PyModel& p, const Array& q, const Array& qd, const Array& tau) {
+      [](PyModel& p, const ArrayArg& q, const ArrayArg& qd, const ArrayArg& tau) {
         const long n = p.model.n();
         const States s({{&q, "q"}, {&qd, "qd"}, {&tau, "tau"}}, n);
         return per_state(p, s, {n}, [&](Data<double>& d, long i) -> const Eigen::VectorXd& {
@@ -105,7 +104,7 @@ q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s]; tau (n,) joint torq
 
   m.def(
       "forward_dynamics",
-      [](PyModel& p, const Array& q, const Array& qd, const Array& tau) {
+      [](PyModel& p, const ArrayArg& q, const ArrayArg& qd, const ArrayArg& tau) {
         const long n = p.model.n();
         const States s({{&q, "q"}, {&qd, "qd"}, {&tau, "tau"}}, n);
         return per_state(p, s, {n}, [&](Data<double>& d, long i) -> const Eigen::VectorXd& {
@@ -121,7 +120,7 @@ Raises ValueError when H is not positive definite.)doc")
 
   m.def(
       "coriolis_matrix",
-      [](PyModel& p, const Array& q, const Array& qd) {
+      [](PyModel& p, const ArrayArg& q, const ArrayArg& qd) {
         const long n = p.model.n();
         const States s({{&q, "q"}, {&qd, "qd"}}, n);
         return per_state(p, s, {n, n}, [&](Data<double>& d, long i) -> const Eigen::MatrixXd& {
@@ -136,7 +135,7 @@ q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s].)doc")
 
   m.def(
       "kinematics",
-      [](PyModel& p, const Array& q, const Array& qd) {
+      [](PyModel& p, const ArrayArg& q, const ArrayArg& qd) {
         const long n = p.model.n();
         const States s({{&q, "q"}, {&qd, "qd"}}, n);
         Output x(s.batch(), {2}), J(s.batch(), {2, n}), Jd(s.batch(), {2, n}), Jdqd(s.batch(), {2}),
@@ -163,7 +162,7 @@ q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s].)doc")
 
   m.def(
       "kinetic_energy",
-      [](PyModel& p, const Array& q, const Array& qd) {
+      [](PyModel& p, const ArrayArg& q, const ArrayArg& qd) {
         const States s({{&q, "q"}, {&qd, "qd"}}, p.model.n());
         return scalar_per_state(p, s, [&](Data<double>& d, long i) -> const double& {
           return kinetic_energy(p.model, d, s(0, i), s(1, i));
@@ -174,7 +173,7 @@ q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s].)doc")
 
   m.def(
       "potential_energy",
-      [](PyModel& p, const Array& q) {
+      [](PyModel& p, const ArrayArg& q) {
         const States s({{&q, "q"}}, p.model.n());
         return scalar_per_state(p, s, [&](Data<double>& d, long i) -> const double& {
           return potential_energy(p.model, d, s(0, i));
@@ -186,7 +185,7 @@ q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s].)doc")
 
   m.def(
       "energy",
-      [](PyModel& p, const Array& q, const Array& qd) {
+      [](PyModel& p, const ArrayArg& q, const ArrayArg& qd) {
         const States s({{&q, "q"}, {&qd, "qd"}}, p.model.n());
         return scalar_per_state(p, s, [&](Data<double>& d, long i) -> const double& {
           return energy(p.model, d, s(0, i), s(1, i));
@@ -197,7 +196,7 @@ q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s].)doc")
 
   m.def(
       "center_of_mass",
-      [](PyModel& p, const Array& q) {
+      [](PyModel& p, const ArrayArg& q) {
         const States s({{&q, "q"}}, p.model.n());
         return per_state(p, s, {2}, [&](Data<double>& d, long i) -> const Eigen::Vector2d& {
           return center_of_mass(p.model, d, s(0, i));
@@ -210,7 +209,7 @@ Raises ValueError for a massless arm.)doc")
 
   m.def(
       "jacobian_com",
-      [](PyModel& p, const Array& q) {
+      [](PyModel& p, const ArrayArg& q) {
         const long n = p.model.n();
         const States s({{&q, "q"}}, n);
         return per_state(p, s, {2, n}, [&](Data<double>& d, long i) -> const Eigen::Matrix2Xd& {
@@ -224,7 +223,7 @@ q (n,) joint angles [rad]. Raises ValueError for a massless arm.)doc")
 
   m.def(
       "rnea_derivatives",
-      [](PyModel& p, const Array& q, const Array& qd, const Array& qdd) {
+      [](PyModel& p, const ArrayArg& q, const ArrayArg& qd, const ArrayArg& qdd) {
         const long n = p.model.n();
         const States s({{&q, "q"}, {&qd, "qd"}, {&qdd, "qdd"}}, n);
         Output dq(s.batch(), {n, n}), dqd(s.batch(), {n, n});
@@ -243,7 +242,7 @@ q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s]; qdd (n,) joint acce
 
   m.def(
       "aba_derivatives",
-      [](PyModel& p, const Array& q, const Array& qd, const Array& tau) {
+      [](PyModel& p, const ArrayArg& q, const ArrayArg& qd, const ArrayArg& tau) {
         const long n = p.model.n();
         const States s({{&q, "q"}, {&qd, "qd"}, {&tau, "tau"}}, n);
         Output dq(s.batch(), {n, n}), dqd(s.batch(), {n, n}), dtau(s.batch(), {n, n});

@@ -14,6 +14,8 @@
 
 #include <nrplanar/nrplanar.hpp>
 
+#include "arrays.hpp"
+
 namespace nrplanar::python {
 
 namespace py = pybind11;
@@ -27,15 +29,17 @@ struct PyModel {
   Data<double> data;
 };
 
-/// "(2, 3)" for an array of shape (2, 3): for error messages.
-inline std::string shape_of(const Array& a) {
+/// "(2, 3)" for an array of shape (2, 3): for error messages. A is Array or ArrayArg.
+template <typename A>
+std::string shape_of(const A& a) {
   std::string s = "(";
   for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
   return s + (a.ndim() == 1 ? ",)" : ")");
 }
 
 /// Throws ValueError unless every entry of `a` is finite, naming `name` and the index ("q[1]", "Q[4, 2]").
-inline void check_finite(const Array& a, const char* name) {
+template <typename A>
+void check_finite(const A& a, const char* name) {
   const double* p = a.data();
   for (py::ssize_t i = 0; i < a.size(); ++i)
     if (!std::isfinite(p[i])) {
@@ -61,7 +65,7 @@ class States {
  public:
   static constexpr std::size_t max_args = 4;
   /// Checks shapes and finiteness; ValueError names the argument. `batch` is -1 when all arguments are 1-D.
-  States(std::initializer_list<std::pair<const Array*, const char*>> args, long n) : n_(n) {
+  States(std::initializer_list<std::pair<const ArrayArg*, const char*>> args, long n) : n_(n) {
     for (const auto& [a, name] : args) {
       if (a->ndim() == 2) {
         if (batch_ >= 0 && a->shape(0) != batch_)
@@ -93,12 +97,18 @@ class States {
 };
 
 /// A float64 output: shape `shape` for a single call, (k, *shape) for a batch of k (batch < 0: single).
+/// Shapes of up to three axes, kept on the stack (no allocation besides the array's).
 class Output {
  public:
-  Output(long batch, std::vector<py::ssize_t> shape) : size_(1) {
-    for (auto s : shape) size_ *= s;
-    if (batch >= 0) shape.insert(shape.begin(), batch);
-    array_ = py::array_t<double>(std::move(shape));
+  Output(long batch, std::initializer_list<py::ssize_t> shape) : size_(1) {
+    std::array<py::ssize_t, 4> dims{};
+    int ndim = 0;
+    if (batch >= 0) dims[ndim++] = batch;
+    for (auto s : shape) {
+      size_ *= s;
+      dims[ndim++] = s;
+    }
+    array_ = new_array(ndim, dims.data());
     data_ = array_.mutable_data();
   }
   /// Writes an Eigen matrix as row `i` (row-major, numpy's layout); safe without the GIL.

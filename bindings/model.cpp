@@ -101,7 +101,7 @@ friction b [N m s/rad] at every joint (B = b I).)doc",
 
   m.def(
       "kinmodel",
-      [](PyModel& p, const Array& q, const Array& qd) {
+      [](PyModel& p, const ArrayArg& q, const ArrayArg& qd) {
         const long n = p.model.n();
         const States s({{&q, "q"}, {&qd, "qd"}}, n);
         Output x(s.batch(), {2}), J(s.batch(), {2, n}), Jd(s.batch(), {2, n});
@@ -122,7 +122,7 @@ Batch: q and/or qd of shape (k, n) give x (k, 2), J (k, 2, n), Jd (k, 2, n), com
 
   m.def(
       "dynmodel",
-      [](PyModel& p, const Array& q, const Array& qd) {
+      [](PyModel& p, const ArrayArg& q, const ArrayArg& qd) {
         const long n = p.model.n();
         const States s({{&q, "q"}, {&qd, "qd"}}, n);
         Output x(s.batch(), {2}), J(s.batch(), {2, n}), Jd(s.batch(), {2, n}), H(s.batch(), {n, n}),
@@ -148,7 +148,7 @@ Batch: q and/or qd of shape (k, n) give every output with a leading axis of k, c
 
   m.def(
       "joint_positions",
-      [](PyModel& p, const Array& q) {
+      [](PyModel& p, const ArrayArg& q) {
         const long n = p.model.n();
         const States s({{&q, "q"}}, n);
         Output P(s.batch(), {2, n + 1});
