@@ -91,7 +91,7 @@ NRPLANAR_BENCH_ALGO(Coriolis, "coriolis_matrix", 2, nrplanar::coriolis_matrix(mo
 #endif
 #ifdef NRPLANAR_BENCH_HAVE_DERIVATIVES
 NRPLANAR_BENCH_ALGO(RneaDerivatives, "rnea_derivatives", 2, nrplanar::rnea_derivatives(model, data, q, qd, qdd))
-NRPLANAR_BENCH_ALGO(AbaDerivatives, "aba_derivatives", 3, nrplanar::aba_derivatives(model, data, q, qd, tau))
+NRPLANAR_BENCH_ALGO(AbaDerivatives, "aba_derivatives", 2, nrplanar::aba_derivatives(model, data, q, qd, tau))
 #endif
 
 /// The algorithms of this build, in table order.

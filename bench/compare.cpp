@@ -168,11 +168,12 @@ struct Opinion {
   std::function<Values(const Chain&, const States&, int)> values;
 };
 
-// Pinocchio's and MuJoCo's ratio targets of issue 4 (nrplanar time / other time must be at most this).
+// Pinocchio's and MuJoCo's ratio targets of issues 4 and 17 (nrplanar time / other time must be at most this).
 double target(const std::string& lib, const std::string& op, int n) {
   if (lib == "pinocchio") {
     if (op == "rnea" || op == "aba") return n <= 4 ? 0.33 : 0.2;
     if (op == "crba") return 0.33;
+    if (op == "rnea_derivatives") return 1.0;  // faster than computeRNEADerivatives at every n
     return std::nan("");
   }
   if (op == "rnea_derivatives" || op == "aba_derivatives") return std::nan("");  // no target
@@ -356,8 +357,9 @@ int main(int argc, char** argv) {
     }
     md << "\n";
   }
-  md << "\n(!) misses the issue's target (rnea, aba <= 0.2 x Pinocchio for n >= 5 and <= 0.33 x for n <= 4; crba "
-     << "<= 0.33 x Pinocchio; < 1 x MuJoCo): " << met << " met, " << missed << " missed.\n";
+  md << "\n(!) misses the issues' target (rnea, aba <= 0.2 x Pinocchio for n >= 5 and <= 0.33 x for n <= 4; crba "
+     << "<= 0.33 x Pinocchio; rnea_derivatives < 1 x Pinocchio; < 1 x MuJoCo; aba_derivatives has no ratio target, "
+     << "it is to be O(n^2)): " << met << " met, " << missed << " missed.\n";
   if (missed) md << "\nMissed:\n\n```\n" << misses.str() << "```\n";
   md << "\n### Times (ns per call)\n\n| n | op | nrplanar |";
   for (const auto& b : others) md << " " << b.name << " |";
