@@ -71,7 +71,7 @@ struct PlanarTransform {
 
   /// X^T A X for A = [0 0 0; 0 a b; 0 b e], the shape of an articulated inertia once its own joint axis is
   /// projected out (aba): the 2 x 2 block turns by q (rotate_block), then the shift by d fills the first row and
-  /// column. 21 flops instead of the 48 of congruence().
+  /// column. 22 flops instead of the 48 of congruence().
   Matrix3<Scalar> congruence_projected(const Scalar& a, const Scalar& b, const Scalar& e) const {
     Scalar m11, m12, m22;
     rotate_block(a, b, e, m11, m12, m22);
