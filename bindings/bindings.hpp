@@ -15,6 +15,7 @@
 #include <nrplanar/nrplanar.hpp>
 
 #include "arrays.hpp"
+#include "convert.hpp"
 
 namespace nrplanar::python {
 
@@ -65,7 +66,19 @@ class States {
  public:
   static constexpr std::size_t max_args = 4;
   /// Checks shapes and finiteness; ValueError names the argument. `batch` is -1 when all arguments are 1-D.
-  States(std::initializer_list<std::pair<const ArrayArg*, const char*>> args, long n) : n_(n) {
+  /// The arguments are ArrayArg (borrowed, the fast path) or Array.
+  States(std::initializer_list<std::pair<const ArrayArg*, const char*>> args, long n) : n_(n) { init(args); }
+  States(std::initializer_list<std::pair<const Array*, const char*>> args, long n) : n_(n) { init(args); }
+  long batch() const { return batch_; }
+  /// Argument `j` of row `i` (row 0 of a single call).
+  Eigen::Map<const Eigen::VectorXd> operator()(std::size_t j, long i) const {
+    return Eigen::Map<const Eigen::VectorXd>(args_[j].first + (args_[j].second ? i * n_ : 0), n_);
+  }
+
+ private:
+  template <typename A>
+  void init(std::initializer_list<std::pair<const A*, const char*>> args) {
+    const long n = n_;
     for (const auto& [a, name] : args) {
       if (a->ndim() == 2) {
         if (batch_ >= 0 && a->shape(0) != batch_)
@@ -83,13 +96,7 @@ class States {
       args_[count_++] = {a->data(), a->ndim() == 2};
     }
   }
-  long batch() const { return batch_; }
-  /// Argument `j` of row `i` (row 0 of a single call).
-  Eigen::Map<const Eigen::VectorXd> operator()(std::size_t j, long i) const {
-    return Eigen::Map<const Eigen::VectorXd>(args_[j].first + (args_[j].second ? i * n_ : 0), n_);
-  }
 
- private:
   long n_;
   long batch_ = -1;
   std::size_t count_ = 0;
@@ -137,7 +144,9 @@ void for_each_state(PyModel& p, const States& states, F&& row) {
 }
 
 void bind_model(py::module_& m);
+void bind_catalog(py::module_& m);
 void bind_algorithms(py::module_& m);
 void bind_sim(py::module_& m);
+void bind_world(py::module_& m);
 
 }  // namespace nrplanar::python

@@ -14,12 +14,6 @@ import tempfile
 import numpy as np
 
 ARRAYS = ("t", "q", "qd", "qdd", "tau", "x", "xd", "x_ref", "xd_ref", "error")
-MODEL_KEYS = ("L", "Lc", "m", "I", "B", "m_load", "g0")
-
-
-def model_meta(model) -> dict:
-    """The parameters of a Model as plain lists, enough to rebuild it with ``Model(**meta)``."""
-    return {k: np.asarray(getattr(model, k)).tolist() for k in MODEL_KEYS}
 
 
 def _atomic_write(path, write):
@@ -54,11 +48,17 @@ class Result:
     error: np.ndarray
     stats: dict = dataclasses.field(default_factory=dict)
     meta: dict = dataclasses.field(default_factory=dict)
+    # optional, from the limits and contact issues: torques after saturation (T, n) [N m], the smallest obstacle
+    # distance (T,) [m], the contact force (T, 2) [N]; None when the run has none
+    tau_applied: np.ndarray | None = None
+    clearance: np.ndarray | None = None
+    contact_force: np.ndarray | None = None
 
     @classmethod
     def from_native(cls, native, meta: dict | None = None) -> "Result":
-        """Copy the arrays out of the compiled module's result (any object with the same attribute names)."""
-        arrays = {k: np.array(getattr(native, k), dtype=float) for k in ARRAYS}
+        """Copy the arrays out of the compiled module's result (any object with the same attribute names): the
+        native record hands out views of its memory, so this is the only copy on the way to Python."""
+        arrays = {k: np.array(getattr(native, k), dtype=float, order="C") for k in ARRAYS}
         stats = native.stats if isinstance(native.stats, dict) else {
             k: getattr(native.stats, k) for k in dir(native.stats) if not k.startswith("_")}
         return cls(**arrays, stats=dict(stats), meta=dict(meta or {}))
@@ -194,6 +194,20 @@ class Result:
         if path is not None:
             _atomic_write(path, lambda f: fig.savefig(f, format=os.path.splitext(os.fspath(path))[1][1:], dpi=110))
         return fig
+
+    def to_html(self, path, **options) -> str:
+        """Write the interactive viewer of this run to `path`, one self-contained HTML file (no server, no network):
+        the arm in the task plane with play/pause, scrubber, speed, zoom (wheel) and pan (drag), and plots of tau,
+        q and the task error linked to it. Returns the path; `options` as :func:`nrplanar.viewer.page`."""
+        from . import viewer
+
+        return viewer.page(self, **options).to_html(path)
+
+    def _repr_html_(self):
+        """The same viewer inline in a notebook (None, so the text repr shows, for a result without its model)."""
+        from . import viewer
+
+        return viewer.page(self)._repr_html_() if "model" in self.meta else None
 
     def animate(self, path, *, fps: int = 20, speed: float = 1.0, model=None, dpi: int = 80) -> int:
         """Write the motion as a GIF (pillow) or MP4 (ffmpeg, if installed) at `fps` frames per second of video,
