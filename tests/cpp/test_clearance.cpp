@@ -364,7 +364,8 @@ TEST_CASE("the whole arm: the smallest distance, its pair, and gradients against
           pair_clearance(model, data, k, j, s.world, r, pc);
           for (int i = 0; i < n; ++i) {
             const AD1 a = ad_distance(model, q, VecX::Unit(n, i), aworld, r, k, j);
-            CHECK(within("pair: distance on AutoDiff vs double", std::abs(a.value() - pc.distance), 1e-15));
+            // double's link angles take the vectorised sin and cos of sincos.hpp (within 2 ulp of libm), AutoDiff libm's
+            CHECK(within("pair: distance on AutoDiff vs double", std::abs(a.value() - pc.distance), 1e-14));
             CHECK(within(std::string("pair gradient vs AutoDiff, ") + kind_name(s.world.shape(j)),
                          std::abs(a.derivatives()(0) - pc.gradient(i)) / (1 + std::abs(pc.gradient(i))), 1e-12));
           }
@@ -555,10 +556,11 @@ TEST_CASE("the operation-counting scalar runs the same query: the same numbers, 
   OpCounts::reset();
   clearance(cmodel, cdata, cq, cworld, C(0.05), cc);
   const OpCounts ops = OpCounts::snapshot();
-  CHECK(cc.distance.value() == c.distance);
+  // the same arithmetic, except that double takes the vectorised sin and cos of sincos.hpp (within 2 ulp of libm)
+  CHECK(std::abs(cc.distance.value() - c.distance) <= 1e-14);
   CHECK(cc.link == c.link);
   CHECK(cc.obstacle == c.obstacle);
-  for (int i = 0; i < 20; ++i) CHECK(cc.gradient(i).value() == c.gradient(i));
+  for (int i = 0; i < 20; ++i) CHECK(std::abs(cc.gradient(i).value() - c.gradient(i)) <= 1e-14 * (1 + std::abs(c.gradient(i))));
   CHECK(ops.sin == 20);  // the kinematics: one sin and cos per joint
   std::cout << "clearance of a 20-link arm against 10 obstacles: " << ops << "\n";
 }

@@ -70,7 +70,9 @@ TEST_CASE("forward_dynamics with float and AutoDiff agrees with aba") {
     const VecX dir = uniform(n, -1, 1, rng);
     const auto& fd = nrplanar::forward_dynamics(amodel, adata, along(q, dir), constant(qd), constant(tau));
     const auto& ab = nrplanar::aba(amodel, bdata, along(q, dir), constant(qd), constant(tau));
-    CHECK(close(values(fd), qdd, 1e-15, "forward_dynamics AutoDiff value"));
+    // double takes the vectorised sin and cos of sincos.hpp (within 2 ulp of libm), AutoDiff libm's; the solve with
+    // H (cond up to ~1e3 here) amplifies that difference
+    CHECK(close(values(fd), qdd, 1e-13, "forward_dynamics AutoDiff value"));
     CHECK(close(derivatives(fd), derivatives(ab), 1e-10, "forward_dynamics vs aba, AutoDiff d/dq"));
   }
 }
