@@ -1,9 +1,11 @@
 cmake_minimum_required(VERSION 3.21)
-# scikit-build-core passes the project's name and version when it drives this build for the Python package.
+# The version lives in pyproject.toml alone: scikit-build-core passes it when it drives this build for the Python
+# package, and a plain CMake build reads it from there.
 if(DEFINED SKBUILD_PROJECT_VERSION)
   set(NRPLANAR_VERSION ${SKBUILD_PROJECT_VERSION})
 else()
-  set(NRPLANAR_VERSION 0.1.0)
+  file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/pyproject.toml NRPLANAR_VERSION_LINE REGEX "^version = ")
+  string(REGEX MATCH "[0-9]+\\.[0-9]+\\.[0-9]+" NRPLANAR_VERSION "${NRPLANAR_VERSION_LINE}")
 endif()
 project(nrplanar VERSION ${NRPLANAR_VERSION} LANGUAGES CXX)
 

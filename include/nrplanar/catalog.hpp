@@ -265,7 +265,7 @@ void check_field(const Row& row, const T& v, long n) {
   const std::string name = row.name;
   if constexpr (type == Type::number) {
     const double x = value_of(v);
-    if ((row.flags & required) && std::isnan(x)) throw ParameterError(name, name + ": needed");
+    if ((row.flags & required) && std::isnan(x)) throw ParameterError(name, name + ": needed, got nan");
     if (!row.range.contains(x)) {
       const std::string rule = row.range.text();
       throw ParameterError(name, name + ": must be " + (std::isfinite(x) && !rule.empty() ? rule : "finite") +
@@ -288,7 +288,7 @@ void check_field(const Row& row, const T& v, long n) {
                              static_cast<long>(i));
   } else if constexpr (type == Type::point || type == Type::joints || type == Type::points || type == Type::matrix) {
     if (is_unset(v)) {
-      if (row.flags & required) throw ParameterError(name, name + ": needed");
+      if (row.flags & required) throw ParameterError(name, name + (v.size() ? ": needed, got nan" : ": needed"));
       return;  // an optional vector not given
     }
     if constexpr (type == Type::joints) {

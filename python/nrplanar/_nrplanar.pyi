@@ -2,10 +2,12 @@
 nrplanar: kinematics, dynamics and simulation of n-R planar manipulators
 """
 from __future__ import annotations
+import collections.abc
+from nrplanar import ExcitationError
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Controller', 'Criterion', 'Model', 'ParameterError', 'SimulationError', 'SimulationResult', 'SolverOptions', 'Task', 'aba', 'aba_derivatives', 'center_of_mass', 'coriolis_matrix', 'crba', 'dynmodel', 'energy', 'forward_dynamics', 'gravity', 'jacobian_com', 'joint_positions', 'kinematics', 'kinetic_energy', 'kinmodel', 'nonlinear_effects', 'potential_energy', 'rnea', 'rnea_derivatives', 'simulate', 'simulate_kinematic']
+__all__: list[str] = ['CollisionError', 'Controller', 'Criterion', 'ExcitationError', 'Identification', 'Limits', 'Model', 'ParameterError', 'SimulationError', 'SimulationResult', 'SolverOptions', 'Task', 'aba', 'aba_derivatives', 'base_map', 'base_parameters', 'center_of_mass', 'clearance', 'coriolis_matrix', 'crba', 'dynmodel', 'energy', 'forward_dynamics', 'gravity', 'identify', 'jacobian_com', 'joint_positions', 'kinematics', 'kinetic_energy', 'kinmodel', 'nonlinear_effects', 'parameter_names', 'potential_energy', 'regressor', 'rnea', 'rnea_derivatives', 'simulate', 'simulate_kinematic', 'standard_parameters']
 class Model:
     """
     An n-R arm given link by link: link i has length L[i], its centre of mass at Lc[i] from joint i, mass m[i] and moment of inertia I[i] about its centre of mass; B is the viscous friction, m_load a point mass at the tip, g0 the gravity along -y.
@@ -51,7 +53,7 @@ class Model:
         """
     def __init__(self, L: numpy.typing.ArrayLike, Lc: numpy.typing.ArrayLike, m: numpy.typing.ArrayLike, I: numpy.typing.ArrayLike, B: numpy.typing.ArrayLike = None, m_load: float = 0.0, g0: float = 9.81) -> None:
         ...
-    def __reduce__(self) -> tuple[..., tuple[str, str, None, dict]]:
+    def __reduce__(self) -> tuple[typing.Any, tuple[str, str, None, dict]]:
         ...
     def __repr__(self) -> str:
         ...
@@ -186,25 +188,25 @@ class SolverOptions:
     """
     CVODE's method and tolerances, the output times and the control period.
     
-    Keywords: the fields of nrplanar.catalog('solver', 'solver'); every one but t_end has a default.
+    Keywords: the fields of nrplanar.catalog.entry('solver', 'solver'); every one but t_end has a default.
     """
     __hash__: typing.ClassVar[None] = None
     def __eq__(self, arg0: SolverOptions) -> bool:
         ...
-    def __init__(self, *, method: str = 'adams', t0: float = 0.0, t_end: float, rtol: float = 1e-08, atol: float = 1e-10, max_step: float = 0.0, dt: float = 0.01, output_times: numpy.typing.ArrayLike = [], max_steps: int = 100000, control_period: float = 0.0) -> None:
+    def __init__(self, *, method: str = 'adams', iteration: str = 'auto', t0: float = 0.0, t_end: float, rtol: float = 1e-08, atol: float = 1e-10, max_step: float = 0.0, dt: float = 0.01, output_times: numpy.typing.ArrayLike = [], max_steps: int = 100000, control_period: float = 0.0) -> None:
         ...
-    def __reduce__(self) -> tuple[..., tuple[str, str, None, dict]]:
+    def __reduce__(self) -> tuple[typing.Any, tuple[str, str, None, dict]]:
         ...
     def __repr__(self) -> str:
         ...
     def to_dict(self) -> dict:
         """
-        the options as a dict of plain values (the keywords that rebuild them)
+        the settings as a dict of plain values (the keywords that rebuild them)
         """
     @property
     def atol(self) -> typing.Any:
         """
-        CVODE's absolute tolerance on every state component [rad, rad/s]
+        CVODE's absolute tolerance on every state component [rad, rad/s] (at least 1e-30: below, the error weights leave double's range)
         """
     @atol.setter
     def atol(self, arg1: typing.Any) -> None:
@@ -226,6 +228,14 @@ class SolverOptions:
     def dt(self, arg1: typing.Any) -> None:
         ...
     @property
+    def iteration(self) -> typing.Any:
+        """
+        the implicit steps' solver: fixed_point (no Jacobian), newton (dense Jacobian), or auto (fixed point for adams, Newton for bdf)
+        """
+    @iteration.setter
+    def iteration(self, arg1: typing.Any) -> None:
+        ...
+    @property
     def max_step(self) -> typing.Any:
         """
         largest internal step (0: no limit)
@@ -236,7 +246,7 @@ class SolverOptions:
     @property
     def max_steps(self) -> typing.Any:
         """
-        largest number of internal steps between two outputs or ticks
+        largest number of internal steps between two outputs, ticks or events
         """
     @max_steps.setter
     def max_steps(self, arg1: typing.Any) -> None:
@@ -281,9 +291,104 @@ class SolverOptions:
     @t_end.setter
     def t_end(self, arg1: typing.Any) -> None:
         ...
+class Limits:
+    """
+    Actuator and joint limits of the simulated arm: the applied torque is saturated at tau_max, joints meet stops at q_min and q_max (spring-dampers or impacts), joint velocities beyond qd_max are reported.
+    
+    Keywords: the fields of nrplanar.catalog.entry('limits', 'limits'); a vector left out (None) is no limit.
+    """
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, arg0: Limits) -> bool:
+        ...
+    def __init__(self, *, tau_max: numpy.typing.ArrayLike = None, q_min: numpy.typing.ArrayLike = None, q_max: numpy.typing.ArrayLike = None, qd_max: numpy.typing.ArrayLike = None, stop: str = 'spring', stop_stiffness: float = 10000.0, stop_damping: float = 50.0, restitution: float = 0.5, rest_velocity: float = 0.001) -> None:
+        ...
+    def __reduce__(self) -> tuple[typing.Any, tuple[str, str, None, dict]]:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def to_dict(self) -> dict:
+        """
+        the settings as a dict of plain values (the keywords that rebuild them)
+        """
+    @property
+    def q_max(self) -> typing.Any:
+        """
+        upper joint stops, each above its q_min
+        """
+    @q_max.setter
+    def q_max(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def q_min(self) -> typing.Any:
+        """
+        lower joint stops
+        """
+    @q_min.setter
+    def q_min(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def qd_max(self) -> typing.Any:
+        """
+        joint velocity limits: crossings are reported as events, not enforced
+        """
+    @qd_max.setter
+    def qd_max(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def rest_velocity(self) -> typing.Any:
+        """
+        impact stops: a joint that rebounds slower than this rests on its stop until it is pulled away
+        """
+    @rest_velocity.setter
+    def rest_velocity(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def restitution(self) -> typing.Any:
+        """
+        coefficient of restitution of the impact stops
+        """
+    @restitution.setter
+    def restitution(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def stop(self) -> typing.Any:
+        """
+        how a joint meets its stop: spring (a stiff spring-damper) or impact
+        """
+    @stop.setter
+    def stop(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def stop_damping(self) -> typing.Any:
+        """
+        damping of the spring stops (it never pulls)
+        """
+    @stop_damping.setter
+    def stop_damping(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def stop_stiffness(self) -> typing.Any:
+        """
+        stiffness of the spring stops
+        """
+    @stop_stiffness.setter
+    def stop_stiffness(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def tau_max(self) -> typing.Any:
+        """
+        torque limits |tau_i| <= tau_max_i: the applied torque is saturated
+        """
+    @tau_max.setter
+    def tau_max(self, arg1: typing.Any) -> None:
+        ...
 class SimulationError(RuntimeError):
     """
     A simulation that could not reach t_end: .time, .flag (CVODE's, 0 if the failure came from outside the solver), .solver_message and .partial_result (everything recorded up to the failure).
+    """
+class CollisionError(SimulationError):
+    """
+    A link touched an obstacle (a SimulationError): .link (0-based), .obstacle (its index), .point (2,) [m] on the link, .time, and .partial_result up to the contact.
     """
 class SimulationResult:
     """
@@ -294,9 +399,19 @@ class SimulationResult:
     def __repr__(self) -> str:
         ...
     @property
+    def clearance(self) -> numpy.ndarray:
+        """
+        smallest distance between the arm and the obstacles [m] (T,); (0,) without obstacles
+        """
+    @property
     def error(self) -> numpy.ndarray:
         """
         task error x_ref - x [m] (T, 2), NaN without a task
+        """
+    @property
+    def events(self) -> list:
+        """
+        what happened on the way, in time order: dicts with time [s], kind, index (joint or link), other (the obstacle of a collision), value (the energy an impact lost [J])
         """
     @property
     def q(self) -> numpy.ndarray:
@@ -329,6 +444,11 @@ class SimulationResult:
         joint torques [N m] (T, n); (T, 0) in a kinematic run
         """
     @property
+    def tau_applied(self) -> numpy.ndarray:
+        """
+        torques after saturation [N m] (T, n); (T, 0) without torque limits
+        """
+    @property
     def x(self) -> numpy.ndarray:
         """
         tip position [m] (T, 2)
@@ -347,6 +467,47 @@ class SimulationResult:
     def xd_ref(self) -> numpy.ndarray:
         """
         reference velocity [m/s] (T, 2), NaN without a task
+        """
+class Identification:
+    """
+    The least-squares estimate of the base parameters (nrplanar.identify).
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def condition(self) -> float:
+        """
+        condition number of the stacked regressor W with unit-norm columns
+        """
+    @property
+    def covariance(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        sigma^2 (W^T W)^-1 (p, p)
+        """
+    @property
+    def names(self) -> list[str]:
+        """
+        base parameter names (p), as parameter_names(model)
+        """
+    @property
+    def samples(self) -> int:
+        """
+        number of samples k
+        """
+    @property
+    def sigma(self) -> float:
+        """
+        residual standard deviation [N m]
+        """
+    @property
+    def std_error(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        standard errors (p,), sqrt(diag(covariance))
+        """
+    @property
+    def theta(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        estimates (p,) [kg m^2, kg m, N m s/rad]
         """
 def _build(group: str, name: str, model: typing.Any, params: dict) -> typing.Any:
     """
@@ -376,11 +537,38 @@ def aba_derivatives(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, nu
     q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s]; tau (n,) joint torques [N m].
     Batch: any argument of shape (k, n) gives a leading axis of k on every output, computed in C++ without the GIL.
     """
+def base_map(model: Model, *, friction: typing.Any = None) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+    """
+    The linear map K (pb, p) from the standard to the base parameters: base = K @ standard, and
+    regressor(standard=True) == regressor() @ K. It depends on the lengths L only.
+    friction: which friction entries are parameters: None (those of model.B), 'none', 'diagonal' (B_ii) or 'full'
+    (B_ij, i <= j).
+    """
+def base_parameters(model: Model, *, friction: typing.Any = None) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    """
+    The base parameters theta (p,) of the model, with regressor(model, q, qd, qdd) @ theta == rnea.
+    
+    ZZR_i = I_i + m_i Lc_i^2 + L_i^2 M_i+ [kg m^2] and MXR_i = m_i Lc_i + L_i M_i+ [kg m] (M_i+: the mass outboard of
+    joint i+1, load included; MXR_0 only with gravity), then the friction entries [N m s/rad]. Names: parameter_names.
+    friction: which friction entries are parameters: None (those of model.B), 'none', 'diagonal' (B_ii) or 'full'
+    (B_ij, i <= j). ValueError when B has entries the layout leaves out.
+    """
 def center_of_mass(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
     Centre of mass of all links and the tip load [m] (2,). q (n,) joint angles [rad].
     Raises ValueError for a massless arm.
     Batch: any argument of shape (k, n) gives a leading axis of k on every output, computed in C++ without the GIL.
+    """
+def clearance(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], obstacles: collections.abc.Sequence, link_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[typing.Any, numpy.typing.NDArray[numpy.float64]]:
+    """
+    Clearance of the arm: the smallest signed distance between any link and any obstacle, and its gradient.
+    
+    q (n,) joint angles [rad]; obstacles: a list of dicts {"kind": "circle", "center": [x, y], "radius": r},
+    {"kind": "segment", "a": [x, y], "b": [x, y]} or {"kind": "polygon", "vertices": [[x, y], ...]} (convex, either way
+    round) [m]; link_radius: every link is a capsule of this radius [m] >= 0.
+    Returns (d, grad): d [m] the distance between the nearest link and obstacle, negative when they overlap (minus the
+    length of the shortest translation that separates them), +inf without obstacles; grad (n,) dd/dq [m/rad].
+    Batch: q of shape (k, n) gives d (k,) and grad (k, n), computed in C++ without the GIL.
     """
 def coriolis_matrix(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
@@ -423,6 +611,19 @@ def gravity(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.floa
     Gravity torques g = dV/dq [N m] (n,), O(n). q (n,) joint angles [rad].
     Batch: any argument of shape (k, n) gives a leading axis of k on every output, computed in C++ without the GIL.
     """
+def identify(model: Model, q: typing.Any, qd: typing.Any = None, qdd: typing.Any = None, tau: typing.Any = None, *, friction: typing.Any = None) -> Identification:
+    """
+    Least-squares identification of the base parameters from k samples of a run: returns an Identification.
+    
+    q, qd, qdd, tau: arrays (k, n) of joint angles [rad], velocities [rad/s], accelerations [rad/s^2] and measured
+    torques [N m]; or q = a Result of nrplanar.simulate (its q, qd, qdd, tau are used). Only model.L and model.g0 are
+    used (known geometry). The estimate minimises |W theta - y| over the stacked regressor W (kn, p); the standard
+    errors are sqrt(diag(sigma^2 (W^T W)^-1)) with the residual variance sigma^2 (independent torque errors of equal
+    variance). Raises ExcitationError (a ValueError) naming the base parameters that the samples do not identify, and
+    ValueError for a wrong shape, a non-finite sample or too few samples.
+    friction: which friction entries are parameters: None (those of model.B), 'none', 'diagonal' (B_ii) or 'full'
+    (B_ij, i <= j).
+    """
 def jacobian_com(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
     Jacobian of the centre of mass d com / dq [m/rad] (2, n); g = g0 M Jcom[1] with the total mass M.
@@ -463,10 +664,29 @@ def nonlinear_effects(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, 
     q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s].
     Batch: any argument of shape (k, n) gives a leading axis of k on every output, computed in C++ without the GIL.
     """
+def parameter_names(model: Model, *, friction: typing.Any = None, standard: bool = False) -> list[str]:
+    """
+    Names of the base (or, standard=True, the standard) parameters, in the order of the columns of regressor:
+    'ZZR[0]', ..., 'MXR[0]', ..., 'B[0,0]', ... (standard: 'ZZ[i]', 'MX[i]', 'M[i]', 'm_load', 'B[i,j]'); 0-based links.
+    friction: which friction entries are parameters: None (those of model.B), 'none', 'diagonal' (B_ii) or 'full'
+    (B_ij, i <= j).
+    """
 def potential_energy(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
     """
     Potential energy g0 (sum m_i y_ci + m_load y_tip) [J] (float), zero at the base height. q (n,) [rad].
     Batch: any argument of shape (k, n) gives a leading axis of k on every output, computed in C++ without the GIL.
+    """
+def regressor(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, friction: typing.Any = None, standard: bool = False) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    The regressor Y (n, p): tau = Y @ theta = rnea(model, q, qd, qdd), O(n^2).
+    
+    By default the base (minimal, identifiable) parameters theta = base_parameters(model), p = 2n (2n - 1 for g0 = 0)
+    plus the friction entries; standard=True gives the standard parameters theta = standard_parameters(model),
+    p = 3n + 1 plus friction. Columns in the order of parameter_names(model). Only model.L, model.g0 and n enter Y.
+    q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s]; qdd (n,) joint accelerations [rad/s^2].
+    friction: which friction entries are parameters: None (those of model.B), 'none', 'diagonal' (B_ii) or 'full'
+    (B_ij, i <= j).
+    Batch: any argument of shape (k, n) gives Y of shape (k, n, p), computed in C++ without the GIL.
     """
 def rnea(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
     """
@@ -484,18 +704,28 @@ def rnea_derivatives(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, n
     q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s]; qdd (n,) joint accelerations [rad/s^2].
     Batch: any argument of shape (k, n) gives a leading axis of k on every output, computed in C++ without the GIL.
     """
-def simulate(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, qd0: typing.Any, options: typing.Any, observer: typing.Any = None) -> SimulationResult:
+def simulate(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, qd0: typing.Any, options: typing.Any, observer: typing.Any = None, limits: typing.Any = None, obstacles: typing.Any = None, link_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> SimulationResult:
     """
     Dynamic closed-loop simulation with CVODE; returns the native record.
     
     nrplanar.simulate() is the function to call: it fills in defaults, accepts the options as keywords and returns an
     nrplanar.Result. Here: model, controller (a built-in controller or a callable (t, q, qd) -> tau), task (None, a
     built-in task or a callable t -> (x, xd, xdd)), q0 [rad] (n,), qd0 [rad/s] (n,), options (SolverOptions),
-    observer (None or a callable (t, q, x, steps) -> bool called after every output sample; False stops the run).
+    observer (None or a callable (t, q, x, steps) -> bool called after every output sample; False stops the run),
+    limits (None or a Limits), obstacles (None or a list), link_radius [m] (the links' capsule radius).
     """
-def simulate_kinematic(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, options: typing.Any, observer: typing.Any = None) -> SimulationResult:
+def simulate_kinematic(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, options: typing.Any, observer: typing.Any = None, limits: typing.Any = None, obstacles: typing.Any = None, link_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> SimulationResult:
     """
     Kinematic closed-loop simulation (state q, input qd); returns the native record.
     
     controller: a kinematic built-in controller (ClikControl) or a callable (t, q) -> qd; the rest as for simulate.
     """
+def standard_parameters(model: Model, *, friction: typing.Any = None) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    """
+    The standard parameters theta (p,), with regressor(model, q, qd, qdd, standard=True) @ theta == rnea.
+    
+    ZZ_i = I_i + m_i Lc_i^2 [kg m^2], MX_i = m_i Lc_i [kg m], M_i = m_i [kg], m_load [kg], then the friction entries.
+    friction: which friction entries are parameters: None (those of model.B), 'none', 'diagonal' (B_ii) or 'full'
+    (B_ij, i <= j).
+    """
+__version__: str = '0.1.0'

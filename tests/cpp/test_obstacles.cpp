@@ -73,12 +73,12 @@ TEST_CASE("bad circles: the error names the field") {
   World<double> w;
   CHECK(starts_with(error_of([&] { w.add(circle(0, 0, -1)); }), "radius -1: radius: must be > 0, got -1"));
   CHECK(starts_with(error_of([&] { w.add(circle(0, 0, 0)); }), "radius -1: radius: must be > 0, got 0"));
-  CHECK(starts_with(error_of([&] { w.add(circle(0, 0, std::nan(""))); }), "radius -1: radius: must be finite"));
+  CHECK(starts_with(error_of([&] { w.add(circle(0, 0, std::nan(""))); }), "radius -1: radius: needed, got nan"));
   CHECK(starts_with(error_of([&] { w.add(circle(std::nan(""), 0, 1)); }), "center 0: center[0]: must be finite"));
   CHECK(starts_with(error_of([&] { w.add(circle(0, INFINITY, 1)); }), "center 1: center[1]: must be finite"));
   Circle<double> not_given;
   not_given.radius = 1;
-  CHECK(starts_with(error_of([&] { w.add(not_given); }), "center 0: center[0]: must be finite, got nan"));
+  CHECK(starts_with(error_of([&] { w.add(not_given); }), "center -1: center: needed, got nan"));
   CHECK(w.size() == 0);  // nothing half-added
 }
 

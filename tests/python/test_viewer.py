@@ -18,7 +18,7 @@ import pytest
 
 import nrplanar
 import nrplanar.viewer as viewer
-from nrplanar import runfile
+from nrplanar import runfile, study
 
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
                  "--disable-component-update", "--disable-sync", "--no-first-run", "--disable-quic"]
@@ -37,7 +37,7 @@ def readme_run(t_end=2.5, dt=0.01):
 
 @pytest.fixture(scope="module")
 def line5r():
-    return runfile.simulate_run(runfile.example("line5r"))
+    return study.simulate_run(runfile.example("line5r"))
 
 
 CIRCLE = {"kind": "circle", "center": [0.55, 0.75], "radius": 0.12}
@@ -97,7 +97,7 @@ def test_page_is_self_contained_and_small(tmp_path):
     """10 s at 100 Hz stays far below 2 MB, and the page names no address to fetch."""
     run = runfile.example("line5r")
     run.solver.update(t_end=10.0, dt=0.01)
-    r = runfile.simulate_run(run)
+    r = study.simulate_run(run)
     assert len(r.t) == 1001
     text = pathlib.Path(r.to_html(tmp_path / "ten.html")).read_text(encoding="utf-8")
     assert len(text.encode()) < 200_000
@@ -408,7 +408,7 @@ def test_optional_fields_are_drawn(browser, tmp_path, extras):
 
 
 def test_path_example_draws_its_points(browser, tmp_path):
-    r = runfile.simulate_run(runfile.example("path4r"))
+    r = study.simulate_run(runfile.example("path4r"))
     t = Tab(browser, r.to_html(tmp_path / "path4r.html"))
     s = t.state()
     rects = t.js("""Array.from(document.querySelectorAll('.nrv-point'), e =>
@@ -538,8 +538,8 @@ def test_notebook_shows_the_viewer(browser, tmp_path):
     pytest.importorskip("ipykernel", reason="ipykernel is not installed (pip install ipykernel)")
     nb = nbformat.v4.new_notebook()
     nb.cells = [nbformat.v4.new_code_cell("import numpy as np, nrplanar, nrplanar.viewer\n"
-                                          "from nrplanar import runfile\n"
-                                          "r = runfile.simulate_run(runfile.example('line5r'))\nr"),
+                                          "from nrplanar import runfile, study\n"
+                                          "r = study.simulate_run(runfile.example('line5r'))\nr"),
                 nbformat.v4.new_code_cell("nrplanar.viewer.show(r.model(), r.q[-1])")]
     nbclient.NotebookClient(nb, timeout=120, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}
                             ).execute()

@@ -25,7 +25,7 @@ from matplotlib.figure import Figure
 
 from .. import catalog, runfile, schema
 from .._nrplanar import joint_positions
-from ..result import _atomic_write
+from ..files import atomic_write
 from .form import (ARM_KEYS, ARM_PRESETS, CONTROLLER_KINDS, CRITERIA, EXAMPLES, LINK_KEYS, SOLVER_FIELDS, TASK_KINDS,
                    FieldError, Form, describe, field_info)
 from .form import _click_field, _criterion_entry, _points_field
@@ -753,7 +753,7 @@ class App:
         path = path or filedialog.asksaveasfilename(parent=self.root, title="Save setup", defaultextension=".toml",
                                                     filetypes=[("run files", "*.toml")])
         if path:
-            self._write(path, lambda: _atomic_write(path, lambda f: f.write(text.encode("utf-8"))))
+            self._write(path, lambda: atomic_write(path, lambda f: f.write(text.encode("utf-8"))))
 
     def export_figure(self, path=None):
         """The result as the paper's figure: Fig. 3's layout for a path, Fig. 2's otherwise."""
