@@ -36,8 +36,9 @@ main: deps python  ## the paper's model, its two examples and the timing table (
 	cmake --build --preset dev --target demo_5r controller_loop
 	build/dev/examples/demo_5r
 	$(PY) examples/demo_5r.py
-	$(VENV)/bin/nrplanar run --example line5r --out $(OUT)
-	$(VENV)/bin/nrplanar run --example path4r --out $(OUT)
+	$(VENV)/bin/nrplanar run --example line5r --html --out $(OUT)
+	$(VENV)/bin/nrplanar run --example path4r --html --out $(OUT)
+	$(PY) examples/timing4r.py --out $(OUT)
 	build/dev/examples/controller_loop
 	$(PY) bench/run.py --no-compare --no-callgrind --min-time 0.05 --repetitions 1 --out $(OUT)/bench
 

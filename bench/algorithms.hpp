@@ -1,7 +1,6 @@
 /// @file algorithms.hpp
 /// The nrplanar algorithms the bench times and counts, one struct each with a generic `run` that works for any
-/// Scalar and N (double for timing, nrplanar::OpCounter for counting). The recursive algorithms are included
-/// when their headers exist.
+/// Scalar and N (double for timing, nrplanar::OpCounter for counting).
 #pragma once
 
 #include <nrplanar/nrplanar.hpp>
@@ -9,35 +8,6 @@
 #include <tuple>
 
 #include "bench_common.hpp"
-
-#if __has_include(<nrplanar/rnea.hpp>)
-#include <nrplanar/rnea.hpp>
-#define NRPLANAR_BENCH_HAVE_RNEA 1
-#endif
-#if __has_include(<nrplanar/crba.hpp>)
-#include <nrplanar/crba.hpp>
-#define NRPLANAR_BENCH_HAVE_CRBA 1
-#endif
-#if __has_include(<nrplanar/aba.hpp>)
-#include <nrplanar/aba.hpp>
-#define NRPLANAR_BENCH_HAVE_ABA 1
-#endif
-#if __has_include(<nrplanar/kinematics.hpp>)
-#include <nrplanar/kinematics.hpp>
-#define NRPLANAR_BENCH_HAVE_KINEMATICS 1
-#endif
-#if __has_include(<nrplanar/derivatives.hpp>)
-#include <nrplanar/derivatives.hpp>
-#define NRPLANAR_BENCH_HAVE_DERIVATIVES 1
-#endif
-#if __has_include(<nrplanar/coriolis.hpp>)
-#include <nrplanar/coriolis.hpp>
-#define NRPLANAR_BENCH_HAVE_CORIOLIS 1
-#endif
-#if __has_include(<nrplanar/forward_dynamics.hpp>)
-#include <nrplanar/forward_dynamics.hpp>
-#define NRPLANAR_BENCH_HAVE_FORWARD_DYNAMICS 1
-#endif
 
 namespace bench {
 
@@ -69,55 +39,20 @@ nrplanar::Model<Scalar, N> make_model(const Chain& c) {
 
 NRPLANAR_BENCH_ALGO(Kinmodel, "kinmodel", 2, nrplanar::kinmodel(model, data, q, qd))
 NRPLANAR_BENCH_ALGO(Dynmodel, "dynmodel", 3, nrplanar::dynmodel(model, data, q, qd))
-#ifdef NRPLANAR_BENCH_HAVE_RNEA
 NRPLANAR_BENCH_ALGO(Rnea, "rnea", 1, nrplanar::rnea(model, data, q, qd, qdd))
 NRPLANAR_BENCH_ALGO(Nle, "nonlinear_effects", 1, nrplanar::nonlinear_effects(model, data, q, qd))
 NRPLANAR_BENCH_ALGO(Gravity, "gravity", 1, nrplanar::gravity(model, data, q))
-#endif
-#ifdef NRPLANAR_BENCH_HAVE_CRBA
 NRPLANAR_BENCH_ALGO(Crba, "crba", 2, nrplanar::crba(model, data, q))
-#endif
-#ifdef NRPLANAR_BENCH_HAVE_ABA
 NRPLANAR_BENCH_ALGO(Aba, "aba", 1, nrplanar::aba(model, data, q, qd, tau))
-#endif
-#ifdef NRPLANAR_BENCH_HAVE_KINEMATICS
 NRPLANAR_BENCH_ALGO(FastKinematics, "fast_kinematics", 1, nrplanar::fast_kinematics(model, data, q, qd))
-#endif
-#ifdef NRPLANAR_BENCH_HAVE_FORWARD_DYNAMICS
 NRPLANAR_BENCH_ALGO(ForwardDynamics, "forward_dynamics", 3, nrplanar::forward_dynamics(model, data, q, qd, tau))
-#endif
-#ifdef NRPLANAR_BENCH_HAVE_CORIOLIS
 NRPLANAR_BENCH_ALGO(Coriolis, "coriolis_matrix", 2, nrplanar::coriolis_matrix(model, data, q, qd))
-#endif
-#ifdef NRPLANAR_BENCH_HAVE_DERIVATIVES
 NRPLANAR_BENCH_ALGO(RneaDerivatives, "rnea_derivatives", 2, nrplanar::rnea_derivatives(model, data, q, qd, qdd))
-NRPLANAR_BENCH_ALGO(AbaDerivatives, "aba_derivatives", 3, nrplanar::aba_derivatives(model, data, q, qd, tau))
-#endif
+NRPLANAR_BENCH_ALGO(AbaDerivatives, "aba_derivatives", 2, nrplanar::aba_derivatives(model, data, q, qd, tau))
 
 /// The algorithms of this build, in table order.
-using Algorithms = std::tuple<Kinmodel, Dynmodel
-#ifdef NRPLANAR_BENCH_HAVE_RNEA
-                              , Rnea, Nle, Gravity
-#endif
-#ifdef NRPLANAR_BENCH_HAVE_CRBA
-                              , Crba
-#endif
-#ifdef NRPLANAR_BENCH_HAVE_ABA
-                              , Aba
-#endif
-#ifdef NRPLANAR_BENCH_HAVE_KINEMATICS
-                              , FastKinematics
-#endif
-#ifdef NRPLANAR_BENCH_HAVE_FORWARD_DYNAMICS
-                              , ForwardDynamics
-#endif
-#ifdef NRPLANAR_BENCH_HAVE_CORIOLIS
-                              , Coriolis
-#endif
-#ifdef NRPLANAR_BENCH_HAVE_DERIVATIVES
-                              , RneaDerivatives, AbaDerivatives
-#endif
-                              >;
+using Algorithms = std::tuple<Kinmodel, Dynmodel, Rnea, Nle, Gravity, Crba, Aba, FastKinematics, ForwardDynamics,
+                              Coriolis, RneaDerivatives, AbaDerivatives>;
 
 /// Calls f.template operator()<Algo>() for every algorithm.
 template <typename F, typename... A>

@@ -70,8 +70,6 @@ Values dynmodel_values(const Chain& c, const States& s, int k) {
   return v;
 }
 
-#if defined(NRPLANAR_BENCH_HAVE_RNEA) && defined(NRPLANAR_BENCH_HAVE_CRBA) && defined(NRPLANAR_BENCH_HAVE_ABA)
-#define NRPLANAR_BENCH_HAVE_RECURSIVE 1
 Values recursive_values(const Chain& c, const States& s, int k) {
   Fixture f(c, s);
   Values v;
@@ -80,14 +78,12 @@ Values recursive_values(const Chain& c, const States& s, int k) {
   v.qdd = vec(nrplanar::aba(f.model, f.data, f.q.col(k), f.qd.col(k), f.tau.col(k)));
   v.nle = vec(nrplanar::nonlinear_effects(f.model, f.data, f.q.col(k), f.qd.col(k)));
   v.g = vec(nrplanar::gravity(f.model, f.data, f.q.col(k)));
-#ifdef NRPLANAR_BENCH_HAVE_DERIVATIVES
   nrplanar::rnea_derivatives(f.model, f.data, f.q.col(k), f.qd.col(k), f.qdd.col(k));
   v.dtau_dq = mat(f.data.dtau_dq);
   v.dtau_dqd = mat(f.data.dtau_dqd);
   nrplanar::aba_derivatives(f.model, f.data, f.q.col(k), f.qd.col(k), f.tau.col(k));
   v.dqdd_dq = mat(f.data.dqdd_dq);
   v.dqdd_dqd = mat(f.data.dqdd_dqd);
-#endif
   return v;
 }
 
@@ -101,25 +97,18 @@ NRPLANAR_BENCH_NOINLINE void run_aba(Fixture& f, int k) {
 NRPLANAR_BENCH_NOINLINE void run_nle(Fixture& f, int k) {
   nrplanar::nonlinear_effects(f.model, f.data, f.q.col(k), f.qd.col(k));
 }
-#ifdef NRPLANAR_BENCH_HAVE_DERIVATIVES
 NRPLANAR_BENCH_NOINLINE void run_rnea_derivatives(Fixture& f, int k) {
   nrplanar::rnea_derivatives(f.model, f.data, f.q.col(k), f.qd.col(k), f.qdd.col(k));
 }
 NRPLANAR_BENCH_NOINLINE void run_aba_derivatives(Fixture& f, int k) {
   nrplanar::aba_derivatives(f.model, f.data, f.q.col(k), f.qd.col(k), f.tau.col(k));
 }
-#endif
 // All the terms of eq. (7): H by crba, h + g by the RNEA with qdd = 0.
 NRPLANAR_BENCH_NOINLINE void run_all(Fixture& f, int k) {
   nrplanar::crba(f.model, f.data, f.q.col(k));
   nrplanar::nonlinear_effects(f.model, f.data, f.q.col(k), f.qd.col(k));
 }
 const char* kAllTerms = "crba + nonlinear_effects (H, h + g)";
-#else
-// Before the recursive algorithms exist, the paper's dynmodel stands in for every operation.
-NRPLANAR_BENCH_NOINLINE void run_dynmodel(Fixture& f, int k) { nrplanar::dynmodel(f.model, f.data, f.q.col(k), f.qd.col(k)); }
-const char* kAllTerms = "dynmodel (x, J, Jd, H, h, g; the paper's O(n^3) route)";
-#endif
 
 template <void (*Fn)(Fixture&, int)>
 void reg(const char* op, const std::shared_ptr<Fixture>& f) {
@@ -137,19 +126,13 @@ void reg(const char* op, const std::shared_ptr<Fixture>& f) {
 
 void register_nrplanar(const Chain& c, const States& s) {
   auto f = std::make_shared<Fixture>(c, s);
-#ifdef NRPLANAR_BENCH_HAVE_RECURSIVE
   reg<run_rnea>("rnea", f);
   reg<run_crba>("crba", f);
   reg<run_aba>("aba", f);
   reg<run_nle>("nle", f);
   reg<run_all>("all", f);
-#ifdef NRPLANAR_BENCH_HAVE_DERIVATIVES
   reg<run_rnea_derivatives>("rnea_derivatives", f);
   reg<run_aba_derivatives>("aba_derivatives", f);
-#endif
-#else
-  reg<run_dynmodel>("all", f);
-#endif
 }
 
 /// max |a - b| / max(1, max |b|)
@@ -168,11 +151,12 @@ struct Opinion {
   std::function<Values(const Chain&, const States&, int)> values;
 };
 
-// Pinocchio's and MuJoCo's ratio targets of issue 4 (nrplanar time / other time must be at most this).
+// Pinocchio's and MuJoCo's ratio targets of issues 4 and 17 (nrplanar time / other time must be at most this).
 double target(const std::string& lib, const std::string& op, int n) {
   if (lib == "pinocchio") {
     if (op == "rnea" || op == "aba") return n <= 4 ? 0.33 : 0.2;
     if (op == "crba") return 0.33;
+    if (op == "rnea_derivatives") return 1.0;  // faster than computeRNEADerivatives at every n
     return std::nan("");
   }
   if (op == "rnea_derivatives" || op == "aba_derivatives") return std::nan("");  // no target
@@ -198,9 +182,7 @@ int main(int argc, char** argv) {
 
   // 1. The check: every opinion against the first one, at three states per n.
   std::vector<Opinion> opinions;
-#ifdef NRPLANAR_BENCH_HAVE_RECURSIVE
   opinions.push_back({"nrplanar", recursive_values});
-#endif
   opinions.push_back({"nrplanar dynmodel", dynmodel_values});
   for (const auto& b : others) opinions.push_back({b.name, b.values});
   // Forward dynamics and its derivatives solve with H, which is ill-conditioned at large n: two correct solvers
@@ -356,8 +338,9 @@ int main(int argc, char** argv) {
     }
     md << "\n";
   }
-  md << "\n(!) misses the issue's target (rnea, aba <= 0.2 x Pinocchio for n >= 5 and <= 0.33 x for n <= 4; crba "
-     << "<= 0.33 x Pinocchio; < 1 x MuJoCo): " << met << " met, " << missed << " missed.\n";
+  md << "\n(!) misses the issues' target (rnea, aba <= 0.2 x Pinocchio for n >= 5 and <= 0.33 x for n <= 4; crba "
+     << "<= 0.33 x Pinocchio; rnea_derivatives < 1 x Pinocchio; < 1 x MuJoCo; aba_derivatives has no ratio target, "
+     << "it is to be O(n^2)): " << met << " met, " << missed << " missed.\n";
   if (missed) md << "\nMissed:\n\n```\n" << misses.str() << "```\n";
   md << "\n### Times (ns per call)\n\n| n | op | nrplanar |";
   for (const auto& b : others) md << " " << b.name << " |";

@@ -8,6 +8,8 @@
 
 #include <array>
 #include <cmath>
+#include <memory>
+#include <new>
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,30 +17,73 @@
 #include <nrplanar/nrplanar.hpp>
 #include <nrplanar/world/obstacles.hpp>
 
+#include "arrays.hpp"
 #include "convert.hpp"
 
 namespace nrplanar::python {
 
 namespace py = pybind11;
-using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+/// Every float64 array argument: borrowed when it fits, real numbers converted, anything else refused by name.
+using Array = ArrayArg;
 
-/// nrplanar.Model: the immutable parameters plus one workspace for the calls made with the GIL held.
-/// Calls that release the GIL (batches, simulations) build a Data of their own.
-struct PyModel {
-  explicit PyModel(Modeld m) : model(std::move(m)), data(model) {}
+/// A std::bad_alloc that says what did not fit: pybind11 raises MemoryError with its what().
+class OutOfMemory : public std::bad_alloc {
+ public:
+  explicit OutOfMemory(std::string what) : what_(std::move(what)) {}
+  const char* what() const noexcept override { return what_.c_str(); }
+
+ private:
+  std::string what_;
+};
+
+/// The workspace of a model, made on demand: a Data holds about 11 n x n matrices (88 n^2 bytes: 2.2 GB at
+/// n = 5000), which a model used only to build a simulation never needs. MemoryError with the size when it does
+/// not fit, rather than std::bad_alloc.
+inline std::unique_ptr<Data<double>> new_workspace(const Modeld& model) {
+  try {
+    return std::make_unique<Data<double>>(model);
+  } catch (const std::bad_alloc&) {
+    const double n = model.n();
+    throw OutOfMemory("the workspace of a model of n = " + std::to_string(model.n()) + " joints (about " +
+                           detail::num(88 * n * n / 1e9) + " GB) does not fit in memory");
+  }
+}
+
+/// nrplanar.Model: the immutable parameters, the workspace of the calls made with the GIL held, and a spare one
+/// that batch calls (GIL released) borrow, so that a loop of batch calls allocates once.
+class PyModel {
+ public:
+  explicit PyModel(Modeld m) : model(std::move(m)) {}
   Modeld model;
-  Data<double> data;
+
+  /// The workspace of single calls; the GIL is held.
+  Data<double>& data() {
+    if (!data_) data_ = new_workspace(model);
+    return *data_;
+  }
+  /// A workspace for a call that releases the GIL: the spare one when no other thread has it, else a new one.
+  std::unique_ptr<Data<double>> borrow() { return spare_ ? std::move(spare_) : new_workspace(model); }
+  /// Gives a borrowed workspace back (the GIL is held again).
+  void give_back(std::unique_ptr<Data<double>> w) {
+    if (!spare_) spare_ = std::move(w);
+  }
+
+ private:
+  std::unique_ptr<Data<double>> data_, spare_;  // guarded by the GIL
 };
 
 /// "(2, 3)" for an array of shape (2, 3): for error messages.
-inline std::string shape_of(const Array& a) {
+template <typename A>
+std::string shape_of(const A& a) {
   std::string s = "(";
   for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
   return s + (a.ndim() == 1 ? ",)" : ")");
 }
 
 /// Throws ValueError unless every entry of `a` is finite, naming `name` and the index ("q[1]", "Q[4, 2]").
-inline void check_finite(const Array& a, const char* name) {
+template <typename A>
+void check_finite(const A& a, const char* name) {
+  a.require_real(name);
   const double* p = a.data();
   for (py::ssize_t i = 0; i < a.size(); ++i)
     if (!std::isfinite(p[i])) {
@@ -51,6 +96,7 @@ inline void check_finite(const Array& a, const char* name) {
 
 /// A numpy argument as a float64 vector of n entries, all finite; otherwise ValueError naming `name`.
 inline Eigen::Map<const Eigen::VectorXd> vector_arg(const Array& a, const char* name, long n) {
+  a.require_real(name);
   if (a.ndim() != 1 || a.shape(0) != n)
     throw py::value_error(std::string(name) + ": expected shape (" + std::to_string(n) + ",), got " + shape_of(a));
   check_finite(a, name);
@@ -64,8 +110,18 @@ class States {
  public:
   static constexpr std::size_t max_args = 4;
   /// Checks shapes and finiteness; ValueError names the argument. `batch` is -1 when all arguments are 1-D.
-  States(std::initializer_list<std::pair<const Array*, const char*>> args, long n) : n_(n) {
+  States(std::initializer_list<std::pair<const Array*, const char*>> args, long n) : n_(n) { init(args); }
+  long batch() const { return batch_; }
+  /// Argument `j` of row `i` (row 0 of a single call).
+  Eigen::Map<const Eigen::VectorXd> operator()(std::size_t j, long i) const {
+    return Eigen::Map<const Eigen::VectorXd>(args_[j].first + (args_[j].second ? i * n_ : 0), n_);
+  }
+
+ private:
+  void init(std::initializer_list<std::pair<const Array*, const char*>> args) {
+    const long n = n_;
     for (const auto& [a, name] : args) {
+      a->require_real(name);
       if (a->ndim() == 2) {
         if (batch_ >= 0 && a->shape(0) != batch_)
           throw py::value_error(std::string(name) + ": expected " + std::to_string(batch_) + " rows like the other "
@@ -82,13 +138,7 @@ class States {
       args_[count_++] = {a->data(), a->ndim() == 2};
     }
   }
-  long batch() const { return batch_; }
-  /// Argument `j` of row `i` (row 0 of a single call).
-  Eigen::Map<const Eigen::VectorXd> operator()(std::size_t j, long i) const {
-    return Eigen::Map<const Eigen::VectorXd>(args_[j].first + (args_[j].second ? i * n_ : 0), n_);
-  }
 
- private:
   long n_;
   long batch_ = -1;
   std::size_t count_ = 0;
@@ -96,12 +146,18 @@ class States {
 };
 
 /// A float64 output: shape `shape` for a single call, (k, *shape) for a batch of k (batch < 0: single).
+/// Shapes of up to three axes, kept on the stack (no allocation besides the array's).
 class Output {
  public:
-  Output(long batch, std::vector<py::ssize_t> shape) : size_(1) {
-    for (auto s : shape) size_ *= s;
-    if (batch >= 0) shape.insert(shape.begin(), batch);
-    array_ = py::array_t<double>(std::move(shape));
+  Output(long batch, std::initializer_list<py::ssize_t> shape) : size_(1) {
+    std::array<py::ssize_t, 4> dims{};
+    int ndim = 0;
+    if (batch >= 0) dims[ndim++] = batch;
+    for (auto s : shape) {
+      size_ *= s;
+      dims[ndim++] = s;
+    }
+    array_ = new_array(ndim, dims.data());
     data_ = array_.mutable_data();
   }
   /// Writes an Eigen matrix as row `i` (row-major, numpy's layout); safe without the GIL.
@@ -123,10 +179,13 @@ class Output {
 /// its own, so other Python threads may use the model meanwhile).
 template <typename F>
 void for_each_state(PyModel& p, const States& states, F&& row) {
-  if (states.batch() < 0) return row(p.data, 0L);  // a single call reuses the model's workspace
-  py::gil_scoped_release release;
-  Data<double> data(p.model);
-  for (long i = 0; i < states.batch(); ++i) row(data, i);
+  if (states.batch() < 0) return row(p.data(), 0L);  // a single call reuses the model's workspace
+  std::unique_ptr<Data<double>> data = p.borrow();
+  {
+    py::gil_scoped_release release;
+    for (long i = 0; i < states.batch(); ++i) row(*data, i);
+  }
+  p.give_back(std::move(data));
 }
 
 /// The World of a Python list of obstacles (bindings/world.cpp); errors name the obstacle and its field.

@@ -32,6 +32,7 @@ constexpr const char* friction_doc =
 Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> samples_arg(const Array& a,
                                                                                                   const char* name,
                                                                                                   long n) {
+  a.require_real(name);
   if (a.ndim() != 2 || a.shape(1) != n)
     throw py::value_error(std::string(name) + ": expected shape (k, " + std::to_string(n) + "), got " + shape_of(a));
   return {a.data(), a.shape(0), n};

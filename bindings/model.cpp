@@ -17,6 +17,13 @@ long arm_size(const py::dict& kw) {
   return L.shape(0);
 }
 
+/// MemoryError for an arm whose parameters do not fit: its friction matrix B alone is n x n.
+[[noreturn]] void throw_too_large(long n) {
+  const double bytes = 8.0 * n * n;
+  throw OutOfMemory("a model of n = " + std::to_string(n) + " joints does not fit in memory (its friction matrix B "
+                    "alone, n x n, needs " + detail::num(bytes / 1e9) + " GB)");
+}
+
 PyModel model_from(const py::dict& kw) {
   Context ctx;
   ctx.n = arm_size(kw);
@@ -26,13 +33,19 @@ PyModel model_from(const py::dict& kw) {
     return PyModel(Modeld(p));
   } catch (const ParameterError& e) {
     raise_parameter_error("Model", e);
+  } catch (const std::bad_alloc&) {
+    throw_too_large(p.L.size());
   }
 }
 
 PyModel uniform_from(const py::dict& kw) {
   py::dict specs;
   const UniformArmParams<double> u = params_from<UniformArmParams<double>>(kw, Context{}, specs);
-  return PyModel(Modeld::uniform(u));
+  try {
+    return PyModel(Modeld::uniform(u));
+  } catch (const std::bad_alloc&) {
+    throw_too_large(u.n);
+  }
 }
 
 /// A docstring from a kind's table: the summary, then a line per parameter with its unit, range and default.
@@ -109,7 +122,7 @@ void bind_model(py::module_& m) {
 
   m.def(
       "kinmodel",
-      [](PyModel& p, const Array& q, const Array& qd) {
+      [](PyModel& p, const ArrayArg& q, const ArrayArg& qd) {
         const long n = p.model.n();
         const States s({{&q, "q"}, {&qd, "qd"}}, n);
         Output x(s.batch(), {2}), J(s.batch(), {2, n}), Jd(s.batch(), {2, n});
@@ -130,7 +143,7 @@ Batch: q and/or qd of shape (k, n) give x (k, 2), J (k, 2, n), Jd (k, 2, n), com
 
   m.def(
       "dynmodel",
-      [](PyModel& p, const Array& q, const Array& qd) {
+      [](PyModel& p, const ArrayArg& q, const ArrayArg& qd) {
         const long n = p.model.n();
         const States s({{&q, "q"}, {&qd, "qd"}}, n);
         Output x(s.batch(), {2}), J(s.batch(), {2, n}), Jd(s.batch(), {2, n}), H(s.batch(), {n, n}),
@@ -156,7 +169,7 @@ Batch: q and/or qd of shape (k, n) give every output with a leading axis of k, c
 
   m.def(
       "joint_positions",
-      [](PyModel& p, const Array& q) {
+      [](PyModel& p, const ArrayArg& q) {
         const long n = p.model.n();
         const States s({{&q, "q"}}, n);
         Output P(s.batch(), {2, n + 1});

@@ -16,6 +16,7 @@ TimeOptimalOptions timing_args(int grid, const std::string& discretization, doub
 
 /// A (k,) float64 argument of finite values.
 Eigen::VectorXd knots_arg(const Array& s, const char* name) {
+  s.require_real(name);
   if (s.ndim() != 1) throw py::value_error(std::string(name) + ": expected shape (k,), got " + shape_of(s));
   check_finite(s, name);
   return Eigen::Map<const Eigen::VectorXd>(s.data(), s.shape(0));
@@ -23,6 +24,7 @@ Eigen::VectorXd knots_arg(const Array& s, const char* name) {
 
 /// A (k, n) float64 argument of finite values, k or n = -1 for any.
 Eigen::MatrixXd rows_arg(const Array& Q, const char* name, long k, long n = -1) {
+  Q.require_real(name);
   if (Q.ndim() != 2 || (k >= 0 && Q.shape(0) != k) || (n >= 0 && Q.shape(1) != n))
     throw py::value_error(std::string(name) + ": expected shape (" + (k >= 0 ? std::to_string(k) : std::string("m")) + ", " +
                           (n >= 0 ? std::to_string(n) : std::string("n")) + "), got " + shape_of(Q));
@@ -53,6 +55,7 @@ Discretization discretization_arg(const std::string& d) {
 /// The path evaluated at every s: q, q' or q'' (derivative 0, 1, 2), shape (n,) or (m, n).
 py::array_t<double> path_call(const Path& p, const Array& s, int derivative) {
   if (derivative < 0 || derivative > 2) throw py::value_error("derivative: must be 0, 1 or 2, got " + std::to_string(derivative));
+  s.require_real("s");
   if (s.ndim() > 1) throw py::value_error("s: expected a number or shape (m,), got " + shape_of(s));
   check_finite(s, "s");
   const long n = p.n(), m = s.ndim() == 0 ? 1 : s.shape(0);

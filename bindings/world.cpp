@@ -44,8 +44,8 @@ P from_dict(const py::dict& d, const std::string& where) {
         throw py::type_error(where + ": " + name + " must be a number, got " + std::string(py::str(py::type::of(v))));
       }
     } else {
-      const Array a = Array::ensure(v);
-      if (!a) throw py::type_error(where + ": " + name + " must be an array of numbers");
+      const Array a = py::cast<Array>(v);
+      a.require_real(where + ": " + name);
       if constexpr (type == catalog::Type::point) {
         if (a.ndim() != 1 || a.shape(0) != 2)
           throw py::value_error(where + ": " + name + ": expected a point (2,), got shape " + shape_of(a));

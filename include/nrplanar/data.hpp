@@ -8,6 +8,11 @@
 
 namespace nrplanar {
 
+namespace detail {
+/// The number of per-joint terms rnea_derivatives keeps in Data::Dw (detail::DerivativeTerm in derivatives.hpp).
+inline constexpr int derivative_terms = 24;
+}  // namespace detail
+
 /// Workspace and results for one thread. Building it is the only step that allocates (dynamic N);
 /// every algorithm afterwards writes into the members below and allocates nothing.
 template <typename Scalar_, int N_ = Eigen::Dynamic>
@@ -76,7 +81,10 @@ struct Data {
   Matrix3N pA = Matrix3N::Zero(3, n);   ///< aba: articulated bias forces [N m, N] (dim 3 x n)
   Matrix33N IA = Matrix33N::Zero(3, 3 * n);  ///< aba: articulated inertias, block i = cols 3i..3i+2 (dim 3 x 3n)
   Vector u = Vector::Zero(n);           ///< aba: tau - B qd - bias, per joint [N m] (dim n)
-  Matrix3N df = Matrix3N::Zero(3, n);   ///< derivatives: tangent of data.f along one direction (dim 3 x n)
+  Matrix3N UD = Matrix3N::Zero(3, n);   ///< aba: U_i(1) / D_i, U_i(2) / D_i [m, 1/m] and u_i / D_i [rad/s^2] with
+                                        ///< U_i = IA_i S, D_i = S^T U_i, per joint (dim 3 x n)
+  Eigen::Matrix<Scalar, N, 2> Fxy = Eigen::Matrix<Scalar, N, 2>::Zero(n, 2);  ///< crba: the force parts of
+                                        ///< Ic_i S walked down the chain, link i in row i [N] (dim n x 2)
   Matrix2N1 joints_vel = Matrix2N1::Zero(2, n + 1);  ///< velocities of the columns of data.joints [m/s] (dim 2 x (n+1))
 
   Vector tau = Vector::Zero(n);         ///< rnea: joint torques H qdd + h + B qd + g [N m] (dim n)
@@ -95,6 +103,14 @@ struct Data {
   Matrix dqdd_dq = Matrix::Zero(n, n);  ///< aba_derivatives: d qdd / dq [1/s^2] (dim n x n)
   Matrix dqdd_dqd = Matrix::Zero(n, n); ///< aba_derivatives: d qdd / dqd [1/s] (dim n x n)
   Matrix Minv = Matrix::Zero(n, n);     ///< aba_derivatives: d qdd / dtau = H^-1 [1/(kg m^2)] (dim n x n)
+  Eigen::Matrix<Scalar, N, detail::derivative_terms> Dw =
+      Eigen::Matrix<Scalar, N, detail::derivative_terms>::Zero(n, detail::derivative_terms);  ///< rnea_derivatives:
+                                        ///< per-joint terms in the base frame, detail::DerivativeTerm (dim n x 24)
+  Eigen::Matrix<Scalar, N, N3, Eigen::RowMajor> Wsolve =
+      Eigen::Matrix<Scalar, N, N3, Eigen::RowMajor>::Zero(n, 3 * n);  ///< aba_derivatives: the right-hand sides
+                                        ///< [-dtau/dq, -dtau/dqd, I] and their solutions, row-major (dim n x 3n)
+  Eigen::Matrix<Scalar, N3, 3> Psolve = Eigen::Matrix<Scalar, N3, 3>::Zero(3 * n, 3);  ///< aba_derivatives: the
+                                        ///< bias forces, then accelerations, of every right-hand side (dim 3n x 3)
 };
 
 /// True when `data` was built for a model of the same size.
@@ -104,13 +120,20 @@ bool check(const Model<Scalar, N>& model, const Data<Scalar, N>& data) {
 }
 
 namespace detail {
+/// The error of check_joint_vector, out of line so that the check itself inlines into every algorithm.
+[[noreturn]] inline void fail_joint_vector(int data_n, int model_n, const char* what, long rows, long cols) {
+  if (data_n != model_n) fail("data", "was built for a model with " + std::to_string(data_n) + " joints");
+  if (cols != 1) fail(what, "must be a column vector");
+  check_size(what, rows, model_n);
+  fail(what, "does not fit the model");  // unreachable: one of the above failed
+}
+
 /// Size checks shared by the algorithms: q-like arguments must have n entries.
 template <typename Scalar, int N, typename D>
 void check_joint_vector(const Model<Scalar, N>& model, const Data<Scalar, N>& data, const char* what,
                         const Eigen::MatrixBase<D>& v) {
-  if (!check(model, data)) fail("data", "was built for a model with " + std::to_string(data.n) + " joints");
-  if (v.cols() != 1) fail(what, "must be a column vector");
-  check_size(what, v.size(), model.n());
+  if (!check(model, data) || v.cols() != 1 || v.rows() != model.n())
+    fail_joint_vector(data.n, model.n(), what, static_cast<long>(v.rows()), static_cast<long>(v.cols()));
 }
 }  // namespace detail
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "data.hpp"
+#include "sincos.hpp"
 
 namespace nrplanar {
 
@@ -16,26 +17,20 @@ namespace nrplanar {
 ///
 /// \param q  joint angles [rad] (dim n)
 /// \param qd joint velocities [rad/s] (dim n)
-/// \return nothing; results in data.x (2), data.J (2 x n), data.Jd (2 x n), data.joints (2 x (n+1)), and the
-///         partial results data.phi, data.cphi, data.sphi, data.r.
+/// \return data, whose members hold the results: data.x (2), data.J (2 x n), data.Jd (2 x n), data.joints
+///         (2 x (n+1)), and the partial results data.phi, data.cphi, data.sphi, data.r.
 /// \note O(n^2) like the paper's Table 1; fast_kinematics gives the same in O(n).
 template <typename Scalar, int N, typename Dq, typename Dqd>
-void kinmodel(const Model<Scalar, N>& model, Data<Scalar, N>& data, const Eigen::MatrixBase<Dq>& q,
-              const Eigen::MatrixBase<Dqd>& qd) {
-  using std::cos;
-  using std::sin;
+const Data<Scalar, N>& kinmodel(const Model<Scalar, N>& model, Data<Scalar, N>& data,
+                               const Eigen::MatrixBase<Dq>& q, const Eigen::MatrixBase<Dqd>& qd) {
   detail::check_joint_vector(model, data, "q", q);
   detail::check_joint_vector(model, data, "qd", qd);
   const int n = model.n();
   const auto& L = model.L();
 
   Scalar phi(0);
-  for (int i = 0; i < n; ++i) {  // eq. (2)
-    phi += q(i);
-    data.phi(i) = phi;
-    data.cphi(i) = cos(phi);
-    data.sphi(i) = sin(phi);
-  }
+  for (int i = 0; i < n; ++i) data.phi(i) = phi += q(i);  // eq. (2)
+  detail::sincos(data.phi, data.sphi, data.cphi);
   Scalar xi(0), yi(0);
   for (int i = n - 1; i >= 0; --i) {  // eq. (3), from the tip down to the base
     xi += L(i) * data.cphi(i);
@@ -60,6 +55,7 @@ void kinmodel(const Model<Scalar, N>& model, Data<Scalar, N>& data, const Eigen:
     data.Jd(0, j) = -a;
     data.Jd(1, j) = -b;
   }
+  return data;
 }
 
 }  // namespace nrplanar

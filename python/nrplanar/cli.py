@@ -30,6 +30,8 @@ def _run(args) -> int:
         run.output["animation"] = args.animation
     if args.no_figure:
         run.output["figure"] = False
+    if args.html:
+        run.output["html"] = True
     wall = time.perf_counter()
     try:
         result = study.simulate_run(run)
@@ -99,6 +101,7 @@ def main(argv=None) -> int:
     p.add_argument("--out", help="output folder (default: the run file's [output] dir)")
     p.add_argument("--animation", choices=["none", "gif", "mp4"], help="override [output] animation")
     p.add_argument("--no-figure", action="store_true", help="skip the figure")
+    p.add_argument("--html", action="store_true", help="also write the interactive viewer (NAME.html)")
     p.set_defaults(func=_run)
     p = sub.add_parser("example", help="print an embedded run file")
     p.add_argument("name", choices=examples())

@@ -97,7 +97,7 @@ class Result:
             return atomic_write(path, lambda f: np.savez(f, header=np.array(json.dumps(header)), **arrays))
         if path.endswith(".csv"):
             names = _column_names(header["shapes"])
-            columns = [a.reshape(len(self.t), -1) for a in arrays.values()]
+            columns = [a.reshape(len(self.t), int(np.prod(a.shape[1:]))) for a in arrays.values()]
             table = np.column_stack(columns) if len(self.t) else np.zeros((0, len(names)))
             text = "# " + json.dumps(header) + "\n" + ",".join(names)
             return atomic_write(path, lambda f: np.savetxt(f, table, delimiter=",", header=text, comments="",

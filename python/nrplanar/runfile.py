@@ -111,4 +111,6 @@ def write_outputs(run: Run, result, out_dir=None, *, partial: bool = False) -> l
         path = f"{base}.{out['animation']}"
         result.animate(path, fps=out["fps"])
         written.append(path)
+    if out["html"]:  # a path task's points come with the result's run
+        written.append(result.to_html(f"{base}.html"))
     return written

@@ -47,6 +47,7 @@ OUTPUT = (
     _field("animation", "choice", "", "write an animation", "none", choices=("none", "gif", "mp4")),
     _field("fps", "number", "1/s", "frames per second of the animation", 20.0, range=(0.0, INF, True, False),
            range_text="> 0"),
+    _field("html", "flag", "", "write the interactive viewer: one self-contained HTML page (NAME.html)", False),
 )
 NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]*$")
 

@@ -1,4 +1,7 @@
 """The command line and the embedded runs: outputs exist, load back and match a direct simulation."""
+import base64
+import json
+import re
 import subprocess
 import sys
 
@@ -49,6 +52,19 @@ def test_line5r_run_equals_the_same_simulation_by_hand():
 def test_path4r_example_without_animation(tmp_path):
     assert cli.main(["run", "--example", "path4r", "--out", str(tmp_path), "--animation", "none"]) == 0
     assert sorted(p.name for p in tmp_path.iterdir()) == ["path4r.csv", "path4r.npz", "path4r.png"]
+
+
+def test_html_writes_the_viewer_beside_the_other_outputs(tmp_path):
+    assert cli.main(["run", "--example", "path4r", "--out", str(tmp_path), "--no-figure", "--animation", "none", "--html"]) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["path4r.csv", "path4r.html", "path4r.npz"]
+    page = (tmp_path / "path4r.html").read_text(encoding="utf-8")
+    spec = json.loads(re.search(r'<script type="application/json" id="nrv-data-0">(.*?)</script>', page, re.S).group(1))
+    saved = nrplanar.Result.load(tmp_path / "path4r.npz")
+    offset, rows, _ = spec["series"]["t"]
+    t = np.frombuffer(base64.b64decode(spec["data"]), dtype="<f4")[offset:offset + rows]
+    np.testing.assert_allclose(t, saved.t, rtol=1e-6)  # the page holds float32
+    np.testing.assert_allclose(np.asarray(spec["points"]), runfile.example("path4r").task["points"], atol=1e-6)
+    assert re.search(r"""(src|href)\s*=\s*["']?(https?:)?//""", page) is None  # self-contained: nothing to fetch
 
 
 def test_path4r_starts_on_the_first_point_and_keeps_the_path_velocity():

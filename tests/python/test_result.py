@@ -1,4 +1,10 @@
 """Result records: files round-trip with their metadata; figures and animations are written headless."""
+import os
+import shutil
+import stat
+import tempfile
+import threading
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -66,3 +72,125 @@ def test_animation_rejects_bad_arguments(tmp_path):
         synthetic_result().animate(tmp_path / "m.gif", fps=0)
     with pytest.raises(ValueError, match="gif or .mp4"):
         synthetic_result().animate(tmp_path / "m.avi")
+
+
+# Every kind of result, both formats: what is saved loads back the same, and a damaged file is refused ---------------
+def result_of(kind):
+    """A result of each kind the simulator returns: dynamic, kinematic, with the plant's optional arrays, failed
+    (the partial result of a cancelled run), and empty."""
+    arm = nrplanar.Model.uniform(3, friction=0.1)
+    q0 = np.array([0.3, 0.4, 0.5])
+    x0 = nrplanar.kinmodel(arm, q0, np.zeros(3))[0]
+    line = nrplanar.LineTask(x0, x0 + [0.1, -0.1], T=0.3)
+    if kind == "dynamic":
+        return nrplanar.simulate(arm, nrplanar.PseudoinverseControl(arm), line, 0.4, q0, dt=0.01)
+    if kind == "kinematic":
+        return nrplanar.simulate(arm, nrplanar.ClikControl(arm), line, 0.4, q0, dt=0.01)
+    if kind == "plant":
+        return nrplanar.simulate(arm, nrplanar.PseudoinverseControl(arm), line, 0.4, q0, dt=0.01, tau_max=[20.0] * 3,
+                                 obstacles=[{"kind": "circle", "center": [0.0, -2.0], "radius": 0.3}])
+    if kind == "failed":
+        cancel = threading.Event()
+        cancel.set()
+        with pytest.raises(nrplanar.SimulationError) as info:
+            nrplanar.simulate(arm, nrplanar.PseudoinverseControl(arm), line, 0.4, q0, dt=0.01, cancel=cancel)
+        return info.value.partial_result
+    r = synthetic_result()
+    return Result(**{k: getattr(r, k)[:0] for k in r.arrays()}, stats=r.stats, meta=r.meta)
+
+
+KINDS = ["dynamic", "kinematic", "plant", "failed", "empty"]
+
+
+@pytest.mark.parametrize("suffix", [".npz", ".csv"])
+@pytest.mark.parametrize("kind", KINDS)
+def test_every_kind_of_result_round_trips(tmp_path, kind, suffix):
+    r = result_of(kind)
+    back = Result.load(r.save(tmp_path / f"run{suffix}"))
+    assert r.arrays().keys() == back.arrays().keys()
+    for k, a in r.arrays().items():
+        assert getattr(back, k).shape == a.shape, k
+        np.testing.assert_array_equal(getattr(back, k), a, err_msg=k)
+    assert back.stats == r.stats and back.events == r.events
+    if kind == "kinematic":
+        assert back.qdd.shape == (len(r.t), 0) and back.tau.shape == (len(r.t), 0)
+    if kind == "plant":
+        assert back.tau_applied.shape == r.q.shape and back.clearance.shape == r.t.shape
+
+
+def csv_lines(tmp_path, kind="kinematic"):
+    path = result_of(kind).save(tmp_path / "run.csv")
+    with open(path, encoding="utf-8") as f:
+        return path, f.read().splitlines(keepends=True)
+
+
+@pytest.mark.parametrize("damage, message", [
+    (lambda lines: lines[:len(lines) // 2], "rows"),  # cut at a line boundary
+    (lambda lines: lines[:2], "rows"),  # only the header left
+    (lambda lines: lines[:1] + [lines[1].replace(",q3", "")] + lines[2:], "columns"),
+    (lambda lines: lines[:2] + [",".join(l.split(",")[:-1]) + "\n" for l in lines[2:]], "columns"),
+    (lambda lines: lines[:2] + [l.replace(",", ",x", 1) for l in lines[2:]], "numbers"),
+    (lambda lines: [lines[0].replace('"format": 1', '"format": 2')] + lines[1:], "format"),
+    (lambda lines: ["# {not json\n"] + lines[1:], "JSON"),
+    (lambda lines: lines[1:], "header"),
+])
+def test_a_damaged_csv_is_refused_naming_the_file(tmp_path, damage, message):
+    path, lines = csv_lines(tmp_path)
+    damaged = damage(lines)
+    assert damaged != lines
+    with open(path, "w", encoding="utf-8") as f:
+        f.writelines(damaged)
+    with pytest.raises(ValueError, match="not a result nrplanar can read") as info:
+        Result.load(path)
+    assert path in str(info.value) and message in str(info.value)
+
+
+def test_a_csv_whose_header_says_another_n_is_refused(tmp_path):
+    path, lines = csv_lines(tmp_path)
+    T = len(lines) - 2
+    header = lines[0].replace(f'"q": [{T}, 3]', f'"q": [{T}, 4]')
+    assert header != lines[0]
+    with open(path, "w", encoding="utf-8") as f:
+        f.writelines([header] + lines[1:])
+    with pytest.raises(ValueError, match="shape"):
+        Result.load(path)
+
+
+def test_a_damaged_npz_is_refused(tmp_path):
+    r = result_of("dynamic")
+    arrays = dict(np.load(r.save(tmp_path / "run.npz")))
+    for name, change in (("q", lambda a: dict(a, q=a["q"][:-1])), ("tau", lambda a: {k: v for k, v in a.items()
+                                                                                     if k != "tau"})):
+        np.savez(tmp_path / f"bad-{name}.npz", **change(arrays))
+        with pytest.raises(ValueError, match=name):
+            Result.load(tmp_path / f"bad-{name}.npz")
+
+
+@pytest.mark.parametrize("umask", [0o022, 0o077, 0o002])
+def test_written_files_honour_the_umask(tmp_path, umask):
+    old = os.umask(umask)
+    try:
+        r = synthetic_result()
+        paths = [r.save(tmp_path / "run.npz"), r.save(tmp_path / "run.csv")]
+        r.plot(tmp_path / "run.png")
+        paths.append(str(tmp_path / "run.png"))
+    finally:
+        os.umask(old)
+    for p in paths:
+        assert stat.S_IMODE(os.stat(p).st_mode) == 0o666 & ~umask, p
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.csv", "run.npz", "run.png"]  # no temporaries left
+
+
+def test_a_path_through_a_link_to_another_file_system_is_written(tmp_path):
+    other = tempfile.mkdtemp(dir="/dev/shm") if os.path.isdir("/dev/shm") else tempfile.mkdtemp()
+    try:
+        inner = os.path.join(other, "inner")
+        os.mkdir(inner)
+        os.symlink(inner, tmp_path / "link")
+        # link/.. is the target's parent for the kernel, not tmp_path: the temporary file must be made there too
+        path = synthetic_result().save(tmp_path / "link" / ".." / "x.npz")
+        assert os.path.exists(os.path.join(other, "x.npz")) and not (tmp_path / "x.npz").exists()
+        assert Result.load(path).t.shape == (41,)
+        assert sorted(os.listdir(other)) == ["inner", "x.npz"]
+    finally:
+        shutil.rmtree(other)
