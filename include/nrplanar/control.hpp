@@ -5,6 +5,7 @@
 #include <tuple>
 
 #include "control/common.hpp"
+#include "control/task_space.hpp"
 #include "control/null_space.hpp"
 #include "control/pd_gravity.hpp"
 #include "control/computed_torque.hpp"

@@ -7,6 +7,7 @@
 #include "kinmodel.hpp"
 #include "dynmodel.hpp"
 #include "kinematics.hpp"
+#include "point_kinematics.hpp"
 #include "rnea.hpp"
 #include "crba.hpp"
 #include "aba.hpp"

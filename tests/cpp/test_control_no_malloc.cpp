@@ -83,15 +83,28 @@ void check_all(int n) {
   PointParams<double> pop;
   pop.x << 1, 0;
   const PointTask<double> point(pop);
+  lip.link = 2;
+  lip.along = 0.1;
+  lip.phi = {0.2, 1.0};
+  const LineTask<double> turning(lip);  // a point task with a moving orientation
+
+  // the tip, a point on link 1, the tip with the orientation, a point with the orientation (m = 2, 2, 3, 3)
+  TaskReference<double> refs[4] = {ref, ref, ref, ref};
+  refs[1].link = refs[3].link = 1;
+  refs[1].along = refs[3].along = 0.2;
+  refs[2].orientation = refs[3].orientation = true;
+  refs[2].phi = refs[3].phi = 0.9;
 
   NoMalloc guard;
   REQUIRE_NOTHROW(pd.compute(0.0, q, qd, ref, tau));
   REQUIRE_NOTHROW(ct.compute(0.0, q, qd, ref, tau));
-  REQUIRE_NOTHROW(pinv.compute(0.0, q, qd, ref, tau));
-  REQUIRE_NOTHROW(dls.compute(0.0, q, qd, ref, tau));
-  REQUIRE_NOTHROW(osc.compute(0.0, q, qd, ref, tau));
-  REQUIRE_NOTHROW(mt.compute(0.0, q, qd, ref, tau));
-  REQUIRE_NOTHROW(clik.compute(0.0, q, ref, tau));
+  for (const auto& r : refs) {
+    REQUIRE_NOTHROW(pinv.compute(0.0, q, qd, r, tau));
+    REQUIRE_NOTHROW(dls.compute(0.0, q, qd, r, tau));
+    REQUIRE_NOTHROW(osc.compute(0.0, q, qd, r, tau));
+    REQUIRE_NOTHROW(mt.compute(0.0, q, qd, r, tau));
+    REQUIRE_NOTHROW(clik.compute(0.0, q, r, tau));
+  }
   REQUIRE_NOTHROW(man.gradient(q, grad));
   REQUIRE_NOTHROW(cond.gradient(q, grad));
   REQUIRE_NOTHROW(dyn.gradient(q, grad));
@@ -101,6 +114,7 @@ void check_all(int n) {
     REQUIRE_NOTHROW(line(t, ref));
     REQUIRE_NOTHROW(circle(t, ref));
     REQUIRE_NOTHROW(point(t, ref));
+    REQUIRE_NOTHROW(turning(t, ref));
   }
   CHECK(tau.allFinite());
 }

@@ -156,3 +156,62 @@ TEST_CASE("splined path: a short path and bad arguments") {
   CHECK_THROWS_WITH(params::path(P, 0.0, 0.1), Catch::Contains("v: must be > 0"));
   CHECK_THROWS_WITH(params::path(P, 1.0, -0.1), Catch::Contains("t_ramp: must be >= 0"));
 }
+
+TEST_CASE("every task names the point it moves and its orientation part: phi held, or moved with quintic timing") {
+  LineParams<double> p;
+  p.x0 = Vector2d(1, 2);
+  p.x1 = Vector2d(0, 1);
+  p.T = 2.0;
+  const LineTask<double> tip(p);
+  p.link = 2;
+  p.along = 0.3;
+  p.phi = {0.5, 1.5};
+  p.phi_T = 2.0;
+  p.phi_t0 = 0.5;
+  const LineTask<double> elbow(p);
+  Ref a, b;
+  tip(1.2, a);
+  elbow(1.2, b);
+  CHECK((a.link == -1 && !a.orientation));
+  CHECK((b.link == 2 && b.along == 0.3 && b.orientation));
+  CHECK((a.x == b.x && a.xd == b.xd && a.xdd == b.xdd));  // the target changes what moves, not the path
+  elbow(0.4, b);
+  CHECK((b.phi == 0.5 && b.phid == 0.0 && b.phidd == 0.0));
+  elbow(1.5, b);
+  CHECK(b.phi == Approx(1.0).epsilon(1e-15));
+  CHECK(b.phid == Approx(15.0 / 8.0 * 1.0 / 2.0));  // the quintic's peak rate: 15/8 of the mean
+  elbow(2.5, b);
+  CHECK(b.phi == 1.5);
+  CHECK((b.phid == 0.0 && b.phidd == 0.0));
+  // phid and phidd against central differences of phi and phid
+  const double h = 1e-5;
+  double worst = 0;
+  for (int k = 0; k <= 300; ++k) {
+    const double t = 3.0 * k / 301;  // off the start and end of the move, where the jerk jumps
+    Ref r, rp, rm;
+    elbow(t, r);
+    elbow(t + h, rp);
+    elbow(t - h, rm);
+    worst = std::max({worst, std::abs((rp.phi - rm.phi) / (2 * h) - r.phid),
+                      std::abs((rp.phid - rm.phid) / (2 * h) - r.phidd)});
+  }
+  CHECK(worst <= 1e-6);
+
+  PointParams<double> hold;
+  hold.x = Vector2d(0.5, 0.5);
+  hold.phi = {0.3};
+  Ref r;
+  const PointTask<double> held(hold);
+  held(7.0, r);
+  CHECK((r.orientation && r.phi == 0.3 && r.phid == 0.0 && r.phidd == 0.0));
+
+  hold.phi = {0.1, 0.2, 0.3};
+  CHECK_THROWS_WITH(PointTask<double>{hold}, Catch::Contains("phi: expected [] (no orientation), [phi0] or [phi0, phi1]"));
+  hold.phi.clear();
+  hold.link = -2;
+  CHECK_THROWS_WITH(PointTask<double>{hold}, Catch::Contains("link: must be >= -1"));
+  SplinePathParams<double> sp;
+  sp.points = points();
+  sp.phi = {1, 2, 3};
+  CHECK_THROWS_WITH(SplinePathTask<double>{sp}, Catch::Contains("phi: expected"));
+}

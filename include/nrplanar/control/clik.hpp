@@ -4,6 +4,7 @@
 
 #include "common.hpp"
 #include "null_space.hpp"
+#include "task_space.hpp"
 
 namespace nrplanar {
 
@@ -35,46 +36,53 @@ struct ClikParams : NullSpace<Scalar, N>, SingularTolerance {
 /// With qd as commanded, e = x_r - x obeys e_d = -K e, so a trajectory started on the path stays on it and an
 /// initial error decays as exp(-K t). z = criterion_gain grad w(q) is the null-space velocity. dls_damping > 0
 /// switches to the damped least-squares inverse J^T (J J^T + dls_damping^2 I)^{-1} (constant damping).
+/// Any point and orientation task (TaskReference, m = 2 or 3 rows) works the same way, e = (x_r - x, phi_r - phi).
 template <typename Scalar, int N = Eigen::Dynamic>
 class ClikControl {
  public:
   using Params = ClikParams<Scalar, N>;
   using Vector = Eigen::Matrix<Scalar, N, 1>;
-  using MatrixN2 = Eigen::Matrix<Scalar, N, 2>;
   static constexpr bool kinematic = Params::kind.flags & catalog::velocity_level;  ///< its output is qd
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
   explicit ClikControl(const Model<Scalar, N>& model, const Params& params = {})
-      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)),
-        Jp_(MatrixN2::Zero(model.n(), 2)), zero_(Vector::Zero(model.n())), z_(Vector::Zero(model.n())),
-        grad_(Vector::Zero(model.n())) {}
+      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)), point_(model_),
+        Jp_(model.n()), zero_(Vector::Zero(model.n())), z_(Vector::Zero(model.n())), grad_(Vector::Zero(model.n())) {}
 
   /// Writes the joint velocity qd [rad/s] (dim n) for the joint angles q [rad] at time t [s].
   void compute(const Scalar& /*t*/, const Vector& q, const TaskReference<Scalar>& ref, Vector& qd) {
     fast_kinematics(model_, data_, q, zero_);
-    detail::Matrix2<Scalar> A = data_.J * data_.J.transpose();
-    if (p_.dls_damping != Scalar(0)) {
-      A(0, 0) += p_.dls_damping * p_.dls_damping;
-      A(1, 1) += p_.dls_damping * p_.dls_damping;
-      Jp_.noalias() = data_.J.transpose() * detail::inverse2(A);
-    } else {
-      Jp_.noalias() = data_.J.transpose() * detail::checked_inverse2(A, p_.singular_tolerance, Params::kind.title);
-    }
-    qd.noalias() = Jp_ * (ref.xd + p_.K * (ref.x - data_.x));
-    if (p_.active()) {
-      p_.evaluate(q, zero_, z_, grad_);
-      detail::add_null_space(qd, Jp_, data_.J, z_);
-    }
+    detail::with_task_velocity(model_, data_, zero_, ref, p_.K, point_,
+                               [&](const auto& J, const auto& v) { resolve(J, v, q, qd); });
   }
 
   const Params& params() const { return p_; }
   const Data<Scalar, N>& data() const { return data_; }
 
  private:
+  // qd = J^+ v + (I - J^+ J) z for a task of M rows (J^# with dls_damping > 0).
+  template <typename DJ, int M>
+  void resolve(const Eigen::MatrixBase<DJ>& J, const Eigen::Matrix<Scalar, M, 1>& v, const Vector& q, Vector& qd) {
+    auto& Jp = Jp_.template get<M>();
+    detail::MatrixM<Scalar, M> A = J * J.transpose();
+    if (p_.dls_damping != Scalar(0)) {
+      for (int i = 0; i < M; ++i) A(i, i) += p_.dls_damping * p_.dls_damping;
+      Jp.noalias() = J.transpose() * detail::inverse_sym(A);
+    } else {
+      Jp.noalias() = J.transpose() * detail::checked_inverse(A, p_.singular_tolerance, Params::kind.title);
+    }
+    qd.noalias() = Jp * v;
+    if (p_.active()) {
+      p_.evaluate(q, zero_, z_, grad_);
+      detail::add_null_space(qd, Jp, J, z_);
+    }
+  }
+
   Model<Scalar, N> model_;
   Data<Scalar, N> data_;
   Params p_;
-  MatrixN2 Jp_;
+  PointKinematics<Scalar, N> point_;
+  detail::TaskColumns<Scalar, N> Jp_;
   Vector zero_, z_, grad_;
 };
 

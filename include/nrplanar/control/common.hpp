@@ -1,5 +1,5 @@
 /// @file control/common.hpp
-/// Pieces shared by the controllers: the singularity error, 2 x 2 algebra in closed form, task-space gains.
+/// Pieces shared by the controllers: the singularity error, m x m algebra in closed form (m <= 3), task-space gains.
 #pragma once
 
 #include <cmath>
@@ -37,6 +37,9 @@ namespace detail {
 
 template <typename Scalar>
 using Matrix2 = Eigen::Matrix<Scalar, 2, 2>;
+/// The m x m matrices of a task of m rows (m = 1, 2, 3): fixed size, so the algebra below allocates nothing.
+template <typename Scalar, int M>
+using MatrixM = Eigen::Matrix<Scalar, M, M>;
 
 /// Eigenvalues lmin <= lmax of a symmetric 2 x 2 matrix, in closed form.
 template <typename Scalar>
@@ -49,6 +52,39 @@ void eig2(const Matrix2<Scalar>& A, Scalar& lmin, Scalar& lmax) {
   lmax = m + r;
 }
 
+/// The smallest and largest eigenvalue of a symmetric m x m matrix (m = 1, 2, 3), in closed form; for m = 3 the
+/// trigonometric solution of the characteristic cubic (Smith 1961): with q = tr(A)/3, p^2 = |A - q I|_F^2 / 6 and
+/// r = det((A - q I)/p)/2, the eigenvalues are q + 2 p cos(acos(r)/3 + 2 pi k/3), k = 0, 1, 2.
+template <typename Scalar, int M>
+void sym_extremes(const MatrixM<Scalar, M>& A, Scalar& lmin, Scalar& lmax) {
+  using std::acos;
+  using std::cos;
+  using std::sqrt;
+  if constexpr (M == 1) {
+    lmin = lmax = A(0, 0);
+  } else if constexpr (M == 2) {
+    eig2(A, lmin, lmax);
+  } else {
+    static_assert(M == 3, "tasks have 1, 2 or 3 rows");
+    const Scalar q = A.trace() / Scalar(3);
+    const Scalar off = A(0, 1) * A(0, 1) + A(0, 2) * A(0, 2) + A(1, 2) * A(1, 2);
+    const Scalar d0 = A(0, 0) - q, d1 = A(1, 1) - q, d2 = A(2, 2) - q;
+    const Scalar p2 = (d0 * d0 + d1 * d1 + d2 * d2 + Scalar(2) * off) / Scalar(6);
+    if (!(value_of(p2) > 0)) {  // a multiple of I
+      lmin = lmax = q;
+      return;
+    }
+    const Scalar p = sqrt(p2);
+    const MatrixM<Scalar, 3> B = (A - q * MatrixM<Scalar, 3>::Identity()) / p;
+    Scalar r = B.determinant() / Scalar(2);
+    if (value_of(r) > 1) r = Scalar(1);
+    if (value_of(r) < -1) r = Scalar(-1);
+    const Scalar angle = acos(r) / Scalar(3), third = Scalar(2.0943951023931954923);  // 2 pi / 3
+    lmax = q + Scalar(2) * p * cos(angle);
+    lmin = q + Scalar(2) * p * cos(angle + third);
+  }
+}
+
 /// Inverse of a 2 x 2 matrix by its adjugate; the caller has checked that it is regular.
 template <typename Scalar>
 Matrix2<Scalar> inverse2(const Matrix2<Scalar>& A) {
@@ -58,16 +94,24 @@ Matrix2<Scalar> inverse2(const Matrix2<Scalar>& A) {
   return inv;
 }
 
-/// Inverse of A = J J^T (symmetric positive semidefinite 2 x 2); throws SingularityError when
+/// Inverse of a regular m x m matrix (m = 1, 2, 3) in closed form (the adjugate over the determinant).
+template <typename Scalar, int M>
+MatrixM<Scalar, M> inverse_sym(const MatrixM<Scalar, M>& A) {
+  if constexpr (M == 1) return MatrixM<Scalar, 1>::Constant(Scalar(1) / A(0, 0));
+  else if constexpr (M == 2) return inverse2(A);
+  else return A.inverse();  // Eigen's 3 x 3 inverse is the cofactor formula
+}
+
+/// Inverse of A = J J^T (or J H^-1 J^T; symmetric positive semidefinite m x m); throws SingularityError when
 /// lambda_min(A) <= tol^2 lambda_max(A), i.e. sigma_min/sigma_max <= tol.
-template <typename Scalar>
-Matrix2<Scalar> checked_inverse2(const Matrix2<Scalar>& A, double tol, const char* controller) {
+template <typename Scalar, int M>
+MatrixM<Scalar, M> checked_inverse(const MatrixM<Scalar, M>& A, double tol, const char* controller) {
   Scalar lmin, lmax;
-  eig2(A, lmin, lmax);
+  sym_extremes(A, lmin, lmax);
   const double lo = value_of(lmin), hi = value_of(lmax);
   if (!(lo > tol * tol * hi))
     throw SingularityError(controller, std::sqrt(std::max(lo, 0.0)), std::sqrt(std::max(hi, 0.0)));
-  return inverse2(A);
+  return inverse_sym(A);
 }
 
 }  // namespace detail
@@ -120,11 +164,11 @@ Eigen::Matrix<Scalar, 2, 1> task_acceleration(const Data<Scalar, N>& data, const
 }
 
 /// qdd += (I - Jp J) xi without forming the projector: xi is added and its task part J xi taken out again
-/// through the task inverse Jp (n x 2). The step shared by every null-space term of the controllers.
-template <typename Scalar, int N, typename DJ>
-void add_null_space(Eigen::Matrix<Scalar, N, 1>& qdd, const Eigen::Matrix<Scalar, N, 2>& Jp,
+/// through the task inverse Jp (n x m). The step shared by every null-space term of the controllers.
+template <typename Scalar, int N, int M, typename DJ>
+void add_null_space(Eigen::Matrix<Scalar, N, 1>& qdd, const Eigen::Matrix<Scalar, N, M>& Jp,
                     const Eigen::MatrixBase<DJ>& J, const Eigen::Matrix<Scalar, N, 1>& xi) {
-  const Eigen::Matrix<Scalar, 2, 1> Jxi = J * xi;
+  const Eigen::Matrix<Scalar, M, 1> Jxi = J * xi;
   qdd += xi;
   qdd.noalias() -= Jp * Jxi;
 }

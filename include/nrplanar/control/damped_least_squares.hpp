@@ -4,6 +4,7 @@
 
 #include "common.hpp"
 #include "null_space.hpp"
+#include "task_space.hpp"
 
 namespace nrplanar {
 
@@ -33,41 +34,23 @@ struct DampedLeastSquaresParams : TaskGains<Scalar>, NullSpace<Scalar, N> {
 /// Variable damping (Maciejewski and Klein): lambda^2 = lambda_max^2 (1 - (sigma_min/epsilon)^2) when
 /// sigma_min < epsilon, else 0, so away from singularities this is exactly the pseudoinverse control (16) and the
 /// damping grows smoothly as J loses rank; J J^T + lambda^2 I stays regular at a singularity. The price is a task
-/// error near the singularity, in the direction of the lost singular vector.
+/// error near the singularity, in the direction of the lost singular vector. Any point and orientation task
+/// (TaskReference, m = 2 or 3 rows) is resolved the same way with the m x m matrix J J^T.
 template <typename Scalar, int N = Eigen::Dynamic>
 class DampedLeastSquaresControl {
  public:
   using Params = DampedLeastSquaresParams<Scalar, N>;
   using Vector = Eigen::Matrix<Scalar, N, 1>;
-  using MatrixN2 = Eigen::Matrix<Scalar, N, 2>;
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
   explicit DampedLeastSquaresControl(const Model<Scalar, N>& model, const Params& params = {})
-      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)),
-        Jp_(MatrixN2::Zero(model.n(), 2)), qdd_(Vector::Zero(model.n())), xi_(Vector::Zero(model.n())),
-        grad_(Vector::Zero(model.n())) {}
+      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)), point_(model_),
+        Jp_(model.n()), qdd_(Vector::Zero(model.n())), xi_(Vector::Zero(model.n())), grad_(Vector::Zero(model.n())) {}
 
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s] and the task reference at time t [s].
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
-    using std::sqrt;
     detail::controller_terms(model_, data_, q, qd);
-    detail::Matrix2<Scalar> A = data_.J * data_.J.transpose();
-    Scalar lmin, lmax;
-    detail::eig2(A, lmin, lmax);
-    const Scalar smin = sqrt(value_of(lmin) > 0 ? lmin : Scalar(0));
-    const Scalar& eps = p_.epsilon;
-    lambda2_ = value_of(smin) < value_of(eps) ? p_.lambda_max * p_.lambda_max * (Scalar(1) - (smin / eps) * (smin / eps))
-                                              : Scalar(0);
-    A(0, 0) += lambda2_;
-    A(1, 1) += lambda2_;
-    Jp_.noalias() = data_.J.transpose() * detail::inverse2(A);
-    qdd_.noalias() = Jp_ * detail::task_acceleration(data_, qd, ref, p_);
-    if (p_.active()) {
-      p_.evaluate(q, qd, xi_, grad_);
-      detail::add_null_space(qdd_, Jp_, data_.J, xi_);
-    }
-    tau.noalias() = data_.H * qdd_;
-    tau += data_.nle;
+    detail::with_task(model_, data_, qd, ref, p_, point_, [&](const auto& J, const auto& a) { resolve(J, a, q, qd, tau); });
   }
 
   const Scalar& lambda2() const { return lambda2_; }  ///< damping lambda^2 of the last call [m^2/rad^2]
@@ -76,11 +59,36 @@ class DampedLeastSquaresControl {
   const Data<Scalar, N>& data() const { return data_; }
 
  private:
+  // qdd = J^# a + (I - J^# J) xi with J^# = J^T (J J^T + lambda^2 I)^-1 for a task of M rows.
+  template <typename DJ, int M>
+  void resolve(const Eigen::MatrixBase<DJ>& J, const Eigen::Matrix<Scalar, M, 1>& a, const Vector& q, const Vector& qd,
+               Vector& tau) {
+    using std::sqrt;
+    auto& Jp = Jp_.template get<M>();
+    detail::MatrixM<Scalar, M> A = J * J.transpose();
+    Scalar lmin, lmax;
+    detail::sym_extremes(A, lmin, lmax);
+    const Scalar smin = sqrt(value_of(lmin) > 0 ? lmin : Scalar(0));
+    const Scalar& eps = p_.epsilon;
+    lambda2_ = value_of(smin) < value_of(eps) ? p_.lambda_max * p_.lambda_max * (Scalar(1) - (smin / eps) * (smin / eps))
+                                              : Scalar(0);
+    for (int i = 0; i < M; ++i) A(i, i) += lambda2_;
+    Jp.noalias() = J.transpose() * detail::inverse_sym(A);
+    qdd_.noalias() = Jp * a;
+    if (p_.active()) {
+      p_.evaluate(q, qd, xi_, grad_);
+      detail::add_null_space(qdd_, Jp, J, xi_);
+    }
+    tau.noalias() = data_.H * qdd_;
+    tau += data_.nle;
+  }
+
   Model<Scalar, N> model_;
   Data<Scalar, N> data_;
   Params p_;
   Scalar lambda2_{0};
-  MatrixN2 Jp_;
+  PointKinematics<Scalar, N> point_;
+  detail::TaskColumns<Scalar, N> Jp_;
   Vector qdd_, xi_, grad_;
 };
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "common.hpp"
+#include "task_space.hpp"
 
 namespace nrplanar {
 
@@ -31,45 +32,53 @@ struct MinimumTorqueParams : TaskGains<Scalar>, SingularTolerance {
 /// constraint W tau = a + W n on tau, and W^+ gives its least-norm solution (Hollerbach and Suh, 1987). Pure
 /// torque minimisation is known to let the self-motion velocity grow over long motions; the optional
 /// tau0 = -torque_damping qd, projected into the null space of W, damps it without touching the task.
+/// Any point and orientation task (TaskReference, m = 2 or 3 rows) works the same way.
 template <typename Scalar, int N = Eigen::Dynamic>
 class MinimumTorqueControl {
  public:
   using Params = MinimumTorqueParams<Scalar, N>;
   using Vector = Eigen::Matrix<Scalar, N, 1>;
   using Matrix = Eigen::Matrix<Scalar, N, N>;
-  using MatrixN2 = Eigen::Matrix<Scalar, N, 2>;
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
   explicit MinimumTorqueControl(const Model<Scalar, N>& model, const Params& params = {})
-      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)),
-        llt_(Matrix::Identity(model.n(), model.n())), Wt_(MatrixN2::Zero(model.n(), 2)),
-        Wp_(MatrixN2::Zero(model.n(), 2)), tau0_(Vector::Zero(model.n())) {}
+      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)), point_(model_),
+        llt_(Matrix::Identity(model.n(), model.n())), Wt_(model.n()), Wp_(model.n()), tau0_(Vector::Zero(model.n())) {}
 
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s] and the task reference at time t [s].
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
     detail::controller_terms(model_, data_, q, qd);
     llt_.compute(data_.H);
-    Wt_ = data_.J.transpose();
-    llt_.solveInPlace(Wt_);  // W^T = H^{-1} J^T (H symmetric)
-    const detail::Matrix2<Scalar> A = Wt_.transpose() * Wt_;
-    Wp_.noalias() = Wt_ * detail::checked_inverse2(A, p_.singular_tolerance, Params::kind.title);
-    const Eigen::Matrix<Scalar, 2, 1> c = detail::task_acceleration(data_, qd, ref, p_) + Wt_.transpose() * data_.nle;
-    tau.noalias() = Wp_ * c;
-    if (p_.torque_damping != Scalar(0)) {
-      tau0_ = -p_.torque_damping * qd;
-      detail::add_null_space(tau, Wp_, Wt_.transpose(), tau0_);
-    }
+    detail::with_task(model_, data_, qd, ref, p_, point_, [&](const auto& J, const auto& a) { resolve(J, a, qd, tau); });
   }
 
   const Params& params() const { return p_; }
   const Data<Scalar, N>& data() const { return data_; }
 
  private:
+  // tau = W^+ (a + W n) + (I - W^+ W) tau0 for a task of M rows (llt_ holds H).
+  template <typename DJ, int M>
+  void resolve(const Eigen::MatrixBase<DJ>& J, const Eigen::Matrix<Scalar, M, 1>& a, const Vector& qd, Vector& tau) {
+    auto& Wt = Wt_.template get<M>();
+    auto& Wp = Wp_.template get<M>();
+    Wt = J.transpose();
+    llt_.solveInPlace(Wt);  // W^T = H^{-1} J^T (H symmetric)
+    const detail::MatrixM<Scalar, M> A = Wt.transpose() * Wt;
+    Wp.noalias() = Wt * detail::checked_inverse(A, p_.singular_tolerance, Params::kind.title);
+    const Eigen::Matrix<Scalar, M, 1> c = a + Wt.transpose() * data_.nle;
+    tau.noalias() = Wp * c;
+    if (p_.torque_damping != Scalar(0)) {
+      tau0_ = -p_.torque_damping * qd;
+      detail::add_null_space(tau, Wp, Wt.transpose(), tau0_);
+    }
+  }
+
   Model<Scalar, N> model_;
   Data<Scalar, N> data_;
   Params p_;
+  PointKinematics<Scalar, N> point_;
   Eigen::LLT<Matrix> llt_;  // factorised from I at construction: one sized only has no valid info() to copy
-  MatrixN2 Wt_, Wp_;
+  detail::TaskColumns<Scalar, N> Wt_, Wp_;
   Vector tau0_;
 };
 

@@ -4,6 +4,7 @@
 
 #include "common.hpp"
 #include "null_space.hpp"
+#include "task_space.hpp"
 
 namespace nrplanar {
 
@@ -26,52 +27,65 @@ struct OperationalSpaceParams : TaskGains<Scalar>, NullSpace<Scalar, N>, Singula
 /// a is the bracket of eq. (16). Equivalently qdd = Jbar a + (I - Jbar J) H^{-1} tau0: eq. (16) with the
 /// inertia-weighted pseudoinverse Jbar, the one that minimises the kinetic-energy norm qdd^T H qdd. The null-space
 /// torque is tau0 = H xi with xi the null-space term, and N^T keeps it out of the task: J qdd = a exactly.
+/// Any point and orientation task (TaskReference, m = 2 or 3 rows) works the same way, Lambda then m x m.
 template <typename Scalar, int N = Eigen::Dynamic>
 class OperationalSpaceControl {
  public:
   using Params = OperationalSpaceParams<Scalar, N>;
   using Vector = Eigen::Matrix<Scalar, N, 1>;
   using Matrix = Eigen::Matrix<Scalar, N, N>;
-  using MatrixN2 = Eigen::Matrix<Scalar, N, 2>;
+  /// Task-space inertia, m x m with m <= 3 (a fixed maximum size: no allocation).
+  using MatrixLambda = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
   explicit OperationalSpaceControl(const Model<Scalar, N>& model, const Params& params = {})
-      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)),
-        llt_(Matrix::Identity(model.n(), model.n())), HinvJt_(MatrixN2::Zero(model.n(), 2)),
-        xi_(Vector::Zero(model.n())), grad_(Vector::Zero(model.n())), tau0_(Vector::Zero(model.n())) {}
+      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)), point_(model_),
+        llt_(Matrix::Identity(model.n(), model.n())), HinvJt_(model.n()), xi_(Vector::Zero(model.n())),
+        grad_(Vector::Zero(model.n())), tau0_(Vector::Zero(model.n())) {}
 
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s] and the task reference at time t [s].
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
     detail::controller_terms(model_, data_, q, qd);
     llt_.compute(data_.H);
-    HinvJt_ = data_.J.transpose();
-    llt_.solveInPlace(HinvJt_);
-    const detail::Matrix2<Scalar> A = data_.J * HinvJt_;  // Lambda^{-1}; its rank is that of J
-    Lambda_ = detail::checked_inverse2(A, p_.singular_tolerance, Params::kind.title);
-    const Eigen::Matrix<Scalar, 2, 1> F = Lambda_ * detail::task_acceleration(data_, qd, ref, p_);
-    tau.noalias() = data_.J.transpose() * F;
+    detail::with_task(model_, data_, qd, ref, p_, point_, [&](const auto& J, const auto& a) { resolve(J, a, q, qd, tau); });
+  }
+
+  /// Task-space inertia of the last call, m x m [kg] (for the position rows; kg m^2 for the orientation row).
+  const MatrixLambda& Lambda() const { return Lambda_; }
+  const Params& params() const { return p_; }
+  const Data<Scalar, N>& data() const { return data_; }
+
+ private:
+  // tau = J^T Lambda a + h + B qd + g + N^T H xi for a task of M rows (llt_ holds H).
+  template <typename DJ, int M>
+  void resolve(const Eigen::MatrixBase<DJ>& J, const Eigen::Matrix<Scalar, M, 1>& a, const Vector& q, const Vector& qd,
+               Vector& tau) {
+    auto& HinvJt = HinvJt_.template get<M>();
+    HinvJt = J.transpose();
+    llt_.solveInPlace(HinvJt);
+    const detail::MatrixM<Scalar, M> A = J * HinvJt;  // Lambda^{-1}; its rank is that of J
+    const detail::MatrixM<Scalar, M> Lambda = detail::checked_inverse(A, p_.singular_tolerance, Params::kind.title);
+    const Eigen::Matrix<Scalar, M, 1> F = Lambda * a;
+    tau.noalias() = J.transpose() * F;
     tau += data_.nle;
     if (p_.active()) {
       p_.evaluate(q, qd, xi_, grad_);
       tau0_.noalias() = data_.H * xi_;
       // N^T tau0 = tau0 - J^T Lambda J H^{-1} tau0, and J H^{-1} tau0 = (H^{-1} J^T)^T tau0.
-      const Eigen::Matrix<Scalar, 2, 1> f0 = Lambda_ * (HinvJt_.transpose() * tau0_);
+      const Eigen::Matrix<Scalar, M, 1> f0 = Lambda * (HinvJt.transpose() * tau0_);
       tau += tau0_;
-      tau.noalias() -= data_.J.transpose() * f0;
+      tau.noalias() -= J.transpose() * f0;
     }
+    Lambda_ = Lambda;
   }
 
-  const detail::Matrix2<Scalar>& Lambda() const { return Lambda_; }  ///< task-space inertia of the last call [kg]
-  const Params& params() const { return p_; }
-  const Data<Scalar, N>& data() const { return data_; }
-
- private:
   Model<Scalar, N> model_;
   Data<Scalar, N> data_;
   Params p_;
+  PointKinematics<Scalar, N> point_;
   Eigen::LLT<Matrix> llt_;  // factorised from I at construction: one sized only has no valid info() to copy
-  MatrixN2 HinvJt_;
-  detail::Matrix2<Scalar> Lambda_ = detail::Matrix2<Scalar>::Zero();
+  detail::TaskColumns<Scalar, N> HinvJt_;
+  MatrixLambda Lambda_ = MatrixLambda::Zero(2, 2);
   Vector xi_, grad_, tau0_;
 };
 

@@ -5,6 +5,7 @@
 
 #include "common.hpp"
 #include "null_space.hpp"
+#include "task_space.hpp"
 
 namespace nrplanar {
 
@@ -26,32 +27,23 @@ struct PseudoinverseParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTo
 /// The commanded joint acceleration is qdd = J^+ a + (I - J^+ J) xi with a the bracket of (16) and xi the optional
 /// null-space term; tau = H qdd + h + B qd + g. With the exact model J qdd = a, so the task error obeys
 /// e_dd + Kv e_d + Kp e = 0 whatever xi is. Without a null-space term nothing controls the self-motion.
-/// Throws SingularityError when sigma_min(J)/sigma_max(J) <= singular_tolerance.
+/// The task may name any point of the arm and the last link's orientation (TaskReference): J and a then have m = 2
+/// or 3 rows, and J J^T is m x m. Throws SingularityError when sigma_min(J)/sigma_max(J) <= singular_tolerance.
 template <typename Scalar, int N = Eigen::Dynamic>
 class PseudoinverseControl {
  public:
   using Params = PseudoinverseParams<Scalar, N>;
   using Vector = Eigen::Matrix<Scalar, N, 1>;
-  using MatrixN2 = Eigen::Matrix<Scalar, N, 2>;
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
   explicit PseudoinverseControl(const Model<Scalar, N>& model, const Params& params = {})
-      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)),
-        Jp_(MatrixN2::Zero(model.n(), 2)), qdd_(Vector::Zero(model.n())), xi_(Vector::Zero(model.n())),
-        grad_(Vector::Zero(model.n())) {}
+      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)), point_(model_),
+        Jp_(model.n()), qdd_(Vector::Zero(model.n())), xi_(Vector::Zero(model.n())), grad_(Vector::Zero(model.n())) {}
 
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s] and the task reference at time t [s].
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
     detail::controller_terms(model_, data_, q, qd);
-    const detail::Matrix2<Scalar> A = data_.J * data_.J.transpose();
-    Jp_.noalias() = data_.J.transpose() * detail::checked_inverse2(A, p_.singular_tolerance, Params::kind.title);
-    qdd_.noalias() = Jp_ * detail::task_acceleration(data_, qd, ref, p_);
-    if (p_.active()) {
-      p_.evaluate(q, qd, xi_, grad_);
-      detail::add_null_space(qdd_, Jp_, data_.J, xi_);
-    }
-    tau.noalias() = data_.H * qdd_;
-    tau += data_.nle;
+    detail::with_task(model_, data_, qd, ref, p_, point_, [&](const auto& J, const auto& a) { resolve(J, a, q, qd, tau); });
   }
 
   const Vector& qdd() const { return qdd_; }  ///< the commanded joint acceleration of the last call [rad/s^2]
@@ -59,10 +51,27 @@ class PseudoinverseControl {
   const Data<Scalar, N>& data() const { return data_; }
 
  private:
+  // qdd = J^+ a + (I - J^+ J) xi for a task of M rows, tau = H qdd + h + B qd + g.
+  template <typename DJ, int M>
+  void resolve(const Eigen::MatrixBase<DJ>& J, const Eigen::Matrix<Scalar, M, 1>& a, const Vector& q, const Vector& qd,
+               Vector& tau) {
+    auto& Jp = Jp_.template get<M>();
+    const detail::MatrixM<Scalar, M> A = J * J.transpose();
+    Jp.noalias() = J.transpose() * detail::checked_inverse(A, p_.singular_tolerance, Params::kind.title);
+    qdd_.noalias() = Jp * a;
+    if (p_.active()) {
+      p_.evaluate(q, qd, xi_, grad_);
+      detail::add_null_space(qdd_, Jp, J, xi_);
+    }
+    tau.noalias() = data_.H * qdd_;
+    tau += data_.nle;
+  }
+
   Model<Scalar, N> model_;
   Data<Scalar, N> data_;
   Params p_;
-  MatrixN2 Jp_;
+  PointKinematics<Scalar, N> point_;
+  detail::TaskColumns<Scalar, N> Jp_;
   Vector qdd_, xi_, grad_;
 };
 

@@ -5,13 +5,13 @@
 #include <cmath>
 
 #include "../catalog.hpp"
-#include "reference.hpp"
+#include "target.hpp"
 
 namespace nrplanar {
 
 /// Parameters of CircleTask.
 template <typename Scalar>
-struct CircleParams {
+struct CircleParams : TaskTarget<Scalar> {
   static constexpr catalog::Kind kind{
       "circle", "CircleTask",
       "A circle of centre center and radius radius at constant angular velocity omega: x_r = center + radius "
@@ -22,11 +22,13 @@ struct CircleParams {
   Scalar theta0 = Scalar(0);                                                  ///< [rad]
   Scalar t0 = Scalar(0);                                                      ///< [s]
   static auto fields() {
-    return std::make_tuple(NRPLANAR_FIELD(center, "m", "centre of the circle", catalog::any(), catalog::required),
-                           NRPLANAR_FIELD(radius, "m", "radius of the circle", catalog::positive(), catalog::required),
-                           NRPLANAR_FIELD(omega, "rad/s", "angular velocity (its sign gives the direction)"),
-                           NRPLANAR_FIELD(theta0, "rad", "angle at t0, from the x axis"),
-                           NRPLANAR_FIELD(t0, "s", "time at which the angle is theta0"));
+    return std::tuple_cat(
+        std::make_tuple(NRPLANAR_FIELD(center, "m", "centre of the circle", catalog::any(), catalog::required),
+                        NRPLANAR_FIELD(radius, "m", "radius of the circle", catalog::positive(), catalog::required),
+                        NRPLANAR_FIELD(omega, "rad/s", "angular velocity (its sign gives the direction)"),
+                        NRPLANAR_FIELD(theta0, "rad", "angle at t0, from the x axis"),
+                        NRPLANAR_FIELD(t0, "s", "time at which the angle is theta0")),
+        TaskTarget<Scalar>::fields());
   }
 };
 
@@ -46,6 +48,7 @@ class CircleTask {
     ref.x << p_.center(0) + r * c, p_.center(1) + r * s;
     ref.xd << -r * w * s, r * w * c;
     ref.xdd << -r * w * w * c, -r * w * w * s;
+    p_.target(t, ref);
   }
   const Params& params() const { return p_; }
 

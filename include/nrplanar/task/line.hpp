@@ -3,13 +3,13 @@
 #pragma once
 
 #include "../catalog.hpp"
-#include "reference.hpp"
+#include "target.hpp"
 
 namespace nrplanar {
 
 /// Parameters of LineTask.
 template <typename Scalar>
-struct LineParams {
+struct LineParams : TaskTarget<Scalar> {
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
   static constexpr catalog::Kind kind{
       "line", "LineTask",
@@ -20,12 +20,15 @@ struct LineParams {
   Scalar T = Scalar(1);          ///< [s]
   Scalar t0 = Scalar(0);         ///< [s]
   static auto fields() {
-    return std::make_tuple(
-        NRPLANAR_FIELD(x0, "m", "start point (a run file may leave it out: the tip at the initial configuration)",
-                       catalog::any(), catalog::required | catalog::from_tip),
-        NRPLANAR_FIELD(x1, "m", "end point", catalog::any(), catalog::required),
-        NRPLANAR_FIELD(T, "s", "duration of the motion", catalog::positive()),
-        NRPLANAR_FIELD(t0, "s", "start time of the motion (the tip rests at x0 before)"));
+    return std::tuple_cat(
+        std::make_tuple(NRPLANAR_FIELD(x0, "m",
+                                       "start point (a run file may leave it out: the task's point at the initial "
+                                       "configuration)",
+                                       catalog::any(), catalog::required | catalog::from_tip),
+                        NRPLANAR_FIELD(x1, "m", "end point", catalog::any(), catalog::required),
+                        NRPLANAR_FIELD(T, "s", "duration of the motion", catalog::positive()),
+                        NRPLANAR_FIELD(t0, "s", "start time of the motion (the point rests at x0 before)")),
+        TaskTarget<Scalar>::fields());
   }
 };
 
@@ -39,12 +42,8 @@ class LineTask {
   explicit LineTask(const Params& params) : p_((catalog::check(params), params)) {}
 
   void operator()(const Scalar& t, TaskReference<Scalar>& ref) const {
-    Scalar tau = (t - p_.t0) / p_.T;
-    if (value_of(tau) < 0) tau = Scalar(0);
-    if (value_of(tau) > 1) tau = Scalar(1);
     Scalar s, sd, sdd;
-    detail::quintic_blend(tau, s, sd, sdd);
-    const bool moving = value_of(t) > value_of(p_.t0) && value_of(t) < value_of(p_.t0 + p_.T);
+    const bool moving = detail::quintic_move(t, p_.t0, p_.T, s, sd, sdd);
     const Vector2 d = p_.x1 - p_.x0;
     ref.x = p_.x0 + s * d;
     if (moving) {
@@ -54,6 +53,7 @@ class LineTask {
       ref.xd.setZero();
       ref.xdd.setZero();
     }
+    p_.target(t, ref);
   }
   /// End time of the motion [s].
   Scalar duration() const { return p_.t0 + p_.T; }

@@ -3,21 +3,23 @@
 #pragma once
 
 #include "../catalog.hpp"
-#include "reference.hpp"
+#include "target.hpp"
 
 namespace nrplanar {
 
 /// Parameters of PointTask.
 template <typename Scalar>
-struct PointParams {
-  static constexpr catalog::Kind kind{"point", "PointTask", "Hold the tip at the point x (regulation)."};
+struct PointParams : TaskTarget<Scalar> {
+  static constexpr catalog::Kind kind{"point", "PointTask",
+                                      "Hold the tip (or another point of the arm) at x (regulation)."};
   Eigen::Matrix<Scalar, 2, 1> x = catalog::unset<Eigen::Matrix<Scalar, 2, 1>>();  ///< [m]
   static auto fields() {
-    return std::make_tuple(NRPLANAR_FIELD(x, "m", "the point", catalog::any(), catalog::required));
+    return std::tuple_cat(std::make_tuple(NRPLANAR_FIELD(x, "m", "the point", catalog::any(), catalog::required)),
+                          TaskTarget<Scalar>::fields());
   }
 };
 
-/// Holds the tip at one point of the plane.
+/// Holds the tip (or another point of the arm, see TaskTarget) at one point of the plane.
 template <typename Scalar>
 class PointTask {
  public:
@@ -26,11 +28,12 @@ class PointTask {
   /// \throws ParameterError naming the parameter that fails its catalog check.
   explicit PointTask(const Params& params) : x_((catalog::check(params), params.x)), p_(params) {}
 
-  /// \param t time [s] (unused: the point does not move)
-  void operator()(const Scalar& /*t*/, TaskReference<Scalar>& ref) const {
+  /// \param t time [s] (the point does not move; an orientation part may)
+  void operator()(const Scalar& t, TaskReference<Scalar>& ref) const {
     ref.x = x_;
     ref.xd.setZero();
     ref.xdd.setZero();
+    p_.target(t, ref);
   }
   const Vector2& point() const { return x_; }
   const Params& params() const { return p_; }

@@ -6,13 +6,13 @@
 #include <string>
 
 #include "../catalog.hpp"
-#include "reference.hpp"
+#include "target.hpp"
 
 namespace nrplanar {
 
 /// Parameters of SplinePathTask.
 template <typename Scalar>
-struct SplinePathParams {
+struct SplinePathParams : TaskTarget<Scalar> {
   using Points = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
   static constexpr catalog::Kind kind{
       "path", "SplinePathTask",
@@ -23,15 +23,18 @@ struct SplinePathParams {
   Scalar t_ramp = Scalar(0.2);  ///< [s]
   Scalar t0 = Scalar(0);    ///< [s]
   static auto fields() {
-    return std::make_tuple(
-        NRPLANAR_FIELD(points, "m", "the path's points, at least two, consecutive ones distinct", catalog::any(),
-                       catalog::required),
-        NRPLANAR_FIELD(v, "m/s", "path velocity on the constant segment", catalog::positive()),
-        NRPLANAR_FIELD(t_ramp, "s", "duration of the smooth start and of the stop", catalog::nonnegative()),
-        NRPLANAR_FIELD(t0, "s", "start time of the motion"));
+    return std::tuple_cat(
+        std::make_tuple(NRPLANAR_FIELD(points, "m", "the path's points, at least two, consecutive ones distinct",
+                                       catalog::any(), catalog::required),
+                        NRPLANAR_FIELD(v, "m/s", "path velocity on the constant segment", catalog::positive()),
+                        NRPLANAR_FIELD(t_ramp, "s", "duration of the smooth start and of the stop",
+                                       catalog::nonnegative()),
+                        NRPLANAR_FIELD(t0, "s", "start time of the motion")),
+        TaskTarget<Scalar>::fields());
   }
-  /// At least two points, consecutive ones distinct.
-  void check(long /*n*/) const {
+  /// At least two points, consecutive ones distinct (and the target's rule, TaskTarget::check).
+  void check(long n) const {
+    TaskTarget<Scalar>::check(n);
     if (points.cols() < 2)
       throw ParameterError("points", "points: a path needs at least 2 points, got " + std::to_string(points.cols()));
     for (long k = 1; k < points.cols(); ++k)
@@ -84,6 +87,7 @@ class SplinePathTask {
     ref.x = p;
     ref.xd = sd * tangent;
     ref.xdd = sdd * tangent + sd * sd * curvature;
+    p_.target(t, ref);
   }
 
   /// Arc length of the whole path [m].
