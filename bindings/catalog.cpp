@@ -1,7 +1,7 @@
-// The catalog's kinds in Python: the native Controller, Task and Criterion objects, SolverOptions, and the three
-// functions the Python package builds everything else from: _catalog() (the tables), _build(group, name, model,
-// params) and _check(group, name, n, params). The kinds themselves come from the type lists Controllers, Tasks
-// and Criteria: a kind added to a list is in Python with no edit here.
+// The catalog's kinds in Python: the native Controller, Task, Criterion and Obstacle objects, SolverOptions, and the
+// three functions the Python package builds everything else from: _catalog() (the tables), _build(group, name,
+// model, params) and _check(group, name, n, params). The kinds themselves come from the type lists Controllers,
+// Tasks, Criteria and Obstacles: a kind added to a list is in Python with no edit here.
 #include "bindings.hpp"
 #include "kinds.hpp"
 #include "objects.hpp"
@@ -30,6 +30,14 @@ const Entry& find_entry(const std::string& group, const std::string& name) {
 }
 
 namespace {
+
+/// "circle, segment, polygon": the names of a group's kinds, for messages.
+std::string names_of(const std::string& group) {
+  std::string out;
+  for (const Entry& e : registry())
+    if (e.group == group) out += (out.empty() ? "" : ", ") + e.name;
+  return out;
+}
 
 py::handle parameter_error_type;  // owned by the module (a static py::object would outlive the interpreter)
 
@@ -127,6 +135,102 @@ CriterionValue criterion_value(py::handle v, const Context& ctx, const std::stri
   out.gradient = built.cast<const PyCriterion&>().make_gradient();
   for (auto item : built.cast<const PyCriterion&>().params) spec[item.first] = item.second;
   out.spec = spec;
+  return out;
+}
+
+namespace {
+
+/// The message of the Python exception being handled without its "Title: " prefix, and whether it is a TypeError.
+std::pair<std::string, bool> message_of(py::error_already_set& e, const std::string& title) {
+  std::string message = py::str(e.value());
+  if (message.rfind(title + ": ", 0) == 0) message = message.substr(title.size() + 2);
+  return {message, e.matches(PyExc_TypeError)};
+}
+
+/// A kind of `group` built from a dict {"kind": name, ...}; a bad kind, key or parameter raises ValueError or
+/// TypeError "<where> (<kind>): <message>", `where` naming the field or the list entry.
+py::object build_from_dict(const std::string& group, const py::dict& d, const std::string& where) {
+  if (!d.contains("kind")) throw py::value_error(where + ": needs a 'kind': " + names_of(group));
+  const std::string kind = py::str(d["kind"]);
+  const Entry* e = nullptr;
+  for (const Entry& candidate : registry())
+    if (candidate.group == group && candidate.name == kind) e = &candidate;
+  if (!e) throw py::value_error(where + ": unknown kind '" + kind + "'; allowed: " + names_of(group));
+  py::dict kw;
+  std::vector<std::string> keys{"kind"};
+  for (const py::handle f : e->fields) keys.push_back(py::str(f["name"]));
+  for (auto item : d) {
+    const std::string key = py::str(item.first);
+    if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
+      std::string allowed;
+      for (const std::string& k : keys) allowed += (allowed.empty() ? "" : ", ") + k;
+      throw py::value_error(where + " (" + kind + "): unknown key '" + key + "'; allowed: " + allowed);
+    }
+    if (key != "kind") kw[item.first] = item.second;
+  }
+  try {
+    return e->build(py::none(), kw);
+  } catch (py::error_already_set& err) {
+    const auto [message, type_error] = message_of(err, e->title);
+    const std::string text = where + " (" + kind + "): " + message;
+    if (type_error) throw py::type_error(text);
+    throw py::value_error(text);
+  }
+}
+
+}  // namespace
+
+TaskValue task_value(py::handle v, const std::string& name) {
+  TaskValue out;
+  if (v.is_none()) return out;
+  py::object built;
+  if (py::isinstance<PyTask>(v)) built = py::reinterpret_borrow<py::object>(v);
+  else if (py::isinstance<py::dict>(v)) built = build_from_dict("task", py::reinterpret_borrow<py::dict>(v), name);
+  else
+    throw py::type_error(name + ": expected None, a task (nrplanar.LineTask(...), ...) or a table {kind = ..., ...}, "
+                                "got " + describe(v));
+  const PyTask& t = built.cast<const PyTask&>();
+  out.fn = t.fn;
+  py::dict spec;
+  spec["kind"] = t.name;
+  for (auto item : t.params) spec[item.first] = item.second;
+  out.spec = spec;
+  return out;
+}
+
+World<double> world_value(py::handle v, const std::string& name) {
+  if (!py::isinstance<py::sequence>(v) || py::isinstance<py::str>(v) || py::isinstance<py::dict>(v))
+    throw py::type_error(name + ": expected a list of obstacles (nrplanar.Circle, Segment, Polygon or dicts), got " +
+                         describe(v));
+  const py::sequence items = py::reinterpret_borrow<py::sequence>(v);
+  World<double> world;
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    const std::string at = name + "[" + std::to_string(k) + "]";
+    py::object o = items[k];
+    if (py::isinstance<py::dict>(o)) o = build_from_dict("obstacle", o.cast<py::dict>(), at);
+    else if (!py::isinstance<PyObstacle>(o))
+      throw py::type_error(at + ": expected a dict such as {'kind': 'circle', 'center': [0, 1], 'radius': 0.2} or an "
+                                "nrplanar.Circle, Segment or Polygon, got " + describe(o));
+    o.cast<const PyObstacle&>().add(world);
+  }
+  return world;
+}
+
+py::list world_to_python(const World<double>& world) {
+  py::list out;
+  for (int k = 0; k < world.size(); ++k) {
+    py::dict d;
+    const auto put = [&](const auto& shape) {
+      d["kind"] = shape.kind.name;
+      for (auto item : params_to_python(shape, py::dict())) d[item.first] = item.second;
+    };
+    switch (world.shape(k)) {
+      case Shape::circle: put(world.circle(k)); break;
+      case Shape::segment: put(world.segment(k)); break;
+      case Shape::polygon: put(world.polygon(k)); break;
+    }
+    out.append(d);
+  }
   return out;
 }
 
@@ -234,12 +338,28 @@ void add_criterion() {
   registry().push_back(std::move(e));
 }
 
+template <typename P>
+void add_obstacle() {
+  Entry e = entry<P>("obstacle");
+  e.build = [](const py::object&, const py::dict& kw) -> py::object {
+    py::dict specs;
+    const P params = params_from<P>(kw, Context{}, specs);
+    PyObstacle o;
+    static_cast<Built&>(o) = built("obstacle", py::none(), params, specs);
+    o.add = [params](World<double>& world) { world.add(params); };
+    return py::cast(std::move(o));
+  };
+  registry().push_back(std::move(e));
+}
+
 template <typename... C>
 void add_controllers(std::tuple<C...>*) { (add_controller<C>(), ...); }
 template <typename... T>
 void add_tasks(std::tuple<T...>*) { (add_task<T>(), ...); }
 template <typename... C>
 void add_criteria(std::tuple<C...>*) { (add_criterion<C>(), ...); }
+template <typename... O>
+void add_obstacles(std::tuple<O...>*) { (add_obstacle<O>(), ...); }
 
 /// Python's view of a native object's kind and parameters, shared by the three classes.
 template <typename Class>
@@ -336,6 +456,12 @@ void bind_catalog(py::module_& m) {
           },
           "returns (w, dw/dq)", py::arg("q"));
 
+  py::class_<PyObstacle> obstacle(m, "Obstacle",
+                                  "An obstacle in the task plane (a circle, a wall segment or a convex polygon), "
+                                  "checked when it was made; give a list of them to clearance() or to a "
+                                  "controller's obstacles.");
+  bind_built(obstacle);
+
   py::class_<PyTask> task(m, "Task", "A built-in task: call it with t [s] for (x_r, xd_r, xdd_r).");
   bind_built(task);
   task.def(
@@ -382,6 +508,7 @@ with the reference of `task` at t (None: zero reference). A fresh copy of the co
   add_controllers(static_cast<Controllers<double>*>(nullptr));
   add_tasks(static_cast<Tasks<double>*>(nullptr));
   add_criteria(static_cast<Criteria<double>*>(nullptr));
+  add_obstacles(static_cast<Obstacles<double>*>(nullptr));
   bind_solver_options(m);
 
   m.def(

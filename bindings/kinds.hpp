@@ -12,6 +12,8 @@
 #include <vector>
 
 #include <nrplanar/catalog.hpp>
+#include <nrplanar/task/parameter.hpp>
+#include <nrplanar/world/obstacles.hpp>
 
 #include "convert.hpp"
 
@@ -54,6 +56,20 @@ struct CriterionValue {
 };
 CriterionValue criterion_value(py::handle v, const Context& ctx, const std::string& name);
 
+/// A task given as None, a built task or a dict {"kind": name, ...}: the function for a controller's task field and
+/// its canonical description (None, or the dict). Errors name the field ("secondary: LineTask: x1: needed").
+struct TaskValue {
+  TaskParameter<double> fn;
+  py::object spec = py::none();
+};
+TaskValue task_value(py::handle v, const std::string& name);
+
+/// Obstacles given as a list of obstacles (nrplanar.Circle, Segment, Polygon) or dicts {"kind": "circle", ...} with
+/// the obstacle's fields: the World, every error naming the obstacle ("obstacles[2] (circle): radius: ...").
+World<double> world_value(py::handle v, const std::string& name);
+/// A World as a list of obstacle dicts, its canonical form for run files, metadata and reprs.
+py::list world_to_python(const World<double>& world);
+
 namespace convert {
 
 /// One field's value from Python into the C++ member, by the member's catalog type. `name` is "Kind.field".
@@ -75,6 +91,13 @@ void from_python(const Row& row, T& member, py::handle v, const Context& ctx, py
     CriterionValue c = criterion_value(v, ctx, name);
     member = c.gradient;
     specs[row.name] = c.spec;
+  } else if constexpr (type == catalog::Type::task) {
+    TaskValue t = task_value(v, name);
+    member = std::move(t.fn);
+    specs[row.name] = t.spec;
+  } else if constexpr (type == catalog::Type::obstacles) {
+    static_assert(std::is_same_v<T, World<double>>, "obstacles are bound on double");
+    member = world_value(v, name);
   } else if constexpr (type == catalog::Type::numbers) {
     const py::array_t<double> a = real_array(v, name);
     if (a.ndim() != 1) throw py::value_error(name + ": expected a list of numbers, got shape " + shape_text(a));
@@ -125,8 +148,10 @@ py::object to_python(const Row& row, const T& member) {
     return py::bool_(member);
   } else if constexpr (type == catalog::Type::choice) {
     return py::str(catalog::choice_text(row, member));
-  } else if constexpr (type == catalog::Type::criterion) {
+  } else if constexpr (type == catalog::Type::criterion || type == catalog::Type::task) {
     return py::none();  // the description is kept beside the parameters (see Params::specs)
+  } else if constexpr (type == catalog::Type::obstacles) {
+    return world_to_python(member);
   } else if constexpr (type == catalog::Type::numbers) {
     return py::cast(member);
   } else if constexpr (type == catalog::Type::point || type == catalog::Type::joints) {
@@ -162,7 +187,7 @@ py::object to_python(const Row& row, const T& member) {
 /// type and checked by catalog::check. Unknown keywords raise TypeError listing the allowed ones; a value that
 /// fails its check raises nrplanar.ParameterError naming the kind, the field and the entry, and one of the wrong
 /// type or shape a TypeError or ValueError with the same .kind and .field. None leaves a field at its default
-/// (a required field must be given). `specs` receives the canonical description of criterion fields.
+/// (a required field must be given). `specs` receives the canonical description of criterion and task fields.
 template <typename P>
 P params_from(const py::dict& kw, const Context& ctx, py::dict& specs) {
   const std::string title = P::kind.title;
@@ -179,10 +204,11 @@ P params_from(const py::dict& kw, const Context& ctx, py::dict& specs) {
   }
   P p;
   catalog::for_each_field(p, [&](const auto& row, auto& member) {
-    constexpr bool criterion = catalog::type_of<std::decay_t<decltype(member)>>() == catalog::Type::criterion;
+    constexpr catalog::Type type = catalog::type_of<std::decay_t<decltype(member)>>();
+    constexpr bool described = type == catalog::Type::criterion || type == catalog::Type::task;
     const bool given = kw.contains(row.name) && !kw[py::str(row.name)].is_none();
     if (!given) {
-      if (criterion) specs[row.name] = py::none();
+      if (described) specs[row.name] = py::none();
       if (row.flags & catalog::required) raise_parameter_error(title, ParameterError(row.name, std::string(row.name) + ": needed"));
       return;
     }
@@ -224,12 +250,13 @@ py::dict keywords_of(const py::args& args, const py::kwargs& kw) {
   return out;
 }
 
-/// The parameters as a dict of plain Python values, in table order (criterion fields from `specs`).
+/// The parameters as a dict of plain Python values, in table order (criterion and task fields from `specs`).
 template <typename P>
 py::dict params_to_python(const P& p, const py::dict& specs) {
   py::dict out;
   catalog::for_each_field(p, [&](const auto& row, const auto& member) {
-    if constexpr (catalog::type_of<std::decay_t<decltype(member)>>() == catalog::Type::criterion)
+    constexpr catalog::Type type = catalog::type_of<std::decay_t<decltype(member)>>();
+    if constexpr (type == catalog::Type::criterion || type == catalog::Type::task)
       out[row.name] = specs.contains(row.name) ? py::object(specs[py::str(row.name)]) : py::object(py::none());
     else
       out[row.name] = convert::to_python(row, member);
@@ -264,6 +291,7 @@ py::list table() {
     f["choices"] = choices;
     f["required"] = bool(row.flags & catalog::required);
     f["from_tip"] = bool(row.flags & catalog::from_tip);
+    f["from_world"] = bool(row.flags & catalog::from_world);
     f["default"] = (row.flags & catalog::required) ? py::object(py::none()) : convert::to_python(row, member);
     out.append(f);
   });

@@ -1,5 +1,5 @@
-// The native objects of the catalog's kinds as Python sees them: a built criterion, controller or task, each with
-// its kind and canonical parameters, so that it prints, pickles and records itself in a Result's metadata.
+// The native objects of the catalog's kinds as Python sees them: a built criterion, controller, task or obstacle,
+// each with its kind and canonical parameters, so that it prints, pickles and records itself in a Result's metadata.
 #pragma once
 
 #include <functional>
@@ -36,6 +36,11 @@ struct PyController : Built {
   bool kinematic = false;
   std::function<sim::ControllerFunction()> make;
   std::function<sim::VelocityFunction()> make_velocity;
+};
+
+/// nrplanar.Obstacle: a checked obstacle shape (Circle, Segment, Polygon) that adds itself to a World.
+struct PyObstacle : Built {
+  std::function<void(World<double>&)> add;
 };
 
 /// nrplanar.Task: a const callable shared between runs (tasks keep no state).

@@ -17,6 +17,9 @@
 ///
 /// and `catalog::check(params, n)` checks every field against its table entry (then `params.check(n)` for the
 /// rules between fields, when the struct has one), throwing ParameterError naming the field and the index.
+///
+/// A member's catalog Type follows from its C++ type (type_of); a class may also declare its own with
+/// `static constexpr catalog::Type catalog_type = ...` (World: Type::obstacles; TaskParameter: Type::task).
 #pragma once
 
 #include <cmath>
@@ -60,6 +63,8 @@ enum class Type {
   matrix,     ///< an n x n matrix; a number or n numbers stand for a multiple of I or a diagonal
   numbers,    ///< a list of numbers of any length
   criterion,  ///< a performance criterion (by name, or a C++ gradient function)
+  obstacles,  ///< a set of obstacles in the plane (a World: circles, segments, convex polygons)
+  task,       ///< a task as a parameter (a secondary task of a controller: by kind and parameters, or a function)
 };
 
 inline const char* type_name(Type t) {
@@ -74,6 +79,8 @@ inline const char* type_name(Type t) {
     case Type::matrix: return "matrix";
     case Type::numbers: return "numbers";
     case Type::criterion: return "criterion";
+    case Type::obstacles: return "obstacles";
+    case Type::task: return "task";
   }
   return "?";
 }
@@ -130,7 +137,10 @@ bool is_unset(const M& m) {
 enum Flags : unsigned {
   none = 0,
   required = 1u << 0,  ///< no default: must be given (a dynamic vector left empty is "not given")
-  from_tip = 1u << 1,  ///< a point that a run file may leave out: the tip at the initial configuration
+  from_tip = 1u << 1,  ///< a point that a run file may leave out: the task's point (the tip unless the task
+                       ///< names another, TaskTarget) at the initial configuration
+  from_world = 1u << 2,  ///< obstacles that a run file fills with the run's own obstacles ([[obstacle]]) when the
+                         ///< section leaves the field out; set in Python, the field is what it is given
 };
 
 /// One row of a kind's table. `get` is a generic accessor, `[](auto& p) -> auto& { return p.member; }`, so that a
@@ -171,6 +181,10 @@ struct is_function : std::false_type {};
 template <typename R, typename... A>
 struct is_function<std::function<R(A...)>> : std::true_type {};
 template <typename T, typename = void>
+struct has_catalog_type : std::false_type {};
+template <typename T>
+struct has_catalog_type<T, std::void_t<decltype(T::catalog_type)>> : std::true_type {};
+template <typename T, typename = void>
 struct has_check : std::false_type {};
 template <typename T>
 struct has_check<T, std::void_t<decltype(std::declval<const T&>().check(0L))>> : std::true_type {};
@@ -179,7 +193,9 @@ struct has_check<T, std::void_t<decltype(std::declval<const T&>().check(0L))>> :
 /// The catalog type of a C++ member type.
 template <typename T>
 constexpr Type type_of() {
-  if constexpr (std::is_same_v<T, bool>) {
+  if constexpr (detail::has_catalog_type<T>::value) {
+    return T::catalog_type;
+  } else if constexpr (std::is_same_v<T, bool>) {
     return Type::flag;
   } else if constexpr (std::is_enum_v<T> || std::is_same_v<T, std::string>) {
     return Type::choice;
@@ -301,8 +317,8 @@ void check_field(const Row& row, const T& v, long n) {
                                        "), got (" + std::to_string(v.rows()) + ", " + std::to_string(v.cols()) + ")");
     }
     detail::check_entries(row, v, type == Type::matrix);
-  } else if constexpr (type == Type::criterion) {
-    (void)v;
+  } else if constexpr (type == Type::criterion || type == Type::obstacles || type == Type::task) {
+    (void)v;  // each obstacle is checked as it joins the World, a task when it is built
   }
 }
 

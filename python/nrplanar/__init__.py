@@ -7,7 +7,7 @@
 array([3., 0.])
 """
 
-from ._nrplanar import (Controller, Criterion, Model, ParameterError, SimulationError, SimulationResult,
+from ._nrplanar import (Controller, Criterion, Model, Obstacle, ParameterError, SimulationError, SimulationResult,
                         SolverOptions, Task, __version__)
 from ._nrplanar import (aba, aba_derivatives, center_of_mass, clearance, coriolis_matrix, crba, dynmodel, energy,
                         forward_dynamics, gravity, jacobian_com, joint_positions, kinematics, kinetic_energy,
@@ -15,7 +15,7 @@ from ._nrplanar import (aba, aba_derivatives, center_of_mass, clearance, corioli
 from ._nrplanar import (ExcitationError, Identification, base_map, base_parameters, identify, parameter_names,
                         regressor, standard_parameters)
 from . import kinds, viewer
-from .kinds import *  # noqa: F401,F403  the controllers, tasks and criteria of the catalog
+from .kinds import *  # noqa: F401,F403  the controllers, tasks, criteria and obstacles of the catalog
 from .arms import example_arm
 from .excitation import FourierTrajectory, excitation_trajectory, stacked_condition
 from .result import Result
@@ -30,6 +30,6 @@ __all__ = ["Model", "kinmodel", "dynmodel", "joint_positions",
            "regressor", "base_parameters", "standard_parameters", "parameter_names", "base_map", "identify",
            "Identification", "ExcitationError", "FourierTrajectory", "excitation_trajectory", "stacked_condition",
            "simulate", "simulate_kinematic", "simulate_many", "Result", "example_arm", "SolverOptions",
-           "SimulationResult", "SimulationError", "ParameterError", "Controller", "Task", "Criterion",
+           "SimulationResult", "SimulationError", "ParameterError", "Controller", "Task", "Criterion", "Obstacle",
            "viewer", "show", "gallery", "report",
            *kinds.__all__]

@@ -138,10 +138,10 @@ def test_no_obstacles_is_infinitely_far():
 @pytest.mark.parametrize("obstacles, error, message", [
     ([{"kind": "circle", "center": [0, 0], "radius": -1}], ValueError, r"obstacles\[0\] \(circle\): radius: must be > 0, got -1"),
     ([{"kind": "circle", "center": [0, math.nan], "radius": 1}], ValueError, r"obstacles\[0\] \(circle\): center\[1\]: must be finite"),
-    ([{"kind": "circle", "radius": 1}], ValueError, r"obstacles\[0\] \(circle\): needs 'center'"),
+    ([{"kind": "circle", "radius": 1}], ValueError, r"obstacles\[0\] \(circle\): center: needed"),
     ([{"kind": "circle", "centre": [0, 0], "radius": 1}], ValueError, r"unknown key 'centre'; allowed: kind, center, radius"),
-    ([{"kind": "circle", "center": [0, 0, 1], "radius": 1}], ValueError, r"center: expected a point \(2,\), got shape \(3,\)"),
-    ([{"kind": "circle", "center": [0, 0], "radius": "big"}], TypeError, r"radius must be a number"),
+    ([{"kind": "circle", "center": [0, 0, 1], "radius": 1}], ValueError, r"obstacles\[0\] \(circle\): center: expected 2 numbers \(x, y\), got shape \(3,\)"),
+    ([{"kind": "circle", "center": [0, 0], "radius": "big"}], TypeError, r"obstacles\[0\] \(circle\): radius: expected a real number, got str"),
     ([{"kind": "segment", "a": [1, 2], "b": [1, 2]}], ValueError, r"obstacles\[0\] \(segment\): b: must differ from a"),
     ([{"kind": "polygon", "vertices": [[0, 0], [1, 0], [0.2, 0.2], [0, 1]]}], ValueError,
      r"obstacles\[0\] \(polygon\): vertices\[2\]: the polygon is not convex at \(0.2, 0.2\)"),

@@ -178,6 +178,7 @@ class World {
  public:
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
   using Points = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
+  static constexpr catalog::Type catalog_type = catalog::Type::obstacles;  ///< a catalog field of its own type
 
   World() = default;
 
@@ -299,5 +300,9 @@ class World {
   std::vector<detail::Convex<Scalar>> convex_;
   std::vector<std::pair<Shape, int>> entries_;  ///< obstacle k: its shape and its slot in disks_ or convex_
 };
+
+/// The catalog of obstacle shapes: the Python module and the run files offer exactly these, in this order.
+template <typename Scalar = double>
+using Obstacles = std::tuple<Circle<Scalar>, Segment<Scalar>, Polygon<Scalar>>;
 
 }  // namespace nrplanar
