@@ -10,6 +10,8 @@
 
 namespace nrplanar::python {
 
+World<double> world_from(const py::sequence& obstacles) { return world_value(obstacles, "obstacles"); }
+
 void bind_world(py::module_& m) {
   m.def(
       "clearance",

@@ -7,8 +7,8 @@
 array([3., 0.])
 """
 
-from ._nrplanar import (Controller, Criterion, Model, Obstacle, ParameterError, SimulationError, SimulationResult,
-                        SolverOptions, Task, __version__)
+from ._nrplanar import (CollisionError, Controller, Criterion, Limits, Model, Obstacle, ParameterError,
+                        SimulationError, SimulationResult, SolverOptions, Task, __version__)
 from ._nrplanar import (aba, aba_derivatives, center_of_mass, clearance, coriolis_matrix, crba, dynmodel, energy,
                         forward_dynamics, gravity, jacobian_com, joint_positions, kinematics, kinetic_energy,
                         kinmodel, nonlinear_effects, potential_energy, rnea, rnea_derivatives)
@@ -17,6 +17,8 @@ from ._nrplanar import (ExcitationError, Identification, base_map, base_paramete
 from . import kinds, viewer
 from .kinds import *  # noqa: F401,F403  the controllers, tasks, criteria and obstacles of the catalog
 from .arms import example_arm
+from ._nrplanar import (InfeasiblePathError, JointPath, RedundantTiming, TimeOptimalResult, time_optimal,
+                        time_optimal_redundant)
 from .excitation import FourierTrajectory, excitation_trajectory, stacked_condition
 from .result import Result
 from .simulation import simulate, simulate_kinematic
@@ -29,7 +31,10 @@ __all__ = ["Model", "kinmodel", "dynmodel", "joint_positions",
            "aba_derivatives", "clearance",
            "regressor", "base_parameters", "standard_parameters", "parameter_names", "base_map", "identify",
            "Identification", "ExcitationError", "FourierTrajectory", "excitation_trajectory", "stacked_condition",
-           "simulate", "simulate_kinematic", "simulate_many", "Result", "example_arm", "SolverOptions",
-           "SimulationResult", "SimulationError", "ParameterError", "Controller", "Task", "Criterion", "Obstacle",
+           "simulate", "simulate_kinematic", "simulate_many", "Result", "example_arm", "SolverOptions", "Limits",
+           "SimulationResult", "SimulationError", "CollisionError", "ParameterError", "Controller", "Task", "Criterion",
+           "Obstacle",
            "viewer", "show", "gallery", "report",
+           "time_optimal", "time_optimal_redundant", "JointPath", "TimeOptimalResult", "RedundantTiming",
+           "InfeasiblePathError",
            *kinds.__all__]
