@@ -1,5 +1,6 @@
 /// @file control.hpp
-/// All controllers: joint PD + gravity, computed torque, the paper's (16) and its variants, closed-loop IK.
+/// All controllers: joint PD + gravity, computed torque, the paper's (16) and its variants, closed-loop IK,
+/// task-priority control and saturation in the null space.
 #pragma once
 
 #include <tuple>
@@ -14,6 +15,8 @@
 #include "control/operational_space.hpp"
 #include "control/minimum_torque.hpp"
 #include "control/clik.hpp"
+#include "control/task_priority.hpp"
+#include "control/sns.hpp"
 
 namespace nrplanar {
 
@@ -24,6 +27,6 @@ template <typename Scalar, int N = Eigen::Dynamic>
 using Controllers = std::tuple<PdGravityControl<Scalar, N>, ComputedTorqueControl<Scalar, N>,
                                PseudoinverseControl<Scalar, N>, DampedLeastSquaresControl<Scalar, N>,
                                OperationalSpaceControl<Scalar, N>, MinimumTorqueControl<Scalar, N>,
-                               ClikControl<Scalar, N>>;
+                               ClikControl<Scalar, N>, TaskPriorityControl<Scalar, N>, SnsControl<Scalar, N>>;
 
 }  // namespace nrplanar
