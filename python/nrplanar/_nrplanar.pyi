@@ -2,12 +2,11 @@
 nrplanar: kinematics, dynamics and simulation of n-R planar manipulators
 """
 from __future__ import annotations
-import collections.abc
 from nrplanar import ExcitationError
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['CollisionError', 'Controller', 'Criterion', 'ExcitationError', 'Identification', 'InfeasiblePathError', 'JointPath', 'Limits', 'Model', 'ParameterError', 'RedundantTiming', 'SimulationError', 'SimulationResult', 'SolverOptions', 'Task', 'TimeOptimalResult', 'aba', 'aba_derivatives', 'base_map', 'base_parameters', 'center_of_mass', 'clearance', 'coriolis_matrix', 'crba', 'dynmodel', 'energy', 'forward_dynamics', 'gravity', 'identify', 'jacobian_com', 'joint_positions', 'kinematics', 'kinetic_energy', 'kinmodel', 'nonlinear_effects', 'parameter_names', 'potential_energy', 'regressor', 'rnea', 'rnea_derivatives', 'simulate', 'simulate_kinematic', 'standard_parameters', 'time_optimal', 'time_optimal_redundant']
+__all__: list[str] = ['CollisionError', 'Controller', 'Criterion', 'ExcitationError', 'Identification', 'InfeasiblePathError', 'JointPath', 'Limits', 'Model', 'Obstacle', 'ParameterError', 'RedundantTiming', 'SimulationError', 'SimulationResult', 'SolverOptions', 'Task', 'TimeOptimalResult', 'aba', 'aba_derivatives', 'base_map', 'base_parameters', 'center_of_mass', 'clearance', 'coriolis_matrix', 'crba', 'dynmodel', 'energy', 'forward_dynamics', 'gravity', 'identify', 'jacobian_com', 'joint_positions', 'kinematics', 'kinetic_energy', 'kinmodel', 'nonlinear_effects', 'parameter_names', 'potential_energy', 'regressor', 'rnea', 'rnea_derivatives', 'simulate', 'simulate_kinematic', 'standard_parameters', 'time_optimal', 'time_optimal_redundant']
 class Model:
     """
     An n-R arm given link by link: link i has length L[i], its centre of mass at Lc[i] from joint i, mass m[i] and moment of inertia I[i] about its centre of mass; B is the viscous friction, m_load a point mass at the tip, g0 the gravity along -y.
@@ -121,6 +120,24 @@ class Criterion:
         """
         w(q)
         """
+    @property
+    def kind(self) -> str:
+        """
+        the kind's run-file name
+        """
+    @property
+    def params(self) -> dict:
+        """
+        the parameters, defaults filled in (a copy)
+        """
+class Obstacle:
+    """
+    An obstacle in the task plane (a circle, a wall segment or a convex polygon), checked when it was made; give a list of them to clearance() or to a controller's obstacles.
+    """
+    def __reduce__(self) -> tuple:
+        ...
+    def __repr__(self) -> str:
+        ...
     @property
     def kind(self) -> str:
         """
@@ -710,13 +727,13 @@ def center_of_mass(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, num
     Raises ValueError for a massless arm.
     Batch: any argument of shape (k, n) gives a leading axis of k on every output, computed in C++ without the GIL.
     """
-def clearance(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], obstacles: collections.abc.Sequence, link_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[typing.Any, numpy.typing.NDArray[numpy.float64]]:
+def clearance(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], obstacles: typing.Any, link_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[typing.Any, numpy.typing.NDArray[numpy.float64]]:
     """
     Clearance of the arm: the smallest signed distance between any link and any obstacle, and its gradient.
     
-    q (n,) joint angles [rad]; obstacles: a list of dicts {"kind": "circle", "center": [x, y], "radius": r},
-    {"kind": "segment", "a": [x, y], "b": [x, y]} or {"kind": "polygon", "vertices": [[x, y], ...]} (convex, either way
-    round) [m]; link_radius: every link is a capsule of this radius [m] >= 0.
+    q (n,) joint angles [rad]; obstacles: a list of nrplanar.Circle(center, radius), Segment(a, b) and
+    Polygon(vertices) (convex, either way round) [m], or of dicts with their fields and the kind: {"kind": "circle",
+    "center": [x, y], "radius": r}, ...; link_radius: every link is a capsule of this radius [m] >= 0.
     Returns (d, grad): d [m] the distance between the nearest link and obstacle, negative when they overlap (minus the
     length of the shortest translation that separates them), +inf without obstacles; grad (n,) dd/dq [m/rad].
     Batch: q of shape (k, n) gives d (k,) and grad (k, n), computed in C++ without the GIL.
@@ -855,7 +872,7 @@ def rnea_derivatives(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, n
     q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s]; qdd (n,) joint accelerations [rad/s^2].
     Batch: any argument of shape (k, n) gives a leading axis of k on every output, computed in C++ without the GIL.
     """
-def simulate(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, qd0: typing.Any, options: typing.Any, observer: typing.Any = None, limits: typing.Any = None, obstacles: typing.Any = None, link_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> SimulationResult:
+def simulate(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, qd0: typing.Any, options: typing.Any, observer: typing.Any = None, limits: typing.Any = None, obstacles: typing.Any = None, link_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0, cancel: typing.Any = None) -> SimulationResult:
     """
     Dynamic closed-loop simulation with CVODE; returns the native record.
     
@@ -863,9 +880,10 @@ def simulate(model: Model, controller: typing.Any, task: typing.Any, q0: typing.
     nrplanar.Result. Here: model, controller (a built-in controller or a callable (t, q, qd) -> tau), task (None, a
     built-in task or a callable t -> (x, xd, xdd)), q0 [rad] (n,), qd0 [rad/s] (n,), options (SolverOptions),
     observer (None or a callable (t, q, x, steps) -> bool called after every output sample; False stops the run),
-    limits (None or a Limits), obstacles (None or a list), link_radius [m] (the links' capsule radius).
+    limits (None or a Limits), obstacles (None or a list), link_radius [m] (the links' capsule radius), cancel
+    (None or a threading.Event: set, it stops the run within milliseconds, as Ctrl-C does).
     """
-def simulate_kinematic(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, options: typing.Any, observer: typing.Any = None, limits: typing.Any = None, obstacles: typing.Any = None, link_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> SimulationResult:
+def simulate_kinematic(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, options: typing.Any, observer: typing.Any = None, limits: typing.Any = None, obstacles: typing.Any = None, link_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0, cancel: typing.Any = None) -> SimulationResult:
     """
     Kinematic closed-loop simulation (state q, input qd); returns the native record.
     
