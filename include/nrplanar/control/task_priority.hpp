@@ -88,7 +88,8 @@ struct TaskPriorityParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTol
 /// J_i H^{-1} N_k^T = 0 for i <= k: no torque of a lower level accelerates a higher task). The last level is the
 /// joint-space term xi (posture, damping, criterion): qdd += N xi. Every G_k lies in the range of P_{k-1}, so a
 /// level never disturbs those above it: with the exact model the run's task keeps e_dd + Kv e_d + Kp e = 0 whatever
-/// follows; a lower level is met exactly where the levels above leave it room (lambda_k = 0).
+/// follows; a lower level is met exactly where the levels above leave it room (lambda_k = 0). A last step of
+/// iterative refinement on the run's task keeps that true in floating point too, whatever the damping.
 ///
 /// The levels: (1) the run's task (any point, m = 2 or 3; SingularityError when it loses rank); (2) the clearance
 /// task when the clearance d < activation: the distance of the closest pair (world/clearance.hpp), one row
@@ -109,7 +110,8 @@ class TaskPriorityControl {
       : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)), point_(model_),
         closest_(model_), clearance_(model_), llt_(Matrix::Identity(model.n(), model.n())),
         P_(Matrix::Identity(model.n(), model.n())), qdd_(Vector::Zero(model.n())), xi_(Vector::Zero(model.n())),
-        grad_(Vector::Zero(model.n())), work_(Level<1>(model.n()), Level<2>(model.n()), Level<3>(model.n())) {}
+        grad_(Vector::Zero(model.n())), work_(Level<1>(model.n()), Level<2>(model.n()), Level<3>(model.n())),
+        G1_(Eigen::Matrix<Scalar, N, 3>::Zero(model.n(), 3)), J1_(Eigen::Matrix<Scalar, 3, N>::Zero(3, model.n())) {}
 
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s] and the task reference at time t [s].
   void compute(const Scalar& t, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
@@ -138,6 +140,7 @@ class TaskPriorityControl {
         level(point_.J, detail::point_acceleration<3>(point_, secondary_, g), false);
     }
     null_space_term(q, qd, inertia);
+    refine();
     tau.noalias() = data_.H * qdd_;
     tau += data_.nle;
   }
@@ -189,6 +192,21 @@ class TaskPriorityControl {
     qdd_.noalias() += w.G * r;
     P_.noalias() -= w.G * w.JP;
     ++levels_;
+    if (primary) {  // kept for refine()
+      m1_ = M;
+      G1_.leftCols(M) = w.G;
+      J1_.topRows(M) = J;
+      a1_.head(M) = a;
+    }
+  }
+
+  // One step of iterative refinement on the run's task, qdd += G_1 (a_1 - J_1 qdd): zero in exact arithmetic; in
+  // floating point it removes what a nearly singular lower level (lambda_k^2 near rounding times (J_k P)^2, the
+  // damping far below the level's singular values) lets leak into the task through the rounding of P.
+  void refine() {
+    Eigen::Matrix<Scalar, 3, 1> r = a1_;
+    r.head(m1_).noalias() -= J1_.topRows(m1_) * qdd_;
+    qdd_.noalias() += G1_.leftCols(m1_) * r.head(m1_);
   }
 
   // Maciejewski and Klein's avoidance along the normal of the closest pair, while it is closer than activation.
@@ -231,7 +249,10 @@ class TaskPriorityControl {
   Matrix P_;
   Vector qdd_, xi_, grad_;
   std::tuple<Level<1>, Level<2>, Level<3>> work_;
-  int levels_ = 0;
+  Eigen::Matrix<Scalar, N, 3> G1_;  // the run's task level: its inverse G_1, rows J_1 and acceleration a_1
+  Eigen::Matrix<Scalar, 3, N> J1_;
+  Eigen::Matrix<Scalar, 3, 1> a1_ = Eigen::Matrix<Scalar, 3, 1>::Zero();
+  int levels_ = 0, m1_ = 2;
 };
 
 }  // namespace nrplanar
