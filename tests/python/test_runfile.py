@@ -42,7 +42,8 @@ def test_good_file_gets_the_tables_defaults():
     run = runfile.loads(GOOD, "good.toml")
     assert run.n == 3
     assert run.arm["B"] == [[0.1, 0.0, 0.0], [0.0, 0.1, 0.0], [0.0, 0.0, 0.1]]
-    assert run.task == {"kind": "line", "x0": [0.9, 0.3], "x1": [0.6, 0.8], "T": 2.0, "t0": 0.0}
+    assert run.task == {"kind": "line", "x0": [0.9, 0.3], "x1": [0.6, 0.8], "T": 2.0, "t0": 0.0, "link": -1,
+                        "along": 0.0, "phi": [], "phi_T": 1.0, "phi_t0": 0.0}
     assert run.controller["Kv"] == 40.0 and run.controller["null_damping"] == 0.0
     assert run.controller["criterion"] == {"kind": "joint_limit_distance", "q_min": [-2.0] * 3, "q_max": [2.0] * 3}
     assert run.initial["qd"] == [0.0, 0.0, 0.0]
