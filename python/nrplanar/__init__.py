@@ -7,15 +7,15 @@
 array([3., 0.])
 """
 
-from ._nrplanar import (CollisionError, Controller, Criterion, Limits, Model, ParameterError, SimulationError,
-                        SimulationResult, SolverOptions, Task, __version__)
+from ._nrplanar import (CollisionError, Controller, Criterion, Limits, Model, Obstacle, ParameterError,
+                        SimulationError, SimulationResult, SolverOptions, Task, __version__)
 from ._nrplanar import (aba, aba_derivatives, center_of_mass, clearance, coriolis_matrix, crba, dynmodel, energy,
                         forward_dynamics, gravity, jacobian_com, joint_positions, kinematics, kinetic_energy,
                         kinmodel, nonlinear_effects, potential_energy, rnea, rnea_derivatives)
 from ._nrplanar import (ExcitationError, Identification, base_map, base_parameters, identify, parameter_names,
                         regressor, standard_parameters)
 from . import kinds, viewer
-from .kinds import *  # noqa: F401,F403  the controllers, tasks and criteria of the catalog
+from .kinds import *  # noqa: F401,F403  the controllers, tasks, criteria and obstacles of the catalog
 from .arms import example_arm
 from ._nrplanar import (InfeasiblePathError, JointPath, RedundantTiming, TimeOptimalResult, time_optimal,
                         time_optimal_redundant)
@@ -33,6 +33,7 @@ __all__ = ["Model", "kinmodel", "dynmodel", "joint_positions",
            "Identification", "ExcitationError", "FourierTrajectory", "excitation_trajectory", "stacked_condition",
            "simulate", "simulate_kinematic", "simulate_many", "Result", "example_arm", "SolverOptions", "Limits",
            "SimulationResult", "SimulationError", "CollisionError", "ParameterError", "Controller", "Task", "Criterion",
+           "Obstacle",
            "viewer", "show", "gallery", "report",
            "time_optimal", "time_optimal_redundant", "JointPath", "TimeOptimalResult", "RedundantTiming",
            "InfeasiblePathError",

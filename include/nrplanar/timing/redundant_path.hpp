@@ -155,7 +155,7 @@ class NullSpacePath {
   // J^+ = J^T (J J^T)^{-1} at the configuration of the last fast_kinematics.
   Eigen::Matrix<Scalar, N, 2> pinv() const {
     const detail::Matrix2<Scalar> A = data_.J * data_.J.transpose();
-    return data_.J.transpose() * detail::checked_inverse2(A, 1e-6, "redundancy-aware timing");
+    return data_.J.transpose() * detail::checked_inverse(A, 1e-6, "redundancy-aware timing");
   }
 
   // Newton steps q += J^+ (x(s) - p(q)) until the tip is on the path, and one more: with AutoDiff it carries the
