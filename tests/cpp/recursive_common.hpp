@@ -83,6 +83,13 @@ inline Worst& worst() {
   return w;
 }
 
+/// Records the error err under label (printed at exit) and returns err <= tol.
+inline bool within(const std::string& label, double err, double tol) {
+  double& w = worst().err[label];
+  w = std::max(w, err);
+  return err <= tol;
+}
+
 /// max |a - b| / max(|b|, floor): a norm-wise relative error against the reference b.
 template <typename DA, typename DB>
 double rel_err(const Eigen::MatrixBase<DA>& a, const Eigen::MatrixBase<DB>& b, double floor = 1e-300) {

@@ -18,29 +18,18 @@
 #include "geometry_reference.hpp"
 #include "recursive_common.hpp"
 #include "reference.hpp"
+#include "scene.hpp"
 
 using namespace nrplanar;
 using georef::Pts;
+using georef::RefShape;
+using georef::Scene;
 using georef::V2;
 using rectest::AD1;
 using rectest::VecX;
+using rectest::within;
 
 namespace {
-
-/// Records err under label (printed at exit) and returns err <= tol.
-bool within(const std::string& label, double err, double tol) {
-  double& w = rectest::worst().err[label];
-  w = std::max(w, err);
-  return err <= tol;
-}
-
-/// One obstacle as the reference routes see it, next to the World that holds it.
-struct RefShape {
-  Shape shape;
-  V2 c = V2::Zero();
-  double R = 0;
-  Pts pts;  // a polygon's vertices (as given) or a wall's two ends
-};
 
 /// Signed distance of the segment [p0, p1] (a capsule of radius r) and the shape, by the reference routes.
 double ref_signed(const V2& p0, const V2& p1, const RefShape& s, double r) {
@@ -54,30 +43,6 @@ double ref_unsigned(const V2& p0, const V2& p1, const RefShape& s) {
   if (s.shape == Shape::segment) return georef::segment_segment(p0, p1, s.pts[0], s.pts[1]);
   return georef::link_polygon(p0, p1, s.pts);
 }
-
-struct Scene {
-  World<double> world;
-  std::vector<RefShape> ref;
-
-  void add(const RefShape& s) {
-    if (s.shape == Shape::circle) {
-      Circle<double> c;
-      c.center = s.c;
-      c.radius = s.R;
-      world.add(c);
-    } else if (s.shape == Shape::segment) {
-      Segment<double> w;
-      w.a = s.pts[0];
-      w.b = s.pts[1];
-      world.add(w);
-    } else {
-      Polygon<double> p;
-      p.vertices = georef::columns(s.pts);
-      world.add(p);
-    }
-    ref.push_back(s);
-  }
-};
 
 /// A random shape of the given kind about a point drawn from [-extent, extent]^2.
 RefShape random_shape(Shape kind, std::mt19937& rng, double extent, double size) {

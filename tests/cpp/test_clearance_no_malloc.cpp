@@ -2,90 +2,31 @@
 // N. Two guards: EIGEN_RUNTIME_NO_MALLOC with a throwing eigen_assert (NDEBUG silences the plain one), both before
 // any Eigen include, for Eigen's own allocations; and a counting global operator new for everything else
 // (std::vector, std::string, lambdas).
-#define EIGEN_RUNTIME_NO_MALLOC
-#include <stdexcept>
-#define eigen_assert(x)                     \
-  do {                                      \
-    if (!(x)) throw std::runtime_error(#x); \
-  } while (0)
+#include "counting_new.hpp"
+#include "scene.hpp"
 
 #include <catch2/catch.hpp>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <vector>
 
 #include <nrplanar/world/clearance.hpp>
 
-namespace {
-std::atomic<long> allocations{0};
-}  // namespace
-
-// Every plain and nothrow form is replaced, so that no allocation escapes the count and the sanitizer sees malloc
-// paired with free throughout; GCC 12 sees the inlined pair as new with free and warns.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
-  ++allocations;
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  ++allocations;
-  return std::malloc(size ? size : 1);
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void* operator new[](std::size_t size, const std::nothrow_t& tag) noexcept { return operator new(size, tag); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
-
 using namespace nrplanar;
 
 namespace {
-struct NoMalloc {
-  long before = allocations.load();
-  NoMalloc() { Eigen::internal::set_is_malloc_allowed(false); }
-  ~NoMalloc() { Eigen::internal::set_is_malloc_allowed(true); }
-  long count() const { return allocations.load() - before; }
-};
-
-World<double> mixed_world() {
-  World<double> w;
-  Circle<double> c;
-  c.center << 0.8, 0.3;
-  c.radius = 0.2;
-  w.add(c);
-  Segment<double> s;
-  s.a << -0.5, 1.0;
-  s.b << 1.0, 1.2;
-  w.add(s);
-  Polygon<double> p;
-  p.vertices.resize(2, 4);
-  p.vertices << 0.2, 0.6, 0.7, 0.1,  //
-      -0.6, -0.5, -0.1, -0.2;
-  w.add(p);
-  return w;
-}
-
 template <int N>
 void check_queries(int n) {
   using Vector = Eigen::Matrix<double, N, 1>;
   const auto model = Model<double, N>::uniform(n, 0.4);
   Data<double, N> data(model);
   Clearance<double, N> out(model);
-  const World<double> world = mixed_world();
+  const World<double> world = georef::mixed_world();
   const Vector q = Vector::LinSpaced(n, 0.2, 0.7);
   const Eigen::Vector2d p0(0, 0), p1(1, 0.5);
   long count = -1;
   bool threw = false;
   {
-    NoMalloc guard;  // no Catch macros inside: they may allocate themselves
+    CountingNoMalloc guard;  // no Catch macros inside: they may allocate themselves
     try {
       clearance(model, data, q, world, 0.0, out);
       clearance(model, data, q, world, 0.05, out);
@@ -107,12 +48,12 @@ void check_queries(int n) {
 }  // namespace
 
 TEST_CASE("the guards catch an allocation") {
-  NoMalloc guard;
+  CountingNoMalloc guard;
   CHECK_THROWS(Eigen::VectorXd(100));
   Eigen::internal::set_is_malloc_allowed(true);
-  const long before = allocations.load();
+  const long before = allocations().load();
   std::vector<double> v(100, 1.0);
-  const long after = allocations.load();
+  const long after = allocations().load();
   CHECK(v[99] == 1.0);
   CHECK(after == before + 1);
 }

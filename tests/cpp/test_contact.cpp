@@ -15,22 +15,21 @@
 #include <nrplanar/world/contact.hpp>
 
 #include "geometry_reference.hpp"
+#include "material_point.hpp"
 #include "recursive_common.hpp"
 #include "reference.hpp"
+#include "scene.hpp"
 
 using namespace nrplanar;
 using georef::Pts;
+using georef::RefShape;
+using georef::Scene;
 using georef::V2;
 using rectest::AD1;
 using rectest::VecX;
+using rectest::within;
 
 namespace {
-
-bool within(const std::string& label, double err, double tol) {
-  double& w = rectest::worst().err[label];
-  w = std::max(w, err);
-  return err <= tol;
-}
 
 template <typename S>
 ContactParams<S> cast_params(const ContactParams<double>& p) {
@@ -46,14 +45,6 @@ ContactParams<S> cast_params(const ContactParams<double>& p) {
   return c;
 }
 
-/// One obstacle as the reference routes see it.
-struct RefShape {
-  Shape shape;
-  V2 c = V2::Zero();
-  double R = 0;
-  Pts pts;
-};
-
 /// Signed distance of the point x, or of the segment [x, x1], to the shape by the reference routes.
 double ref_distance(const V2& x, const RefShape& s) {
   if (s.shape == Shape::circle) return (x - s.c).norm() - s.R;
@@ -65,29 +56,6 @@ double ref_distance(const V2& p0, const V2& p1, const RefShape& s) {
   if (s.shape == Shape::circle) return georef::point_segment(s.c, p0, p1) - s.R;
   return georef::signed_distance(p0, p1, s.pts);
 }
-
-struct Scene {
-  World<double> world;
-  std::vector<RefShape> ref;
-  void add(const RefShape& s) {
-    if (s.shape == Shape::circle) {
-      Circle<double> c;
-      c.center = s.c;
-      c.radius = s.R;
-      world.add(c);
-    } else if (s.shape == Shape::segment) {
-      Segment<double> w;
-      w.a = s.pts[0];
-      w.b = s.pts[1];
-      world.add(w);
-    } else {
-      Polygon<double> p;
-      p.vertices = georef::columns(s.pts);
-      world.add(p);
-    }
-    ref.push_back(s);
-  }
-};
 
 /// A shape whose boundary passes at `gap` from x along the unit direction u (x outside, gap > 0).
 RefShape shape_near(Shape kind, const V2& x, const V2& u, double gap, std::mt19937& rng) {
@@ -123,24 +91,6 @@ RefShape shape_near(Shape kind, const V2& x, const V2& u, double gap, std::mt199
 }
 
 const Shape kinds[] = {Shape::circle, Shape::segment, Shape::polygon};
-
-/// Velocity of the material point of link k at p (fixed in the link) and the point itself at q + t dir, by
-/// AutoDiff through reference.hpp: p(q) = joint_k(q) + R(phi_k(q)) R(phi_k(q0))^T (p - joint_k(q0)).
-V2 material_rate(const Modeld& model, const VecX& q, const VecX& dir, int k, const V2& p) {
-  const auto qa = rectest::along(q, dir);
-  const V2 jk = ref::joint<double>(model, q, k);
-  const double phi = q.head(k + 1).sum();
-  const V2 local(std::cos(phi) * (p - jk).x() + std::sin(phi) * (p - jk).y(),
-                 -std::sin(phi) * (p - jk).x() + std::cos(phi) * (p - jk).y());
-  const Eigen::Matrix<AD1, 2, 1> ja = ref::joint<AD1>(model, qa, k);
-  AD1 pa(0);
-  for (int i = 0; i <= k; ++i) pa += qa(i);
-  using std::cos;
-  using std::sin;
-  const AD1 px = ja(0) + cos(pa) * local.x() - sin(pa) * local.y();
-  const AD1 py = ja(1) + sin(pa) * local.x() + cos(pa) * local.y();
-  return V2(px.derivatives()(0), py.derivatives()(0));
-}
 
 /// A random test case: an arm, a state, one shape of kind `kind` near the tip or near a random link.
 struct Case {
@@ -414,8 +364,8 @@ TEST_CASE("contact pairs of the tip and of links: geometry, velocities, forces a
       CHECK(std::abs(c.tangent.dot(c.normal)) < 1e-15);
       CHECK(std::abs(c.tangent.x() * c.normal.y() - c.tangent.y() * c.normal.x() + 1) < 1e-15);  // t = e_z x n
       // rates of the material points of the link at c and p, by AutoDiff through the reference kinematics
-      const V2 vc = material_rate(cs.model, cs.q, cs.qd, c.link, c.centre);
-      const V2 vp = material_rate(cs.model, cs.q, cs.qd, c.link, c.point);
+      const V2 vc = ref::material_rate(cs.model, cs.q, cs.qd, c.link, c.centre);
+      const V2 vp = ref::material_rate(cs.model, cs.q, cs.qd, c.link, c.point);
       CHECK(within("depth rate = -n . v_c", std::abs(c.depth_rate + c.normal.dot(vc)) / (1 + vc.norm()), 1e-12));
       CHECK(within("n . v_p = n . v_c", std::abs(c.normal.dot(vp) - c.normal.dot(vc)) / (1 + vc.norm()), 1e-12));
       CHECK(within("slip velocity = t . v_p", std::abs(c.slip_velocity - c.tangent.dot(vp)) / (1 + vp.norm()), 1e-12));
@@ -437,7 +387,7 @@ TEST_CASE("contact pairs of the tip and of links: geometry, velocities, forces a
       CHECK(within("F = F_n n - f t", (c.force - (c.normal_force * c.normal - c.friction.force * c.tangent)).norm(), 1e-15 * (1 + Fn)));
       CHECK(within("power = F . v_p", std::abs(c.power - c.force.dot(vp)) / (1 + std::abs(c.force.dot(vp))), 1e-12));
       // J_p^T F with the columns of J_p by AutoDiff of the material point
-      for (int j = 0; j < n; ++j) tau(j) += c.force.dot(material_rate(cs.model, cs.q, VecX::Unit(n, j), c.link, c.point));
+      for (int j = 0; j < n; ++j) tau(j) += c.force.dot(ref::material_rate(cs.model, cs.q, VecX::Unit(n, j), c.link, c.point));
       total += c.force;
       if (c.link == n - 1) tip += c.force;
     }

@@ -21,6 +21,7 @@
 #include <nrplanar/rnea.hpp>
 #include <nrplanar/world/contact.hpp>
 
+#include "material_point.hpp"
 #include "recursive_common.hpp"
 #include "reference.hpp"
 
@@ -198,24 +199,10 @@ VecX gravity_ref(const Modeld& model, const VecX& q) {
   return g;
 }
 
-/// J_p^T F for the material point p of link k, with J_p by AutoDiff of the reference kinematics.
+/// J_p^T F for the material point p of link k, with the columns of J_p by AutoDiff of the reference kinematics.
 VecX jacobian_transpose_times(const Modeld& model, const VecX& q, int k, const Vector2d& p, const Vector2d& F) {
-  const int n = model.n();
-  VecX out = VecX::Zero(n);
-  const Vector2d jk = ref::joint<double>(model, q, k);
-  const double phi = q.head(k + 1).sum(), c = std::cos(phi), s = std::sin(phi);
-  const Vector2d local(c * (p - jk).x() + s * (p - jk).y(), -s * (p - jk).x() + c * (p - jk).y());
-  for (int j = 0; j < n; ++j) {
-    const auto qa = rectest::along(q, VecX::Unit(n, j));
-    const Eigen::Matrix<AD1, 2, 1> ja = ref::joint<AD1>(model, qa, k);
-    AD1 pa(0);
-    for (int i = 0; i <= k; ++i) pa += qa(i);
-    using std::cos;
-    using std::sin;
-    const AD1 px = ja(0) + cos(pa) * local.x() - sin(pa) * local.y();
-    const AD1 py = ja(1) + sin(pa) * local.x() + cos(pa) * local.y();
-    out(j) = px.derivatives()(0) * F.x() + py.derivatives()(0) * F.y();
-  }
+  VecX out(model.n());
+  for (int j = 0; j < model.n(); ++j) out(j) = F.dot(ref::material_rate(model, q, VecX::Unit(model.n(), j), k, p));
   return out;
 }
 
