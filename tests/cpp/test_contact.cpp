@@ -496,7 +496,7 @@ TEST_CASE("energy bookkeeping: d/dt (V_n + V_t) + D = -P along random states, by
   CHECK(states > 300);
 }
 
-TEST_CASE("switching functions: their signs mark contact, the clamp, stick and slip, and a wall's margin") {
+TEST_CASE("switching functions: their signs mark contact, the clamp, stick and slip, and a wall's crossing") {
   std::mt19937 rng(4);
   for (int trial = 0; trial < 400; ++trial) {
     Case cs = random_case(rng, trial, trial % 2);
@@ -516,9 +516,19 @@ TEST_CASE("switching functions: their signs mark contact, the clamp, stick and s
         CHECK((g(4 * i + 1) > 0) == (c.normal_force > 0));
         CHECK((g(4 * i + 2) > 0) == (c.mode == ContactMode::stick));
       }
-      const bool wall = cs.scene.world.shape(c.obstacle) == Shape::segment;
-      CHECK((wall ? g(4 * i + 3) == Approx(cs.params.radius - c.depth - 0.01 * cs.params.radius).margin(1e-15)
-                  : g(4 * i + 3) == 1.0));
+      const RefShape& shape = cs.scene.ref[c.obstacle];
+      if (shape.shape != Shape::segment) {
+        CHECK(g(4 * i + 3) == 1.0);
+        CHECK(!c.through);
+      } else if (cs.params.links) {  // the link's signed centre distance: its centre line crosses the wall below 0
+        CHECK(g(4 * i + 3) == Approx(cs.params.radius - c.depth).margin(1e-15));
+        CHECK(c.through);
+      } else {  // the tip ball's centre against the wall's line, and whether its foot lies on the wall
+        const V2 a = shape.pts[0], e = shape.pts[1] - shape.pts[0];
+        const double line = georef::cross(e, c.centre - a) / e.norm(), foot = (c.centre - a).dot(e) / e.squaredNorm();
+        CHECK(std::abs(std::abs(g(4 * i + 3)) - std::abs(line)) < 1e-15);
+        CHECK(c.through == (foot >= 0 && foot <= 1));
+      }
     }
   }
   // the force is continuous at onset: the tip of a 1-R arm rotating into a wall at 1 rad/s
@@ -586,4 +596,11 @@ TEST_CASE("float, fixed N and AutoDiff instantiate; fixed and dynamic N agree") 
     ad.compute(rectest::constant(q), rectest::constant(qd), rectest::constant(z));
     CHECK(rectest::rel_err(rectest::values(ad.tau()), dyn.tau(), 1.0) < 1e-15);
   }
+  // an empty world: no pairs, no states, nothing on the arm
+  Contact<double> none(arm, World<double>());
+  none.compute(q, qd, VecX());
+  CHECK(none.size() == 0);
+  CHECK(none.roots() == 0);
+  CHECK(none.tau().isZero(0));
+  CHECK(none.potential_energy() == 0);
 }

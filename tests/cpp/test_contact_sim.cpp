@@ -3,7 +3,8 @@
 // g - tau, computed independently (reference kinematics by AutoDiff, gravity from the potential energy's
 // gradient); exact sticking without creep; the statics of a redundant 3-R arm at rest; the energy balance of a
 // 10 s press-slide-stick-release run, E_arm + V_contact - W_control + W_dissipated + W_friction = const; the
-// onset, release and stick/slip times CVODE's root finding reports against bisection on its dense output.
+// onset, release and stick/slip times CVODE's root finding reports against bisection on its dense output; a tip
+// thrown through a wall meets the wall's crossing root (and one passing beyond the wall's end does not count).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -487,5 +488,35 @@ TEST_CASE("energy balance of a 10 s press, slide, stick and release run; root ti
     CHECK(slip_samples > 100);
     CHECK(F_max > 9);
     CHECK(W_diss > 0.1);
+  }
+}
+
+TEST_CASE("thrown through a wall, the run meets the wall's crossing root; passing a wall's end is harmless") {
+  const Modeld model = Modeld::uniform(1, 1.0, 1.0, 0.0, 0.0, 0.0);  // a horizontal plane: no gravity
+  ContactParams<double> p;
+  p.radius = 0.005;
+  p.friction = 0;
+  for (double top : {1.0, 0.3}) {  // the wall spans y in [-1, top]: the tip meets it, or passes above its end
+    World<double> world;
+    Segment<double> wall;
+    wall.a << 0.9, -1;
+    wall.b << 0.9, top;
+    world.add(wall);
+    Contact<double> contact(model, world, p);
+    // 100 N m swing the tip into the wall at about 3 m/s: far too fast for a 5 mm ball to stop
+    Run run(model, contact, [](double, const VecX&, const VecX&, VecX& tau) { tau(0) = -100; }, 1e-10, 1e-13);
+    run.integrate(VecX::Constant(1, 0.6), VecX::Zero(1), VecX::Zero(1), 0.1, 0.01);
+    const Event* crossing = nullptr;
+    for (const Event& e : run.events())
+      if (e.index == 3 && !crossing) crossing = &e;
+    REQUIRE(crossing);
+    int onsets = 0;
+    for (const Event& e : run.events()) onsets += e.index == 0 && e.direction > 0 && e.t <= crossing->t;
+    contact.compute(crossing->y.head(1), crossing->y.segment(1, 1), crossing->y.segment(2, 1));
+    const auto& c = contact.pair(0);
+    std::printf("tip swung at a wall up to y = %.1f: its line crossed at t = %.6f s, y = %.3f m, through the wall: %s "
+                "(%d onsets seen before)\n", top, crossing->t, c.centre.y(), c.through ? "yes" : "no", onsets);
+    CHECK(std::abs(c.centre.x() - 0.9) < 1e-9);
+    CHECK(c.through == (top > 0.5));
   }
 }

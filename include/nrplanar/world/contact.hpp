@@ -21,8 +21,12 @@
 /// - The tip ball is the contact for pressing and sliding: while its centre stays outside the obstacle (delta < r)
 ///   the depth is continuously differentiable in q and the normal and contact point move continuously, so F and
 ///   tau_c are continuous in the state. Inside a polygon (delta > r) the depth stays continuous but the normal is
-///   the nearest edge's and jumps on the medial axis; a wall (segment) has no inside: where the centre reaches it
-///   the force would flip, so a wall needs r > 0 and the fourth switching function stops a run before that.
+///   the nearest edge's and jumps on the medial axis. A wall (segment) has no inside: where the centre reaches it
+///   the force would flip and push the arm on through, so a wall needs r > 0, and the fourth switching function
+///   (`crossing`) has a root wherever the centre crosses the wall's line: on the wall itself (`through`) the wall gave
+///   way, or a step jumped clean across the 2 r it occupies; either way the run must stop there. The depth alone
+///   could not tell: the distance to a wall is unsigned, and a ball that tunnels through leaves it negative at
+///   every step's end.
 /// - A link capsule touches at the closest points of clearance.hpp. Where the closest points are unique this is as
 ///   smooth as the tip; a link parallel to an obstacle's edge has a whole line of closest points, and as it turns
 ///   through parallel the contact point jumps from one end of the contact to the other: delta and F_n stay
@@ -71,7 +75,11 @@ struct ContactPair {
   Scalar potential = Scalar(0);       ///< V_n + V_t [J]
   Scalar dissipation = Scalar(0);     ///< D_n + D_t >= 0 [W]
   Scalar power = Scalar(0);           ///< F . v_p, the power delivered to the arm [W]
-  Scalar wall_margin = Scalar(1);     ///< walls: d - r / 100 (> 0 while the model holds); 1 otherwise [m]
+  /// Walls: zero where the element crosses the wall: the signed distance of the tip ball's centre to the wall's line
+  /// (its sign tells the side), or a link's signed centre distance (< 0 while its centre line crosses the wall);
+  /// 1 for other obstacles [m].
+  Scalar crossing = Scalar(1);
+  bool through = false;  ///< walls: a root of crossing here is a passage through the wall (see the file comment)
 };
 
 /// \brief Compliant contact of an arm with a World: a workspace sized once (the pairs, the tangential states), then
@@ -83,10 +91,8 @@ class Contact {
   using Vector = Eigen::Matrix<Scalar, N, 1>;
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
   using States = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
-  /// Switching functions per pair: onset (delta), the normal force's clamp, stick/slip, the wall margin.
+  /// Switching functions per pair: onset (delta), the normal force's clamp, stick/slip, a wall's crossing.
   static constexpr int roots_per_pair = 4;
-  /// A wall holds while the element's centre is farther than this fraction of r from it (see wall_margin).
-  static constexpr double wall_guard = 0.01;
 
   /// \throws ParameterError naming the field that fails its catalog check, or "radius" when the world has a wall
   ///         and r = 0 (a point cannot press on a wall of zero thickness).
@@ -146,9 +152,13 @@ class Contact {
 
   /// \brief The switching functions at the last compute(), roots_per_pair per pair, for CVODE's root finding:
   /// g0 = delta (onset > 0, release < 0); g1 = k + lambda deltad in contact, k apart (< 0: the normal force is
-  /// clamped at 0); g2 = mu F_n - |f*| in contact, -1 apart (> 0 stick, < 0 slip); g3 = wall_margin (< 0: the
-  /// element reached a wall, where the model ends: stop the run). Each is continuous in the state where it matters
-  /// (g1 and g2 jump only at delta = 0 without changing sign, g3 is constant but for walls).
+  /// clamped at 0); g2 = mu F_n - |f*| in contact, -1 apart (> 0 stick, < 0 slip); g3 = crossing (walls: a root
+  /// with pair(i).through set means the element passed through the wall: stop the run; a root without it, the tip
+  /// passing a wall's line beyond its ends, is harmless). Each is continuous in the state where it matters (g1 and
+  /// g2 jump only at delta = 0 without changing sign, g3 is constant but for walls).
+  /// None marks a jump of the state: z and its rate are continuous through every one of them (no re-set of z is
+  /// needed at onset, release or a stick/slip change); they mark kinks of the right-hand side, where CVODE should
+  /// stop and restart its multistep method, and the events the Result records.
   /// \param g output (dim roots()), e.g. an Eigen::Map of CVODE's gout
   template <typename Dg>
   void switching(const Eigen::MatrixBase<Dg>& g_out) const {
@@ -160,7 +170,7 @@ class Contact {
       g(roots_per_pair * i) = c.depth;
       g(roots_per_pair * i + 1) = touching ? Scalar(p_.stiffness + p_.damping * c.depth_rate) : p_.stiffness;
       g(roots_per_pair * i + 2) = touching ? Scalar(c.bound - abs_(c.friction.trial)) : Scalar(-1);
-      g(roots_per_pair * i + 3) = c.wall_margin;
+      g(roots_per_pair * i + 3) = c.crossing;
     }
   }
 
@@ -214,6 +224,21 @@ class Contact {
     return query(poly);
   }
 
+  /// The wall's crossing function of pair c with centre distance d (see ContactPair::crossing).
+  void crossing(ContactPair<Scalar>& c, const Scalar& d) const {
+    if (world_.shape(c.obstacle) != Shape::segment) return;
+    if (p_.links) {  // the link's centre line crosses the wall while its signed distance is < 0
+      c.crossing = d;
+      c.through = true;
+      return;
+    }
+    const detail::Convex<Scalar>& wall = world_.convex()[world_.slot(c.obstacle)];
+    const Vector2 a = wall.v.col(0), u = wall.u.col(0), along(-u(1), u(0));
+    const double s = value_of(Scalar((c.centre - a).dot(along)));
+    c.crossing = u.dot(c.centre) - wall.h(0);
+    c.through = s >= 0 && s <= value_of(wall.len(0));
+  }
+
   void evaluate(ContactPair<Scalar>& c, const Scalar& z) {
     const Proximity<Scalar> g = geometry(c);
     const Scalar& d = g.distance;
@@ -222,8 +247,7 @@ class Contact {
     c.tangent = Vector2(-g.normal(1), g.normal(0));
     c.point = c.centre - d * c.normal;
     c.depth = p_.radius - d;
-    c.wall_margin = world_.shape(c.obstacle) == Shape::segment ? Scalar(d - Scalar(wall_guard) * p_.radius)
-                                                              : Scalar(1);
+    crossing(c, d);
     const Vector2 rel = c.centre - data_.joints.col(c.link);  // v_c = v_{joint k} + phid_k e_z x (c - p_k)
     const Vector2 vc = data_.joints_vel.col(c.link) + phid_(c.link) * Vector2(-rel(1), rel(0));
     c.depth_rate = -c.normal.dot(vc);
