@@ -10,4 +10,5 @@ PYBIND11_MODULE(_nrplanar, m) {
   nrplanar::python::bind_sim(m);
   nrplanar::python::bind_world(m);
   nrplanar::python::bind_identification(m);
+  nrplanar::python::bind_timing(m);
 }

@@ -314,7 +314,7 @@ TEST_CASE("a controller returning NaN at t = 0.5 gives a SimulationError at abou
     std::cout << "NaN injection: " << e.what() << "\n";
     CHECK(e.time() <= 0.5);
     CHECK(e.time() >= 0.5 - 1e-6);
-    CHECK(e.flag() < 0);
+    CHECK(e.flag() <= 0);  // found by CVODE (flag < 0) or at the output sample at 0.5 (flag 0)
     CHECK_THAT(e.what(), Catch::Contains("non-finite torque tau[1]"));
     const Result& p = e.partial_result();
     REQUIRE(p.size() >= 51);  // 0, 0.01, ..., 0.5 (if reached) and the last state
