@@ -1,15 +1,18 @@
 /// @file sim/plant.hpp
 /// What the simulated arm meets besides its controller: actuator and joint limits (a catalog kind, the [limits]
-/// section of a run file) and obstacles. All optional: without them a run is the plain one, bit for bit.
+/// section of a run file), obstacles, and a compliant contact with them (world/contact.hpp). All optional: without
+/// them a run is the plain one, bit for bit.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include <Eigen/Dense>
 
 #include <nrplanar/catalog.hpp>
+#include <nrplanar/world/contact_law.hpp>
 #include <nrplanar/world/obstacles.hpp>
 
 namespace nrplanar::sim {
@@ -71,14 +74,16 @@ struct Limits {
   bool any() const { return saturates() || stops() || qd_max.size() > 0; }
 };
 
-/// Everything the arm meets: its limits, and obstacles that end the run when a link (a capsule of radius
-/// link_radius) touches one.
+/// Everything the arm meets: its limits, and obstacles. Without `contact` an obstacle ends the run when a link (a
+/// capsule of radius link_radius) touches it; with `contact` the obstacles are surfaces the arm presses and slides
+/// on (the tip ball, or every link with ContactParams::links), and nothing ends the run but a wall given way.
 struct Plant {
   Limits limits;
   World<double> world;
   double link_radius = 0.0;  ///< [m]
+  std::optional<ContactParams<double>> contact;  ///< compliant contact with the obstacles; none: collisions
 
-  bool empty() const { return !limits.any() && world.size() == 0; }
+  bool empty() const { return !limits.any() && world.size() == 0 && !contact; }
 };
 
 namespace detail {

@@ -27,18 +27,23 @@ struct Event {
     velocity_limit,  ///< joint `index`'s velocity exceeded its limit (reported, not enforced)
     velocity_ok,     ///< ... and came back within it
     collision,       ///< link `index` touched obstacle `other`
+    contact_onset,   ///< link `index` (its contact element) began to touch obstacle `other`; `value` = d delta/dt [m/s]
+    contact_release, ///< ... and let go
+    stick,           ///< that contact began to stick (the bristle's anchor holds); `value` = F_n [N]
+    slip,            ///< ... began to slide at |F_t| = mu F_n; `value` = F_n [N]
   };
   double time = 0;   ///< [s]
   Kind kind = Kind::collision;
   int index = -1;    ///< joint or link (0-based)
-  int other = -1;    ///< obstacle, for collisions
+  int other = -1;    ///< obstacle, for collisions and contacts
   double value = 0;  ///< see Kind
 };
 
 /// The names of the event kinds, in the order of Event::Kind (for reports and Python).
 inline const char* event_name(Event::Kind k) {
   static const char* names[] = {"saturation_on", "saturation_off", "stop_contact", "stop_release", "impact",
-                                "rest",          "velocity_limit", "velocity_ok",  "collision"};
+                                "rest",          "velocity_limit", "velocity_ok",  "collision",
+                                "contact_onset", "contact_release", "stick",       "slip"};
   return names[static_cast<int>(k)];
 }
 
@@ -57,6 +62,16 @@ struct Result {
   Eigen::MatrixXd xd_ref; ///< reference velocity [m/s] (T x 2); NaN without a task
   Eigen::MatrixXd error;  ///< task error x_ref - x [m] (T x 2); NaN without a task
   Eigen::VectorXd clearance;  ///< smallest distance between the arm and the obstacles [m] (T); empty without obstacles
+  // With a contact model (Plant::contact; every one empty without), P = its pairs, element x obstacle
+  // (world/contact.hpp):
+  Eigen::MatrixXd contact_force;   ///< total force the environment applies to the arm [N] (T x 2)
+  Eigen::MatrixXd contact_point;   ///< pair i's contact point in columns 2i, 2i+1 [m] (T x 2P); NaN while apart
+  Eigen::MatrixXd contact_pair_force;  ///< pair i's force on the arm, F_n n - f t, in columns 2i, 2i+1 [N] (T x 2P)
+  Eigen::MatrixXd contact_state;   ///< pair i's state: 0 apart, 1 stick, 2 slip (T x P)
+  /// Integrals from t0 [J] (T x 4): the work on the arm of the normal forces and of the friction forces, the
+  /// energy the contact dissipated, and the energy it stores now (V_n + V_t). Passivity, and a check of the run:
+  /// work_normal + work_friction = -(stored(t) - stored(t0)) - dissipated.
+  Eigen::MatrixXd contact_energy;
   std::vector<Event> events;  ///< in time order
   Stats stats;
   long size() const { return static_cast<long>(t.size()); }

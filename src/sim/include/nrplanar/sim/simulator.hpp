@@ -1,7 +1,7 @@
 /// @file sim/simulator.hpp
 /// Closed-loop simulation of an n-R planar arm with SUNDIALS CVODES: dynamic (state q, qd; input tau from a
 /// controller) and kinematic (state q; input qd from a closed-loop inverse-kinematics controller), with the plant's
-/// limits and obstacles (sim/plant.hpp) and the events they cause located by root finding.
+/// limits, obstacles and contact (sim/plant.hpp) and the events they cause located by root finding.
 ///
 /// Header-only: the simulator compiles in the translation unit that uses it, with that unit's flags, so that its
 /// Eigen types always have the layout the caller's have. Link the SUNDIALS libraries (the CMake target
@@ -28,6 +28,7 @@
 #include <nrplanar/kinematics.hpp>
 #include <nrplanar/task/reference.hpp>
 #include <nrplanar/world/clearance.hpp>
+#include <nrplanar/world/contact.hpp>
 
 #include "integrator.hpp"
 #include "options.hpp"
@@ -104,8 +105,8 @@ inline void check_output(const VectorXd& v, const char* what, double t) {
 
 /// An event function of the plant: what it watches, and which joint.
 struct Watch {
-  enum Kind { saturation, stop_low, stop_high, velocity, clearance, lock } kind;
-  int joint;
+  enum Kind { saturation, stop_low, stop_high, velocity, clearance, lock, contact } kind;
+  int joint;  ///< the joint; for `contact`, the switching function of Contact::switching
 };
 
 /// What the dynamic and kinematic closed loops share: the task, the plant's obstacles and reported limits, the
@@ -194,7 +195,7 @@ class ClosedLoop : public Integrable {
         watch_.push_back({Watch::stop_high, i});
       }
     for (int i = 0; i < l.qd_max.size(); ++i) watch_.push_back({Watch::velocity, i});
-    if (plant_.world.size() > 0) watch_.push_back({Watch::clearance, -1});
+    if (plant_.world.size() > 0 && !plant_.contact) watch_.push_back({Watch::clearance, -1});
   }
 
   double watched(const Watch& w, const VectorXd& q, const VectorXd& qd) {
@@ -249,7 +250,7 @@ class ClosedLoop : public Integrable {
         if (q(i) < l.q_min(i) || q(i) > l.q_max(i)) r.events.push_back({t, Event::Kind::stop_contact, i});
     for (int i = 0; i < l.qd_max.size(); ++i)
       if (std::abs(qd(i)) > l.qd_max(i)) r.events.push_back({t, Event::Kind::velocity_limit, i});
-    if (plant_.world.size() > 0) {
+    if (plant_.world.size() > 0 && !plant_.contact) {
       fast_kinematics(model_, kin_, q, qd);
       if (clearance(model_, kin_, plant_.world, plant_.link_radius, clear_).distance <= 0) collide(t, q, r);
     }
@@ -271,7 +272,10 @@ class ClosedLoop : public Integrable {
   unsigned polls_ = 0;
 };
 
-/// The dynamic closed loop: qdd = forward dynamics(q, qd, tau), tau = the controller's, saturated, plus the stops'.
+/// The dynamic closed loop: qdd = forward dynamics(q, qd, tau), tau = the controller's, saturated, plus the stops'
+/// and the contact's J_p^T F. With a contact the state is y = (q, qd, z, W_n, W_t, E_d): the pairs' bristle
+/// deflections, then the work of the normal and of the friction forces on the arm and the energy the contact
+/// dissipated, integrated with the motion (to CVODE's tolerances) so that the Result's energy balance closes.
 class DynamicLoop final : public ClosedLoop {
  public:
   DynamicLoop(const Modeld& model, const ControllerFunction& c, const TaskFunction& task, const Plant& plant,
@@ -287,15 +291,25 @@ class DynamicLoop final : public ClosedLoop {
     watch_common(true);
     if (l.stops() && l.stop == Stop::impact)
       for (int i = 0; i < n_; ++i) watch_.push_back({Watch::lock, i});
+    if (plant.contact) {
+      contact_ = std::make_unique<Contact<double>>(model_, plant.world, *plant.contact);
+      m_ = contact_->size();
+      z_ = VectorXd::Zero(m_);
+      g_ = VectorXd::Zero(contact_->roots());
+      for (int k = 0; k < contact_->roots(); ++k) watch_.push_back({Watch::contact, k});
+    }
   }
 
-  long dim() const override { return 2 * n_; }
+  /// The contact's integrals after its tangential states: W_n, W_t, E_d.
+  static constexpr int kContactIntegrals = 3;
+  long dim() const override { return 2 * n_ + (contact_ ? m_ + kContactIntegrals : 0); }
 
   void rhs(double t, const double* y, double* ydot) override {
     poll();
     evaluate(t, y);
     Eigen::Map<VectorXd>(ydot, n_) = qd_;
     Eigen::Map<VectorXd>(ydot + n_, n_) = qdd_;
+    if (contact_) contact_rates(ydot + 2 * n_);
   }
 
   void tick(double t, const double* y) override {
@@ -313,6 +327,7 @@ class DynamicLoop final : public ClosedLoop {
 
   void roots(double t, const double* y, double* g) override {
     evaluate(t, y);
+    if (contact_) contact_->switching(g_);
     for (std::size_t k = 0; k < watch_.size(); ++k) {
       const Watch& w = watch_[k];
       const Limits& l = plant_.limits;
@@ -321,6 +336,7 @@ class DynamicLoop final : public ClosedLoop {
         case Watch::lock: g[k] = locked_[w.joint] ? locked_[w.joint] * lambda_(w.joint) : 1.0; break;
         case Watch::stop_low:
         case Watch::stop_high: g[k] = locked_[w.joint] ? 1.0 : watched(w, q_, qd_); break;
+        case Watch::contact: g[k] = g_(w.joint); break;
         default: g[k] = watched(w, q_, qd_);
       }
     }
@@ -342,10 +358,16 @@ class DynamicLoop final : public ClosedLoop {
       if (beyond) r.events.push_back({t, Event::Kind::stop_contact, i});
     }
     begin_common(t, q_, qd_, r);
+    for (int i = 0; i < m_; ++i) {  // contacts under way (evaluate() computed them)
+      const ContactPair<double>& c = contact_->pair(i);
+      if (c.mode != ContactMode::separated)
+        r.events.push_back({t, Event::Kind::contact_onset, c.link, c.obstacle, c.depth_rate});
+    }
   }
 
   void on_roots(double t, double* y, const std::vector<int>& found, Result& r) override {
     load(y);
+    if (contact_) contact_->compute(q_, qd_, z_);  // the pairs at the root, for its events
     const Limits& l = plant_.limits;
     for (std::size_t k = 0; k < watch_.size(); ++k) {
       if (!found[k]) continue;
@@ -364,6 +386,7 @@ class DynamicLoop final : public ClosedLoop {
       }
     }
     common_events(t, q_, found, r);
+    if (contact_) contact_events(t, found, r);
   }
 
   void record(double t, const double* y, Result& r, long row, bool tolerant) override {
@@ -375,9 +398,12 @@ class DynamicLoop final : public ClosedLoop {
       r.tau.row(row) = tau_cmd_.transpose();
       if (r.tau_applied.cols()) r.tau_applied.row(row) = tau_act_.transpose();
       r.qdd.row(row) = qdd_.transpose();
+      if (contact_) record_contact(y, r, row);
     } catch (...) {
       if (!tolerant) throw;
-      for (auto* m : {&r.tau, &r.tau_applied, &r.qdd}) m->row(row).setConstant(std::numeric_limits<double>::quiet_NaN());
+      for (auto* m : {&r.tau, &r.tau_applied, &r.qdd, &r.contact_force, &r.contact_point, &r.contact_pair_force,
+                      &r.contact_state, &r.contact_energy})
+        if (m->cols()) m->row(row).setConstant(std::numeric_limits<double>::quiet_NaN());
     }
     record_common(t, q_, qd_, r, row);  // after the controller: it has set the reference of time t
   }
@@ -387,12 +413,70 @@ class DynamicLoop final : public ClosedLoop {
     r.qdd.resize(rows, n_);
     r.tau.resize(rows, n_);
     r.tau_applied.resize(rows, plant_.limits.saturates() ? n_ : 0);
+    const long c = contact_ ? rows : 0;
+    r.contact_force.resize(c, contact_ ? 2 : 0);
+    r.contact_point.resize(c, 2 * m_);
+    r.contact_pair_force.resize(c, 2 * m_);
+    r.contact_state.resize(c, m_);
+    r.contact_energy.resize(c, contact_ ? 4 : 0);
   }
 
  private:
   void load(const double* y) {
     q_ = Eigen::Map<const VectorXd>(y, n_);
     qd_ = Eigen::Map<const VectorXd>(y + n_, n_);
+    if (contact_) z_ = Eigen::Map<const VectorXd>(y + 2 * n_, m_);
+  }
+
+  /// dz/dt, then the rates of W_n (the normal forces' power on the arm, -F_n d delta/dt summed), W_t (the friction
+  /// forces', -f v_t) and E_d (the dissipation D_n + D_t), at the last dynamics().
+  void contact_rates(double* out) const {
+    double normal = 0;
+    for (int i = 0; i < m_; ++i) normal -= contact_->pair(i).normal_force * contact_->pair(i).depth_rate;
+    Eigen::Map<VectorXd>(out, m_) = contact_->zd();
+    out[m_] = normal;
+    out[m_ + 1] = contact_->power() - normal;
+    out[m_ + 2] = contact_->dissipation();
+  }
+
+  /// The contact events among the roots found (contact_ computed at the root's state): onset and release (g0),
+  /// stick and slip (g2, unless the pair's onset or release is the same root: g2 jumps there), and a wall given
+  /// way (g3 on the wall), which ends the run.
+  void contact_events(double t, const std::vector<int>& found, Result& r) const {
+    constexpr int per = Contact<double>::roots_per_pair;
+    for (std::size_t k = 0; k < watch_.size(); ++k) {
+      if (!found[k] || watch_[k].kind != Watch::contact) continue;
+      const int fn = watch_[k].joint % per;
+      const ContactPair<double>& c = contact_->pair(watch_[k].joint / per);
+      if (fn == 0) {
+        r.events.push_back({t, found[k] > 0 ? Event::Kind::contact_onset : Event::Kind::contact_release, c.link,
+                            c.obstacle, c.depth_rate});
+      } else if (fn == 2 && !found[k - 2]) {
+        r.events.push_back({t, found[k] > 0 ? Event::Kind::stick : Event::Kind::slip, c.link, c.obstacle,
+                            c.normal_force});
+      } else if (fn == 3 && c.through) {
+        throw std::runtime_error("link " + std::to_string(c.link + 1) + " passed through the wall (obstacle " +
+                                 std::to_string(c.obstacle) + ") at (" + num(c.centre(0)) + ", " + num(c.centre(1)) +
+                                 "): the contact is too soft for the load, or a step jumped across it (max_step)");
+      }
+    }
+  }
+
+  /// Row `row` of the contact's columns, from the last dynamics() at y.
+  void record_contact(const double* y, Result& r, long row) const {
+    r.contact_force.row(row) = contact_->force().transpose();
+    for (int i = 0; i < m_; ++i) {
+      const ContactPair<double>& c = contact_->pair(i);
+      const bool apart = c.mode == ContactMode::separated;
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      r.contact_point(row, 2 * i) = apart ? nan : c.point(0);
+      r.contact_point(row, 2 * i + 1) = apart ? nan : c.point(1);
+      r.contact_pair_force(row, 2 * i) = c.force(0);
+      r.contact_pair_force(row, 2 * i + 1) = c.force(1);
+      r.contact_state(row, i) = static_cast<double>(c.mode);
+    }
+    const double* w = y + 2 * n_ + m_;
+    r.contact_energy.row(row) << w[0], w[1], w[2], contact_->potential_energy();
   }
   void control(double t) {
     reference_at(t);
@@ -415,6 +499,7 @@ class DynamicLoop final : public ClosedLoop {
     tau_ = tau_act_;
     if (l.stops() && l.stop == Stop::spring)
       for (int i = 0; i < n_; ++i) tau_(i) += stop_torque(l, i, q_(i), qd_(i));
+    if (contact_) tau_ += contact_->compute(q_, qd_, z_).tau();
     fd_(q_, qd_, tau_, qdd_);
     int k = 0;
     for (int i = 0; i < n_; ++i) k += locked_[i] != 0;
@@ -497,6 +582,9 @@ class DynamicLoop final : public ClosedLoop {
   VectorXd lambda_;
   MatrixXd M_, R_;
   std::vector<bool> saturated_;
+  std::unique_ptr<Contact<double>> contact_;  // with Plant::contact
+  int m_ = 0;                                 // its pairs
+  VectorXd z_, g_;                            // their bristle deflections; the switching functions
 };
 
 /// The kinematic closed loop: the state is q, qd = the controller's (e.g. ClikControl).
@@ -506,6 +594,7 @@ class KinematicLoop final : public ClosedLoop {
                 const Options& o)
       : ClosedLoop(model, task, plant, o), controller_(c), q_(n_), qd_(VectorXd::Zero(n_)) {
     if (plant.limits.saturates()) fail("tau_max", "a kinematic run has no torques to limit");
+    if (plant.contact) fail("contact", "a kinematic run has no forces: simulate the contact dynamically");
     watch_common(true);
   }
 
@@ -581,6 +670,9 @@ inline void resize_rows(Result& r, long rows) {
   if (r.clearance.size()) r.clearance.conservativeResize(rows);
   for (auto* m : {&r.q, &r.qd, &r.qdd, &r.tau, &r.tau_applied, &r.x, &r.xd, &r.x_ref, &r.xd_ref, &r.error})
     m->conservativeResize(rows, m->cols());
+  if (r.contact_force.cols())
+    for (auto* m : {&r.contact_force, &r.contact_point, &r.contact_pair_force, &r.contact_state, &r.contact_energy})
+      m->conservativeResize(rows, m->cols());
 }
 
 /// Integrates `sys` from y over the output times; on failure throws SimulationError (CollisionError for a
@@ -735,10 +827,10 @@ inline Result run(ClosedLoop& sys, VectorXd y, const Options& o) {
 }  // namespace detail
 
 /// \brief Dynamic closed-loop simulation: qdd = forward dynamics(q, qd, tau), tau from `controller` (saturated and
-/// with the stops' torques added when `plant` has limits).
+/// with the stops' torques added when `plant` has limits, and the contact's J_p^T F when it has a contact).
 /// \param task may be empty: the controller then gets a zero reference and the result's references are NaN.
 /// \param q0 [rad], qd0 [rad/s] initial state (dim n)
-/// \param plant limits and obstacles (none by default: the plain run)
+/// \param plant limits, obstacles and contact (none by default: the plain run)
 /// \throws ParameterError for bad options, limits or sizes (naming them); SimulationError when the solver, the
 ///         controller or the task fails, CollisionError when a link touches an obstacle, each with the partial
 ///         result.
@@ -750,8 +842,9 @@ inline Result simulate(const Modeld& model, const ControllerFunction& controller
   detail::check_vector("qd0", qd0, n);
   if (!controller) detail::fail("controller", "is empty");
   detail::DynamicLoop sys(model, controller, task, plant, options);
-  VectorXd y(2 * n);
-  y << q0, qd0;
+  VectorXd y = VectorXd::Zero(sys.dim());  // the contact's states and integrals start at 0
+  y.head(n) = q0;
+  y.segment(n, n) = qd0;
   return detail::run(sys, y, options);
 }
 
