@@ -367,7 +367,6 @@ class DynamicLoop final : public ClosedLoop {
 
   void on_roots(double t, double* y, const std::vector<int>& found, Result& r) override {
     load(y);
-    if (contact_) contact_->compute(q_, qd_, z_);  // the pairs at the root, for its events
     const Limits& l = plant_.limits;
     for (std::size_t k = 0; k < watch_.size(); ++k) {
       if (!found[k]) continue;
@@ -425,11 +424,14 @@ class DynamicLoop final : public ClosedLoop {
   void load(const double* y) {
     q_ = Eigen::Map<const VectorXd>(y, n_);
     qd_ = Eigen::Map<const VectorXd>(y + n_, n_);
-    if (contact_) z_ = Eigen::Map<const VectorXd>(y + 2 * n_, m_);
+    if (contact_) {  // the contact depends on the state alone: the controller may measure it
+      z_ = Eigen::Map<const VectorXd>(y + 2 * n_, m_);
+      contact_->compute(q_, qd_, z_);
+    }
   }
 
   /// dz/dt, then the rates of W_n (the normal forces' power on the arm, -F_n d delta/dt summed), W_t (the friction
-  /// forces', -f v_t) and E_d (the dissipation D_n + D_t), at the last dynamics().
+  /// forces', -f v_t) and E_d (the dissipation D_n + D_t), from the contact the last load() computed.
   void contact_rates(double* out) const {
     double normal = 0;
     for (int i = 0; i < m_; ++i) normal -= contact_->pair(i).normal_force * contact_->pair(i).depth_rate;
@@ -462,7 +464,7 @@ class DynamicLoop final : public ClosedLoop {
     }
   }
 
-  /// Row `row` of the contact's columns, from the last dynamics() at y.
+  /// Row `row` of the contact's columns, from the contact load(y) computed.
   void record_contact(const double* y, Result& r, long row) const {
     r.contact_force.row(row) = contact_->force().transpose();
     for (int i = 0; i < m_; ++i) {
@@ -480,6 +482,7 @@ class DynamicLoop final : public ClosedLoop {
   }
   void control(double t) {
     reference_at(t);
+    if (contact_) ref_.measured_force = contact_->tip_force();  // the wrist sensor of the force controllers
     controller_(t, q_, qd_, ref_, tau_cmd_);
     ++controller_calls;
     check_output(tau_cmd_, "torque tau", t);
@@ -499,7 +502,7 @@ class DynamicLoop final : public ClosedLoop {
     tau_ = tau_act_;
     if (l.stops() && l.stop == Stop::spring)
       for (int i = 0; i < n_; ++i) tau_(i) += stop_torque(l, i, q_(i), qd_(i));
-    if (contact_) tau_ += contact_->compute(q_, qd_, z_).tau();
+    if (contact_) tau_ += contact_->tau();  // computed by load()
     fd_(q_, qd_, tau_, qdd_);
     int k = 0;
     for (int i = 0; i < n_; ++i) k += locked_[i] != 0;
