@@ -1,5 +1,6 @@
 /// @file control.hpp
-/// All controllers: joint PD + gravity, computed torque, the paper's (16) and its variants, closed-loop IK.
+/// All controllers: joint PD + gravity, computed torque, the paper's (16) and its variants, closed-loop IK, and
+/// the force controllers (impedance, hybrid position/force).
 #pragma once
 
 #include <tuple>
@@ -13,6 +14,8 @@
 #include "control/operational_space.hpp"
 #include "control/minimum_torque.hpp"
 #include "control/clik.hpp"
+#include "control/impedance.hpp"
+#include "control/hybrid_force.hpp"
 
 namespace nrplanar {
 
@@ -23,6 +26,6 @@ template <typename Scalar, int N = Eigen::Dynamic>
 using Controllers = std::tuple<PdGravityControl<Scalar, N>, ComputedTorqueControl<Scalar, N>,
                                PseudoinverseControl<Scalar, N>, DampedLeastSquaresControl<Scalar, N>,
                                OperationalSpaceControl<Scalar, N>, MinimumTorqueControl<Scalar, N>,
-                               ClikControl<Scalar, N>>;
+                               ClikControl<Scalar, N>, ImpedanceControl<Scalar, N>, HybridForceControl<Scalar, N>>;
 
 }  // namespace nrplanar

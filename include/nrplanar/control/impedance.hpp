@@ -1,0 +1,69 @@
+/// @file control/impedance.hpp
+/// Task-space impedance control: the tip behaves as a spring and a damper about the reference (Hogan 1985).
+#pragma once
+
+#include "task_inertia.hpp"
+
+namespace nrplanar {
+
+/// Parameters of ImpedanceControl.
+template <typename Scalar, int N = Eigen::Dynamic>
+struct ImpedanceParams : NullSpace<Scalar, N>, SingularTolerance {
+  static constexpr catalog::Kind kind{
+      "impedance", "ImpedanceControl",
+      "Task-space impedance control (Hogan): tau = J^T (K (x_r - x) + D (xd_r - xd)) + g(q) + N^T H xi, the tip a "
+      "spring K and damper D about the reference; pressed on a surface at rest it holds the environment's force "
+      "at F = -K (x_r - x) exactly, whatever the self-motion term",
+      catalog::follows_task};
+  Scalar stiffness = Scalar(1000);  ///< K [N/m]
+  Scalar damping = Scalar(60);      ///< D [N s/m]
+  static auto fields() {
+    return std::tuple_cat(
+        std::make_tuple(NRPLANAR_FIELD(stiffness, "N/m", "target stiffness K of the tip, the same along x and y",
+                                       catalog::nonnegative()),
+                        NRPLANAR_FIELD(damping, "N s/m", "target damping D of the tip", catalog::nonnegative())),
+        NullSpace<Scalar, N>::fields(), SingularTolerance::fields());
+  }
+};
+
+/// \brief tau = J^T (K (x_r - x) + D (xd_r - xd)) + g(q) + N^T H xi (Hogan 1985), N^T the dynamically consistent
+/// null-space projector (Khatib 1987).
+///
+/// Without inertia shaping: the arm's own inertia stays, so no model but g(q) is needed in the task; the
+/// null-space term (self-motion damping, a criterion's gradient) needs H and Lambda. At rest with the environment
+/// pushing the tip with F, J^T (F + K e) + N^T H xi = 0, and Jbar^T N^T = 0 gives F = -K e: the contact force is
+/// set by the reference's offset into the surface.
+template <typename Scalar, int N = Eigen::Dynamic>
+class ImpedanceControl {
+ public:
+  using Params = ImpedanceParams<Scalar, N>;
+  using Vector = Eigen::Matrix<Scalar, N, 1>;
+
+  /// \throws ParameterError naming the parameter that fails its catalog check.
+  explicit ImpedanceControl(const Model<Scalar, N>& model, const Params& params = {})
+      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)), inertia_(model.n()) {}
+
+  /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s] and the task reference at time t [s].
+  void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
+    fast_kinematics(model_, data_, q, qd);
+    const Eigen::Matrix<Scalar, 2, 1> F = p_.stiffness * (ref.x - data_.x) + p_.damping * (ref.xd - data_.J * qd);
+    tau = gravity(model_, data_, q);
+    tau.noalias() += data_.J.transpose() * F;
+    if (p_.active()) {
+      crba(model_, data_, q);
+      inertia_.factor(data_, p_.singular_tolerance, Params::kind.title);
+      inertia_.add_null_space(p_, data_, q, qd, tau);
+    }
+  }
+
+  const Params& params() const { return p_; }
+  const Data<Scalar, N>& data() const { return data_; }
+
+ private:
+  Model<Scalar, N> model_;
+  Data<Scalar, N> data_;
+  Params p_;
+  detail::TaskInertia<Scalar, N> inertia_;
+};
+
+}  // namespace nrplanar
