@@ -61,6 +61,8 @@ void check_all(int n) {
   OperationalSpaceControl<double, N> osc(model, with_null(OperationalSpaceParams<double, N>()));
   MinimumTorqueControl<double, N> mt(model, mp);
   ClikControl<double, N> clik(model, kp);
+  ImpedanceControl<double, N> imp(model, with_null(ImpedanceParams<double, N>()));
+  HybridForceControl<double, N> hyb(model, with_null(HybridForceParams<double, N>()));
   Manipulability<double, N> man(model);
   ConditionNumber<double, N> cond(model);
   DynamicManipulability<double, N> dyn(model);
@@ -92,6 +94,8 @@ void check_all(int n) {
   REQUIRE_NOTHROW(osc.compute(0.0, q, qd, ref, tau));
   REQUIRE_NOTHROW(mt.compute(0.0, q, qd, ref, tau));
   REQUIRE_NOTHROW(clik.compute(0.0, q, ref, tau));
+  REQUIRE_NOTHROW(imp.compute(0.0, q, qd, ref, tau));
+  REQUIRE_NOTHROW(hyb.compute(0.0, q, qd, ref, tau));
   REQUIRE_NOTHROW(man.gradient(q, grad));
   REQUIRE_NOTHROW(cond.gradient(q, grad));
   REQUIRE_NOTHROW(dyn.gradient(q, grad));
