@@ -144,8 +144,10 @@ sim::Options options_of(const py::object& options, const py::object& observer) {
   return o;
 }
 
-/// The plant of a run: its limits (a Limits, or None) and obstacles (a list, or None) with the links' radius.
-sim::Plant plant_of(const py::object& limits, const py::object& obstacles, double link_radius) {
+/// The plant of a run: its limits (a Limits, or None), obstacles (a list, or None) with the links' radius, and
+/// the contact with them (a Contact, or None).
+sim::Plant plant_of(const py::object& limits, const py::object& obstacles, double link_radius,
+                    const py::object& contact) {
   sim::Plant plant;
   if (!limits.is_none()) {
     if (!py::isinstance<sim::Limits>(limits))
@@ -158,6 +160,11 @@ sim::Plant plant_of(const py::object& limits, const py::object& obstacles, doubl
     plant.world = world_from(py::reinterpret_borrow<py::sequence>(obstacles));
   }
   plant.link_radius = link_radius;
+  if (!contact.is_none()) {
+    if (!py::isinstance<ContactParams<double>>(contact))
+      throw py::type_error("contact: expected None or an nrplanar.Contact, got " + describe(contact));
+    plant.contact = contact.cast<ContactParams<double>>();
+  }
   return plant;
 }
 
@@ -194,11 +201,11 @@ sim::Result run_released(bool python_involved, sim::Options& o, const py::object
 sim::Result run_dynamic(PyModel& p, const py::object& controller, const py::object& task, const py::object& q0,
                         const py::object& qd0, const py::object& options, const py::object& observer,
                         const py::object& limits, const py::object& obstacles, double link_radius,
-                        const py::object& cancel) {
+                        const py::object& cancel, const py::object& contact) {
   const long n = p.model.n();
   const VectorXd q = vector_of(q0, "q0", n), qd = vector_of(qd0, "qd0", n);
   sim::Options o = options_of(options, observer);
-  const sim::Plant plant = plant_of(limits, obstacles, link_radius);
+  const sim::Plant plant = plant_of(limits, obstacles, link_radius, contact);
   bool python_involved = !observer.is_none();
   const sim::TaskFunction task_fn = task_from(task, python_involved);
   sim::ControllerFunction ctrl;
@@ -219,11 +226,12 @@ sim::Result run_dynamic(PyModel& p, const py::object& controller, const py::obje
 
 sim::Result run_kinematic(PyModel& p, const py::object& controller, const py::object& task, const py::object& q0,
                           const py::object& options, const py::object& observer, const py::object& limits,
-                          const py::object& obstacles, double link_radius, const py::object& cancel) {
+                          const py::object& obstacles, double link_radius, const py::object& cancel,
+                          const py::object& contact) {
   const long n = p.model.n();
   const VectorXd q = vector_of(q0, "q0", n);
   sim::Options o = options_of(options, observer);
-  const sim::Plant plant = plant_of(limits, obstacles, link_radius);
+  const sim::Plant plant = plant_of(limits, obstacles, link_radius, contact);
   bool python_involved = !observer.is_none();
   const sim::TaskFunction task_fn = task_from(task, python_involved);
   sim::VelocityFunction ctrl;
@@ -279,6 +287,19 @@ void bind_sim(py::module_& m) {
                              "torques after saturation [N m] (T, n); (T, 0) without torque limits")
       .def_property_readonly("clearance", [](py::handle self) { const auto& r = self.cast<const sim::Result&>(); return py::array(py::dtype::of<double>(), {r.clearance.size()}, {static_cast<py::ssize_t>(sizeof(double))}, r.clearance.data(), self); },
                              "smallest distance between the arm and the obstacles [m] (T,); (0,) without obstacles")
+      .def_property_readonly("contact_force", [](py::handle self) { return view(self.cast<const sim::Result&>().contact_force, self); },
+                             "total force the environment applies to the arm [N] (T, 2); (0, 0) without a contact")
+      .def_property_readonly("contact_point", [](py::handle self) { return view(self.cast<const sim::Result&>().contact_point, self); },
+                             "contact pair i's point in columns 2i, 2i+1 [m] (T, 2P), NaN while apart; P = pairs "
+                             "(elements x obstacles)")
+      .def_property_readonly("contact_pair_force", [](py::handle self) { return view(self.cast<const sim::Result&>().contact_pair_force, self); },
+                             "pair i's force on the arm in columns 2i, 2i+1 [N] (T, 2P)")
+      .def_property_readonly("contact_state", [](py::handle self) { return view(self.cast<const sim::Result&>().contact_state, self); },
+                             "pair i's state: 0 apart, 1 stick, 2 slip (T, P)")
+      .def_property_readonly("contact_energy", [](py::handle self) { return view(self.cast<const sim::Result&>().contact_energy, self); },
+                             "from t0 [J] (T, 4): work on the arm of the normal forces, of the friction forces, "
+                             "energy dissipated by the contact, and the energy it stores now; the first two sum "
+                             "to -(stored - stored at t0) - dissipated")
       .def_property_readonly(
           "events",
           [](const sim::Result& r) {
@@ -295,7 +316,8 @@ void bind_sim(py::module_& m) {
             return out;
           },
           "what happened on the way, in time order: dicts with time [s], kind, index (joint or link), other (the "
-          "obstacle of a collision), value (the energy an impact lost [J])")
+          "obstacle of a collision or contact), value (the energy an impact lost [J], a contact's d delta/dt at onset "
+          "and release [m/s], F_n at stick and slip [N])")
       .def_property_readonly("x", [](py::handle self) { return view(self.cast<const sim::Result&>().x, self); }, "tip position [m] (T, 2)")
       .def_property_readonly("xd", [](py::handle self) { return view(self.cast<const sim::Result&>().xd, self); }, "tip velocity [m/s] (T, 2)")
       .def_property_readonly("x_ref", [](py::handle self) { return view(self.cast<const sim::Result&>().x_ref, self); },
@@ -337,16 +359,17 @@ nrplanar.Result. Here: model, controller (a built-in controller or a callable (t
 built-in task or a callable t -> (x, xd, xdd)), q0 [rad] (n,), qd0 [rad/s] (n,), options (SolverOptions),
 observer (None or a callable (t, q, x, steps) -> bool called after every output sample; False stops the run),
 limits (None or a Limits), obstacles (None or a list), link_radius [m] (the links' capsule radius), cancel
-(None or a threading.Event: set, it stops the run within milliseconds, as Ctrl-C does).)doc",
+(None or a threading.Event: set, it stops the run within milliseconds, as Ctrl-C does), contact (None or a
+Contact: the obstacles become surfaces the arm presses and slides on).)doc",
         py::arg("model"), py::arg("controller"), py::arg("task"), py::arg("q0"), py::arg("qd0"), py::arg("options"),
         py::arg("observer") = py::none(), py::arg("limits") = py::none(), py::arg("obstacles") = py::none(),
-        py::arg("link_radius") = 0.0, py::arg("cancel") = py::none());
+        py::arg("link_radius") = 0.0, py::arg("cancel") = py::none(), py::arg("contact") = py::none());
   m.def("simulate_kinematic", &run_kinematic, R"doc(Kinematic closed-loop simulation (state q, input qd); returns the native record.
 
 controller: a kinematic built-in controller (ClikControl) or a callable (t, q) -> qd; the rest as for simulate.)doc",
         py::arg("model"), py::arg("controller"), py::arg("task"), py::arg("q0"), py::arg("options"),
         py::arg("observer") = py::none(), py::arg("limits") = py::none(), py::arg("obstacles") = py::none(),
-        py::arg("link_radius") = 0.0, py::arg("cancel") = py::none());
+        py::arg("link_radius") = 0.0, py::arg("cancel") = py::none(), py::arg("contact") = py::none());
 }
 
 }  // namespace nrplanar::python
