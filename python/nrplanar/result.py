@@ -16,7 +16,9 @@ import numpy as np
 from .files import atomic_write, temporary_beside
 
 ARRAYS = ("t", "q", "qd", "qdd", "tau", "x", "xd", "x_ref", "xd_ref", "error")
-OPTIONAL = ("tau_applied", "clearance", "contact_force")  # present only in runs that have them
+# present only in runs that have them; P = the contact's pairs (elements x obstacles)
+OPTIONAL = ("tau_applied", "clearance", "contact_force", "contact_point", "contact_pair_force", "contact_state",
+            "contact_energy")
 FORMAT = 1  # of the files: the header records every array's shape, so that a load can check what it reads
 
 
@@ -37,10 +39,16 @@ class Result:
     stats: dict = dataclasses.field(default_factory=dict)
     meta: dict = dataclasses.field(default_factory=dict)
     # optional, from the limits and contact issues: torques after saturation (T, n) [N m], the smallest obstacle
-    # distance (T,) [m], the contact force (T, 2) [N]; None when the run has none
+    # distance (T,) [m], the contact force (T, 2) [N]; each pair's point (T, 2P) [m] (NaN while apart), force
+    # (T, 2P) [N] and state (T, P: 0 apart, 1 stick, 2 slip); the contact's work on the arm, normal and friction,
+    # the energy it dissipated (integrals from t0) and the energy it stores (T, 4) [J]; None when the run has none
     tau_applied: np.ndarray | None = None
     clearance: np.ndarray | None = None
     contact_force: np.ndarray | None = None
+    contact_point: np.ndarray | None = None
+    contact_pair_force: np.ndarray | None = None
+    contact_state: np.ndarray | None = None
+    contact_energy: np.ndarray | None = None
     # what happened on the way, in time order: dicts with time [s], kind, index, other, value (see SimulationResult)
     events: list = dataclasses.field(default_factory=list)
 
@@ -297,7 +305,10 @@ def _checked_header(header, bad) -> dict:
     if len(shapes["t"]) != 1 or len(shapes["q"]) != 2:
         bad("t and q have the wrong number of dimensions")
     T, n = shapes["t"][0], shapes["q"][1]
+    P = shapes.get("contact_state", [T, 0])[1] if len(shapes.get("contact_state", [T, 0])) == 2 else -1
     expected = {"q": [T, n], "qd": [T, n], "tau_applied": [T, n], "clearance": [T], "contact_force": [T, 2],
+                "contact_point": [T, 2 * P], "contact_pair_force": [T, 2 * P], "contact_state": [T, P],
+                "contact_energy": [T, 4],
                 **{k: [T, 2] for k in ("x", "xd", "x_ref", "xd_ref", "error")}}
     for k, shape in shapes.items():
         if k not in ARRAYS + OPTIONAL:

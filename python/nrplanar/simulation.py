@@ -101,8 +101,8 @@ def obstacle_meta(obstacles) -> list:
 
 
 def simulate(model, controller, task=None, t_end: float | None = None, q0=None, qd0=None, *, options=None,
-             limits=None, obstacles=None, link_radius: float = 0.0, observer=None, progress: bool | None = None,
-             kinematic: bool | None = None, cancel=None, **keywords) -> Result:
+             limits=None, obstacles=None, link_radius: float = 0.0, contact=None, observer=None,
+             progress: bool | None = None, kinematic: bool | None = None, cancel=None, **keywords) -> Result:
     """Simulate the closed loop from t0 (default 0) to `t_end` [s] and return a :class:`Result`.
 
     model       nrplanar.Model
@@ -117,6 +117,9 @@ def simulate(model, controller, task=None, t_end: float | None = None, q0=None, 
     limits      an ``nrplanar.Limits`` (or a dict): torque saturation, joint stops, velocity limits
     obstacles   a list of obstacles: a link touching one ends the run with :class:`CollisionError`
     link_radius every link is a capsule of this radius [m] for the obstacles
+    contact     an ``nrplanar.Contact(stiffness, damping, friction, ...)`` (or a dict): the obstacles become
+                surfaces the tip (or every link) presses and slides on instead of ending the run; the Result then
+                has contact_force (T, 2) [N], contact_point, contact_pair_force, contact_state, contact_energy
     keywords    any field of SolverOptions (method, rtol, atol, dt, output_times, control_period, ...) or of
                 Limits (tau_max, q_min, q_max, qd_max, stop, ...): the same as giving it in `options` or `limits`
     observer    ``(t, q, x, steps) -> bool``, called after every output sample; False stops the run
@@ -142,6 +145,12 @@ def simulate(model, controller, task=None, t_end: float | None = None, q0=None, 
     if obstacles:
         meta["obstacles"] = obstacle_meta(obstacles)
         meta["link_radius"] = float(link_radius)
+    if isinstance(contact, dict):
+        contact = _nrplanar.Contact(**contact)
+    if contact is not None and not isinstance(contact, _nrplanar.Contact):
+        raise TypeError(f"contact: expected None, an nrplanar.Contact or a dict of its fields, got {describe(contact)}")
+    if contact is not None:
+        meta["contact"] = contact.to_dict()
     chained, bar = _progress_observer(opts.t0, opts.t_end, progress, observer)
     world = None if not obstacles else list(obstacles)
     try:
@@ -149,10 +158,10 @@ def simulate(model, controller, task=None, t_end: float | None = None, q0=None, 
             if qd0 is not None:
                 raise TypeError("qd0: the controller is kinematic (its state is q alone); leave qd0 out")
             native = _nrplanar.simulate_kinematic(model, controller, task, q0, opts, chained, plant, world, link_radius,
-                                                  cancel)
+                                                  cancel, contact)
         else:
             native = _nrplanar.simulate(model, controller, task, q0, np.zeros(n) if qd0 is None else qd0, opts,
-                                        chained, plant, world, link_radius, cancel)
+                                        chained, plant, world, link_radius, cancel, contact)
     except BaseException as exc:  # KeyboardInterrupt too: whatever stopped the run carries the Result so far
         _convert_partial(exc, meta)
         raise
