@@ -11,6 +11,7 @@
 #include <nrplanar/control.hpp>
 #include <nrplanar/criteria.hpp>
 #include <nrplanar/task.hpp>
+#include <nrplanar/world/contact_law.hpp>
 
 namespace nrplanar::python {
 
@@ -252,10 +253,11 @@ void bind_built(Class& cls) {
       .def("__reduce__", [](const T& b) { return b.reduce(); });
 }
 
-/// A plain settings kind (SolverOptions, Limits) as a Python class: keyword construction checked by its table, a
-/// property per field (each assignment checked too), to_dict, equality, repr and pickling.
+/// A plain settings kind (SolverOptions, Limits, Contact) as a Python class: keyword construction checked by its
+/// table (with `positional`, the fields may also come as arguments, in the table's order), a property per field
+/// (each assignment checked too), to_dict, equality, repr and pickling.
 template <typename T>
-void bind_settings(py::module_& m, const std::string& group, const std::string& extra_doc) {
+void bind_settings(py::module_& m, const std::string& group, const std::string& extra_doc, bool positional = false) {
   Entry e = entry<T>(group);
   e.build = [](const py::object&, const py::dict& kw) -> py::object {
     py::dict specs;
@@ -264,11 +266,30 @@ void bind_settings(py::module_& m, const std::string& group, const std::string& 
   registry().push_back(e);
   static const std::string doc = std::string(T::kind.summary) + extra_doc;
   py::class_<T> cls(m, T::kind.title, doc.c_str());
-  cls.def(py::init([](const py::kwargs& kw) {
-    py::dict specs;
-    return params_from<T>(kw, Context{}, specs);
-  }));
   T prototype;
+  if (positional) {
+    std::vector<std::string> names;
+    catalog::for_each_field(prototype, [&](const auto& row, auto&) { names.emplace_back(row.name); });
+    cls.def(py::init([names](const py::args& args, const py::kwargs& kw) {
+      if (args.size() > names.size())
+        throw py::type_error(std::string(T::kind.title) + ": takes at most " + std::to_string(names.size()) +
+                             " positional arguments, got " + std::to_string(args.size()));
+      py::dict all(kw);
+      for (std::size_t i = 0; i < args.size(); ++i) {
+        if (all.contains(names[i].c_str()))
+          throw py::type_error(std::string(T::kind.title) + ": got " + names[i] + " twice, as argument " +
+                               std::to_string(i + 1) + " and as a keyword");
+        all[names[i].c_str()] = args[i];
+      }
+      py::dict specs;
+      return params_from<T>(all, Context{}, specs);
+    }));
+  } else {
+    cls.def(py::init([](const py::kwargs& kw) {
+      py::dict specs;
+      return params_from<T>(kw, Context{}, specs);
+    }));
+  }
   catalog::for_each_field(prototype, [&](const auto& row, auto& member) {
     using M = std::decay_t<decltype(member)>;
     cls.def_property(
@@ -388,6 +409,11 @@ with the reference of `task` at t (None: zero reference). A fresh copy of the co
                                            "one but t_end has a default.");
   bind_settings<sim::Limits>(m, "limits", "\n\nKeywords: the fields of nrplanar.catalog.entry('limits', 'limits'); a "
                                           "vector left out (None) is no limit.");
+  bind_settings<ContactParams<double>>(m, "contact",
+                                       "\n\nArguments: the fields of nrplanar.catalog.entry('contact', 'contact'), in "
+                                       "order (Contact(stiffness, damping, friction)) or as keywords; "
+                                       "simulate(..., obstacles=[...], contact=Contact(...)).",
+                                       true);
 
   m.def(
       "_catalog",

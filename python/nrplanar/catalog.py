@@ -21,7 +21,7 @@ import math
 
 from . import _nrplanar
 
-GROUPS = ("arm", "controller", "task", "criterion", "solver", "limits")
+GROUPS = ("arm", "controller", "task", "criterion", "solver", "limits", "contact")
 # What the kinds of a group are built for: the arm is the first argument of a controller or a criterion.
 NEEDS_MODEL = ("controller", "criterion")
 # Python types of the catalog's value types, for signatures and stubs.
@@ -190,7 +190,7 @@ def factory(e: Entry):
 def markdown() -> str:
     """The README's table of controllers, tasks, criteria and solver options: kind, run-file name, parameters."""
     rows = ["| kind | run file `kind =` | parameters (unit, default) |", "|---|---|---|"]
-    for group in ("controller", "task", "criterion", "solver", "limits"):
+    for group in ("controller", "task", "criterion", "solver", "limits", "contact"):
         for e in entries(group):
             params = ", ".join(
                 f"`{f.name}`" + (f" [{f.unit}]" if f.unit else "") + ("" if f.required else f" = {_short(f.default)}")
@@ -232,8 +232,8 @@ def stub() -> str:
            "from ._nrplanar import Controller, Criterion, Model, SolverOptions, Task", ""]
     titles = []
     for e in ENTRIES:
-        if e.group in ("arm", "solver", "limits"):
-            continue  # Model, SolverOptions and Limits are classes of the compiled module: see typed_module_stub
+        if e.group in ("arm", "solver", "limits", "contact"):
+            continue  # Model, SolverOptions, Limits and Contact are classes of the compiled module: typed_module_stub
         titles.append(e.title)
         returns = {"controller": "Controller", "task": "Task", "criterion": "Criterion"}[e.group]
         first = ["model: Model"] if e.group in NEEDS_MODEL else []
@@ -251,10 +251,13 @@ def typed_module_stub(text: str) -> str:
                         f"def __init__({_arguments(arm, ['self'], array)}) -> None:", 1)
     text = text.replace("def uniform(*args, **kwargs) -> Model:",
                         f"def uniform({_arguments(uniform, [], array)}) -> Model:", 1)
-    for e in (entry("solver", "solver"), entry("limits", "limits")):  # their classes' keyword constructors
+    # their classes' constructors: keywords only, or (Contact) the fields in order too
+    for e, generic, first in ((entry("solver", "solver"), "**kwargs", ["self", "*"]),
+                              (entry("limits", "limits"), "**kwargs", ["self", "*"]),
+                              (entry("contact", "contact"), "*args, **kwargs", ["self"])):
         head = f"class {e.title}:"
         start = text.index(head)
-        at = text.index("def __init__(self, **kwargs) -> None:", start)
-        text = text[:at] + f"def __init__({_arguments(e, ['self', '*'], array)}) -> None:" + \
-            text[at + len("def __init__(self, **kwargs) -> None:"):]
+        old = f"def __init__(self, {generic}) -> None:"
+        at = text.index(old, start)
+        text = text[:at] + f"def __init__({_arguments(e, first, array)}) -> None:" + text[at + len(old):]
     return text
