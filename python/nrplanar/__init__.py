@@ -7,8 +7,8 @@
 array([3., 0.])
 """
 
-from ._nrplanar import (CollisionError, Controller, Criterion, Limits, Model, ParameterError, SimulationError,
-                        SimulationResult, SolverOptions, Task, __version__)
+from ._nrplanar import (CollisionError, Contact, Controller, Criterion, Limits, Model, ParameterError,
+                        SimulationError, SimulationResult, SolverOptions, Task, __version__)
 from ._nrplanar import (aba, aba_derivatives, center_of_mass, clearance, coriolis_matrix, crba, dynmodel, energy,
                         forward_dynamics, gravity, jacobian_com, joint_positions, kinematics, kinetic_energy,
                         kinmodel, nonlinear_effects, potential_energy, rnea, rnea_derivatives)
@@ -32,7 +32,7 @@ __all__ = ["Model", "kinmodel", "dynmodel", "joint_positions",
            "regressor", "base_parameters", "standard_parameters", "parameter_names", "base_map", "identify",
            "Identification", "ExcitationError", "FourierTrajectory", "excitation_trajectory", "stacked_condition",
            "simulate", "simulate_kinematic", "simulate_many", "Result", "example_arm", "SolverOptions", "Limits",
-           "SimulationResult", "SimulationError", "CollisionError", "ParameterError", "Controller", "Task", "Criterion",
+           "Contact", "SimulationResult", "SimulationError", "CollisionError", "ParameterError", "Controller", "Task", "Criterion",
            "viewer", "show", "gallery", "report",
            "time_optimal", "time_optimal_redundant", "JointPath", "TimeOptimalResult", "RedundantTiming",
            "InfeasiblePathError",
