@@ -7,7 +7,7 @@ from nrplanar import ExcitationError
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['CollisionError', 'Controller', 'Criterion', 'ExcitationError', 'Identification', 'InfeasiblePathError', 'JointPath', 'Limits', 'Model', 'ParameterError', 'RedundantTiming', 'SimulationError', 'SimulationResult', 'SolverOptions', 'Task', 'TimeOptimalResult', 'aba', 'aba_derivatives', 'base_map', 'base_parameters', 'center_of_mass', 'clearance', 'coriolis_matrix', 'crba', 'dynmodel', 'energy', 'forward_dynamics', 'gravity', 'identify', 'jacobian_com', 'joint_positions', 'kinematics', 'kinetic_energy', 'kinmodel', 'nonlinear_effects', 'parameter_names', 'potential_energy', 'regressor', 'rnea', 'rnea_derivatives', 'simulate', 'simulate_kinematic', 'standard_parameters', 'time_optimal', 'time_optimal_redundant']
+__all__: list[str] = ['CollisionError', 'Contact', 'Controller', 'Criterion', 'ExcitationError', 'Identification', 'InfeasiblePathError', 'JointPath', 'Limits', 'Model', 'ParameterError', 'RedundantTiming', 'SimulationError', 'SimulationResult', 'SolverOptions', 'Task', 'TimeOptimalResult', 'aba', 'aba_derivatives', 'base_map', 'base_parameters', 'center_of_mass', 'clearance', 'coriolis_matrix', 'crba', 'dynmodel', 'energy', 'forward_dynamics', 'gravity', 'identify', 'jacobian_com', 'joint_positions', 'kinematics', 'kinetic_energy', 'kinmodel', 'nonlinear_effects', 'parameter_names', 'potential_energy', 'regressor', 'rnea', 'rnea_derivatives', 'simulate', 'simulate_kinematic', 'standard_parameters', 'time_optimal', 'time_optimal_redundant']
 class Model:
     """
     An n-R arm given link by link: link i has length L[i], its centre of mass at Lc[i] from joint i, mass m[i] and moment of inertia I[i] about its centre of mass; B is the viscous friction, m_load a point mass at the tip, g0 the gravity along -y.
@@ -382,6 +382,89 @@ class Limits:
     @tau_max.setter
     def tau_max(self, arg1: typing.Any) -> None:
         ...
+class Contact:
+    """
+    Compliant contact of the tip (a ball of radius radius) or of every link (capsules) with the obstacles: Hunt-Crossley normal force F_n = delta^p max(0, k + lambda deltad), never pulling, and Coulomb friction through an elastic bristle that sticks while |k_t z + c_t v_t| < mu F_n and slides with |F_t| = mu F_n.
+    
+    Arguments: the fields of nrplanar.catalog.entry('contact', 'contact'), in order (Contact(stiffness, damping, friction)) or as keywords; simulate(..., obstacles=[...], contact=Contact(...)).
+    """
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, arg0: Contact) -> bool:
+        ...
+    def __init__(self, stiffness: float = 10000.0, damping: float = 100000.0, friction: float = 0.3, exponent: float = 1.0, tangential_stiffness: float = 10000.0, tangential_damping: float = 100.0, radius: float = 0.01, links: bool = False) -> None:
+        ...
+    def __reduce__(self) -> tuple[typing.Any, tuple[str, str, None, dict]]:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def to_dict(self) -> dict:
+        """
+        the settings as a dict of plain values (the keywords that rebuild them)
+        """
+    @property
+    def damping(self) -> typing.Any:
+        """
+        Hunt-Crossley damping lambda (lambda / k is the 3 alpha / 2 of Hunt and Crossley)
+        """
+    @damping.setter
+    def damping(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def exponent(self) -> typing.Any:
+        """
+        exponent p of the penetration (1: linear spring, 1.5: Hertz)
+        """
+    @exponent.setter
+    def exponent(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def friction(self) -> typing.Any:
+        """
+        Coulomb friction coefficient mu: the contact slides at |F_t| = mu F_n
+        """
+    @friction.setter
+    def friction(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def links(self) -> typing.Any:
+        """
+        every link touches as a capsule of this radius (false: the tip ball alone)
+        """
+    @links.setter
+    def links(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def radius(self) -> typing.Any:
+        """
+        radius of the ball at the tip, and of the links' capsules (> 0 to press on a wall)
+        """
+    @radius.setter
+    def radius(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def stiffness(self) -> typing.Any:
+        """
+        normal stiffness k of F_n = delta^p (k + lambda deltad)
+        """
+    @stiffness.setter
+    def stiffness(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def tangential_damping(self) -> typing.Any:
+        """
+        damping c_t of the friction bristle; c_t / k_t is its relaxation time
+        """
+    @tangential_damping.setter
+    def tangential_damping(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def tangential_stiffness(self) -> typing.Any:
+        """
+        stiffness k_t of the friction bristle: it sticks within |z| < mu F_n / k_t of its anchor
+        """
+    @tangential_stiffness.setter
+    def tangential_stiffness(self, arg1: typing.Any) -> None:
+        ...
 class SimulationError(RuntimeError):
     """
     A simulation that could not reach t_end: .time, .flag (CVODE's, 0 if the failure came from outside the solver), .solver_message and .partial_result (everything recorded up to the failure).
@@ -404,6 +487,31 @@ class SimulationResult:
         smallest distance between the arm and the obstacles [m] (T,); (0,) without obstacles
         """
     @property
+    def contact_energy(self) -> numpy.ndarray:
+        """
+        from t0 [J] (T, 4): work on the arm of the normal forces, of the friction forces, energy dissipated by the contact, and the energy it stores now; the first two sum to -(stored - stored at t0) - dissipated
+        """
+    @property
+    def contact_force(self) -> numpy.ndarray:
+        """
+        total force the environment applies to the arm [N] (T, 2); (0, 0) without a contact
+        """
+    @property
+    def contact_pair_force(self) -> numpy.ndarray:
+        """
+        pair i's force on the arm in columns 2i, 2i+1 [N] (T, 2P)
+        """
+    @property
+    def contact_point(self) -> numpy.ndarray:
+        """
+        contact pair i's point in columns 2i, 2i+1 [m] (T, 2P), NaN while apart; P = pairs (elements x obstacles)
+        """
+    @property
+    def contact_state(self) -> numpy.ndarray:
+        """
+        pair i's state: 0 apart, 1 stick, 2 slip (T, P)
+        """
+    @property
     def error(self) -> numpy.ndarray:
         """
         task error x_ref - x [m] (T, 2), NaN without a task
@@ -411,7 +519,7 @@ class SimulationResult:
     @property
     def events(self) -> list:
         """
-        what happened on the way, in time order: dicts with time [s], kind, index (joint or link), other (the obstacle of a collision), value (the energy an impact lost [J])
+        what happened on the way, in time order: dicts with time [s], kind, index (joint or link), other (the obstacle of a collision or contact), value (the energy an impact lost [J], a contact's d delta/dt at onset and release [m/s], F_n at stick and slip [N])
         """
     @property
     def q(self) -> numpy.ndarray:
@@ -855,7 +963,7 @@ def rnea_derivatives(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, n
     q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s]; qdd (n,) joint accelerations [rad/s^2].
     Batch: any argument of shape (k, n) gives a leading axis of k on every output, computed in C++ without the GIL.
     """
-def simulate(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, qd0: typing.Any, options: typing.Any, observer: typing.Any = None, limits: typing.Any = None, obstacles: typing.Any = None, link_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> SimulationResult:
+def simulate(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, qd0: typing.Any, options: typing.Any, observer: typing.Any = None, limits: typing.Any = None, obstacles: typing.Any = None, link_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0, cancel: typing.Any = None, contact: typing.Any = None) -> SimulationResult:
     """
     Dynamic closed-loop simulation with CVODE; returns the native record.
     
@@ -863,9 +971,11 @@ def simulate(model: Model, controller: typing.Any, task: typing.Any, q0: typing.
     nrplanar.Result. Here: model, controller (a built-in controller or a callable (t, q, qd) -> tau), task (None, a
     built-in task or a callable t -> (x, xd, xdd)), q0 [rad] (n,), qd0 [rad/s] (n,), options (SolverOptions),
     observer (None or a callable (t, q, x, steps) -> bool called after every output sample; False stops the run),
-    limits (None or a Limits), obstacles (None or a list), link_radius [m] (the links' capsule radius).
+    limits (None or a Limits), obstacles (None or a list), link_radius [m] (the links' capsule radius), cancel
+    (None or a threading.Event: set, it stops the run within milliseconds, as Ctrl-C does), contact (None or a
+    Contact: the obstacles become surfaces the arm presses and slides on).
     """
-def simulate_kinematic(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, options: typing.Any, observer: typing.Any = None, limits: typing.Any = None, obstacles: typing.Any = None, link_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> SimulationResult:
+def simulate_kinematic(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, options: typing.Any, observer: typing.Any = None, limits: typing.Any = None, obstacles: typing.Any = None, link_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0, cancel: typing.Any = None, contact: typing.Any = None) -> SimulationResult:
     """
     Kinematic closed-loop simulation (state q, input qd); returns the native record.
     
