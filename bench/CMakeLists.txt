@@ -26,6 +26,7 @@ endfunction()
 
 nrplanar_add_bench(table1 table1.cpp)
 nrplanar_add_bench(regressor regressor.cpp)
+nrplanar_add_bench(contact contact.cpp)
 nrplanar_add_bench(callgrind_driver callgrind_driver.cpp)
 # -g for readable profiles; valgrind 3.19 cannot execute AVX-512, so the driver stops at AVX2/FMA
 target_compile_options(callgrind_driver PRIVATE -g)
