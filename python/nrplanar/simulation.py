@@ -119,7 +119,8 @@ def simulate(model, controller, task=None, t_end: float | None = None, q0=None, 
     link_radius every link is a capsule of this radius [m] for the obstacles
     contact     an ``nrplanar.Contact(stiffness, damping, friction, ...)`` (or a dict): the obstacles become
                 surfaces the tip (or every link) presses and slides on instead of ending the run; the Result then
-                has contact_force (T, 2) [N], contact_point, contact_pair_force, contact_state, contact_energy
+                has contact_force (T, 2) [N], contact_point, contact_pair_force, contact_state, contact_energy;
+                without options or a method keyword the run uses BDF (stiff contacts)
     keywords    any field of SolverOptions (method, rtol, atol, dt, output_times, control_period, ...) or of
                 Limits (tau_max, q_min, q_max, qd_max, stop, ...): the same as giving it in `options` or `limits`
     observer    ``(t, q, x, steps) -> bool``, called after every output sample; False stops the run
@@ -134,6 +135,10 @@ def simulate(model, controller, task=None, t_end: float | None = None, q0=None, 
     if kinematic is None:
         kinematic = bool(getattr(controller, "kinematic", False))
     solver_keys, limit_keys = split_keywords(keywords)
+    if contact is not None and options is None and "method" not in solver_keys:
+        # a contact is a stiff spring: BDF takes about half the steps of Adams at k = 1e4 .. 1e6 N/m (the wiping
+        # arm), so a run that leaves the method to us gets BDF; one that names it keeps it
+        solver_keys["method"] = "bdf"
     opts = solver_options(options, t_end, task, **solver_keys)
     plant = None
     if limits is not None or limit_keys:

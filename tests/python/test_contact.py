@@ -47,6 +47,17 @@ def test_an_arm_at_rest_on_a_wall_satisfies_the_statics():
     assert -F[0] == pytest.approx(1000 * 1e4 * d / (1000 + 1e4), rel=1e-8)
     assert [e["kind"] for e in r.events][:1] == ["contact_onset"]
     assert r.meta["contact"]["stiffness"] == 1e4
+    assert r.meta["options"]["method"] == "bdf"
+
+
+def test_a_contact_run_gets_bdf_unless_it_names_its_method():
+    m = arm3()
+    _, _, wall = wall_beyond_tip(m, 0.005)
+    c = nr.PdGravityControl(m, q_ref=Q0)
+    assert nr.simulate(m, c, None, 0.05, Q0, obstacles=[wall], contact=nr.Contact()).meta["options"]["method"] == "bdf"
+    named = nr.simulate(m, c, None, 0.05, Q0, obstacles=[wall], contact=nr.Contact(), method="adams")
+    assert named.meta["options"]["method"] == "adams"
+    assert nr.simulate(m, c, None, 0.05, Q0).meta["options"]["method"] == "adams"
 
 
 def test_hybrid_control_presses_with_the_set_force_while_sliding():
