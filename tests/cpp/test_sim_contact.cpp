@@ -287,3 +287,26 @@ TEST_CASE("bad contact parameters are refused by name") {
   const sim::VelocityFunction still = [](double, const VectorXd&, const sim::Reference&, VectorXd& qd) { qd.setZero(); };
   CHECK_THROWS_AS(sim::simulate_kinematic(model, still, {}, VectorXd::Zero(2), tight(0.1, 0.01), plant), ParameterError);
 }
+
+TEST_CASE("a wall that gives way ends the run where the ball's centre reaches it, with the partial result") {
+  const Modeld model = Modeld::uniform(1, 1.0, 1.0, 0.0, 0.0, 0.0);  // a horizontal plane: no gravity
+  sim::Plant plant;
+  plant.world = wall(Vector2d(-2, 0.5), Vector2d(2, 0.5));
+  plant.contact = ContactParams<double>{};
+  plant.contact->stiffness = 10;  // holds 0.1 N at the most (k r) against a push of 2 N at the tip
+  plant.contact->damping = 0;
+  const sim::ControllerFunction push = [](double, const VectorXd&, const VectorXd&, const sim::Reference&,
+                                          VectorXd& tau) { tau.setConstant(2.0); };
+  try {
+    sim::simulate(model, push, {}, VectorXd::Zero(1), VectorXd::Zero(1), tight(5.0, 0.01), plant);
+    FAIL("the run went on through the wall");
+  } catch (const sim::SimulationError& e) {
+    const sim::Result& r = e.partial_result();
+    const double q_wall = std::asin(0.5);  // where the centre (the tip) reaches the wall's line
+    std::printf("through the wall at t = %.9f s, q = %.12f (the wall's line at %.12f)\n", e.time(),
+                r.q(r.size() - 1, 0), q_wall);
+    CHECK(std::string(e.what()).find("passed through the wall") != std::string::npos);
+    CHECK(std::abs(r.q(r.size() - 1, 0) - q_wall) < 1e-9);
+    CHECK(count(r, Event::Kind::contact_onset) == 1);
+  }
+}
