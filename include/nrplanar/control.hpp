@@ -1,6 +1,7 @@
 /// @file control.hpp
 /// All controllers: joint PD + gravity, computed torque, the paper's (16) and its variants, closed-loop IK,
-/// task-priority control and saturation in the null space.
+/// task-priority control, saturation in the null space, and the force controllers (impedance, hybrid
+/// position/force).
 #pragma once
 
 #include <tuple>
@@ -17,6 +18,8 @@
 #include "control/clik.hpp"
 #include "control/task_priority.hpp"
 #include "control/sns.hpp"
+#include "control/impedance.hpp"
+#include "control/hybrid_force.hpp"
 
 namespace nrplanar {
 
@@ -27,6 +30,7 @@ template <typename Scalar, int N = Eigen::Dynamic>
 using Controllers = std::tuple<PdGravityControl<Scalar, N>, ComputedTorqueControl<Scalar, N>,
                                PseudoinverseControl<Scalar, N>, DampedLeastSquaresControl<Scalar, N>,
                                OperationalSpaceControl<Scalar, N>, MinimumTorqueControl<Scalar, N>,
-                               ClikControl<Scalar, N>, TaskPriorityControl<Scalar, N>, SnsControl<Scalar, N>>;
+                               ClikControl<Scalar, N>, TaskPriorityControl<Scalar, N>, SnsControl<Scalar, N>,
+                               ImpedanceControl<Scalar, N>, HybridForceControl<Scalar, N>>;
 
 }  // namespace nrplanar

@@ -7,7 +7,7 @@
 array([3., 0.])
 """
 
-from ._nrplanar import (CollisionError, Controller, Criterion, Limits, Model, Obstacle, ParameterError,
+from ._nrplanar import (CollisionError, Contact, Controller, Criterion, Limits, Model, Obstacle, ParameterError,
                         SimulationError, SimulationResult, SolverOptions, Task, __version__)
 from ._nrplanar import (aba, aba_derivatives, center_of_mass, clearance, coriolis_matrix, crba, dynmodel, energy,
                         forward_dynamics, gravity, jacobian_com, joint_positions, kinematics, kinetic_energy,
@@ -32,8 +32,8 @@ __all__ = ["Model", "kinmodel", "dynmodel", "joint_positions",
            "regressor", "base_parameters", "standard_parameters", "parameter_names", "base_map", "identify",
            "Identification", "ExcitationError", "FourierTrajectory", "excitation_trajectory", "stacked_condition",
            "simulate", "simulate_kinematic", "simulate_many", "Result", "example_arm", "SolverOptions", "Limits",
-           "SimulationResult", "SimulationError", "CollisionError", "ParameterError", "Controller", "Task", "Criterion",
-           "Obstacle",
+           "Contact", "SimulationResult", "SimulationError", "CollisionError", "ParameterError", "Controller", "Task",
+           "Criterion", "Obstacle",
            "viewer", "show", "gallery", "report",
            "time_optimal", "time_optimal_redundant", "JointPath", "TimeOptimalResult", "RedundantTiming",
            "InfeasiblePathError",

@@ -399,6 +399,89 @@ class Limits:
     @tau_max.setter
     def tau_max(self, arg1: typing.Any) -> None:
         ...
+class Contact:
+    """
+    Compliant contact of the tip (a ball of radius radius) or of every link (capsules) with the obstacles: Hunt-Crossley normal force F_n = delta^p max(0, k + lambda deltad), never pulling, and Coulomb friction through an elastic bristle that sticks while |k_t z + c_t v_t| < mu F_n and slides with |F_t| = mu F_n.
+    
+    Arguments: the fields of nrplanar.catalog.entry('contact', 'contact'), in order (Contact(stiffness, damping, friction)) or as keywords; simulate(..., obstacles=[...], contact=Contact(...)).
+    """
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, arg0: Contact) -> bool:
+        ...
+    def __init__(self, stiffness: float = 10000.0, damping: float = 100000.0, friction: float = 0.3, exponent: float = 1.0, tangential_stiffness: float = 10000.0, tangential_damping: float = 100.0, radius: float = 0.01, links: bool = False) -> None:
+        ...
+    def __reduce__(self) -> tuple[typing.Any, tuple[str, str, None, dict]]:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def to_dict(self) -> dict:
+        """
+        the settings as a dict of plain values (the keywords that rebuild them)
+        """
+    @property
+    def damping(self) -> typing.Any:
+        """
+        Hunt-Crossley damping lambda (lambda / k is the 3 alpha / 2 of Hunt and Crossley)
+        """
+    @damping.setter
+    def damping(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def exponent(self) -> typing.Any:
+        """
+        exponent p of the penetration (1: linear spring, 1.5: Hertz)
+        """
+    @exponent.setter
+    def exponent(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def friction(self) -> typing.Any:
+        """
+        Coulomb friction coefficient mu: the contact slides at |F_t| = mu F_n
+        """
+    @friction.setter
+    def friction(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def links(self) -> typing.Any:
+        """
+        every link touches as a capsule of this radius (false: the tip ball alone)
+        """
+    @links.setter
+    def links(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def radius(self) -> typing.Any:
+        """
+        radius of the ball at the tip, and of the links' capsules (> 0 to press on a wall)
+        """
+    @radius.setter
+    def radius(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def stiffness(self) -> typing.Any:
+        """
+        normal stiffness k of F_n = delta^p (k + lambda deltad)
+        """
+    @stiffness.setter
+    def stiffness(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def tangential_damping(self) -> typing.Any:
+        """
+        damping c_t of the friction bristle; c_t / k_t is its relaxation time
+        """
+    @tangential_damping.setter
+    def tangential_damping(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def tangential_stiffness(self) -> typing.Any:
+        """
+        stiffness k_t of the friction bristle: it sticks within |z| < mu F_n / k_t of its anchor
+        """
+    @tangential_stiffness.setter
+    def tangential_stiffness(self, arg1: typing.Any) -> None:
+        ...
 class SimulationError(RuntimeError):
     """
     A simulation that could not reach t_end: .time, .flag (CVODE's, 0 if the failure came from outside the solver), .solver_message and .partial_result (everything recorded up to the failure).
@@ -421,6 +504,31 @@ class SimulationResult:
         smallest distance between the arm and the obstacles [m] (T,); (0,) without obstacles
         """
     @property
+    def contact_energy(self) -> numpy.ndarray:
+        """
+        from t0 [J] (T, 4): work on the arm of the normal forces, of the friction forces, energy dissipated by the contact, and the energy it stores now; the first two sum to -(stored - stored at t0) - dissipated
+        """
+    @property
+    def contact_force(self) -> numpy.ndarray:
+        """
+        total force the environment applies to the arm [N] (T, 2); (0, 0) without a contact
+        """
+    @property
+    def contact_pair_force(self) -> numpy.ndarray:
+        """
+        pair i's force on the arm in columns 2i, 2i+1 [N] (T, 2P)
+        """
+    @property
+    def contact_point(self) -> numpy.ndarray:
+        """
+        contact pair i's point in columns 2i, 2i+1 [m] (T, 2P), NaN while apart; P = pairs (elements x obstacles)
+        """
+    @property
+    def contact_state(self) -> numpy.ndarray:
+        """
+        pair i's state: 0 apart, 1 stick, 2 slip (T, P)
+        """
+    @property
     def error(self) -> numpy.ndarray:
         """
         task error x_ref - x [m] (T, 2), NaN without a task
@@ -428,7 +536,7 @@ class SimulationResult:
     @property
     def events(self) -> list:
         """
-        what happened on the way, in time order: dicts with time [s], kind, index (joint or link), other (the obstacle of a collision), value (the energy an impact lost [J])
+        what happened on the way, in time order: dicts with time [s], kind, index (joint or link), other (the obstacle of a collision or contact), value (the energy an impact lost [J], a contact's d delta/dt at onset and release [m/s], F_n at stick and slip [N])
         """
     @property
     def q(self) -> numpy.ndarray:

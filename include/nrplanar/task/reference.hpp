@@ -1,6 +1,7 @@
 /// @file task/reference.hpp
 /// The reference a task hands to a controller at one instant: x_r, xd_r, xdd_r of the point the task moves (the
-/// tip unless the task names another point of the arm) and, optionally, of the orientation of the last link.
+/// tip unless the task names another point of the arm), optionally of the orientation of the last link, and the
+/// measured force.
 #pragma once
 
 #include <Eigen/Dense>
@@ -12,6 +13,7 @@ namespace nrplanar {
 /// The reference at one time: position [m], velocity [m/s], acceleration [m/s^2] (dim 2 each) of the point
 /// (link, along), and, when `orientation` is set, the absolute angle phi_n = q_1 + ... + q_n of the last link with
 /// its rates: a task of m = 3 rows (x, y, phi). The defaults are the tip without orientation (m = 2).
+/// Also what a force-controlled arm measures at that time.
 template <typename Scalar>
 struct TaskReference {
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
@@ -24,6 +26,10 @@ struct TaskReference {
   Scalar phi = Scalar(0);     ///< phi_n reference [rad] (when orientation)
   Scalar phid = Scalar(0);    ///< [rad/s]
   Scalar phidd = Scalar(0);   ///< [rad/s^2]
+  /// The force the environment applies to the last link, as a wrist sensor measures it [N]: the simulator fills
+  /// it from its contact model (Contact::tip_force) before each controller call; zero without contact. The force
+  /// controllers close their loop on it; a task leaves it alone.
+  Vector2 measured_force = Vector2::Zero();
 };
 
 namespace detail {
