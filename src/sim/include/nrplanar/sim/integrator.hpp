@@ -45,11 +45,24 @@ class Integrable {
   /// g_i(t, y) for the events; their zeros are the event times.
   virtual void roots(double /*t*/, const double* /*y*/, double* /*g*/) {}
 
+  /// Forward sensitivities s_j = dy/dp_j (sim/sensitivity.hpp), carried in CVODES's error control: their number
+  /// (0: none), typical magnitudes |p_j| of the parameters (the error weights of s_j are those of y times |p_j|),
+  /// the initial values s_j(t0) and the right-hand side sdot_j = f_y s_j + df/dp_j, all j in one call.
+  virtual int sensitivity_count() const { return 0; }
+  virtual void sensitivity_scales(double* /*pbar*/) const {}
+  virtual void sensitivity_initial(double* const* /*s0*/) const {}
+  virtual void sensitivity_rhs(double /*t*/, const double* /*y*/, const double* const* /*s*/, double* const* /*sdot*/) {}
+  /// The exact Jacobian df/dy for Newton's method, column-major (dim x dim); false: CVODE differences f.
+  virtual bool has_jacobian() const { return false; }
+  virtual void jacobian(double /*t*/, const double* /*y*/, double* /*J*/) {}
+
   static constexpr int kMaxNonfinite = 100;
   int nonfinite_count = 0;   ///< recoverable failures so far
   std::exception_ptr error;  ///< what a callback caught
   std::string error_what;    ///< why it failed
   bool dead = false;         ///< an unrecoverable failure happened: the run cannot go on
+  std::vector<const double*> sens_in;  ///< the callbacks' views of the sensitivity vectors (sized by Integrator)
+  std::vector<double*> sens_out;
 };
 
 /// Thrown by a right-hand side whose inputs are not finite: CVODE may retry with a smaller step, which pins down
@@ -130,6 +143,60 @@ inline int root_callback(sunrealtype t, N_Vector y, sunrealtype* g, void* user_d
   return -1;
 }
 
+/// The exception being handled into the Integrable's error fields; CVODE's failure code (-1, unrecoverable).
+inline int caught(Integrable* sys) {
+  sys->error = std::current_exception();
+  try {
+    throw;
+  } catch (const std::exception& e) {
+    sys->error_what = e.what();
+  } catch (...) {
+    sys->error_what = "unknown exception";
+  }
+  sys->dead = true;
+  return -1;
+}
+
+inline int sens_callback(int ns, sunrealtype t, N_Vector y, N_Vector /*ydot*/, N_Vector* s, N_Vector* sdot,
+                         void* user_data, N_Vector, N_Vector) {
+  auto* sys = static_cast<Integrable*>(user_data);
+  if (sys->dead) return -1;
+  try {
+    for (int j = 0; j < ns; ++j) {
+      sys->sens_in[j] = N_VGetArrayPointer(s[j]);
+      sys->sens_out[j] = N_VGetArrayPointer(sdot[j]);
+    }
+    sys->sensitivity_rhs(t, N_VGetArrayPointer(y), sys->sens_in.data(), sys->sens_out.data());
+  }
+  NRPLANAR_PASS_FORCED_UNWIND
+  catch (...) {
+    return caught(sys);
+  }
+  for (int j = 0; j < ns; ++j)
+    for (sunindextype i = 0; i < N_VGetLength(sdot[j]); ++i)
+      if (!std::isfinite(sys->sens_out[j][i])) {
+        sys->error = nullptr;
+        sys->error_what = "the sensitivity derivative is not finite (parameter " + std::to_string(j) +
+                          ", component " + std::to_string(i) + ") at t = " + str17(t);
+        return ++sys->nonfinite_count < Integrable::kMaxNonfinite ? 1 : -1;
+      }
+  return 0;
+}
+
+inline int jac_callback(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* user_data, N_Vector,
+                        N_Vector, N_Vector) {
+  auto* sys = static_cast<Integrable*>(user_data);
+  if (sys->dead) return -1;
+  try {
+    sys->jacobian(t, N_VGetArrayPointer(y), SM_DATA_D(J));  // dense: column-major, leading dimension = rows
+  }
+  NRPLANAR_PASS_FORCED_UNWIND
+  catch (...) {
+    return caught(sys);
+  }
+  return 0;
+}
+
 #if SUNDIALS_VERSION_MAJOR < 7
 inline void error_callback(int error_code, const char* module, const char* function, char* msg,
                            void* user_data) noexcept {
@@ -155,6 +222,10 @@ struct LinearSolverDeleter {
 };
 struct NonlinearSolverDeleter {
   void operator()(SUNNonlinearSolver s) const { SUNNonlinSolFree(s); }
+};
+struct VectorArrayDeleter {
+  int count = 0;
+  void operator()(N_Vector* v) const { N_VDestroyVectorArray(v, count); }
 };
 struct CvodeDeleter {
   void operator()(void* mem) const { CVodeFree(&mem); }
@@ -195,11 +266,13 @@ class Integrator {
       LS_.reset(SUNLinSol_Dense(y_.get(), A_.get(), ctx));
       if (!LS_) fail_alloc("SUNLinSol_Dense");
       check(CVodeSetLinearSolver(mem_.get(), LS_.get(), A_.get()), "CVodeSetLinearSolver");
+      if (sys.has_jacobian()) check(CVodeSetJacFn(mem_.get(), detail::jac_callback), "CVodeSetJacFn");
     } else {
       NLS_.reset(SUNNonlinSol_FixedPoint(y_.get(), 0, ctx));
       if (!NLS_) fail_alloc("SUNNonlinSol_FixedPoint");
       check(CVodeSetNonlinearSolver(mem_.get(), NLS_.get()), "CVodeSetNonlinearSolver");
     }
+    if (sys.sensitivity_count() > 0) init_sensitivities(!newton);
     check(CVodeSetMaxNumSteps(mem_.get(), o.max_steps), "CVodeSetMaxNumSteps");
     if (o.max_step > 0) check(CVodeSetMaxStep(mem_.get(), o.max_step), "CVodeSetMaxStep");
     if (const int nr = sys.root_count(); nr > 0) {
@@ -222,6 +295,7 @@ class Integrator {
     sunrealtype tret = t;
     const int flag = CVode(mem_.get(), tstop, y_.get(), &tret, CV_ONE_STEP);
     t = tret;
+    started_ = true;
     if (flag == CV_ROOT_RETURN) check(CVodeGetRootInfo(mem_.get(), found_.data()), "CVodeGetRootInfo");
     return flag;
   }
@@ -230,6 +304,18 @@ class Integrator {
     N_VSetArrayPointer(out.data(), out_.get());
     check(CVodeGetDky(mem_.get(), t, 0, out_.get()), "CVodeGetDky");
   }
+  /// The sensitivities at t within the last step into `out` (dim x count, column-major), from CVODES's
+  /// interpolating polynomial (exact at the step's end); before the first step after a (re)start, their values
+  /// there (CVODES has no step to interpolate in: its step size is still 0).
+  void interpolate_sensitivities(double t, double* out) {
+    const int ns = sys_.sensitivity_count();
+    const sunindextype n = N_VGetLength(y_.get());
+    if (started_) check(CVodeGetSensDky(mem_.get(), t, 0, sout_.get()), "CVodeGetSensDky");
+    N_Vector* from = started_ ? sout_.get() : s_.get();
+    for (int j = 0; j < ns; ++j) std::copy_n(N_VGetArrayPointer(from[j]), n, out + j * n);
+  }
+  bool sensitivities() const { return static_cast<bool>(s_); }
+
   /// After CV_ROOT_RETURN: for each event function, +1 or -1 if it crossed zero (rising, falling), else 0.
   const std::vector<int>& roots_found() const { return found_; }
 
@@ -237,7 +323,13 @@ class Integrator {
   /// history is void.
   void reinit(double t) {
     base_ = stats();
+    if (s_ && started_) {  // the sensitivities go on from their values here (the right-hand side is continuous)
+      sunrealtype ts = t;
+      check(CVodeGetSens(mem_.get(), &ts, s_.get()), "CVodeGetSens");
+    }
     check(CVodeReInit(mem_.get(), t, y_.get()), "CVodeReInit");
+    started_ = false;
+    if (s_) check(CVodeSensReInit(mem_.get(), CV_STAGGERED, s_.get()), "CVodeSensReInit");
     tstop_ = std::numeric_limits<double>::quiet_NaN();  // set again at the next step
     ++base_.reinits;
   }
@@ -256,6 +348,17 @@ class Integrator {
       check(CVodeGetNumLinRhsEvals(mem_.get(), &nfeLS), "CVodeGetNumLinRhsEvals");
     }
     if (!found_.empty()) check(CVodeGetNumGEvals(mem_.get(), &nge), "CVodeGetNumGEvals");
+    if (s_) {
+      long nfS = 0, nfeS = 0, netfS = 0, nsetupsS = 0, nniS = 0, nncfS = 0;
+      check(CVodeGetSensStats(mem_.get(), &nfS, &nfeS, &netfS, &nsetupsS), "CVodeGetSensStats");
+      check(CVodeGetSensNumNonlinSolvIters(mem_.get(), &nniS), "CVodeGetSensNumNonlinSolvIters");
+      check(CVodeGetSensNumNonlinSolvConvFails(mem_.get(), &nncfS), "CVodeGetSensNumNonlinSolvConvFails");
+      s.sensitivity_rhs_evals += nfS;
+      s.rhs_evals += nfeS;
+      s.error_test_failures += netfS;
+      s.nonlinear_iterations += nniS;
+      s.nonlinear_conv_failures += nncfS;
+    }
     s.steps += nst;
     s.rhs_evals += nfe + nfeLS;
     s.error_test_failures += netf;
@@ -275,6 +378,32 @@ class Integrator {
   }
 
  private:
+  /// CVODES's forward sensitivities, staggered (the state's corrector first, then the sensitivities' with the
+  /// same iteration), with error weights from the state's tolerances and the parameters' magnitudes.
+  void init_sensitivities(bool fixed_point) {
+    const int ns = sys_.sensitivity_count();
+    SUNContext ctx = ctx_.get();
+    s_ = {N_VCloneVectorArray(ns, y_.get()), detail::VectorArrayDeleter{ns}};
+    sout_ = {N_VCloneVectorArray(ns, y_.get()), detail::VectorArrayDeleter{ns}};
+    if (!s_ || !sout_) fail_alloc("N_VCloneVectorArray");
+    sys_.sens_in.assign(ns, nullptr);
+    sys_.sens_out.assign(ns, nullptr);
+    std::vector<double*> s0(ns);
+    for (int j = 0; j < ns; ++j) s0[j] = N_VGetArrayPointer(s_.get()[j]);
+    sys_.sensitivity_initial(s0.data());
+    pbar_.assign(ns, 1.0);
+    sys_.sensitivity_scales(pbar_.data());
+    check(CVodeSensInit(mem_.get(), ns, CV_STAGGERED, detail::sens_callback, s_.get()), "CVodeSensInit");
+    check(CVodeSetSensParams(mem_.get(), nullptr, pbar_.data(), nullptr), "CVodeSetSensParams");
+    check(CVodeSensEEtolerances(mem_.get()), "CVodeSensEEtolerances");
+    check(CVodeSetSensErrCon(mem_.get(), SUNTRUE), "CVodeSetSensErrCon");
+    if (fixed_point) {  // else CVODES makes a Newton solver for them with the state's linear solver
+      NLS_S_.reset(SUNNonlinSol_FixedPointSens(ns, y_.get(), 0, ctx));
+      if (!NLS_S_) fail_alloc("SUNNonlinSol_FixedPointSens");
+      check(CVodeSetNonlinearSolverSensStg(mem_.get(), NLS_S_.get()), "CVodeSetNonlinearSolverSensStg");
+    }
+  }
+
   static void fail_alloc(const char* what) { throw std::runtime_error(std::string(what) + " failed (out of memory?)"); }
   void check(int flag, const char* call) const {
     if (flag < 0)
@@ -291,7 +420,10 @@ class Integrator {
   std::unique_ptr<std::remove_pointer_t<N_Vector>, detail::VectorDeleter> y_, out_;
   std::unique_ptr<std::remove_pointer_t<SUNMatrix>, detail::MatrixDeleter> A_;
   std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, detail::LinearSolverDeleter> LS_;
-  std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, detail::NonlinearSolverDeleter> NLS_;
+  std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, detail::NonlinearSolverDeleter> NLS_, NLS_S_;
+  std::unique_ptr<N_Vector, detail::VectorArrayDeleter> s_, sout_;
+  std::vector<double> pbar_;
+  bool started_ = false;  // a step since the last (re)start
   std::unique_ptr<void, detail::CvodeDeleter> mem_;
 };
 

@@ -134,6 +134,7 @@ struct Stats {
   long error_test_failures = 0;      ///< steps rejected by the local error test
   long nonlinear_iterations = 0;     ///< Newton or fixed-point iterations
   long nonlinear_conv_failures = 0;  ///< their convergence failures
+  long sensitivity_rhs_evals = 0;    ///< sensitivity right-hand sides (each one AutoDiff pass per 32 parameters)
   long jacobian_evals = 0;           ///< finite-difference Jacobians of the dense linear solver
   long controller_calls = 0;         ///< controller evaluations (right-hand sides, ticks, outputs, root functions)
   long reinits = 0;                  ///< re-initialisations at controller ticks and events

@@ -57,6 +57,9 @@ struct Result {
   Eigen::MatrixXd xd_ref; ///< reference velocity [m/s] (T x 2); NaN without a task
   Eigen::MatrixXd error;  ///< task error x_ref - x [m] (T x 2); NaN without a task
   Eigen::VectorXd clearance;  ///< smallest distance between the arm and the obstacles [m] (T); empty without obstacles
+  /// Forward sensitivities (sim/sensitivity.hpp), T x (2n p): column 2n j + i of row k is d y_i / d p_j at t(k),
+  /// y = [q, qd], p the run's flat parameter list; zero columns without sensitivities.
+  Eigen::MatrixXd sensitivity;
   std::vector<Event> events;  ///< in time order
   Stats stats;
   long size() const { return static_cast<long>(t.size()); }

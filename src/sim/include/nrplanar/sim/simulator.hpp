@@ -272,7 +272,7 @@ class ClosedLoop : public Integrable {
 };
 
 /// The dynamic closed loop: qdd = forward dynamics(q, qd, tau), tau = the controller's, saturated, plus the stops'.
-class DynamicLoop final : public ClosedLoop {
+class DynamicLoop : public ClosedLoop {
  public:
   DynamicLoop(const Modeld& model, const ControllerFunction& c, const TaskFunction& task, const Plant& plant,
               const Options& o)
@@ -579,7 +579,8 @@ class KinematicLoop final : public ClosedLoop {
 inline void resize_rows(Result& r, long rows) {
   r.t.conservativeResize(rows);
   if (r.clearance.size()) r.clearance.conservativeResize(rows);
-  for (auto* m : {&r.q, &r.qd, &r.qdd, &r.tau, &r.tau_applied, &r.x, &r.xd, &r.x_ref, &r.xd_ref, &r.error})
+  for (auto* m : {&r.q, &r.qd, &r.qdd, &r.tau, &r.tau_applied, &r.x, &r.xd, &r.x_ref, &r.xd_ref, &r.error,
+                  &r.sensitivity})
     m->conservativeResize(rows, m->cols());
 }
 
@@ -599,6 +600,8 @@ inline Result run(ClosedLoop& sys, VectorXd y, const Options& o) {
   // last state of a failed run): a long run's result takes memory as its samples come, not all up front.
   const long max_rows = static_cast<long>(outs.size()) + 1;
   sys.allocate(r, std::min<long>(max_rows, 1024));
+  r.sensitivity.resize(r.t.size(), sys.dim() * sys.sensitivity_count());
+  Eigen::RowVectorXd sens(r.sensitivity.cols());
   long row = 0;
   auto room = [&] {
     if (row >= r.t.size()) resize_rows(r, std::min<long>(2 * r.t.size(), max_rows));
@@ -614,7 +617,10 @@ inline Result run(ClosedLoop& sys, VectorXd y, const Options& o) {
   };
   auto fail = [&](const std::string& why, int flag, std::exception_ptr cause) {
     room();
-    if (row == 0 || r.t(row - 1) < t) sys.record(t, y.data(), r, row++, true);
+    if (row == 0 || r.t(row - 1) < t) {
+      r.sensitivity.row(row).setConstant(std::numeric_limits<double>::quiet_NaN());  // not interpolated here
+      sys.record(t, y.data(), r, row++, true);
+    }
     resize_rows(r, row);
     finish_stats();
     std::string solver = cv && flag != 0 && !sys.dead ? cv->message() : std::string();  // dead: the cause is ours
@@ -626,7 +632,10 @@ inline Result run(ClosedLoop& sys, VectorXd y, const Options& o) {
   };
   auto collide = [&] {
     room();
-    if (row == 0 || r.t(row - 1) < t) sys.record(t, y.data(), r, row++, true);
+    if (row == 0 || r.t(row - 1) < t) {
+      r.sensitivity.row(row).setConstant(std::numeric_limits<double>::quiet_NaN());  // not interpolated here
+      sys.record(t, y.data(), r, row++, true);
+    }
     resize_rows(r, row);
     finish_stats();
     const auto& c = sys.collision;
@@ -662,6 +671,10 @@ inline Result run(ClosedLoop& sys, VectorXd y, const Options& o) {
     t = tout;  // a failure here ends the run on this sample (the partial result is the full one's first rows)
     room();
     guarded([&] { sys.record(tout, y_at, r, row, false); });
+    if (sens.size()) {
+      cv->interpolate_sensitivities(tout, sens.data());
+      r.sensitivity.row(row) = sens;
+    }
     ++row;
     bool go = true;
     if (o.observer) {
