@@ -60,6 +60,8 @@ struct Result {
   /// Forward sensitivities (sim/sensitivity.hpp), T x (2n p): column 2n j + i of row k is d y_i / d p_j at t(k),
   /// y = [q, qd], p the run's flat parameter list; zero columns without sensitivities.
   Eigen::MatrixXd sensitivity;
+  /// The parameters of `sensitivity` in order: name and number of entries (p is the sum of the sizes).
+  std::vector<std::pair<std::string, long>> sensitivity_parameters;
   std::vector<Event> events;  ///< in time order
   Stats stats;
   long size() const { return static_cast<long>(t.size()); }

@@ -165,10 +165,14 @@ inline Result simulate_differentiated(const Modeld& model, const ControllerBluep
                                    "(control_period = 0), got " + detail::num(options.control_period));
   const ControllerFunction c = controller.make();
   const TaskFunction t = task.empty() ? TaskFunction() : task.make();
+  std::vector<std::pair<std::string, long>> names;
+  for (const auto& p : ps) names.emplace_back(p.name, p.size);
   detail::DifferentiatedLoop sys(model, c, t, plant, options, controller, task, std::move(ps), d.exact_jacobian);
   VectorXd y(2 * n);
   y << q0, qd0;
-  return detail::run(sys, y, options);
+  Result r = detail::run(sys, y, options);
+  r.sensitivity_parameters = std::move(names);
+  return r;
 }
 
 }  // namespace nrplanar::sim

@@ -1,0 +1,89 @@
+// Blueprints of the built-in controllers and tasks: found by the kind's name in the catalog's tuples, their
+// parameters converted back from the canonical dict (the one conversion every built object went through).
+#include "blueprints.hpp"
+
+#include <tuple>
+
+#include <nrplanar/control.hpp>
+#include <nrplanar/task.hpp>
+
+#include "bindings.hpp"
+#include "kinds.hpp"
+
+namespace nrplanar::python {
+
+namespace {
+
+template <typename T, typename = void>
+struct is_kinematic : std::false_type {};
+template <typename T>
+struct is_kinematic<T, std::void_t<decltype(T::kinematic)>> : std::bool_constant<T::kinematic> {};
+
+template <typename C>
+bool try_controller(const PyController& c, sim::ControllerBlueprint& out) {
+  using P = typename C::Params;
+  if constexpr (is_kinematic<C>::value) {
+    return false;
+  } else {
+    if (c.name != P::kind.name) return false;
+    const Context ctx{c.model, c.n};
+    py::dict specs;
+    const P params = params_from<P>(c.params, ctx, specs);
+    try {
+      out = sim::controller_blueprint<C>(c.model.cast<const PyModel&>().model, params);
+    } catch (const ParameterError& e) {
+      raise_parameter_error(P::kind.title, e);
+    }
+    return true;
+  }
+}
+
+template <typename... C>
+bool find_controller(const PyController& c, sim::ControllerBlueprint& out, std::tuple<C...>*) {
+  return (try_controller<C>(c, out) || ...);
+}
+
+template <typename T>
+bool try_task(const PyTask& t, sim::TaskBlueprint& out) {
+  using P = typename T::Params;
+  if (t.name != P::kind.name) return false;
+  py::dict specs;
+  const P params = params_from<P>(t.params, Context{}, specs);
+  try {
+    out = sim::task_blueprint<T>(params);
+  } catch (const ParameterError& e) {
+    raise_parameter_error(P::kind.title, e);
+  }
+  return true;
+}
+
+template <typename... T>
+bool find_task(const PyTask& t, sim::TaskBlueprint& out, std::tuple<T...>*) {
+  return (try_task<T>(t, out) || ...);
+}
+
+}  // namespace
+
+sim::ControllerBlueprint controller_blueprint_of(const py::object& controller) {
+  if (!py::isinstance<PyController>(controller))
+    throw py::type_error("sensitivities: need a built-in controller (derivatives go through its C++ code), got " +
+                         describe(controller));
+  const auto& c = controller.cast<const PyController&>();
+  sim::ControllerBlueprint out;
+  if (c.kinematic || !find_controller(c, out, static_cast<Controllers<double>*>(nullptr)))
+    throw py::type_error("sensitivities: " + c.description + " is not a dynamic built-in controller");
+  return out;
+}
+
+sim::TaskBlueprint task_blueprint_of(const py::object& task) {
+  sim::TaskBlueprint out;
+  if (task.is_none()) return out;
+  if (!py::isinstance<PyTask>(task))
+    throw py::type_error("sensitivities: need None or a built-in task (derivatives go through its C++ code), got " +
+                         describe(task));
+  if (!find_task(task.cast<const PyTask&>(), out, static_cast<Tasks<double>*>(nullptr)))
+    throw py::type_error("sensitivities: no blueprint for the task " + task.cast<const PyTask&>().description);
+  return out;
+}
+
+}  // namespace nrplanar::python
