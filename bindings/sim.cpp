@@ -5,7 +5,10 @@
 // only, the GIL is released for the whole run. A Python callable is called with the GIL held (which then stays
 // held). The Python package's nrplanar.simulate() fills in defaults and turns keywords into SolverOptions.
 #include "bindings.hpp"
+#include "blueprints.hpp"
 #include "objects.hpp"
+
+#include <nrplanar/sim/sensitivity.hpp>
 
 #include <memory>
 #include <sstream>
@@ -194,12 +197,21 @@ sim::Result run_released(bool python_involved, sim::Options& o, const py::object
 sim::Result run_dynamic(PyModel& p, const py::object& controller, const py::object& task, const py::object& q0,
                         const py::object& qd0, const py::object& options, const py::object& observer,
                         const py::object& limits, const py::object& obstacles, double link_radius,
-                        const py::object& cancel) {
+                        const py::object& cancel, const std::vector<std::string>& sensitivities,
+                        bool exact_jacobian) {
   const long n = p.model.n();
   const VectorXd q = vector_of(q0, "q0", n), qd = vector_of(qd0, "qd0", n);
   sim::Options o = options_of(options, observer);
   const sim::Plant plant = plant_of(limits, obstacles, link_radius);
   bool python_involved = !observer.is_none();
+  if (!sensitivities.empty() || exact_jacobian) {  // the derivatives need the built-ins' C++ code
+    if (py::isinstance<PyController>(controller)) builtin(controller, n, false);
+    const sim::ControllerBlueprint cb = controller_blueprint_of(controller);
+    const sim::TaskBlueprint tb = task_blueprint_of(task);
+    const sim::Differentiation d{sensitivities, exact_jacobian};
+    return run_released(python_involved, o, cancel,
+                        [&] { return sim::simulate_differentiated(p.model, cb, tb, q, qd, d, o, plant); });
+  }
   const sim::TaskFunction task_fn = task_from(task, python_involved);
   sim::ControllerFunction ctrl;
   if (py::isinstance<PyController>(controller)) {
@@ -314,6 +326,7 @@ void bind_sim(py::module_& m) {
             d["error_test_failures"] = s.error_test_failures;
             d["nonlinear_iterations"] = s.nonlinear_iterations;
             d["nonlinear_conv_failures"] = s.nonlinear_conv_failures;
+            d["sensitivity_rhs_evals"] = s.sensitivity_rhs_evals;
             d["jacobian_evals"] = s.jacobian_evals;
             d["controller_calls"] = s.controller_calls;
             d["reinits"] = s.reinits;
@@ -321,6 +334,24 @@ void bind_sim(py::module_& m) {
             return d;
           },
           "the solver's counters (dict)")
+      .def_property_readonly(
+          "sensitivity",
+          [](const sim::Result& r) {
+            py::dict out;
+            const long T = r.size(), d = r.q.cols() + r.qd.cols();
+            long j0 = 0;
+            for (const auto& [name, size] : r.sensitivity_parameters) {
+              py::array_t<double> a({T, d, size});
+              auto v = a.mutable_unchecked<3>();
+              for (long k = 0; k < T; ++k)
+                for (long i = 0; i < d; ++i)
+                  for (long j = 0; j < size; ++j) v(k, i, j) = r.sensitivity(k, d * (j0 + j) + i);
+              out[py::str(name)] = a;
+              j0 += size;
+            }
+            return out;
+          },
+          "forward sensitivities d[q, qd](t)/dp by parameter name, each (T, 2n, size) (a copy); empty without")
       .def("__len__", [](const sim::Result& r) { return r.size(); })
       .def("__repr__", [](const sim::Result& r) {
         std::ostringstream os;
@@ -337,10 +368,13 @@ nrplanar.Result. Here: model, controller (a built-in controller or a callable (t
 built-in task or a callable t -> (x, xd, xdd)), q0 [rad] (n,), qd0 [rad/s] (n,), options (SolverOptions),
 observer (None or a callable (t, q, x, steps) -> bool called after every output sample; False stops the run),
 limits (None or a Limits), obstacles (None or a list), link_radius [m] (the links' capsule radius), cancel
-(None or a threading.Event: set, it stops the run within milliseconds, as Ctrl-C does).)doc",
+(None or a threading.Event: set, it stops the run within milliseconds, as Ctrl-C does), sensitivities (names of
+parameters: the record's .sensitivity then holds d[q, qd]/dp for each), exact_jacobian (Newton's Jacobian from
+AutoDiff); both need a built-in controller and task.)doc",
         py::arg("model"), py::arg("controller"), py::arg("task"), py::arg("q0"), py::arg("qd0"), py::arg("options"),
         py::arg("observer") = py::none(), py::arg("limits") = py::none(), py::arg("obstacles") = py::none(),
-        py::arg("link_radius") = 0.0, py::arg("cancel") = py::none());
+        py::arg("link_radius") = 0.0, py::arg("cancel") = py::none(),
+        py::arg("sensitivities") = std::vector<std::string>{}, py::arg("exact_jacobian") = false);
   m.def("simulate_kinematic", &run_kinematic, R"doc(Kinematic closed-loop simulation (state q, input qd); returns the native record.
 
 controller: a kinematic built-in controller (ClikControl) or a callable (t, q) -> qd; the rest as for simulate.)doc",
