@@ -43,6 +43,9 @@ class Result:
     contact_force: np.ndarray | None = None
     # what happened on the way, in time order: dicts with time [s], kind, index, other, value (see SimulationResult)
     events: list = dataclasses.field(default_factory=list)
+    # forward sensitivities by parameter name, each (T, 2n, size): d[q, qd](t)/dp (simulate(sensitivities=...));
+    # kept in memory only, not in the files
+    sensitivity: dict = dataclasses.field(default_factory=dict)
 
     @classmethod
     def from_native(cls, native, meta: dict | None = None) -> "Result":
@@ -55,7 +58,8 @@ class Result:
                 arrays[k] = np.array(a, dtype=float, order="C")
         stats = native.stats if isinstance(native.stats, dict) else {
             k: getattr(native.stats, k) for k in dir(native.stats) if not k.startswith("_")}
-        return cls(**arrays, stats=dict(stats), meta=dict(meta or {}), events=list(getattr(native, "events", [])))
+        return cls(**arrays, stats=dict(stats), meta=dict(meta or {}), events=list(getattr(native, "events", [])),
+                   sensitivity=dict(getattr(native, "sensitivity", {})))
 
     @property
     def n(self) -> int:

@@ -102,7 +102,8 @@ def obstacle_meta(obstacles) -> list:
 
 def simulate(model, controller, task=None, t_end: float | None = None, q0=None, qd0=None, *, options=None,
              limits=None, obstacles=None, link_radius: float = 0.0, observer=None, progress: bool | None = None,
-             kinematic: bool | None = None, cancel=None, **keywords) -> Result:
+             kinematic: bool | None = None, cancel=None, sensitivities=None, exact_jacobian: bool = False,
+             **keywords) -> Result:
     """Simulate the closed loop from t0 (default 0) to `t_end` [s] and return a :class:`Result`.
 
     model       nrplanar.Model
@@ -122,6 +123,11 @@ def simulate(model, controller, task=None, t_end: float | None = None, q0=None, 
     observer    ``(t, q, x, steps) -> bool``, called after every output sample; False stops the run
     progress    a tqdm bar of simulated time for runs longer than a second; default: on when stderr is a terminal
     cancel      a ``threading.Event``: once set, the run stops within milliseconds (SimulationError, interrupted)
+    sensitivities  names of parameters (``["Kp", "m", "q0"]``): the controller's and the task's fields, the arm's
+                ``L, Lc, m, I, B, m_load, g0`` (all links; the plant's, the controller keeps its own model) and
+                ``q0, qd0``; ``Result.sensitivity[name]`` is then d[q, qd](t)/dp, shape (T, 2n, size), integrated
+                by CVODES in its error test (built-in controller and task, no torque limits or stops)
+    exact_jacobian  Newton's Jacobian from AutoDiff instead of difference quotients (BDF runs)
 
     A controller's own exception propagates as itself, a solver failure as :class:`SimulationError`, a collision
     as :class:`CollisionError`, Ctrl-C as KeyboardInterrupt; all carry ``partial_result``, the Result up to there.
@@ -148,11 +154,14 @@ def simulate(model, controller, task=None, t_end: float | None = None, q0=None, 
         if kinematic:
             if qd0 is not None:
                 raise TypeError("qd0: the controller is kinematic (its state is q alone); leave qd0 out")
+            if sensitivities or exact_jacobian:
+                raise TypeError("sensitivities, exact_jacobian: only for dynamic runs")
             native = _nrplanar.simulate_kinematic(model, controller, task, q0, opts, chained, plant, world, link_radius,
                                                   cancel)
         else:
             native = _nrplanar.simulate(model, controller, task, q0, np.zeros(n) if qd0 is None else qd0, opts,
-                                        chained, plant, world, link_radius, cancel)
+                                        chained, plant, world, link_radius, cancel,
+                                        sensitivities=list(sensitivities or ()), exact_jacobian=exact_jacobian)
     except BaseException as exc:  # KeyboardInterrupt too: whatever stopped the run carries the Result so far
         _convert_partial(exc, meta)
         raise
