@@ -429,6 +429,11 @@ class SimulationResult:
         joint accelerations [rad/s^2] (T, n); (T, 0) in a kinematic run
         """
     @property
+    def sensitivity(self) -> dict:
+        """
+        forward sensitivities d[q, qd](t)/dp by parameter name, each (T, 2n, size) (a copy); empty without
+        """
+    @property
     def stats(self) -> dict:
         """
         the solver's counters (dict)
@@ -855,7 +860,7 @@ def rnea_derivatives(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, n
     q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s]; qdd (n,) joint accelerations [rad/s^2].
     Batch: any argument of shape (k, n) gives a leading axis of k on every output, computed in C++ without the GIL.
     """
-def simulate(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, qd0: typing.Any, options: typing.Any, observer: typing.Any = None, limits: typing.Any = None, obstacles: typing.Any = None, link_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> SimulationResult:
+def simulate(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, qd0: typing.Any, options: typing.Any, observer: typing.Any = None, limits: typing.Any = None, obstacles: typing.Any = None, link_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0, cancel: typing.Any = None, sensitivities: collections.abc.Sequence[str] = [], exact_jacobian: bool = False) -> SimulationResult:
     """
     Dynamic closed-loop simulation with CVODE; returns the native record.
     
@@ -863,9 +868,12 @@ def simulate(model: Model, controller: typing.Any, task: typing.Any, q0: typing.
     nrplanar.Result. Here: model, controller (a built-in controller or a callable (t, q, qd) -> tau), task (None, a
     built-in task or a callable t -> (x, xd, xdd)), q0 [rad] (n,), qd0 [rad/s] (n,), options (SolverOptions),
     observer (None or a callable (t, q, x, steps) -> bool called after every output sample; False stops the run),
-    limits (None or a Limits), obstacles (None or a list), link_radius [m] (the links' capsule radius).
+    limits (None or a Limits), obstacles (None or a list), link_radius [m] (the links' capsule radius), cancel
+    (None or a threading.Event: set, it stops the run within milliseconds, as Ctrl-C does), sensitivities (names of
+    parameters: the record's .sensitivity then holds d[q, qd]/dp for each), exact_jacobian (Newton's Jacobian from
+    AutoDiff); both need a built-in controller and task.
     """
-def simulate_kinematic(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, options: typing.Any, observer: typing.Any = None, limits: typing.Any = None, obstacles: typing.Any = None, link_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> SimulationResult:
+def simulate_kinematic(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, options: typing.Any, observer: typing.Any = None, limits: typing.Any = None, obstacles: typing.Any = None, link_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0, cancel: typing.Any = None) -> SimulationResult:
     """
     Kinematic closed-loop simulation (state q, input qd); returns the native record.
     
