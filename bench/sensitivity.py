@@ -1,0 +1,87 @@
+"""Cost of forward sensitivities against the finite differences they replace, on the paper's example 1 (5-R arm,
+control (16) on a line, 10 s), side by side in one run:
+
+  a plain run
+  the same run with CVODES forward sensitivities for p = 1, 5, 20 parameters (AutoDiff, 8 directions a pass)
+  p + 1 plain runs (one-sided finite differences of whole runs; their derivative checked by a central one)
+  a stiff variant (Kp = 1e6, BDF): CVODE's difference-quotient Jacobian against the exact one (AutoDiff)
+
+Targets (issue 14): forward sensitivities <= 1 + 0.5 p plain runs. Best of --repeat runs; compare the ratios.
+
+    python bench/sensitivity.py [--t-end 10] [--repeat 3]
+"""
+
+import argparse
+import time
+
+import numpy as np
+
+import nrplanar as nr
+
+RTOL, ATOL = 1e-8, 1e-10
+Q0 = np.array([1.4, -0.5, -0.6, -0.5, -0.4])
+SETS = {
+    1: ["Kp"],
+    5: ["m"],
+    20: ["Kp", "Kv", "null_damping", "x0", "x1", "T", "t0", "m", "I", "g0"],
+}
+
+
+def run(t_end, Kp=400.0, Kv=40.0, sensitivities=None, **kw):
+    plant = nr.Model.uniform(5, length=0.4, mass=2.0, friction=0.1, m_load=0.5)
+    nominal = nr.Model.uniform(5, length=0.4, mass=2.2, friction=0.1, m_load=0.5)
+    x0 = nr.kinmodel(plant, Q0, np.zeros(5))[0]
+    ctrl = nr.PseudoinverseControl(nominal, Kp=Kp, Kv=Kv, null_damping=2.0)
+    line = nr.LineTask(x0, [0.75, 0.55], T=2.0, t0=0.25)
+    opts = dict(rtol=RTOL, atol=ATOL, dt=0.01)
+    opts.update(kw)
+    return nr.simulate(plant, ctrl, line, t_end, Q0, np.zeros(5), sensitivities=sensitivities, progress=False, **opts)
+
+
+def best(fn, repeat):
+    times, out = [], None
+    for _ in range(repeat):
+        start = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - start)
+    return min(times), out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--t-end", type=float, default=10.0)
+    ap.add_argument("--repeat", type=int, default=3)
+    args = ap.parse_args(argv)
+    T = args.t_end
+
+    plain_wall, plain = best(lambda: run(T), args.repeat)
+    # the alternative computes the same thing: dy/dKp by a one-sided difference against the sensitivity
+    h = 1.0  # large: dy/dKp is small (1e-5), a small step differences the runs' own errors
+    up, down = run(T, Kp=400.0 + h), run(T, Kp=400.0 - h)
+    fd = (np.hstack([up.q, up.qd]) - np.hstack([down.q, down.qd])) / (2 * h)
+    sens = run(T, sensitivities=["Kp"]).sensitivity["Kp"][:, :, 0]
+    agree = np.abs(fd - sens).max() / np.abs(sens).max()
+    print(f"example 1, {T:g} s, rtol {RTOL:g}: plain run {plain_wall * 1e3:.1f} ms, {plain.stats['steps']} steps, "
+          f"{plain.stats['rhs_evals']} rhs")
+    print(f"central difference (h = {h:g}) vs forward sensitivity for Kp: relative difference {agree:.2e}\n")
+    print(f"{'p':>3} {'forward [ms]':>13} {'/ plain':>8} {'target':>7} {'p+1 FD runs':>12} {'/ plain':>8} "
+          f"{'steps':>6} {'sens rhs':>9}")
+    for p, names in SETS.items():
+        wall, r = best(lambda: run(T, sensitivities=names), args.repeat)
+        got = sum(s.shape[2] for s in r.sensitivity.values())
+        assert got == p, (p, got)
+        fd_wall = (p + 1) * plain_wall
+        print(f"{p:>3} {wall * 1e3:>13.1f} {wall / plain_wall:>8.2f} {1 + 0.5 * p:>7.1f} {fd_wall * 1e3:>12.1f} "
+              f"{fd_wall / plain_wall:>8.2f} {r.stats['steps']:>6} {r.stats['sensitivity_rhs_evals']:>9}")
+
+    print("\nstiff example 1 (Kp = 1e6, Kv = 2e3, BDF, Newton):")
+    for exact in (False, True):
+        wall, r = best(lambda: run(T, Kp=1e6, Kv=2e3, method="bdf", exact_jacobian=exact), args.repeat)
+        s = r.stats
+        print(f"  {'exact Jacobian      ' if exact else 'difference quotients'} {wall * 1e3:8.1f} ms  "
+              f"{s['steps']} steps, {s['rhs_evals']} rhs, {s['jacobian_evals']} Jacobians, "
+              f"{s['error_test_failures']} error test failures, {s['nonlinear_conv_failures']} conv. failures")
+
+
+if __name__ == "__main__":
+    main()
