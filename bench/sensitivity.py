@@ -12,9 +12,9 @@ Targets (issue 14): forward sensitivities <= 1 + 0.5 p plain runs. Best of --rep
 """
 
 import argparse
-import time
 
 import numpy as np
+from sim_compare import best  # the best-of-n timer of the simulation bench (bench/ is on the path of a script in it)
 
 import nrplanar as nr
 
@@ -36,15 +36,6 @@ def run(t_end, Kp=400.0, Kv=40.0, sensitivities=None, **kw):
     opts = dict(rtol=RTOL, atol=ATOL, dt=0.01)
     opts.update(kw)
     return nr.simulate(plant, ctrl, line, t_end, Q0, np.zeros(5), sensitivities=sensitivities, progress=False, **opts)
-
-
-def best(fn, repeat):
-    times, out = [], None
-    for _ in range(repeat):
-        start = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - start)
-    return min(times), out
 
 
 def main(argv=None):
