@@ -1,7 +1,7 @@
 """Cost of forward sensitivities against the finite differences they replace, on the paper's example 1 (5-R arm,
 control (16) on a line, 10 s), side by side in one run:
 
-  a plain run
+  a plain run (Adams with fixed-point iteration, the default, and BDF with Newton)
   the same run with CVODES forward sensitivities for p = 1, 5, 20 parameters (AutoDiff, 8 directions a pass)
   p + 1 plain runs (one-sided finite differences of whole runs; their derivative checked by a central one)
   a stiff variant (Kp = 1e6, BDF): CVODE's difference-quotient Jacobian against the exact one (AutoDiff)
@@ -45,25 +45,26 @@ def main(argv=None):
     args = ap.parse_args(argv)
     T = args.t_end
 
-    plain_wall, plain = best(lambda: run(T), args.repeat)
-    # the alternative computes the same thing: dy/dKp by a one-sided difference against the sensitivity
-    h = 1.0  # large: dy/dKp is small (1e-5), a small step differences the runs' own errors
-    up, down = run(T, Kp=400.0 + h), run(T, Kp=400.0 - h)
-    fd = (np.hstack([up.q, up.qd]) - np.hstack([down.q, down.qd])) / (2 * h)
-    sens = run(T, sensitivities=["Kp"]).sensitivity["Kp"][:, :, 0]
-    agree = np.abs(fd - sens).max() / np.abs(sens).max()
-    print(f"example 1, {T:g} s, rtol {RTOL:g}: plain run {plain_wall * 1e3:.1f} ms, {plain.stats['steps']} steps, "
-          f"{plain.stats['rhs_evals']} rhs")
-    print(f"central difference (h = {h:g}) vs forward sensitivity for Kp: relative difference {agree:.2e}\n")
-    print(f"{'p':>3} {'forward [ms]':>13} {'/ plain':>8} {'target':>7} {'p+1 FD runs':>12} {'/ plain':>8} "
-          f"{'steps':>6} {'sens rhs':>9}")
-    for p, names in SETS.items():
-        wall, r = best(lambda: run(T, sensitivities=names), args.repeat)
-        got = sum(s.shape[2] for s in r.sensitivity.values())
-        assert got == p, (p, got)
-        fd_wall = (p + 1) * plain_wall
-        print(f"{p:>3} {wall * 1e3:>13.1f} {wall / plain_wall:>8.2f} {1 + 0.5 * p:>7.1f} {fd_wall * 1e3:>12.1f} "
-              f"{fd_wall / plain_wall:>8.2f} {r.stats['steps']:>6} {r.stats['sensitivity_rhs_evals']:>9}")
+    for method in ("adams", "bdf"):
+        plain_wall, plain = best(lambda: run(T, method=method), args.repeat)
+        if method == "adams":  # the alternative computes the same thing: dy/dKp by differences of runs
+            h = 1.0  # large: dy/dKp is small (1e-5), a small step differences the runs' own errors
+            up, down = run(T, Kp=400.0 + h), run(T, Kp=400.0 - h)
+            fd = (np.hstack([up.q, up.qd]) - np.hstack([down.q, down.qd])) / (2 * h)
+            sens = run(T, sensitivities=["Kp"]).sensitivity["Kp"][:, :, 0]
+            agree = np.abs(fd - sens).max() / np.abs(sens).max()
+            print(f"central difference (h = {h:g}) vs forward sensitivity for Kp: relative difference {agree:.2e}")
+        print(f"\nexample 1, {T:g} s, {method}, rtol {RTOL:g}: plain run {plain_wall * 1e3:.1f} ms, "
+              f"{plain.stats['steps']} steps, {plain.stats['rhs_evals']} rhs")
+        print(f"{'p':>3} {'forward [ms]':>13} {'/ plain':>8} {'target':>7} {'p+1 FD runs':>12} {'/ plain':>8} "
+              f"{'steps':>6} {'sens rhs':>9}")
+        for p, names in SETS.items():
+            wall, r = best(lambda: run(T, sensitivities=names, method=method), args.repeat)
+            got = sum(s.shape[2] for s in r.sensitivity.values())
+            assert got == p, (p, got)
+            fd_wall = (p + 1) * plain_wall
+            print(f"{p:>3} {wall * 1e3:>13.1f} {wall / plain_wall:>8.2f} {1 + 0.5 * p:>7.1f} {fd_wall * 1e3:>12.1f} "
+                  f"{fd_wall / plain_wall:>8.2f} {r.stats['steps']:>6} {r.stats['sensitivity_rhs_evals']:>9}")
 
     print("\nstiff example 1 (Kp = 1e6, Kv = 2e3, BDF, Newton):")
     for exact in (False, True):
