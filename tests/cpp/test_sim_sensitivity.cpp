@@ -233,6 +233,7 @@ TEST_CASE("the parameter derivatives of the closed-loop right-hand side equal it
       sim::ControllerFunction c;
       sim::TaskFunction task;
       sim::Plant plant;
+      sim::Options options;  // the loop keeps references to its plant and options
       std::unique_ptr<sim::detail::DifferentiatedLoop> loop;
     };
     auto l = std::make_unique<Loop>();
@@ -240,8 +241,9 @@ TEST_CASE("the parameter derivatives of the closed-loop right-hand side equal it
     l->tb = sim::task_blueprint<Line>(x.line);
     l->c = l->cb.make();
     l->task = l->tb.make();
+    l->options = x.options;
     l->loop = std::make_unique<sim::detail::DifferentiatedLoop>(
-        x.model, l->c, l->task, l->plant, x.options, l->cb, l->tb,
+        x.model, l->c, l->task, l->plant, l->options, l->cb, l->tb,
         sim::resolve_parameters(ps, x.model, l->cb, l->tb), false);
     return l;
   };
