@@ -68,3 +68,44 @@ def test_bad_sensitivity_requests_get_clear_errors():
         nr.simulate(plant, lambda t, q, qd: np.zeros(5), None, 1.0, Q0, sensitivities=["m"])
     with pytest.raises(ValueError, match="limits"):
         example1(plant, sensitivities=["Kp"], tau_max=np.full(5, 100.0))
+
+
+def _controllers(m, q):
+    return [nr.PdGravityControl(m, q_ref=q + 0.1, Kp=50.0, Kd=10.0),
+            nr.ComputedTorqueControl(m, q_ref=q + 0.1, Kp=50.0, Kv=14.0),
+            nr.PseudoinverseControl(m, Kp=100.0, Kv=20.0, null_damping=2.0),
+            nr.DampedLeastSquaresControl(m, Kp=100.0, Kv=20.0, null_damping=2.0),
+            nr.OperationalSpaceControl(m, Kp=100.0, Kv=20.0, null_damping=2.0),
+            nr.MinimumTorqueControl(m, Kp=100.0, Kv=20.0)]
+
+
+def _tasks(x0):
+    return [nr.PointTask(x0 + [0.05, -0.05]), nr.LineTask(x0, x0 + [-0.2, 0.1], T=0.6),
+            nr.CircleTask(center=x0 - [0.1, 0.0], radius=0.1, omega=2.0),
+            nr.SplinePathTask(np.vstack([x0, x0 + [-0.1, 0.1], x0 + [-0.2, 0.0]]), v=0.3, t_ramp=0.2)]
+
+
+@pytest.mark.parametrize("c", range(6))
+@pytest.mark.parametrize("k", range(4))
+def test_every_builtin_controller_and_task_differentiates_exactly(c, k):
+    """d y / d q0 evolves by the closed-loop Jacobian f_y alone: against central differences of whole runs it
+    checks the AutoDiff pass through each controller and task (and d y / d Kp the parameter path)."""
+    m = nr.Model.uniform(3, length=0.5, mass=1.0, friction=0.1, m_load=0.2)
+    q = np.array([0.4, 0.6, 0.5])
+    x0 = nr.kinmodel(m, q, np.zeros(3))[0]
+    ctrl, task = _controllers(m, q)[c], _tasks(x0)[k]
+    if c < 2 and k > 0:
+        pytest.skip("the joint-space controllers ignore the task")
+    opts = dict(rtol=1e-12, atol=1e-14, dt=0.05)
+    r = nr.simulate(m, ctrl, task, 1.0, q, sensitivities=["q0", "Kp"], **opts)
+    h = 1e-4
+    for i in (0, 2):  # the fourth-order difference of whole runs by q0[i]
+        def y(step):
+            start = q.copy()
+            start[i] += step * h
+            run = nr.simulate(m, ctrl, task, 1.0, start, **opts)
+            return np.hstack([run.q, run.qd])
+        D = (8 * (y(1) - y(-1)) - (y(2) - y(-2))) / (12 * h)
+        S = r.sensitivity["q0"][:, :, i]
+        assert np.abs(S - D).max() <= 1e-6 * np.abs(S).max(), (i, np.abs(S - D).max(), np.abs(S).max())
+    assert np.abs(r.sensitivity["Kp"]).max() > 0
