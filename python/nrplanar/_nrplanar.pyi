@@ -554,6 +554,11 @@ class SimulationResult:
         joint accelerations [rad/s^2] (T, n); (T, 0) in a kinematic run
         """
     @property
+    def sensitivity(self) -> dict:
+        """
+        forward sensitivities d[q, qd](t)/dp by parameter name, each (T, 2n, size) (a copy); empty without
+        """
+    @property
     def stats(self) -> dict:
         """
         the solver's counters (dict)

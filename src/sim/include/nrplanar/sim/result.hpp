@@ -72,6 +72,11 @@ struct Result {
   /// energy the contact dissipated, and the energy it stores now (V_n + V_t). Passivity, and a check of the run:
   /// work_normal + work_friction = -(stored(t) - stored(t0)) - dissipated.
   Eigen::MatrixXd contact_energy;
+  /// Forward sensitivities (sim/sensitivity.hpp), T x (2n p): column 2n j + i of row k is d y_i / d p_j at t(k),
+  /// y = [q, qd], p the run's flat parameter list; zero columns without sensitivities.
+  Eigen::MatrixXd sensitivity;
+  /// The parameters of `sensitivity` in order: name and number of entries (p is the sum of the sizes).
+  std::vector<std::pair<std::string, long>> sensitivity_parameters;
   std::vector<Event> events;  ///< in time order
   Stats stats;
   long size() const { return static_cast<long>(t.size()); }
