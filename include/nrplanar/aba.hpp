@@ -2,9 +2,12 @@
 /// Forward dynamics by the articulated-body algorithm in planar spatial vectors, O(n).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "spatial.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// \brief Forward dynamics qdd = H^-1 (tau - h - B qd - g) (paper eq. 7) by the articulated-body algorithm, O(n).
 ///
@@ -78,4 +81,5 @@ const typename Data<Scalar, N>::Vector& aba(const Model<Scalar, N>& model, Data<
   return data.qdd;
 }
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

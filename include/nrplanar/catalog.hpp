@@ -19,6 +19,8 @@
 /// rules between fields, when the struct has one), throwing ParameterError naming the field and the index.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -32,7 +34,9 @@
 
 #include "scalar.hpp"
 
-namespace nrplanar::catalog {
+namespace nrplanar {
+inline namespace NRPLANAR_ABI {
+namespace catalog {
 
 /// Kind flags: what a controller needs and gives.
 enum KindFlags : unsigned {
@@ -152,14 +156,18 @@ constexpr Field<Get> field(const char* name, Get get, const char* unit, const ch
   return {name, unit, doc, range, flags, choices, get};
 }
 
-}  // namespace nrplanar::catalog
+}  // namespace catalog
+}  // namespace NRPLANAR_ABI
+}  // namespace nrplanar
 
 /// A table row for member `member`: its name in the table is the C++ name, so that a run-file key, a Python
 /// keyword and the C++ field can never differ. Arguments after the member: unit, doc[, range[, flags[, choices]]].
 #define NRPLANAR_FIELD(member, ...) \
   ::nrplanar::catalog::field(#member, [](auto& p) -> auto& { return p.member; }, __VA_ARGS__)
 
-namespace nrplanar::catalog {
+namespace nrplanar {
+inline namespace NRPLANAR_ABI {
+namespace catalog {
 
 namespace detail {
 template <typename T, typename = void>
@@ -363,4 +371,6 @@ std::vector<FieldInfo> describe() {
   return out;
 }
 
-}  // namespace nrplanar::catalog
+}  // namespace catalog
+}  // namespace NRPLANAR_ABI
+}  // namespace nrplanar

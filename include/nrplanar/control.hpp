@@ -2,6 +2,8 @@
 /// All controllers: joint PD + gravity, computed torque, the paper's (16) and its variants, closed-loop IK.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <tuple>
 
 #include "control/common.hpp"
@@ -15,6 +17,7 @@
 #include "control/clik.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// The catalog of controllers: the Python module, the run files and the window offer exactly these, in this order.
 /// A controller C is built as C(model, C::Params) and computes tau = f(t, q, qd, ref) (or qd = f(t, q, ref) when
@@ -25,4 +28,5 @@ using Controllers = std::tuple<PdGravityControl<Scalar, N>, ComputedTorqueContro
                                OperationalSpaceControl<Scalar, N>, MinimumTorqueControl<Scalar, N>,
                                ClikControl<Scalar, N>>;
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

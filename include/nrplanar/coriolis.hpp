@@ -3,9 +3,12 @@
 /// O(n^2).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "spatial.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// \brief The Coriolis and centrifugal matrix C(q, qd): h(q, qd) = C qd (paper eq. 12) with Hdot = C + C^T.
 ///
@@ -77,4 +80,5 @@ const typename Data<Scalar, N>::Matrix& coriolis_matrix(const Model<Scalar, N>& 
   return data.C;
 }
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

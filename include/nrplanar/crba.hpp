@@ -2,9 +2,12 @@
 /// The joint-space inertia matrix H(q) by the composite-rigid-body algorithm in planar spatial vectors, O(n^2).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "spatial.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// \brief The inertia matrix H(q) of tau = H qdd + h + B qd + g (paper eq. 7) by the composite-rigid-body
 /// algorithm, O(n^2).
@@ -42,4 +45,5 @@ const typename Data<Scalar, N>::Matrix& crba(const Model<Scalar, N>& model, Data
   return data.H;
 }
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -3,6 +3,8 @@
 /// number, dynamic manipulability, distance from the joint limits.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <tuple>
 #include <utility>
 
@@ -12,6 +14,7 @@
 #include "criteria/manipulability.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// The catalog of criteria: built as C(model, C::Params); value(q) and gradient(q, grad).
 template <typename Scalar, int N = Eigen::Dynamic>
@@ -26,4 +29,5 @@ auto gradient_of(Criterion criterion) {
   };
 }
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -2,11 +2,14 @@
 /// The mutable workspace and results of the algorithms, sized once from a Model (Pinocchio's Model/Data split).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <Eigen/Dense>
 
 #include "model.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Workspace and results for one thread. Building it is the only step that allocates (dynamic N);
 /// every algorithm afterwards writes into the members below and allocates nothing.
@@ -114,4 +117,5 @@ void check_joint_vector(const Model<Scalar, N>& model, const Data<Scalar, N>& da
 }
 }  // namespace detail
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

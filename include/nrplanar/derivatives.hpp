@@ -2,10 +2,13 @@
 /// Analytic derivatives of the inverse dynamics (O(n^2), recursive) and of the forward dynamics (via H^-1).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "aba.hpp"
 #include "forward_dynamics.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 namespace detail {
 /// One column of d tau / d(q or qd): the tangent of rnea along a direction that first acts at joint j.
@@ -114,4 +117,5 @@ const typename Data<Scalar, N>::Matrix& aba_derivatives(const Model<Scalar, N>& 
   return data.dqdd_dq;
 }
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -2,9 +2,12 @@
 /// The Lagrangian model tau = H qdd + h + B qd + g (paper eq. 7) by the paper's route, eqs. (8)-(15), O(n^3).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "kinmodel.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 namespace detail {
 /// Adds one body carried by joints 1..l+1 (mass m at centre C, inertia I about C) to data.H and data.h.
@@ -81,4 +84,5 @@ void dynmodel(const Model<Scalar, N>& model, Data<Scalar, N>& data, const Eigen:
   }
 }
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -2,9 +2,12 @@
 /// Kinetic, potential and total energy, the total centre of mass and its Jacobian, each O(n).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "spatial.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 namespace detail {
 /// Absolute angles, joint and centre-of-mass positions: data.phi, cphi, sphi, joints (2 x (n+1)), com, x.
@@ -129,4 +132,5 @@ const typename Data<Scalar, N>::Matrix2N& jacobian_com(const Model<Scalar, N>& m
   return data.Jcom;
 }
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

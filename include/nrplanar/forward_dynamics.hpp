@@ -3,10 +3,13 @@
 /// O(n^2) + n^3/6 multiply-adds.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "crba.hpp"
 #include "rnea.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 namespace detail {
 /// L L^T = A in place: the lower triangle of A becomes L, the strict upper triangle is left alone.
@@ -76,4 +79,5 @@ const typename Data<Scalar, N>::Vector& forward_dynamics(const Model<Scalar, N>&
   return data.qdd;
 }
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

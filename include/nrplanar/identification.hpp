@@ -13,6 +13,8 @@
 /// Swevers et al., "Optimal robot excitation and identification", IEEE T-RA 13(5), 1997).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <Eigen/Dense>
 #include <limits>
 #include <string>
@@ -21,6 +23,7 @@
 #include "regressor.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// A run that does not excite every base parameter: the stacked regressor is rank deficient. A
 /// std::invalid_argument (Python: ValueError) whose message names the parameters in the unidentified combinations.
@@ -142,4 +145,5 @@ Identification identify(const Model<double, N>& model, const Eigen::MatrixBase<D
   return identify(model, model.friction(), Q, Qd, Qdd, Tau);
 }
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

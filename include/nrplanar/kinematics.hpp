@@ -2,9 +2,12 @@
 /// Direct kinematics in O(n): tip position, Jacobian, its time derivative, Jd qd, joint and centre-of-mass positions.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "data.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// \brief x = p(q), J, Jd and Jd qd of the tip (paper eq. 1) and the positions of all joints and centres of mass,
 /// in O(n) instead of kinmodel's O(n^2).
@@ -60,4 +63,5 @@ const Data<Scalar, N>& fast_kinematics(const Model<Scalar, N>& model, Data<Scala
   return data;
 }
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -2,9 +2,12 @@
 /// Direct kinematics x, J, Jd of an n-R planar arm by the paper's recursive equations (2)-(6), O(n^2).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "data.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// \brief Tip position x = p(q), Jacobian J and its derivative Jd (paper eqs. 1-6), the M-file kinmodel.
 ///
@@ -62,4 +65,5 @@ void kinmodel(const Model<Scalar, N>& model, Data<Scalar, N>& data, const Eigen:
   }
 }
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -3,6 +3,8 @@
 /// masses, inertias, viscous friction, a point load at the tip and gravity.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <sstream>
@@ -12,6 +14,7 @@
 #include "scalar.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// How the viscous friction matrix is structured, found once at construction so that the O(n) algorithms stay
 /// O(n): no friction costs nothing, a diagonal B costs n multiply-adds, a full B n^2.
@@ -284,4 +287,5 @@ void ArmParams<Scalar, N>::check(long /*n*/) const {
 using Modeld = Model<double>;
 using Modelf = Model<float>;
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -47,12 +47,15 @@
 /// every call after that is allocation-free, for any Scalar and a fixed or dynamic N.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <string>
 #include <vector>
 
 #include "spatial.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Workspace, layout and results of the regressor calls for one thread: sized once from a Model (the only step
 /// that allocates, for a dynamic N; a fixed N stores everything inline).
@@ -383,4 +386,5 @@ Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> base_map(const Model<Scala
   return K;
 }
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

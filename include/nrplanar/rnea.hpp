@@ -3,9 +3,12 @@
 /// nonlinear_effects and gravity.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "spatial.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 namespace detail {
 /// The two passes of the RNEA without friction: out = H qdd + h + g. Leaves data.v, data.a and the joint
@@ -97,4 +100,5 @@ const typename Data<Scalar, N>::Vector& gravity(const Model<Scalar, N>& model, D
   return data.g;
 }
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -3,6 +3,8 @@
 /// used for validation and error messages only, never inside the arithmetic of an algorithm.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -12,6 +14,7 @@
 #include <utility>
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 namespace detail {
 template <typename S, typename = void>
@@ -75,4 +78,5 @@ inline void check_size(const char* what, long actual, long expected) {
 }
 }  // namespace detail
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

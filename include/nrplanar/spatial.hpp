@@ -7,9 +7,13 @@
 /// spatial_v2 (plnr, crmp, crfp, mcI).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "data.hpp"
 
-namespace nrplanar::detail {
+namespace nrplanar {
+inline namespace NRPLANAR_ABI {
+namespace detail {
 
 template <typename Scalar>
 using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
@@ -187,4 +191,6 @@ void add_friction(const Model<Scalar, N>& model, const Eigen::MatrixBase<Dqd>& q
   }
 }
 
-}  // namespace nrplanar::detail
+}  // namespace detail
+}  // namespace NRPLANAR_ABI
+}  // namespace nrplanar

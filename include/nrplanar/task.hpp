@@ -2,6 +2,8 @@
 /// All tasks: fixed point, straight line, circle, splined path at constant path velocity.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <tuple>
 
 #include "task/reference.hpp"
@@ -11,9 +13,11 @@
 #include "task/spline_path.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// The catalog of tasks: built as T(T::Params), called as task(t, ref); `duration()` where the motion ends.
 template <typename Scalar>
 using Tasks = std::tuple<PointTask<Scalar>, LineTask<Scalar>, CircleTask<Scalar>, SplinePathTask<Scalar>>;
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -2,10 +2,13 @@
 /// Closed-loop inverse kinematics: qd = J^+ (xd_r + K (x_r - x)) + (I - J^+ J) z, the kinematic controller.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "common.hpp"
 #include "null_space.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of ClikControl. The null-space damping is not among them: at the velocity level there is no qd to damp.
 template <typename Scalar, int N = Eigen::Dynamic>
@@ -78,4 +81,5 @@ class ClikControl {
   Vector zero_, z_, grad_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

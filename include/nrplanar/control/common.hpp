@@ -2,6 +2,8 @@
 /// Pieces shared by the controllers: the singularity error, 2 x 2 algebra in closed form, task-space gains.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -14,6 +16,7 @@
 #include "../task/reference.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Thrown by a controller that needs (J J^T)^{-1} at a configuration where J loses rank.
 class SingularityError : public std::runtime_error {
@@ -130,4 +133,5 @@ void add_null_space(Eigen::Matrix<Scalar, N, 1>& qdd, const Eigen::Matrix<Scalar
 }
 }  // namespace detail
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

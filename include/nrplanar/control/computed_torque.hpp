@@ -2,9 +2,12 @@
 /// Joint-space computed torque: tau = H (qdd_r + Kv (qd_r - qd) + Kp (q_r - q)) + h + B qd + g.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "common.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of ComputedTorqueControl.
 template <typename Scalar, int N = Eigen::Dynamic>
@@ -64,4 +67,5 @@ class ComputedTorqueControl {
   Vector a_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -2,10 +2,13 @@
 /// Control (16) with the damped least-squares inverse J^# = J^T (J J^T + lambda^2 I)^{-1}, usable through singularities.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "common.hpp"
 #include "null_space.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of DampedLeastSquaresControl.
 template <typename Scalar, int N = Eigen::Dynamic>
@@ -84,4 +87,5 @@ class DampedLeastSquaresControl {
   Vector qdd_, xi_, grad_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

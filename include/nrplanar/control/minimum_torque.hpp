@@ -2,9 +2,12 @@
 /// The minimum joint torque resolution: the least ||tau|| that realises the task acceleration of eq. (16).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "common.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of MinimumTorqueControl.
 template <typename Scalar, int N = Eigen::Dynamic>
@@ -73,4 +76,5 @@ class MinimumTorqueControl {
   Vector tau0_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -3,6 +3,8 @@
 /// performance criterion, projected into the null space of the task Jacobian.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <functional>
 
 #include <Eigen/Dense>
@@ -10,6 +12,7 @@
 #include "../catalog.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// xi = -null_damping qd + criterion_gain grad w(q): a joint acceleration (or velocity, for the kinematic
 /// controller) that the controller projects into the null space of J, so that it changes the self-motion only,
@@ -46,4 +49,5 @@ struct NullSpace {
   }
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -2,10 +2,13 @@
 /// Operational-space control with the dynamically consistent (inertia-weighted) pseudoinverse (Khatib).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "common.hpp"
 #include "null_space.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of OperationalSpaceControl.
 template <typename Scalar, int N = Eigen::Dynamic>
@@ -75,4 +78,5 @@ class OperationalSpaceControl {
   Vector xi_, grad_, tau0_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

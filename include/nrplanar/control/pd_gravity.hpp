@@ -2,9 +2,12 @@
 /// Joint PD control with gravity compensation: tau = Kp (q_r - q) - Kd qd + g(q).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "common.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of PdGravityControl.
 template <typename Scalar, int N = Eigen::Dynamic>
@@ -58,4 +61,5 @@ class PdGravityControl {
   Vector q_ref_, kp_, kd_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -3,10 +3,13 @@
 /// optionally with a null-space term.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "common.hpp"
 #include "null_space.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of PseudoinverseControl.
 template <typename Scalar, int N = Eigen::Dynamic>
@@ -66,4 +69,5 @@ class PseudoinverseControl {
   Vector qdd_, xi_, grad_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -3,11 +3,15 @@
 /// adjugate route through singular J J^T, and 2 x 2 eigenvectors.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <cmath>
 
 #include "../control/common.hpp"
 
-namespace nrplanar::detail {
+namespace nrplanar {
+inline namespace NRPLANAR_ABI {
+namespace detail {
 
 /// <G, dJ/dq_k> for every k, with dJ(:, j)/dq_k = -r(:, max(j, k)) (eq. 6) from data.r: O(n^2) for all k.
 /// Uses the running sums S_k = sum_{j<=k} G(:, j), since max(j, k) = k for j <= k and = j for j > k.
@@ -62,4 +66,6 @@ Eigen::Matrix<Scalar, 2, 1> eigvec2(const Matrix2<Scalar>& A, const Scalar& lamb
   return v / v.norm();
 }
 
-}  // namespace nrplanar::detail
+}  // namespace detail
+}  // namespace NRPLANAR_ABI
+}  // namespace nrplanar

@@ -2,11 +2,14 @@
 /// The condition number sigma_max(J)/sigma_min(J) of the Jacobian and its analytic gradient.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <limits>
 
 #include "common.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of ConditionNumber (none).
 struct ConditionNumberParams {
@@ -67,4 +70,5 @@ class ConditionNumber {
   Scalar lmin_{0}, lmax_{0};
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -2,9 +2,12 @@
 /// Yoshikawa's dynamic manipulability sqrt(det(J H^-2 J^T)) and its analytic gradient.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "common.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of DynamicManipulability (none).
 struct DynamicManipulabilityParams {
@@ -101,4 +104,5 @@ class DynamicManipulability {
   detail::Matrix2<Scalar> A_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -2,9 +2,12 @@
 /// Liegeois' distance from the joint limits and its gradient.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "common.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of JointLimitDistance.
 template <typename Scalar, int N = Eigen::Dynamic>
@@ -55,4 +58,5 @@ class JointLimitDistance {
   Vector mid_, range_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -2,9 +2,12 @@
 /// Yoshikawa's manipulability sqrt(det(J J^T)) and its analytic gradient.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "common.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of Manipulability (none).
 struct ManipulabilityParams {
@@ -55,4 +58,5 @@ class Manipulability {
   detail::Matrix2<Scalar> A_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -14,6 +14,8 @@
 /// an OpCounter, and reading its value, count nothing.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
@@ -21,6 +23,7 @@
 #include <ostream>
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Operation counts of the current thread (see OpCounter).
 struct OpCounts {
@@ -171,6 +174,7 @@ class OpCounter {
   double v_ = 0.0;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar
 
 namespace Eigen {

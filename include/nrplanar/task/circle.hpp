@@ -2,12 +2,15 @@
 /// A circle travelled at constant angular velocity.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <cmath>
 
 #include "../catalog.hpp"
 #include "reference.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of CircleTask.
 template <typename Scalar>
@@ -53,4 +56,5 @@ class CircleTask {
   Params p_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -2,10 +2,13 @@
 /// A straight line from x0 to x1 with quintic timing: rest to rest, zero acceleration at both ends.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "../catalog.hpp"
 #include "reference.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of LineTask.
 template <typename Scalar>
@@ -63,4 +66,5 @@ class LineTask {
   Params p_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -2,10 +2,13 @@
 /// A fixed point: x_r = const, xd_r = xdd_r = 0 (regulation).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "../catalog.hpp"
 #include "reference.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of PointTask.
 template <typename Scalar>
@@ -40,4 +43,5 @@ class PointTask {
   Params p_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

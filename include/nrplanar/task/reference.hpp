@@ -2,9 +2,12 @@
 /// The reference a task hands to a controller at one instant: x_r, xd_r, xdd_r of the tip.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <Eigen/Dense>
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Tip reference at one time: position [m], velocity [m/s], acceleration [m/s^2], each (dim 2).
 template <typename Scalar>
@@ -27,4 +30,5 @@ void quintic_blend(const Scalar& tau, Scalar& s, Scalar& sd, Scalar& sdd) {
 }
 }  // namespace detail
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -2,6 +2,8 @@
 /// A path through given points with cubic splines between them, travelled at constant path velocity (paper Fig. 3).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <cmath>
 #include <string>
 
@@ -9,6 +11,7 @@
 #include "reference.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of SplinePathTask.
 template <typename Scalar>
@@ -250,4 +253,5 @@ class SplinePathTask {
   Scalar v_, ta_, t0_, T_{0}, length_{0};
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

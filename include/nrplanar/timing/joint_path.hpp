@@ -3,6 +3,8 @@
 /// parameterises (joint angles; with N = 2 also a tip path in the plane).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <string>
 
 #include <Eigen/Dense>
@@ -10,6 +12,7 @@
 #include "../scalar.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// The end conditions of a cubic spline.
 enum class SplineEnd {
@@ -157,4 +160,5 @@ class JointPath {
   Coefficients c0_, c1_, c2_, c3_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -2,6 +2,8 @@
 /// The per-joint limits that bound a motion along a path: velocity, acceleration and torque (a catalog kind).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <tuple>
 
 #include <Eigen/Dense>
@@ -9,6 +11,7 @@
 #include "../catalog.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// \brief Symmetric per-joint limits |qd_i| <= qd_max_i, |qdd_i| <= qdd_max_i, |tau_i| <= tau_max_i; an empty vector
 /// means no limit of that kind.
@@ -33,4 +36,5 @@ struct PathLimits {
   }
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

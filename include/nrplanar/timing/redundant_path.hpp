@@ -3,6 +3,8 @@
 /// solution plus a smooth self-motion, and the self-motion is chosen to make the time-optimal motion fastest.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <cmath>
 #include <limits>
 #include <string>
@@ -15,6 +17,7 @@
 #include "time_optimal.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// \brief A tip path through points: the natural cubic spline in the cumulative chord length (the geometry of
 /// SplinePathTask, paper Fig. 3), s from 0 to the total chord length [m].
@@ -302,4 +305,5 @@ RedundantTiming<N> redundancy_aware_timing(const Model<double, N>& model, const 
   return out;
 }
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

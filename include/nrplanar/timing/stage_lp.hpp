@@ -2,13 +2,17 @@
 /// The two-variable linear programs of reachability analysis (TOPP-RA), solved exactly without an LP library.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <limits>
 
 #include <Eigen/Dense>
 
 #include "../scalar.hpp"
 
-namespace nrplanar::detail {
+namespace nrplanar {
+inline namespace NRPLANAR_ABI {
+namespace detail {
 
 /// \brief The admissible set of one TOPP-RA stage in (u, x) = (s_ddot, s_dot^2), and the extreme x in it.
 ///
@@ -217,4 +221,6 @@ struct StageLp {
   }
 };
 
-}  // namespace nrplanar::detail
+}  // namespace detail
+}  // namespace NRPLANAR_ABI
+}  // namespace nrplanar

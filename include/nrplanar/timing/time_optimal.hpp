@@ -3,6 +3,8 @@
 /// along a joint path q(s) under joint velocity, acceleration and torque limits, torque through the arm's model.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <cmath>
 #include <limits>
 #include <string>
@@ -16,6 +18,7 @@
 #include "stage_lp.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Where the constraints of stage i (s_i to s_{i+1}, constant s_ddot) are enforced.
 enum class Discretization {
@@ -553,4 +556,5 @@ TimeOptimalResult<Scalar, N> time_optimal(const Model<Scalar, N>& model, const J
   return std::move(solver).result();
 }
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -3,11 +3,14 @@
 /// xd_r(t), xdd_r(t), for a simulation to track with any controller.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "../kinematics.hpp"
 #include "../task/reference.hpp"
 #include "time_optimal.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// \brief The motion s(t) of a TimeOptimalResult along its JointPath, at any time.
 ///
@@ -105,4 +108,5 @@ class TimedPath {
   mutable Vector q_, qd_, qdd_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -11,6 +11,8 @@
 /// d(dist)/dq_j = n . (e_z x (p - p_j)) = (p - p_j) x n for every joint j <= k that turns link k, 0 beyond.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <cmath>
 #include <limits>
 #include <string>
@@ -19,6 +21,7 @@
 #include "obstacles.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Distance between one link and one obstacle, with the closest points.
 template <typename Scalar>
@@ -304,4 +307,5 @@ const Clearance<Scalar, N>& pair_clearance(const Model<Scalar, N>& model, const 
   return out;
 }
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

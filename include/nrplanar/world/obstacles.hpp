@@ -3,6 +3,8 @@
 /// and World, one container for a mix of them with everything the clearance queries need precomputed.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -15,6 +17,7 @@
 #include "../catalog.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 namespace detail {
 /// NaN in any scalar: the value of a required point or number that was not given, so that catalog::check names it.
@@ -300,4 +303,5 @@ class World {
   std::vector<std::pair<Shape, int>> entries_;  ///< obstacle k: its shape and its slot in disks_ or convex_
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -4,6 +4,8 @@
 /// the forced unwinding of a thread being ended.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <cmath>
 #if defined(__GLIBCXX__)
 #include <cxxabi.h>
@@ -30,7 +32,9 @@
 
 #include "options.hpp"
 
-namespace nrplanar::sim {
+namespace nrplanar {
+inline namespace NRPLANAR_ABI {
+namespace sim {
 
 /// What an integrator integrates: the right-hand side, the event (root) functions.
 class Integrable {
@@ -295,4 +299,6 @@ class Integrator {
   std::unique_ptr<void, detail::CvodeDeleter> mem_;
 };
 
-}  // namespace nrplanar::sim
+}  // namespace sim
+}  // namespace NRPLANAR_ABI
+}  // namespace nrplanar

@@ -3,6 +3,8 @@
 /// counters, and the callables a run may be given (observer, interrupt).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -11,7 +13,9 @@
 
 #include <nrplanar/catalog.hpp>
 
-namespace nrplanar::sim {
+namespace nrplanar {
+inline namespace NRPLANAR_ABI {
+namespace sim {
 
 /// CVODE's linear multistep families: Adams-Moulton (orders 1-12) for non-stiff, BDF (1-5) for stiff problems.
 enum class Method { adams, bdf };
@@ -140,4 +144,6 @@ struct Stats {
   long root_evals = 0;               ///< evaluations of the event functions
 };
 
-}  // namespace nrplanar::sim
+}  // namespace sim
+}  // namespace NRPLANAR_ABI
+}  // namespace nrplanar

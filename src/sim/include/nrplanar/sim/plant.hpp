@@ -3,6 +3,8 @@
 /// section of a run file) and obstacles. All optional: without them a run is the plain one, bit for bit.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -12,7 +14,9 @@
 #include <nrplanar/catalog.hpp>
 #include <nrplanar/world/obstacles.hpp>
 
-namespace nrplanar::sim {
+namespace nrplanar {
+inline namespace NRPLANAR_ABI {
+namespace sim {
 
 /// How a joint meets its stop: a stiff unilateral spring-damper, or an impact with a coefficient of restitution.
 enum class Stop { spring, impact };
@@ -91,4 +95,6 @@ inline double stop_torque(const Limits& l, int i, double q, double qd) {
 }
 }  // namespace detail
 
-}  // namespace nrplanar::sim
+}  // namespace sim
+}  // namespace NRPLANAR_ABI
+}  // namespace nrplanar

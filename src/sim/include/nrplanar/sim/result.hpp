@@ -3,6 +3,8 @@
 /// and the errors that carry the result up to a failure.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <exception>
 #include <stdexcept>
 #include <string>
@@ -13,7 +15,9 @@
 
 #include "options.hpp"
 
-namespace nrplanar::sim {
+namespace nrplanar {
+inline namespace NRPLANAR_ABI {
+namespace sim {
 
 /// Something that happened at one instant of a run, located by CVODE's root finding (to its tolerance).
 struct Event {
@@ -103,4 +107,6 @@ class CollisionError : public SimulationError {
   Eigen::Vector2d point_;
 };
 
-}  // namespace nrplanar::sim
+}  // namespace sim
+}  // namespace NRPLANAR_ABI
+}  // namespace nrplanar

@@ -8,6 +8,8 @@
 /// nrplanar::sim does).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -34,7 +36,9 @@
 #include "plant.hpp"
 #include "result.hpp"
 
-namespace nrplanar::sim {
+namespace nrplanar {
+inline namespace NRPLANAR_ABI {
+namespace sim {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
@@ -766,4 +770,6 @@ inline Result simulate_kinematic(const Modeld& model, const VelocityFunction& co
   return detail::run(sys, q0, options);
 }
 
-}  // namespace nrplanar::sim
+}  // namespace sim
+}  // namespace NRPLANAR_ABI
+}  // namespace nrplanar
