@@ -15,14 +15,27 @@ foreach(src IN LISTS NRPLANAR_TEST_SOURCES)
   catch_discover_tests(${name} TEST_PREFIX "${name}.")
 endforeach()
 
-# A separate project that finds the installed package, links nrplanar::nrplanar and runs.
+# A separate project that finds the installed package, links nrplanar::nrplanar and nrplanar::sim and runs, built
+# twice: with the default flags, and with -O3 -march=native, whose run compares its numbers with the first's (the
+# ABI tag of include/nrplanar/abi.hpp keeps the two flag sets apart; issue 18).
 if(NOT NRPLANAR_SANITIZE)
   set(consumer_prefix ${CMAKE_CURRENT_BINARY_DIR}/consumer-prefix)
   add_test(NAME install.tree COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${consumer_prefix})
-  add_test(NAME install.consumer
-           COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/consumer
-                   ${CMAKE_CURRENT_BINARY_DIR}/consumer-build --build-generator ${CMAKE_GENERATOR}
-                   --build-options -DCMAKE_PREFIX_PATH=${consumer_prefix} --test-command consumer)
   set_tests_properties(install.tree PROPERTIES FIXTURES_SETUP installed)
-  set_tests_properties(install.consumer PROPERTIES FIXTURES_REQUIRED installed)
+  set(consumer_default ${CMAKE_CURRENT_BINARY_DIR}/consumer-default.txt)
+  foreach(variant IN ITEMS default native)
+    set(flags "")
+    set(run ${CMAKE_CURRENT_BINARY_DIR}/consumer-${variant}.txt)
+    if(variant STREQUAL "native")
+      set(flags "-O3 -march=native")
+      list(APPEND run --compare ${consumer_default})
+    endif()
+    add_test(NAME install.consumer.${variant}
+             COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                     ${CMAKE_CURRENT_BINARY_DIR}/consumer-build-${variant} --build-generator ${CMAKE_GENERATOR}
+                     --build-options -DCMAKE_PREFIX_PATH=${consumer_prefix} "-DCMAKE_CXX_FLAGS=${flags}"
+                     --test-command consumer ${run})
+  endforeach()
+  set_tests_properties(install.consumer.default PROPERTIES FIXTURES_REQUIRED installed FIXTURES_SETUP consumer)
+  set_tests_properties(install.consumer.native PROPERTIES FIXTURES_REQUIRED "installed;consumer")
 endif()
