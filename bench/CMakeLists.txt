@@ -94,3 +94,11 @@ endif()
 
 # Clearance queries per second (issue 12); bench/clearance_numpy.py times a numpy version beside it.
 nrplanar_add_bench(clearance clearance.cpp)
+
+# The closed loop from C++ (issue 18): the paper's example 1 for 10 s through sim::simulate, and its pieces;
+# bench/sim_compare.py runs it beside the Python and scipy routes.
+if(TARGET nrplanar_sim)
+  nrplanar_add_bench(sim_loop sim_loop.cpp)
+  target_link_libraries(sim_loop PRIVATE nrplanar::sim)
+  target_compile_options(sim_loop PRIVATE -g)
+endif()
