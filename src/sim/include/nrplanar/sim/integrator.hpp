@@ -40,16 +40,16 @@ namespace sim {
 class Integrable {
  public:
   virtual ~Integrable() = default;
-  virtual long dim() const = 0;
+  virtual long dim() const = 0;  ///< the dimension of the state y
   /// ydot = f(t, y); throws whatever the controller or task throws.
   virtual void rhs(double t, const double* y, double* ydot) = 0;
   /// The number of event functions and, for each, the direction that counts (-1 falling, +1 rising, 0 both).
   virtual int root_count() const { return 0; }
-  virtual void root_directions(int* /*dir*/) const {}
+  virtual void root_directions(int* /*dir*/) const {}  ///< writes root_count() directions into dir
   /// g_i(t, y) for the events; their zeros are the event times.
   virtual void roots(double /*t*/, const double* /*y*/, double* /*g*/) {}
 
-  static constexpr int kMaxNonfinite = 100;
+  static constexpr int kMaxNonfinite = 100;  ///< non-finite right-hand sides tolerated before the run fails
   int nonfinite_count = 0;   ///< recoverable failures so far
   std::exception_ptr error;  ///< what a callback caught
   std::string error_what;    ///< why it failed
@@ -170,6 +170,7 @@ struct CvodeDeleter {
 /// integrator goes before the solvers, matrix, vector and context it uses.
 class Integrator {
  public:
+  /// CVODES set up for `sys` from (t0, y) with the method, tolerances and limits of `o`; y is integrated in place.
   Integrator(Integrable& sys, Eigen::VectorXd& y, const Options& o, double t0) : sys_(sys) {
     SUNContext ctx = nullptr;
 #if SUNDIALS_VERSION_MAJOR >= 7

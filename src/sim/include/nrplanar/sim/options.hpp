@@ -37,10 +37,11 @@ using Interrupt = std::function<bool()>;
 /// Solver and output settings; every field but t_end has a usable default. simulate() checks them and throws
 /// ParameterError naming the field.
 struct Options {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"solver", "SolverOptions",
                                       "CVODE's method and tolerances, the output times and the control period."};
-  Method method = Method::adams;
-  Iteration iteration = Iteration::automatic;
+  Method method = Method::adams;                ///< the linear multistep family
+  Iteration iteration = Iteration::automatic;   ///< how the implicit steps are solved
   double t0 = 0.0;          ///< start time [s]
   double t_end = std::numeric_limits<double>::quiet_NaN();  ///< end time [s], > t0; must be set
   double rtol = 1e-8;       ///< relative tolerance
@@ -59,6 +60,8 @@ struct Options {
 
   /// The most output samples and controller ticks a run may have: what a machine holds, with room to spare.
   static constexpr double kMaxSamples = 1e8;
+
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
 
   static auto fields() {
     return std::make_tuple(

@@ -23,6 +23,7 @@ enum class Stop { spring, impact };
 
 /// Per-joint limits of the plant. Every vector is optional (empty: no such limit) or has one entry per joint.
 struct Limits {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "limits", "Limits",
       "Actuator and joint limits of the simulated arm: the applied torque is saturated at tau_max, joints meet "
@@ -35,6 +36,8 @@ struct Limits {
   double stop_damping = 50.0;   ///< [N m s/rad]
   double restitution = 0.5;
   double rest_velocity = 1e-3;  ///< [rad/s]
+
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
 
   static auto fields() {
     return std::make_tuple(

@@ -21,6 +21,7 @@ namespace sim {
 
 /// Something that happened at one instant of a run, located by CVODE's root finding (to its tolerance).
 struct Event {
+  /// What happened; the meaning of index, other and value depends on it.
   enum class Kind {
     saturation_on,   ///< joint `index`'s commanded torque reached its limit
     saturation_off,  ///< ... and fell back below it
@@ -33,7 +34,7 @@ struct Event {
     collision,       ///< link `index` touched obstacle `other`
   };
   double time = 0;   ///< [s]
-  Kind kind = Kind::collision;
+  Kind kind = Kind::collision;  ///< what happened
   int index = -1;    ///< joint or link (0-based)
   int other = -1;    ///< obstacle, for collisions
   double value = 0;  ///< see Kind
@@ -62,7 +63,8 @@ struct Result {
   Eigen::MatrixXd error;  ///< task error x_ref - x [m] (T x 2); NaN without a task
   Eigen::VectorXd clearance;  ///< smallest distance between the arm and the obstacles [m] (T); empty without obstacles
   std::vector<Event> events;  ///< in time order
-  Stats stats;
+  Stats stats;  ///< the solver's counters for the whole run
+  /// The number of output samples T (rows of every matrix).
   long size() const { return static_cast<long>(t.size()); }
 };
 
@@ -71,6 +73,8 @@ struct Result {
 /// controller's own exception, if it threw) and the result up to that time.
 class SimulationError : public std::runtime_error {
  public:
+  /// \param what the message; time [s], flag and solver_message as their accessors; partial the result so far;
+  /// cause the controller's exception or null; interrupted whether Options::interrupt stopped the run
   SimulationError(const std::string& what, double time, int flag, std::string solver_message, Result partial,
                   std::exception_ptr cause, bool interrupted = false)
       : std::runtime_error(what), time_(time), flag_(flag), solver_message_(std::move(solver_message)),
@@ -78,6 +82,7 @@ class SimulationError : public std::runtime_error {
   double time() const { return time_; }           ///< time the solution reached [s]
   int flag() const { return flag_; }              ///< CVODE's return code (CV_*), 0 if not CVODE's
   const std::string& solver_message() const { return solver_message_; }  ///< CVODE's message, if any
+  /// The result up to time(): every output sample before it and a last row at time() (or at the stop).
   const Result& partial_result() const { return partial_; }
   std::exception_ptr cause() const { return cause_; }  ///< the exception the controller or task threw, or null
   bool interrupted() const { return interrupted_; }    ///< stopped by Options::interrupt
@@ -94,6 +99,8 @@ class SimulationError : public std::runtime_error {
 /// The arm touched an obstacle (a root of the clearance): where and when, with the result up to the contact.
 class CollisionError : public SimulationError {
  public:
+  /// \param what the message, time [s], partial the result up to the contact, link and obstacle (0-based), point
+  /// the contact point [m]
   CollisionError(const std::string& what, double time, Result partial, int link, int obstacle,
                  Eigen::Vector2d point)
       : SimulationError(what, time, 0, "", std::move(partial), nullptr), link_(link), obstacle_(obstacle),

@@ -42,6 +42,7 @@ namespace sim {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
+/// The task's reference at one time (x_r [m], xd_r [m/s], xdd_r [m/s^2]) as the simulator passes it.
 using Reference = TaskReference<double>;
 
 /// x_r(t), xd_r(t), xdd_r(t): any task of include/nrplanar/task/, or a user function.
@@ -56,12 +57,13 @@ using VelocityFunction = std::function<void(double t, const VectorXd& q, const R
 /// O(n) articulated-body algorithm (nrplanar::aba). Owns its workspace; allocation-free after construction.
 class ForwardDynamics {
  public:
+  /// Copies the model and sizes the workspace for it.
   explicit ForwardDynamics(const Modeld& model) : model_(model), data_(model_) {}
   /// \param q [rad], qd [rad/s], tau [N m] (dim n each); writes qdd [rad/s^2] (dim n)
   void operator()(const VectorXd& q, const VectorXd& qd, const VectorXd& tau, VectorXd& qdd) {
     qdd = aba(model_, data_, q, qd, tau);
   }
-  const Data<double>& data() const { return data_; }
+  const Data<double>& data() const { return data_; }  ///< the workspace of the last call (aba's quantities)
 
  private:
   Modeld model_;
