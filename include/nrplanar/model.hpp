@@ -27,6 +27,7 @@ template <typename Scalar, int N = Eigen::Dynamic>
 struct ArmParams {
   using Vector = Eigen::Matrix<Scalar, N, 1>;
   using Matrix = Eigen::Matrix<Scalar, N, N>;
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "links", "Model",
       "An n-R arm given link by link: link i has length L[i], its centre of mass at Lc[i] from joint i, mass m[i] "
@@ -39,6 +40,7 @@ struct ArmParams {
   Matrix B = catalog::unset<Matrix>();   ///< [N m s/rad] (dim n x n); not given: no friction
   Scalar m_load = Scalar(0);         ///< [kg]
   Scalar g0 = Scalar(9.81);          ///< [m/s^2]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::make_tuple(
         NRPLANAR_FIELD(L, "m", "link lengths", catalog::positive(), catalog::required),
@@ -60,6 +62,7 @@ struct ArmParams {
 /// The parameters of n identical slender rods (Model.uniform; an [arm] section with n, length, ...).
 template <typename Scalar>
 struct UniformArmParams {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "uniform", "Model.uniform",
       "n identical slender rods: centre of mass at mid-length, I = mass length^2 / 12, friction b at every joint "
@@ -70,6 +73,7 @@ struct UniformArmParams {
   Scalar friction = Scalar(0);  ///< [N m s/rad]
   Scalar m_load = Scalar(0);    ///< [kg]
   Scalar g0 = Scalar(9.81);     ///< [m/s^2]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::make_tuple(
         NRPLANAR_FIELD(n, "", "number of links", catalog::at_least(1)),

@@ -13,6 +13,7 @@ inline namespace NRPLANAR_ABI {
 /// Parameters of ClikControl. The null-space damping is not among them: at the velocity level there is no qd to damp.
 template <typename Scalar, int N = Eigen::Dynamic>
 struct ClikParams : NullSpace<Scalar, N>, SingularTolerance {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "clik", "ClikControl",
       "Closed-loop inverse kinematics for kinematic simulation: qd = J^+ (xd_r + K (x_r - x)) + (I - J^+ J) z, "
@@ -20,6 +21,7 @@ struct ClikParams : NullSpace<Scalar, N>, SingularTolerance {
       catalog::follows_task | catalog::velocity_level};
   Scalar K = Scalar(10);           ///< [1/s]
   Scalar dls_damping = Scalar(0);  ///< [m/rad]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     using NS = NullSpace<Scalar, N>;
     const auto ns = NS::fields();

@@ -81,6 +81,7 @@ template <typename Scalar>
 struct TaskGains {
   Scalar Kp = Scalar(100);  ///< [1/s^2]
   Scalar Kv = Scalar(20);   ///< [1/s]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::make_tuple(
         NRPLANAR_FIELD(Kp, "1/s^2", "task-space stiffness of the error dynamics e_dd + Kv e_d + Kp e = 0",
@@ -93,6 +94,7 @@ struct TaskGains {
 /// The smallest ratio sigma_min(J)/sigma_max(J) at which a controller still inverts J J^T (a field group).
 struct SingularTolerance {
   double singular_tolerance = 1e-6;
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::make_tuple(NRPLANAR_FIELD(singular_tolerance, "",
                                           "sigma_min(J)/sigma_max(J) below which the configuration counts as "

@@ -12,6 +12,7 @@ inline namespace NRPLANAR_ABI {
 /// Parameters of ComputedTorqueControl.
 template <typename Scalar, int N = Eigen::Dynamic>
 struct ComputedTorqueParams {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "computed_torque", "ComputedTorqueControl",
       "Joint-space computed torque to a set point: tau = H (Kv (0 - qd) + Kp (q_ref - q)) + h + B qd + g, so that "
@@ -19,6 +20,7 @@ struct ComputedTorqueParams {
   Eigen::Matrix<Scalar, N, 1> q_ref = catalog::unset<Eigen::Matrix<Scalar, N, 1>>();  ///< [rad]
   Scalar Kp = Scalar(100);            ///< [1/s^2]
   Scalar Kv = Scalar(20);             ///< [1/s]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::make_tuple(
         NRPLANAR_FIELD(q_ref, "rad", "joint set point", catalog::any(), catalog::required),

@@ -13,6 +13,7 @@ inline namespace NRPLANAR_ABI {
 /// Parameters of DampedLeastSquaresControl.
 template <typename Scalar, int N = Eigen::Dynamic>
 struct DampedLeastSquaresParams : TaskGains<Scalar>, NullSpace<Scalar, N> {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "damped_least_squares", "DampedLeastSquaresControl",
       "Control (16) with the damped least-squares inverse J^T (J J^T + lambda^2 I)^-1, lambda^2 = lambda_max^2 "
@@ -21,6 +22,7 @@ struct DampedLeastSquaresParams : TaskGains<Scalar>, NullSpace<Scalar, N> {
       catalog::follows_task};
   Scalar epsilon = Scalar(0.05);     ///< [m/rad]
   Scalar lambda_max = Scalar(0.1);   ///< [m/rad]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::tuple_cat(
         TaskGains<Scalar>::fields(), NullSpace<Scalar, N>::fields(),

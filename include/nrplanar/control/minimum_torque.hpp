@@ -12,12 +12,14 @@ inline namespace NRPLANAR_ABI {
 /// Parameters of MinimumTorqueControl.
 template <typename Scalar, int N = Eigen::Dynamic>
 struct MinimumTorqueParams : TaskGains<Scalar>, SingularTolerance {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "minimum_torque", "MinimumTorqueControl",
       "The least-norm joint torque that realises the task acceleration of (16) (Hollerbach and Suh), with "
       "-torque_damping qd projected into the null space of J H^-1 to keep the self-motion bounded",
       catalog::follows_task};
   Scalar torque_damping = Scalar(0);  ///< [N m s/rad]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::tuple_cat(TaskGains<Scalar>::fields(),
                           std::make_tuple(NRPLANAR_FIELD(torque_damping, "N m s/rad",

@@ -28,6 +28,8 @@ struct NullSpace {
   Gradient criterion;                 ///< empty: none
   Scalar criterion_gain = Scalar(0);  ///< [1/s^2] per unit of the criterion's gradient
 
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
+
   static auto fields() {
     return std::make_tuple(
         NRPLANAR_FIELD(null_damping, "1/s", "damping of the self-motion, -null_damping qd in the null space",

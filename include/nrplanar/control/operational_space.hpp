@@ -13,11 +13,13 @@ inline namespace NRPLANAR_ABI {
 /// Parameters of OperationalSpaceControl.
 template <typename Scalar, int N = Eigen::Dynamic>
 struct OperationalSpaceParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTolerance {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "operational_space", "OperationalSpaceControl",
       "Operational-space control (Khatib): tau = J^T Lambda a + h + B qd + g + N^T H xi, Lambda = (J H^-1 J^T)^-1, "
       "a the bracket of (16): the inertia-weighted least-norm joint acceleration",
       catalog::follows_task};
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::tuple_cat(TaskGains<Scalar>::fields(), NullSpace<Scalar, N>::fields(), SingularTolerance::fields());
   }

@@ -12,6 +12,7 @@ inline namespace NRPLANAR_ABI {
 /// Parameters of PdGravityControl.
 template <typename Scalar, int N = Eigen::Dynamic>
 struct PdGravityParams {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "pd_gravity", "PdGravityControl",
       "Joint PD control with gravity compensation: tau = Kp (q_ref - q) - Kd qd + g(q); the set point is "
@@ -19,6 +20,7 @@ struct PdGravityParams {
   Eigen::Matrix<Scalar, N, 1> q_ref = catalog::unset<Eigen::Matrix<Scalar, N, 1>>();  ///< [rad]
   Scalar Kp = Scalar(100);            ///< [N m/rad]
   Scalar Kd = Scalar(20);             ///< [N m s/rad]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::make_tuple(NRPLANAR_FIELD(q_ref, "rad", "joint set point", catalog::any(), catalog::required),
                            NRPLANAR_FIELD(Kp, "N m/rad", "joint stiffness, the same for every joint",

@@ -14,11 +14,13 @@ inline namespace NRPLANAR_ABI {
 /// Parameters of PseudoinverseControl.
 template <typename Scalar, int N = Eigen::Dynamic>
 struct PseudoinverseParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTolerance {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "pseudoinverse", "PseudoinverseControl",
       "The paper's control (16): tau = H J^+ (xdd_r + Kv (xd_r - xd) + Kp (x_r - x) - Jd qd) + h + B qd + g, "
       "plus (I - J^+ J) xi in the joint accelerations for the null-space term xi",
       catalog::follows_task};
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::tuple_cat(TaskGains<Scalar>::fields(), NullSpace<Scalar, N>::fields(), SingularTolerance::fields());
   }

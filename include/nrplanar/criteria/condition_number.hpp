@@ -13,9 +13,11 @@ inline namespace NRPLANAR_ABI {
 
 /// Parameters of ConditionNumber (none).
 struct ConditionNumberParams {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"condition_number", "ConditionNumber",
                                       "Condition number kappa = sigma_max(J)/sigma_min(J) >= 1 of the Jacobian: "
                                       "descend it (criterion_gain < 0) towards isotropic configurations."};
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() { return std::tuple<>(); }
 };
 

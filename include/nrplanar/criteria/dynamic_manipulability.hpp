@@ -11,9 +11,11 @@ inline namespace NRPLANAR_ABI {
 
 /// Parameters of DynamicManipulability (none).
 struct DynamicManipulabilityParams {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"dynamic_manipulability", "DynamicManipulability",
                                       "Yoshikawa's dynamic manipulability w_d = sqrt(det(J H^-2 J^T)): the task "
                                       "accelerations that unit joint torques reach; climb it."};
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() { return std::tuple<>(); }
 };
 

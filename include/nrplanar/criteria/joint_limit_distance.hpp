@@ -12,11 +12,13 @@ inline namespace NRPLANAR_ABI {
 /// Parameters of JointLimitDistance.
 template <typename Scalar, int N = Eigen::Dynamic>
 struct JointLimitDistanceParams {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"joint_limit_distance", "JointLimitDistance",
                                       "Liegeois' distance from the joint limits, 1/(2n) sum ((q - mid)/(q_max - "
                                       "q_min))^2: 0 in the middle of every range; descend it (criterion_gain < 0)."};
   Eigen::Matrix<Scalar, N, 1> q_min = catalog::unset<Eigen::Matrix<Scalar, N, 1>>();  ///< [rad]
   Eigen::Matrix<Scalar, N, 1> q_max = catalog::unset<Eigen::Matrix<Scalar, N, 1>>();  ///< [rad]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::make_tuple(NRPLANAR_FIELD(q_min, "rad", "lower joint limits", catalog::any(), catalog::required),
                            NRPLANAR_FIELD(q_max, "rad", "upper joint limits, each above its q_min", catalog::any(),

@@ -11,9 +11,11 @@ inline namespace NRPLANAR_ABI {
 
 /// Parameters of Manipulability (none).
 struct ManipulabilityParams {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"manipulability", "Manipulability",
                                       "Yoshikawa's manipulability w = sqrt(det(J J^T)) [m^2/rad^2]: climb it "
                                       "(criterion_gain > 0) to keep away from singularities."};
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() { return std::tuple<>(); }
 };
 

@@ -15,6 +15,7 @@ inline namespace NRPLANAR_ABI {
 /// Parameters of CircleTask.
 template <typename Scalar>
 struct CircleParams {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "circle", "CircleTask",
       "A circle of centre center and radius radius at constant angular velocity omega: x_r = center + radius "
@@ -24,6 +25,7 @@ struct CircleParams {
   Scalar omega = Scalar(1);                                                   ///< [rad/s]
   Scalar theta0 = Scalar(0);                                                  ///< [rad]
   Scalar t0 = Scalar(0);                                                      ///< [s]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::make_tuple(NRPLANAR_FIELD(center, "m", "centre of the circle", catalog::any(), catalog::required),
                            NRPLANAR_FIELD(radius, "m", "radius of the circle", catalog::positive(), catalog::required),

@@ -14,6 +14,7 @@ inline namespace NRPLANAR_ABI {
 template <typename Scalar>
 struct LineParams {
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "line", "LineTask",
       "A straight line from x0 to x1 in T seconds from t0, quintic timing: rest to rest with zero acceleration at "
@@ -22,6 +23,7 @@ struct LineParams {
   Vector2 x1 = catalog::unset<Vector2>();  ///< [m]
   Scalar T = Scalar(1);          ///< [s]
   Scalar t0 = Scalar(0);         ///< [s]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::make_tuple(
         NRPLANAR_FIELD(x0, "m", "start point (a run file may leave it out: the tip at the initial configuration)",

@@ -13,8 +13,10 @@ inline namespace NRPLANAR_ABI {
 /// Parameters of PointTask.
 template <typename Scalar>
 struct PointParams {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"point", "PointTask", "Hold the tip at the point x (regulation)."};
   Eigen::Matrix<Scalar, 2, 1> x = catalog::unset<Eigen::Matrix<Scalar, 2, 1>>();  ///< [m]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::make_tuple(NRPLANAR_FIELD(x, "m", "the point", catalog::any(), catalog::required));
   }

@@ -17,6 +17,7 @@ inline namespace NRPLANAR_ABI {
 template <typename Scalar>
 struct SplinePathParams {
   using Points = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "path", "SplinePathTask",
       "A natural cubic spline through the points, travelled at the constant path velocity v with a smooth start "
@@ -25,6 +26,7 @@ struct SplinePathParams {
   Scalar v = Scalar(0.5);   ///< [m/s]
   Scalar t_ramp = Scalar(0.2);  ///< [s]
   Scalar t0 = Scalar(0);    ///< [s]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::make_tuple(
         NRPLANAR_FIELD(points, "m", "the path's points, at least two, consecutive ones distinct", catalog::any(),

@@ -21,12 +21,15 @@ inline namespace NRPLANAR_ABI {
 template <typename Scalar>
 struct PathLimits {
   using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"path_limits", "PathLimits",
                                       "Per-joint limits of a motion along a path: |qd_i| <= qd_max_i, "
                                       "|qdd_i| <= qdd_max_i, |tau_i| <= tau_max_i; a limit left out does not apply"};
   Vector qd_max;   ///< joint velocity limits [rad/s] (dim n, or empty)
   Vector qdd_max;  ///< joint acceleration limits [rad/s^2] (dim n, or empty)
   Vector tau_max;  ///< joint torque limits [N m] (dim n, or empty)
+
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
 
   static auto fields() {
     return std::make_tuple(

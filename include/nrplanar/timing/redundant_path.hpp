@@ -38,6 +38,7 @@ JointPath<Scalar, 2> spline_through(const Eigen::Matrix<Scalar, 2, Eigen::Dynami
 
 /// \brief Settings of the self-motion parameterisation and of its optimisation (a catalog kind).
 struct NullSpaceOptions {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"null_space_path", "NullSpaceOptions",
                                       "A joint path along a tip path: minimum-norm inverse kinematics plus a self-motion "
                                       "z(s) of `basis` Bernstein polynomials per joint, optimised for the traversal time"};
@@ -46,6 +47,8 @@ struct NullSpaceOptions {
   double gain = 20.0;        ///< closed-loop gain K of the integration along s [1/unit of s]
   int iterations = 40;       ///< most quasi-Newton iterations of the optimisation
   double tolerance = 1e-6;   ///< relative decrease of the duration at which the optimisation stops
+
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
 
   static auto fields() {
     return std::make_tuple(

@@ -29,6 +29,7 @@ enum class Discretization {
 
 /// \brief Settings of time_optimal (a catalog kind).
 struct TimeOptimalOptions {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"time_optimal", "TimeOptimalOptions",
                                       "Time-optimal parameterisation of a joint path by reachability analysis: "
                                       "grid, discretisation, path velocity at both ends"};
@@ -38,6 +39,8 @@ struct TimeOptimalOptions {
   double sd_end = 0.0;    ///< path velocity at the end [unit of s / s]
   int friction_iterations = 30;       ///< most re-linearisations of the viscous friction term (see TimeOptimal)
   double friction_tolerance = 1e-10;  ///< relative change of s_dot at which the re-linearisation stops
+
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
 
   static auto fields() {
     return std::make_tuple(

@@ -47,10 +47,13 @@ enum class Shape { circle, segment, polygon };
 /// A disk: every point closer than `radius` to `center`.
 template <typename Scalar = double>
 struct Circle {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"circle", "Circle", "A disk of radius radius about center."};
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
   Vector2 center = Vector2::Constant(detail::not_given<Scalar>());  ///< [m]
   Scalar radius = detail::not_given<Scalar>();                      ///< [m] > 0
+
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
 
   static auto fields() {
     return std::make_tuple(
@@ -62,10 +65,13 @@ struct Circle {
 /// A wall: the line segment from a to b, of zero thickness.
 template <typename Scalar = double>
 struct Segment {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"segment", "Segment", "A wall: the line segment from a to b (a != b)."};
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
   Vector2 a = Vector2::Constant(detail::not_given<Scalar>());  ///< first end [m]
   Vector2 b = Vector2::Constant(detail::not_given<Scalar>());  ///< second end [m]
+
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
 
   static auto fields() {
     return std::make_tuple(NRPLANAR_FIELD(a, "m", "first end of the wall", catalog::any(), catalog::required),
@@ -83,10 +89,13 @@ struct Segment {
 /// counter-clockwise).
 template <typename Scalar = double>
 struct Polygon {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"polygon", "Polygon",
                                       "A convex polygon through vertices (2 x m, m >= 3), in order around it."};
   using Points = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
   Points vertices;  ///< one vertex per column [m] (dim 2 x m)
+
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
 
   static auto fields() {
     return std::make_tuple(NRPLANAR_FIELD(vertices, "m", "the corners in order around the polygon, either way round",
