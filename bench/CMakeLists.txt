@@ -100,5 +100,6 @@ nrplanar_add_bench(clearance clearance.cpp)
 if(TARGET nrplanar_sim)
   nrplanar_add_bench(sim_loop sim_loop.cpp)
   target_link_libraries(sim_loop PRIVATE nrplanar::sim)
+  target_include_directories(sim_loop PRIVATE ${PROJECT_SOURCE_DIR}/examples)  # example1.hpp: the same setup
   target_compile_options(sim_loop PRIVATE -g)
 endif()

@@ -14,42 +14,20 @@
 #include <cstdlib>
 #include <string>
 
-#include <nrplanar/control/pseudoinverse.hpp>
-#include <nrplanar/sim/simulator.hpp>
-#include <nrplanar/task/line.hpp>
-
 #include "bench_common.hpp"
+#include "example1.hpp"
 
 namespace {
 
 using Eigen::VectorXd;
 using nrplanar::sim::Reference;
 
-/// The run of python/nrplanar/runs/line5r.toml, for t_end = 10 s and dt = 0.01 s.
-struct Line5r {
-  nrplanar::Modeld model = nrplanar::Modeld::uniform(5, 0.4, 2.0, 0.1, 0.5);
-  VectorXd q0 = (VectorXd(5) << 1.4, -0.5, -0.6, -0.5, -0.4).finished();
-  VectorXd qd0 = VectorXd::Zero(5);
-  nrplanar::LineTask<double> task{line(model, q0)};
-  nrplanar::PseudoinverseControl<double> control{model, gains()};
+/// The run of python/nrplanar/runs/line5r.toml (examples/example1.hpp), for t_end = 10 s and dt = 0.01 s.
+struct Line5r : example1::Setup {
+  nrplanar::LineTask<double> task{line};
+  nrplanar::PseudoinverseControl<double> control{model, gains};
   nrplanar::sim::Options options = solver();
 
-  static nrplanar::LineParams<double> line(const nrplanar::Modeld& model, const VectorXd& q0) {
-    nrplanar::Data<double> data(model);
-    nrplanar::LineParams<double> p;
-    p.x0 = nrplanar::fast_kinematics(model, data, q0, VectorXd::Zero(5)).x;
-    p.x1 = Eigen::Vector2d(0.75, 0.55);
-    p.T = 2.0;
-    p.t0 = 0.25;
-    return p;
-  }
-  static nrplanar::PseudoinverseParams<double> gains() {
-    nrplanar::PseudoinverseParams<double> p;
-    p.Kp = 400.0;
-    p.Kv = 40.0;
-    p.null_damping = 2.0;
-    return p;
-  }
   static nrplanar::sim::Options solver() {
     nrplanar::sim::Options o;
     o.t_end = 10.0;

@@ -40,6 +40,18 @@ struct Setup {
   }
 };
 
+/// Example 1 through sim::simulate with the built-in control (16) and line task, under the options `o`.
+inline nrplanar::sim::Result simulate(const Setup& s, const nrplanar::sim::Options& o) {
+  const nrplanar::LineTask<double> task(s.line);
+  nrplanar::PseudoinverseControl<double> control(s.model, s.gains);
+  return nrplanar::sim::simulate(
+      s.model,
+      [&](double t, const VectorXd& q, const VectorXd& qd, const nrplanar::sim::Reference& ref, VectorXd& tau) {
+        control.compute(t, q, qd, ref, tau);
+      },
+      [&](double t, nrplanar::sim::Reference& ref) { task(t, ref); }, s.q0, s.qd0, o);
+}
+
 /// The largest |x_ref - x| [m] over the rows of a result.
 inline double max_task_error(const nrplanar::sim::Result& r) { return r.error.rowwise().norm().maxCoeff(); }
 

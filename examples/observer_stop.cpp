@@ -3,22 +3,9 @@
 // carrying the rows up to that sample. The checks: the run stopped on the first sample within 1 mm, and its rows
 // are bit for bit the first rows of the full run (the observer watches, it does not change the integration).
 #include <cstdio>
+#include <cstdlib>
 
 #include "example1.hpp"
-
-namespace {
-
-nrplanar::sim::Result run(const example1::Setup& s, const nrplanar::sim::Options& o) {
-  const nrplanar::LineTask<double> task(s.line);
-  nrplanar::PseudoinverseControl<double> control(s.model, s.gains);
-  return nrplanar::sim::simulate(
-      s.model,
-      [&](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const nrplanar::sim::Reference& ref,
-          Eigen::VectorXd& tau) { control.compute(t, q, qd, ref, tau); },
-      [&](double t, nrplanar::sim::Reference& ref) { task(t, ref); }, s.q0, s.qd0, o);
-}
-
-}  // namespace
 
 int main() {
   const example1::Setup s;
@@ -27,11 +14,11 @@ int main() {
   nrplanar::sim::Options o;
   o.t_end = 4.0;
   o.dt = 0.01;
-  const auto full = run(s, o);
+  const auto full = example1::simulate(s, o);
   o.observer = [&](const nrplanar::sim::Result& partial, long rows) { return distance(partial, rows - 1) > within; };
   nrplanar::sim::Result stopped;
   try {
-    run(s, o);
+    example1::simulate(s, o);
     std::printf("observer_stop: the run was not stopped\n");
     return 1;
   } catch (const nrplanar::sim::SimulationError& e) {

@@ -8,16 +8,10 @@
 
 int main() {
   const example1::Setup s;
-  const nrplanar::LineTask<double> task(s.line);
-  nrplanar::PseudoinverseControl<double> control(s.model, s.gains);
   nrplanar::sim::Options o;
   o.t_end = 4.0;
   o.dt = 0.01;
-  const auto r = nrplanar::sim::simulate(
-      s.model,
-      [&](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const nrplanar::sim::Reference& ref,
-          Eigen::VectorXd& tau) { control.compute(t, q, qd, ref, tau); },
-      [&](double t, nrplanar::sim::Reference& ref) { task(t, ref); }, s.q0, s.qd0, o);
+  const auto r = example1::simulate(s, o);
   const long last = r.size() - 1;
   std::printf("sim_line5r: 5-R arm along a line, %g s, %ld samples, %ld steps, %ld right-hand sides\n", r.t(last),
               r.size(), r.stats.steps, r.stats.rhs_evals);
