@@ -15,15 +15,16 @@ inline namespace NRPLANAR_ABI {
 /// every algorithm afterwards writes into the members below and allocates nothing.
 template <typename Scalar_, int N_ = Eigen::Dynamic>
 struct Data {
-  using Scalar = Scalar_;
-  static constexpr int N = N_;
-  static constexpr int N1 = (N == Eigen::Dynamic ? Eigen::Dynamic : N + 1);
-  using Vector = Eigen::Matrix<Scalar, N, 1>;
-  using Matrix = Eigen::Matrix<Scalar, N, N>;
-  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
-  using Matrix2N = Eigen::Matrix<Scalar, 2, N>;
-  using Matrix2N1 = Eigen::Matrix<Scalar, 2, N1>;
+  using Scalar = Scalar_;                    ///< the scalar of every quantity
+  static constexpr int N = N_;               ///< the number of joints, or Eigen::Dynamic
+  static constexpr int N1 = (N == Eigen::Dynamic ? Eigen::Dynamic : N + 1);  ///< n + 1 (joints and the tip)
+  using Vector = Eigen::Matrix<Scalar, N, 1>;       ///< (dim n)
+  using Matrix = Eigen::Matrix<Scalar, N, N>;       ///< (dim n x n)
+  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;      ///< a planar point or vector
+  using Matrix2N = Eigen::Matrix<Scalar, 2, N>;     ///< (dim 2 x n), e.g. a Jacobian
+  using Matrix2N1 = Eigen::Matrix<Scalar, 2, N1>;   ///< (dim 2 x (n + 1)), e.g. the joint positions and the tip
 
+  /// Every quantity sized for `model` (and zero): the workspace of all algorithms, allocated here only.
   explicit Data(const Model<Scalar, N>& model)
       : n(model.n()),
         phi(Vector::Zero(n)),
@@ -65,9 +66,9 @@ struct Data {
   // Recursive algorithms (rnea, crba, aba, forward_dynamics, coriolis, kinematics, energy, derivatives).
   // Planar spatial vectors are columns [omega, vx, vy] (motion) or [n, fx, fy] (force) in the frame of their link
   // (origin at the joint, x along the link). Sized from n, which is initialised first, so no constructor edits.
-  static constexpr int N3 = (N == Eigen::Dynamic ? Eigen::Dynamic : 3 * N);
-  using Matrix3N = Eigen::Matrix<Scalar, 3, N>;
-  using Matrix33N = Eigen::Matrix<Scalar, 3, N3>;
+  static constexpr int N3 = (N == Eigen::Dynamic ? Eigen::Dynamic : 3 * N);  ///< 3 n
+  using Matrix3N = Eigen::Matrix<Scalar, 3, N>;     ///< n planar spatial vectors, one column each
+  using Matrix33N = Eigen::Matrix<Scalar, 3, N3>;   ///< n 3 x 3 spatial matrices side by side
 
   Vector cq = Vector::Zero(n);          ///< cos q_i of the joint angles (dim n)
   Vector sq = Vector::Zero(n);          ///< sin q_i (dim n)

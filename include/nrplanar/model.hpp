@@ -25,8 +25,8 @@ enum class Friction { none, diagonal, full };
 /// positive semidefinite.
 template <typename Scalar, int N = Eigen::Dynamic>
 struct ArmParams {
-  using Vector = Eigen::Matrix<Scalar, N, 1>;
-  using Matrix = Eigen::Matrix<Scalar, N, N>;
+  using Vector = Eigen::Matrix<Scalar, N, 1>;  ///< (dim n)
+  using Matrix = Eigen::Matrix<Scalar, N, N>;  ///< (dim n x n)
   /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "links", "Model",
@@ -67,7 +67,7 @@ struct UniformArmParams {
       "uniform", "Model.uniform",
       "n identical slender rods: centre of mass at mid-length, I = mass length^2 / 12, friction b at every joint "
       "(B = b I). Featherstone's planar(n) uses the same links with length 1 and mass 1."};
-  long n = 3;
+  long n = 3;                   ///< the number of joints
   Scalar length = Scalar(1);    ///< [m]
   Scalar mass = Scalar(1);      ///< [kg]
   Scalar friction = Scalar(0);  ///< [N m s/rad]
@@ -94,11 +94,11 @@ struct UniformArmParams {
 template <typename Scalar_, int N_ = Eigen::Dynamic>
 class Model {
  public:
-  using Scalar = Scalar_;
-  static constexpr int N = N_;
+  using Scalar = Scalar_;                      ///< the scalar of every parameter
+  static constexpr int N = N_;                 ///< the number of joints, or Eigen::Dynamic
   using Vector = Eigen::Matrix<Scalar, N, 1>;  ///< (dim n)
   using Matrix = Eigen::Matrix<Scalar, N, N>;  ///< (dim n x n)
-  using Params = ArmParams<Scalar, N>;
+  using Params = ArmParams<Scalar, N>;         ///< the catalog's parameters of an arm (uniform rods)
 
   /// \param L  link lengths l_i > 0 [m] (dim n)
   /// \param Lc distances l_c,i from joint i to the centre of mass of link i [m] (dim n)
@@ -169,7 +169,7 @@ class Model {
     return uniform(u);
   }
 
-  int n() const { return static_cast<int>(L_.size()); }
+  int n() const { return static_cast<int>(L_.size()); }  ///< the number of joints
   const Vector& L() const { return L_; }    ///< link lengths [m] (dim n)
   const Vector& Lc() const { return Lc_; }  ///< centre-of-mass distances [m] (dim n)
   const Vector& m() const { return m_; }    ///< link masses [kg] (dim n)
@@ -288,8 +288,8 @@ void ArmParams<Scalar, N>::check(long /*n*/) const {
     detail::fail("B", "must be positive semidefinite, its LDL^T factor has the pivot " + detail::num(dmin));
 }
 
-using Modeld = Model<double>;
-using Modelf = Model<float>;
+using Modeld = Model<double>;  ///< the dynamic-size model in double
+using Modelf = Model<float>;   ///< the dynamic-size model in float
 
 }  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -41,6 +41,7 @@ double value_of(const S& x) {
 /// run file can mark the right field without reading the message.
 class ParameterError : public std::invalid_argument {
  public:
+  /// \param field the parameter's name, message the whole message, index the entry (-1: the whole parameter)
   ParameterError(std::string field, const std::string& message, long index = -1)
       : std::invalid_argument(message), field_(std::move(field)), index_(index) {}
   const std::string& field() const { return field_; }  ///< the parameter's name, as in the catalog ("L")
