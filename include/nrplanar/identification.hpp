@@ -29,6 +29,7 @@ inline namespace NRPLANAR_ABI {
 /// std::invalid_argument (Python: ValueError) whose message names the parameters in the unidentified combinations.
 class ExcitationError : public std::invalid_argument {
  public:
+  /// \param message the whole message, unexcited the names of the parameters it could not identify
   ExcitationError(const std::string& message, std::vector<std::string> unexcited)
       : std::invalid_argument(message), unexcited_(std::move(unexcited)) {}
   /// Names of the base parameters (RegressorData::base_names) that enter a combination the samples cannot see.

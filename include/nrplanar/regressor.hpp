@@ -61,20 +61,21 @@ inline namespace NRPLANAR_ABI {
 /// that allocates, for a dynamic N; a fixed N stores everything inline).
 template <typename Scalar_, int N_ = Eigen::Dynamic>
 struct RegressorData {
-  using Scalar = Scalar_;
-  static constexpr int N = N_;
+  using Scalar = Scalar_;       ///< the scalar of the regressor
+  static constexpr int N = N_;  ///< the number of joints, or Eigen::Dynamic
   /// Most standard (PMax) and base (PbMax) parameters for a fixed N: with a full friction matrix.
   static constexpr int PMax = (N == Eigen::Dynamic ? Eigen::Dynamic : 3 * N + 1 + N * (N + 1) / 2);
   static constexpr int PbMax = (N == Eigen::Dynamic ? Eigen::Dynamic : 2 * N + N * (N + 1) / 2);
-  static constexpr int Layout = (N == 1 ? Eigen::RowMajor : Eigen::ColMajor);  // Eigen wants 1 x p row-major
-  using Vector = Eigen::Matrix<Scalar, N, 1>;
+  /// The storage order of Y and Yb (Eigen wants a 1 x p matrix row-major).
+  static constexpr int Layout = (N == 1 ? Eigen::RowMajor : Eigen::ColMajor);
+  using Vector = Eigen::Matrix<Scalar, N, 1>;  ///< (dim n)
   using MatrixY = Eigen::Matrix<Scalar, N, Eigen::Dynamic, Layout, N, PMax>;    ///< (dim n x p)
   using MatrixYb = Eigen::Matrix<Scalar, N, Eigen::Dynamic, Layout, N, PbMax>;  ///< (dim n x pb)
   using VectorP = Eigen::Matrix<Scalar, Eigen::Dynamic, 1, Eigen::ColMajor, PMax, 1>;    ///< (dim p)
   using VectorPb = Eigen::Matrix<Scalar, Eigen::Dynamic, 1, Eigen::ColMajor, PbMax, 1>;  ///< (dim pb)
 
   /// \param model    the arm: its n, lengths L and whether g0 = 0 fix the layout (the inertial values do not matter)
-  /// \param friction which friction entries are parameters: none, diagonal (B_ii) or full (B_ij, i <= j)
+  /// \param friction_layout which friction entries are parameters: none, diagonal (B_ii) or full (B_ij, i <= j)
   RegressorData(const Model<Scalar, N>& model, Friction friction_layout)
       : n(model.n()),
         friction(friction_layout),
@@ -102,17 +103,17 @@ struct RegressorData {
   MatrixYb Yb;       ///< base_regressor: tau = Yb theta_b (dim n x pb)
   VectorP theta;     ///< standard_parameters of a model [kg m^2, kg m, kg, kg, N m s/rad] (dim p)
   VectorPb theta_b;  ///< base_parameters of a model (dim pb)
-  Vector cq, sq;     ///< workspace: cos q_i, sin q_i (dim n)
+  Vector cq;         ///< workspace: cos q_i (dim n)
+  Vector sq;         ///< workspace: sin q_i (dim n)
 
-  // Column indices of the standard parameters ...
-  int col_ZZ(int i) const { return i; }
-  int col_MX(int i) const { return n + i; }
-  int col_M(int i) const { return 2 * n + i; }
-  int col_load() const { return 3 * n; }
-  /// ... and of the base parameters (col_MXR(0) only with gravity).
-  int col_ZZR(int i) const { return i; }
+  int col_ZZ(int i) const { return i; }          ///< the column of ZZ_i among the standard parameters
+  int col_MX(int i) const { return n + i; }      ///< the column of MX_i among the standard parameters
+  int col_M(int i) const { return 2 * n + i; }   ///< the column of M_i among the standard parameters
+  int col_load() const { return 3 * n; }         ///< the column of the load's mass among the standard parameters
+  int col_ZZR(int i) const { return i; }         ///< the column of ZZR_i among the base parameters
+  /// The column of MXR_i among the base parameters (MXR_0 only with gravity).
   int col_MXR(int i) const { return n + i - (gravity ? 0 : 1); }
-  int first_MXR() const { return gravity ? 0 : 1; }
+  int first_MXR() const { return gravity ? 0 : 1; }  ///< the first i with an MXR_i: 0 with gravity, else 1
 
   /// Calls f(k, i, j) for friction parameter k, the entry B_ij (i <= j), in the layout's order.
   template <typename F>

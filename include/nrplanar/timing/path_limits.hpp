@@ -20,7 +20,7 @@ inline namespace NRPLANAR_ABI {
 /// each given vector has n entries, all finite and > 0.
 template <typename Scalar>
 struct PathLimits {
-  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;  ///< a vector of any length
   /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"path_limits", "PathLimits",
                                       "Per-joint limits of a motion along a path: |qd_i| <= qd_max_i, "

@@ -74,9 +74,9 @@ struct NullSpaceOptions {
 template <typename Scalar, int N = Eigen::Dynamic>
 class NullSpacePath {
  public:
-  using Vector = Eigen::Matrix<Scalar, N, 1>;
-  using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
-  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  using Vector = Eigen::Matrix<Scalar, N, 1>;  ///< (dim n)
+  using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;  ///< a vector of any length
+  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;  ///< a planar point or vector
 
   /// \param model the arm (n joints)
   /// \param tip   the tip path x(s) [m]

@@ -76,7 +76,7 @@ class InfeasiblePathError : public ParameterError {
 /// (the last row: of the last interval).
 template <typename Scalar, int N = Eigen::Dynamic>
 struct TimeOptimalResult {
-  using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;  ///< a vector of any length
   using Samples = Eigen::Matrix<Scalar, Eigen::Dynamic, N>;
   Scalar duration = Scalar(0);  ///< traversal time t_grid [s]
   VectorX s;                    ///< grid points [unit of s] (dim grid+1)
@@ -120,9 +120,9 @@ struct TimeOptimalResult {
 template <typename Scalar, int N = Eigen::Dynamic>
 class TimeOptimal {
  public:
-  using Vector = Eigen::Matrix<Scalar, N, 1>;
-  using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
-  using MatrixX = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using Vector = Eigen::Matrix<Scalar, N, 1>;  ///< (dim n)
+  using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;  ///< a vector of any length
+  using MatrixX = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;  ///< a matrix of any size
   using Columns = Eigen::Matrix<Scalar, N, Eigen::Dynamic>;
   using Result = TimeOptimalResult<Scalar, N>;
 

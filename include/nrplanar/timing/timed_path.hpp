@@ -23,7 +23,7 @@ inline namespace NRPLANAR_ABI {
 template <typename Scalar, int N = Eigen::Dynamic>
 class TimedPath {
  public:
-  using Vector = Eigen::Matrix<Scalar, N, 1>;
+  using Vector = Eigen::Matrix<Scalar, N, 1>;  ///< (dim n)
 
   /// \param model  the arm (n joints), for the tip reference
   /// \param path   the joint path that was timed (copied)

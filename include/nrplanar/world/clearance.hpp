@@ -26,7 +26,7 @@ inline namespace NRPLANAR_ABI {
 /// Distance between one link and one obstacle, with the closest points.
 template <typename Scalar>
 struct Proximity {
-  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;  ///< a planar point or vector
   Scalar distance = Scalar(0);  ///< signed distance [m]: > 0 apart, 0 touching, -(penetration depth) overlapping
   Scalar t = Scalar(0);         ///< where link_point lies along the link: 0 at its first joint, 1 at its end
   Vector2 link_point = Vector2::Zero();      ///< closest point on the link's centre line [m] (on the capsule's
@@ -38,7 +38,7 @@ struct Proximity {
 
 namespace detail {
 template <typename Scalar>
-using Vec2 = Eigen::Matrix<Scalar, 2, 1>;
+using Vec2 = Eigen::Matrix<Scalar, 2, 1>;  ///< a planar point or vector
 
 /// z-component of the planar cross product a x b.
 template <typename Scalar>
@@ -179,8 +179,8 @@ Proximity<Scalar> proximity(const detail::Vec2<Scalar>& p0, const detail::Vec2<S
 /// gradient. A workspace sized once from the model; the queries write into it and allocate nothing.
 template <typename Scalar, int N = Eigen::Dynamic>
 struct Clearance {
-  using Vector = Eigen::Matrix<Scalar, N, 1>;
-  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  using Vector = Eigen::Matrix<Scalar, N, 1>;  ///< (dim n)
+  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;  ///< a planar point or vector
 
   explicit Clearance(const Model<Scalar, N>& model) : gradient(Vector::Zero(model.n())) {}
 

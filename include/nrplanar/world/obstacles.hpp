@@ -49,7 +49,7 @@ template <typename Scalar = double>
 struct Circle {
   /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"circle", "Circle", "A disk of radius radius about center."};
-  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;  ///< a planar point or vector
   Vector2 center = Vector2::Constant(detail::not_given<Scalar>());  ///< [m]
   Scalar radius = detail::not_given<Scalar>();                      ///< [m] > 0
 
@@ -67,7 +67,7 @@ template <typename Scalar = double>
 struct Segment {
   /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"segment", "Segment", "A wall: the line segment from a to b (a != b)."};
-  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;  ///< a planar point or vector
   Vector2 a = Vector2::Constant(detail::not_given<Scalar>());  ///< first end [m]
   Vector2 b = Vector2::Constant(detail::not_given<Scalar>());  ///< second end [m]
 
@@ -154,7 +154,7 @@ struct Disk {
 template <typename Scalar>
 struct Convex {
   using Points = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
-  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;  ///< a vector of any length
   Points v, u;             ///< vertices counter-clockwise [m], outward unit normals of the edges (dim 2 x m)
   Vector h, len;           ///< support values u_i . v_i [m] and edge lengths [m] (dim m)
   int edges;               ///< distinct edges: m for a polygon, 1 for a segment
@@ -188,7 +188,7 @@ struct Convex {
 template <typename Scalar = double>
 class World {
  public:
-  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;  ///< a planar point or vector
   using Points = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
 
   World() = default;
