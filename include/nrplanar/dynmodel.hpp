@@ -58,7 +58,7 @@ void add_body(Data<Scalar, N>& data, const Eigen::MatrixBase<Dqd>& qd, int l,
 ///
 /// \param q  joint angles [rad] (dim n)
 /// \param qd joint velocities [rad/s] (dim n)
-/// \return nothing; results in data.H (n x n, symmetric), data.h (n), data.g (n), data.com (2 x n), and all of kinmodel's.
+/// \post Results in data.H (n x n, symmetric), data.h (n), data.g (n), data.com (2 x n), and all of kinmodel's.
 /// \note O(n^3) like the paper's Table 1; crba, rnea and gravity give the same in O(n^2) and O(n).
 template <typename Scalar, int N, typename Dq, typename Dqd>
 void dynmodel(const Model<Scalar, N>& model, Data<Scalar, N>& data, const Eigen::MatrixBase<Dq>& q,

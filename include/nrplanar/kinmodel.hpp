@@ -19,7 +19,7 @@ inline namespace NRPLANAR_ABI {
 ///
 /// \param q  joint angles [rad] (dim n)
 /// \param qd joint velocities [rad/s] (dim n)
-/// \return nothing; results in data.x (2), data.J (2 x n), data.Jd (2 x n), data.joints (2 x (n+1)), and the
+/// \post Results in data.x (2), data.J (2 x n), data.Jd (2 x n), data.joints (2 x (n+1)), and the
 ///         partial results data.phi, data.cphi, data.sphi, data.r.
 /// \note O(n^2) like the paper's Table 1; fast_kinematics gives the same in O(n).
 template <typename Scalar, int N, typename Dq, typename Dqd>
