@@ -33,8 +33,11 @@ struct OpCounts {
   std::uint64_t div = 0;  ///< a / b, a /= b
   std::uint64_t neg = 0;  ///< -a (a sign flip; not part of flops())
   std::uint64_t cmp = 0;  ///< ==, !=, <, <=, >, >= (not part of flops())
+  ///@{
+  /// Elementary function calls, one counter per function (abs and fabs share abs).
   std::uint64_t sqrt = 0, sin = 0, cos = 0, tan = 0, asin = 0, acos = 0, atan = 0, atan2 = 0;
   std::uint64_t exp = 0, log = 0, pow = 0, abs = 0, hypot = 0, minmax = 0, floor_ceil = 0, fmod = 0;
+  ///@}
 
   /// The floating-point operations +, -, *, / (what the paper's "No. of FPO" counts for arithmetic).
   std::uint64_t flops() const { return add + sub + mul + div; }
@@ -55,6 +58,8 @@ struct OpCounts {
   /// A copy of the calling thread's counters.
   static OpCounts snapshot() { return current(); }
 
+  ///@{
+  /// Differences, equality and printing of counts.
   friend OpCounts operator-(OpCounts a, const OpCounts& b) {
     a.add -= b.add; a.sub -= b.sub; a.mul -= b.mul; a.div -= b.div; a.neg -= b.neg; a.cmp -= b.cmp;
     a.sqrt -= b.sqrt; a.sin -= b.sin; a.cos -= b.cos; a.tan -= b.tan; a.asin -= b.asin; a.acos -= b.acos;
@@ -91,6 +96,7 @@ struct OpCounts {
     if (c.fmod) os << ", fmod " << c.fmod;
     return os << "; flops " << c.flops() << "}";
   }
+  ///@}
 };
 
 /// A double that counts the operations applied to it in OpCounts::current(). Usable as an Eigen scalar
@@ -98,8 +104,9 @@ struct OpCounts {
 /// ADL, so `using std::sin; sin(x)` calls the counting version.
 class OpCounter {
  public:
-  constexpr OpCounter() = default;
-  // Implicit from arithmetic types, so `Scalar(0)`, `x * 2.0` and Eigen's literals work. Counts nothing.
+  constexpr OpCounter() = default;  ///< zero
+  ///@{
+  /// Implicit from arithmetic types, so `Scalar(0)`, `x * 2.0` and Eigen's literals work. Counts nothing.
   constexpr OpCounter(double v) : v_(v) {}  // NOLINT(google-explicit-constructor)
   constexpr OpCounter(float v) : v_(v) {}   // NOLINT
   constexpr OpCounter(int v) : v_(v) {}     // NOLINT
@@ -107,33 +114,49 @@ class OpCounter {
   constexpr OpCounter(long long v) : v_(static_cast<double>(v)) {}       // NOLINT
   constexpr OpCounter(unsigned v) : v_(v) {}                             // NOLINT
   constexpr OpCounter(unsigned long v) : v_(static_cast<double>(v)) {}   // NOLINT
+  ///@}
 
   /// The plain value (nrplanar::value_of finds it); counts nothing.
   constexpr double value() const { return v_; }
+  ///@{
+  /// Explicit conversions to plain numbers; count nothing.
   explicit constexpr operator double() const { return v_; }
   explicit constexpr operator float() const { return static_cast<float>(v_); }
   explicit constexpr operator int() const { return static_cast<int>(v_); }
   explicit constexpr operator long() const { return static_cast<long>(v_); }
+  ///@}
 
+  ///@{
+  /// Compound assignment: one add, sub, mul or div each.
   OpCounter& operator+=(const OpCounter& b) { ++c().add; v_ += b.v_; return *this; }
   OpCounter& operator-=(const OpCounter& b) { ++c().sub; v_ -= b.v_; return *this; }
   OpCounter& operator*=(const OpCounter& b) { ++c().mul; v_ *= b.v_; return *this; }
   OpCounter& operator/=(const OpCounter& b) { ++c().div; v_ /= b.v_; return *this; }
+  ///@}
 
+  ///@{
+  /// Arithmetic: one add, sub, mul, div or neg each (unary plus counts nothing).
   friend OpCounter operator+(const OpCounter& a, const OpCounter& b) { ++c().add; return OpCounter(a.v_ + b.v_); }
   friend OpCounter operator-(const OpCounter& a, const OpCounter& b) { ++c().sub; return OpCounter(a.v_ - b.v_); }
   friend OpCounter operator*(const OpCounter& a, const OpCounter& b) { ++c().mul; return OpCounter(a.v_ * b.v_); }
   friend OpCounter operator/(const OpCounter& a, const OpCounter& b) { ++c().div; return OpCounter(a.v_ / b.v_); }
   friend OpCounter operator-(const OpCounter& a) { ++c().neg; return OpCounter(-a.v_); }
   friend OpCounter operator+(const OpCounter& a) { return a; }
+  ///@}
 
+  ///@{
+  /// Comparisons: one cmp each.
   friend bool operator==(const OpCounter& a, const OpCounter& b) { ++c().cmp; return a.v_ == b.v_; }
   friend bool operator!=(const OpCounter& a, const OpCounter& b) { ++c().cmp; return a.v_ != b.v_; }
   friend bool operator<(const OpCounter& a, const OpCounter& b) { ++c().cmp; return a.v_ < b.v_; }
   friend bool operator<=(const OpCounter& a, const OpCounter& b) { ++c().cmp; return a.v_ <= b.v_; }
   friend bool operator>(const OpCounter& a, const OpCounter& b) { ++c().cmp; return a.v_ > b.v_; }
   friend bool operator>=(const OpCounter& a, const OpCounter& b) { ++c().cmp; return a.v_ >= b.v_; }
+  ///@}
 
+  ///@{
+  /// Elementary functions, found by argument-dependent lookup: one count of their kind each (isfinite,
+  /// isnan, isinf and the stream output count nothing).
   // Elementary functions, found by argument-dependent lookup.
   friend OpCounter sqrt(const OpCounter& a) { ++c().sqrt; return OpCounter(std::sqrt(a.v_)); }
   friend OpCounter sin(const OpCounter& a) { ++c().sin; return OpCounter(std::sin(a.v_)); }
@@ -168,6 +191,7 @@ class OpCounter {
   friend bool isinf(const OpCounter& a) { return std::isinf(a.v_); }
 
   friend std::ostream& operator<<(std::ostream& os, const OpCounter& a) { return os << a.v_; }
+  ///@}
 
  private:
   static OpCounts& c() { return OpCounts::current(); }
@@ -181,10 +205,13 @@ namespace Eigen {
 /// OpCounter is a real, signed, non-integer scalar; every operation costs one in Eigen's cost model.
 template <>
 struct NumTraits<nrplanar::OpCounter> : GenericNumTraits<nrplanar::OpCounter> {
+  ///@{
+  /// Eigen's scalar types: all OpCounter.
   using Real = nrplanar::OpCounter;
   using NonInteger = nrplanar::OpCounter;
   using Nested = nrplanar::OpCounter;
   using Literal = nrplanar::OpCounter;
+  ///@}
   enum {
     IsComplex = 0,
     IsInteger = 0,
@@ -194,6 +221,8 @@ struct NumTraits<nrplanar::OpCounter> : GenericNumTraits<nrplanar::OpCounter> {
     AddCost = 1,
     MulCost = 1
   };
+  ///@{
+  /// The limits of double, as OpCounter.
   static inline Real epsilon() { return Real(std::numeric_limits<double>::epsilon()); }
   static inline Real dummy_precision() { return Real(1e-12); }
   static inline Real highest() { return Real(std::numeric_limits<double>::max()); }
@@ -202,5 +231,6 @@ struct NumTraits<nrplanar::OpCounter> : GenericNumTraits<nrplanar::OpCounter> {
   static inline Real quiet_NaN() { return Real(std::numeric_limits<double>::quiet_NaN()); }
   static inline int digits10() { return std::numeric_limits<double>::digits10; }
   static inline int digits() { return std::numeric_limits<double>::digits; }
+  ///@}
 };
 }  // namespace Eigen
