@@ -49,7 +49,7 @@ struct Kind {
   const char* name;     ///< run-file name, snake_case ("pseudoinverse")
   const char* title;    ///< class name in C++ and Python ("PseudoinverseControl")
   const char* summary;  ///< what it does, with the equation
-  unsigned flags = 0;
+  unsigned flags = 0;   ///< KindFlags
 };
 
 /// The value type of a field, deduced from the C++ member (see type_of).
@@ -66,6 +66,7 @@ enum class Type {
   criterion,  ///< a performance criterion (by name, or a C++ gradient function)
 };
 
+/// The name of a Type as written in tables and schemas ("number", "joints", ...).
 inline const char* type_name(Type t) {
   switch (t) {
     case Type::number: return "number";
@@ -84,10 +85,12 @@ inline const char* type_name(Type t) {
 
 /// The allowed values of a number (or of every entry of a vector): lo <(=) v <(=) hi, always finite.
 struct Range {
-  double lo = -std::numeric_limits<double>::infinity();
-  double hi = std::numeric_limits<double>::infinity();
-  bool lo_open = false, hi_open = false;
+  double lo = -std::numeric_limits<double>::infinity();  ///< the lower bound (-inf: none)
+  double hi = std::numeric_limits<double>::infinity();   ///< the upper bound (inf: none)
+  bool lo_open = false;  ///< v > lo rather than v >= lo
+  bool hi_open = false;  ///< v < hi rather than v <= hi
 
+  /// Whether v is finite and within the bounds.
   bool contains(double v) const {
     return std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
   }
@@ -102,10 +105,12 @@ struct Range {
   }
 };
 
-constexpr Range any() { return {}; }
-constexpr Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
-constexpr Range nonnegative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
+constexpr Range any() { return {}; }  ///< any finite number
+constexpr Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }  ///< > 0
+constexpr Range nonnegative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }  ///< >= 0
+/// >= lo
 constexpr Range at_least(double lo) { return {lo, std::numeric_limits<double>::infinity(), false, false}; }
+/// in [lo, hi], each end open when asked
 constexpr Range between(double lo, double hi, bool lo_open = false, bool hi_open = false) {
   return {lo, hi, lo_open, hi_open};
 }
@@ -141,15 +146,16 @@ enum Flags : unsigned {
 /// table of shared fields (gains, null-space terms) serves every struct that inherits them.
 template <typename Get>
 struct Field {
-  const char* name;
+  const char* name;     ///< the member's name, also in run files and Python
   const char* unit;     ///< SI unit, "" when dimensionless
   const char* doc;      ///< meaning, one sentence
   Range range;          ///< for numbers and for every entry of vectors
-  unsigned flags;
+  unsigned flags;       ///< Flags
   const char* choices;  ///< "adams|bdf" for a choice, in the order of the enum
-  Get get;
+  Get get;              ///< the accessor: get(params) is the member
 };
 
+/// One row of a table (what NRPLANAR_FIELD writes): the arguments in the order of Field's members.
 template <typename Get>
 constexpr Field<Get> field(const char* name, Get get, const char* unit, const char* doc, Range range = any(),
                            unsigned flags = none, const char* choices = "") {
@@ -347,10 +353,13 @@ void set_choice(const Row& row, T& member, const std::string& name) {
 
 /// A row as plain data, for tables, docs and other languages.
 struct FieldInfo {
-  std::string name, unit, doc, choices;
-  Type type;
-  Range range;
-  unsigned flags;
+  std::string name;     ///< as Field::name
+  std::string unit;     ///< as Field::unit
+  std::string doc;      ///< as Field::doc
+  std::string choices;  ///< as Field::choices
+  Type type;            ///< deduced from the member's C++ type
+  Range range;          ///< as Field::range
+  unsigned flags;       ///< as Field::flags
   bool has_default;  ///< false: required (an optional vector's default is "not given", an empty vector)
 };
 
