@@ -65,6 +65,7 @@ struct RegressorData {
   static constexpr int N = N_;  ///< the number of joints, or Eigen::Dynamic
   /// Most standard (PMax) and base (PbMax) parameters for a fixed N: with a full friction matrix.
   static constexpr int PMax = (N == Eigen::Dynamic ? Eigen::Dynamic : 3 * N + 1 + N * (N + 1) / 2);
+  /// Most base parameters for a fixed N (see PMax).
   static constexpr int PbMax = (N == Eigen::Dynamic ? Eigen::Dynamic : 2 * N + N * (N + 1) / 2);
   /// The storage order of Y and Yb (Eigen wants a 1 x p matrix row-major).
   static constexpr int Layout = (N == 1 ? Eigen::RowMajor : Eigen::ColMajor);

@@ -198,8 +198,10 @@ struct RedundantTiming {
   double duration_min_norm = 0;  ///< time-optimal duration of the minimum-norm joint path [s]
   double duration = 0;           ///< that of the optimised joint path [s], never more than duration_min_norm
   Eigen::VectorXd parameters;    ///< the self-motion parameters (dim n basis)
-  JointPath<double, N> path, path_min_norm;               ///< the joint paths
-  TimeOptimalResult<double, N> result, result_min_norm;   ///< their time-optimal motions
+  JointPath<double, N> path;                  ///< the optimised joint path
+  JointPath<double, N> path_min_norm;         ///< the minimum-norm joint path
+  TimeOptimalResult<double, N> result;           ///< the optimised path's time-optimal motion
+  TimeOptimalResult<double, N> result_min_norm;  ///< the minimum-norm path's time-optimal motion
   double tip_error = 0;          ///< largest tip distance from the tip path along either joint path [m]
   int iterations = 0;            ///< quasi-Newton iterations taken
   int evaluations = 0;           ///< durations evaluated (with or without gradient)

@@ -34,7 +34,7 @@ struct TimeOptimalOptions {
                                       "Time-optimal parameterisation of a joint path by reachability analysis: "
                                       "grid, discretisation, path velocity at both ends"};
   int grid = 1000;  ///< number of grid intervals: the grid points are s_0 + i (s_end - s_0)/grid, i = 0..grid
-  Discretization discretization = Discretization::interpolation;
+  Discretization discretization = Discretization::interpolation;  ///< how the constraints hold between grid points
   double sd_start = 0.0;  ///< path velocity at the start [unit of s / s]
   double sd_end = 0.0;    ///< path velocity at the end [unit of s / s]
   int friction_iterations = 30;       ///< most re-linearisations of the viscous friction term (see TimeOptimal)
@@ -59,6 +59,7 @@ struct TimeOptimalOptions {
 /// ("tau_max", "qdd_max", "qd_max", or "path") and index() the joint (-1 when no single joint is to blame).
 class InfeasiblePathError : public ParameterError {
  public:
+  /// \param field the limit at fault, message the whole message, joint (-1: none), s and grid_index where
   InfeasiblePathError(const std::string& field, const std::string& message, long joint, double s, long grid_index)
       : ParameterError(field, message, joint), s_(s), grid_index_(grid_index) {}
   double s() const { return s_; }                   ///< the path parameter where it fails
@@ -77,7 +78,7 @@ class InfeasiblePathError : public ParameterError {
 template <typename Scalar, int N = Eigen::Dynamic>
 struct TimeOptimalResult {
   using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;  ///< a vector of any length
-  using Samples = Eigen::Matrix<Scalar, Eigen::Dynamic, N>;
+  using Samples = Eigen::Matrix<Scalar, Eigen::Dynamic, N>;  ///< one row per grid point, one column per joint
   Scalar duration = Scalar(0);  ///< traversal time t_grid [s]
   VectorX s;                    ///< grid points [unit of s] (dim grid+1)
   VectorX t;                    ///< time at each grid point [s] (dim grid+1)
@@ -87,8 +88,10 @@ struct TimeOptimalResult {
                                 ///< the limits there (+inf where none bounds it) [1/s] (dim grid+1)
   VectorX controllable_lo;      ///< the controllable sets: from s_dot in [lo, hi] at s_i the end can still be
   VectorX controllable_hi;      ///< reached within the limits [1/s] (dim grid+1 each)
-  Samples q, qd, qdd, tau;      ///< joint angles, velocities, accelerations, torques [rad, rad/s, rad/s^2, N m]
-                                ///< (dim (grid+1) x n)
+  Samples q;                    ///< joint angles [rad] (dim (grid+1) x n)
+  Samples qd;                   ///< joint velocities [rad/s] (dim (grid+1) x n)
+  Samples qdd;                  ///< joint accelerations [rad/s^2] (dim (grid+1) x n)
+  Samples tau;                  ///< joint torques [N m] (dim (grid+1) x n)
   int friction_iterations = 0;  ///< linearisations of the friction torque solved (0 without friction)
 };
 
@@ -123,8 +126,8 @@ class TimeOptimal {
   using Vector = Eigen::Matrix<Scalar, N, 1>;  ///< (dim n)
   using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;  ///< a vector of any length
   using MatrixX = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;  ///< a matrix of any size
-  using Columns = Eigen::Matrix<Scalar, N, Eigen::Dynamic>;
-  using Result = TimeOptimalResult<Scalar, N>;
+  using Columns = Eigen::Matrix<Scalar, N, Eigen::Dynamic>;  ///< one column per grid point (dim n x (grid+1))
+  using Result = TimeOptimalResult<Scalar, N>;               ///< what a solve returns
 
   /// \param model   the arm (n joints)
   /// \param limits  the limits, each empty or of n entries (catalog-checked)
@@ -196,8 +199,8 @@ class TimeOptimal {
 
   const Result& result() const& { return result_; }  ///< the last solve's result
   Result result() && { return std::move(result_); }   ///< the same, moved out of a solver that is done
-  const PathLimits<Scalar>& limits() const { return limits_; }
-  const TimeOptimalOptions& options() const { return opt_; }
+  const PathLimits<Scalar>& limits() const { return limits_; }  ///< the limits it was built with
+  const TimeOptimalOptions& options() const { return opt_; }    ///< the options it was built with
 
  private:
   enum Kind { torque = 0, acceleration = 1 };  // line labels: kind * n + joint

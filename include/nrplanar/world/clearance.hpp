@@ -182,6 +182,7 @@ struct Clearance {
   using Vector = Eigen::Matrix<Scalar, N, 1>;  ///< (dim n)
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;  ///< a planar point or vector
 
+  /// The result and workspace sized for `model`.
   explicit Clearance(const Model<Scalar, N>& model) : gradient(Vector::Zero(model.n())) {}
 
   Scalar distance = Scalar(0);  ///< smallest signed distance [m] (+infinity in an empty world), see the file comment

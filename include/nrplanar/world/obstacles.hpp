@@ -92,7 +92,7 @@ struct Polygon {
   /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"polygon", "Polygon",
                                       "A convex polygon through vertices (2 x m, m >= 3), in order around it."};
-  using Points = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
+  using Points = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;  ///< planar points, one per column [m]
   Points vertices;  ///< one vertex per column [m] (dim 2 x m)
 
   /// The field table (catalog.hpp): every field's name, unit, doc and check.
@@ -153,7 +153,7 @@ struct Disk {
 /// h_i = u_i . v_i its support value (the polygon is {x : u_i . x <= h_i for all i}), len_i its length.
 template <typename Scalar>
 struct Convex {
-  using Points = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
+  using Points = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;  ///< planar points, one per column [m]
   using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;  ///< a vector of any length
   Points v, u;             ///< vertices counter-clockwise [m], outward unit normals of the edges (dim 2 x m)
   Vector h, len;           ///< support values u_i . v_i [m] and edge lengths [m] (dim m)
@@ -189,7 +189,7 @@ template <typename Scalar = double>
 class World {
  public:
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;  ///< a planar point or vector
-  using Points = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
+  using Points = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;  ///< planar points, one per column [m]
 
   World() = default;
 
