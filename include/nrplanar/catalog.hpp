@@ -22,6 +22,8 @@
 /// `static constexpr catalog::Type catalog_type = ...` (World: Type::obstacles; TaskParameter: Type::task).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -35,7 +37,9 @@
 
 #include "scalar.hpp"
 
-namespace nrplanar::catalog {
+namespace nrplanar {
+inline namespace NRPLANAR_ABI {
+namespace catalog {
 
 /// Kind flags: what a controller needs and gives.
 enum KindFlags : unsigned {
@@ -48,7 +52,7 @@ struct Kind {
   const char* name;     ///< run-file name, snake_case ("pseudoinverse")
   const char* title;    ///< class name in C++ and Python ("PseudoinverseControl")
   const char* summary;  ///< what it does, with the equation
-  unsigned flags = 0;
+  unsigned flags = 0;   ///< KindFlags
 };
 
 /// The value type of a field, deduced from the C++ member (see type_of).
@@ -67,6 +71,7 @@ enum class Type {
   task,       ///< a task as a parameter (a secondary task of a controller: by kind and parameters, or a function)
 };
 
+/// The name of a Type as written in tables and schemas ("number", "joints", ...).
 inline const char* type_name(Type t) {
   switch (t) {
     case Type::number: return "number";
@@ -87,10 +92,12 @@ inline const char* type_name(Type t) {
 
 /// The allowed values of a number (or of every entry of a vector): lo <(=) v <(=) hi, always finite.
 struct Range {
-  double lo = -std::numeric_limits<double>::infinity();
-  double hi = std::numeric_limits<double>::infinity();
-  bool lo_open = false, hi_open = false;
+  double lo = -std::numeric_limits<double>::infinity();  ///< the lower bound (-inf: none)
+  double hi = std::numeric_limits<double>::infinity();   ///< the upper bound (inf: none)
+  bool lo_open = false;  ///< v > lo rather than v >= lo
+  bool hi_open = false;  ///< v < hi rather than v <= hi
 
+  /// Whether v is finite and within the bounds.
   bool contains(double v) const {
     return std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
   }
@@ -105,10 +112,12 @@ struct Range {
   }
 };
 
-constexpr Range any() { return {}; }
-constexpr Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
-constexpr Range nonnegative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
+constexpr Range any() { return {}; }  ///< any finite number
+constexpr Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }  ///< > 0
+constexpr Range nonnegative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }  ///< >= 0
+/// >= lo
 constexpr Range at_least(double lo) { return {lo, std::numeric_limits<double>::infinity(), false, false}; }
+/// in [lo, hi], each end open when asked
 constexpr Range between(double lo, double hi, bool lo_open = false, bool hi_open = false) {
   return {lo, hi, lo_open, hi_open};
 }
@@ -147,29 +156,34 @@ enum Flags : unsigned {
 /// table of shared fields (gains, null-space terms) serves every struct that inherits them.
 template <typename Get>
 struct Field {
-  const char* name;
+  const char* name;     ///< the member's name, also in run files and Python
   const char* unit;     ///< SI unit, "" when dimensionless
   const char* doc;      ///< meaning, one sentence
   Range range;          ///< for numbers and for every entry of vectors
-  unsigned flags;
+  unsigned flags;       ///< Flags
   const char* choices;  ///< "adams|bdf" for a choice, in the order of the enum
-  Get get;
+  Get get;              ///< the accessor: get(params) is the member
 };
 
+/// One row of a table (what NRPLANAR_FIELD writes): the arguments in the order of Field's members.
 template <typename Get>
 constexpr Field<Get> field(const char* name, Get get, const char* unit, const char* doc, Range range = any(),
                            unsigned flags = none, const char* choices = "") {
   return {name, unit, doc, range, flags, choices, get};
 }
 
-}  // namespace nrplanar::catalog
+}  // namespace catalog
+}  // namespace NRPLANAR_ABI
+}  // namespace nrplanar
 
 /// A table row for member `member`: its name in the table is the C++ name, so that a run-file key, a Python
 /// keyword and the C++ field can never differ. Arguments after the member: unit, doc[, range[, flags[, choices]]].
 #define NRPLANAR_FIELD(member, ...) \
   ::nrplanar::catalog::field(#member, [](auto& p) -> auto& { return p.member; }, __VA_ARGS__)
 
-namespace nrplanar::catalog {
+namespace nrplanar {
+inline namespace NRPLANAR_ABI {
+namespace catalog {
 
 namespace detail {
 template <typename T, typename = void>
@@ -355,10 +369,13 @@ void set_choice(const Row& row, T& member, const std::string& name) {
 
 /// A row as plain data, for tables, docs and other languages.
 struct FieldInfo {
-  std::string name, unit, doc, choices;
-  Type type;
-  Range range;
-  unsigned flags;
+  std::string name;     ///< as Field::name
+  std::string unit;     ///< as Field::unit
+  std::string doc;      ///< as Field::doc
+  std::string choices;  ///< as Field::choices
+  Type type;            ///< deduced from the member's C++ type
+  Range range;          ///< as Field::range
+  unsigned flags;       ///< as Field::flags
   bool has_default;  ///< false: required (an optional vector's default is "not given", an empty vector)
 };
 
@@ -379,4 +396,6 @@ std::vector<FieldInfo> describe() {
   return out;
 }
 
-}  // namespace nrplanar::catalog
+}  // namespace catalog
+}  // namespace NRPLANAR_ABI
+}  // namespace nrplanar

@@ -4,6 +4,8 @@
 /// position/force).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <tuple>
 
 #include "control/common.hpp"
@@ -22,6 +24,7 @@
 #include "control/hybrid_force.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// The catalog of controllers: the Python module, the run files and the window offer exactly these, in this order.
 /// A controller C is built as C(model, C::Params) and computes tau = f(t, q, qd, ref) (or qd = f(t, q, ref) when
@@ -33,4 +36,5 @@ using Controllers = std::tuple<PdGravityControl<Scalar, N>, ComputedTorqueContro
                                ClikControl<Scalar, N>, TaskPriorityControl<Scalar, N>, SnsControl<Scalar, N>,
                                ImpedanceControl<Scalar, N>, HybridForceControl<Scalar, N>>;
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -2,9 +2,12 @@
 /// The joint-space inertia matrix H(q) by the composite-rigid-body algorithm in planar spatial vectors, O(n^2).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "spatial.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 namespace detail {
 /// One step of crba's walk down the chain: the columns F_i = [Fn_i, Fx_i, Fy_i] of links i = j..n-1, expressed in
@@ -67,4 +70,5 @@ const typename Data<Scalar, N>::Matrix& crba(const Model<Scalar, N>& model, Data
   return data.H;
 }
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -3,6 +3,8 @@
 /// number, dynamic manipulability, distance from the joint limits, clearance from the obstacles.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <tuple>
 #include <utility>
 
@@ -13,6 +15,7 @@
 #include "criteria/obstacle_clearance.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// The catalog of criteria: built as C(model, C::Params); value(q) and gradient(q, grad).
 template <typename Scalar, int N = Eigen::Dynamic>
@@ -27,4 +30,5 @@ auto gradient_of(Criterion criterion) {
   };
 }
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -4,10 +4,13 @@
 /// for all the columns at once (aba_derivatives).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "aba.hpp"
 #include "rnea.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 namespace detail {
 /// The columns of Data::Dw: per-joint terms of rnea_derivatives in the base frame (planar vectors [omega, vx, vy]
@@ -243,4 +246,5 @@ const typename Data<Scalar, N>::Matrix& aba_derivatives(const Model<Scalar, N>& 
   return data.dqdd_dq;
 }
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

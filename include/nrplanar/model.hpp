@@ -3,6 +3,8 @@
 /// masses, inertias, viscous friction, a point load at the tip and gravity.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <sstream>
@@ -12,6 +14,7 @@
 #include "scalar.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// How the viscous friction matrix is structured, found once at construction so that the O(n) algorithms stay
 /// O(n): no friction costs nothing, a diagonal B costs n multiply-adds, a full B n^2.
@@ -22,8 +25,9 @@ enum class Friction { none, diagonal, full };
 /// positive semidefinite.
 template <typename Scalar, int N = Eigen::Dynamic>
 struct ArmParams {
-  using Vector = Eigen::Matrix<Scalar, N, 1>;
-  using Matrix = Eigen::Matrix<Scalar, N, N>;
+  using Vector = Eigen::Matrix<Scalar, N, 1>;  ///< (dim n)
+  using Matrix = Eigen::Matrix<Scalar, N, N>;  ///< (dim n x n)
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "links", "Model",
       "An n-R arm given link by link: link i has length L[i], its centre of mass at Lc[i] from joint i, mass m[i] "
@@ -36,6 +40,7 @@ struct ArmParams {
   Matrix B = catalog::unset<Matrix>();   ///< [N m s/rad] (dim n x n); not given: no friction
   Scalar m_load = Scalar(0);         ///< [kg]
   Scalar g0 = Scalar(9.81);          ///< [m/s^2]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::make_tuple(
         NRPLANAR_FIELD(L, "m", "link lengths", catalog::positive(), catalog::required),
@@ -57,16 +62,18 @@ struct ArmParams {
 /// The parameters of n identical slender rods (Model.uniform; an [arm] section with n, length, ...).
 template <typename Scalar>
 struct UniformArmParams {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "uniform", "Model.uniform",
       "n identical slender rods: centre of mass at mid-length, I = mass length^2 / 12, friction b at every joint "
       "(B = b I). Featherstone's planar(n) uses the same links with length 1 and mass 1."};
-  long n = 3;
+  long n = 3;                   ///< the number of joints
   Scalar length = Scalar(1);    ///< [m]
   Scalar mass = Scalar(1);      ///< [kg]
   Scalar friction = Scalar(0);  ///< [N m s/rad]
   Scalar m_load = Scalar(0);    ///< [kg]
   Scalar g0 = Scalar(9.81);     ///< [m/s^2]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::make_tuple(
         NRPLANAR_FIELD(n, "", "number of links", catalog::at_least(1)),
@@ -87,11 +94,11 @@ struct UniformArmParams {
 template <typename Scalar_, int N_ = Eigen::Dynamic>
 class Model {
  public:
-  using Scalar = Scalar_;
-  static constexpr int N = N_;
+  using Scalar = Scalar_;                      ///< the scalar of every parameter
+  static constexpr int N = N_;                 ///< the number of joints, or Eigen::Dynamic
   using Vector = Eigen::Matrix<Scalar, N, 1>;  ///< (dim n)
   using Matrix = Eigen::Matrix<Scalar, N, N>;  ///< (dim n x n)
-  using Params = ArmParams<Scalar, N>;
+  using Params = ArmParams<Scalar, N>;         ///< the catalog's parameters of an arm (uniform rods)
 
   /// \param L  link lengths l_i > 0 [m] (dim n)
   /// \param Lc distances l_c,i from joint i to the centre of mass of link i [m] (dim n)
@@ -162,7 +169,7 @@ class Model {
     return uniform(u);
   }
 
-  int n() const { return static_cast<int>(L_.size()); }
+  int n() const { return static_cast<int>(L_.size()); }  ///< the number of joints
   const Vector& L() const { return L_; }    ///< link lengths [m] (dim n)
   const Vector& Lc() const { return Lc_; }  ///< centre-of-mass distances [m] (dim n)
   const Vector& m() const { return m_; }    ///< link masses [kg] (dim n)
@@ -281,7 +288,8 @@ void ArmParams<Scalar, N>::check(long /*n*/) const {
     detail::fail("B", "must be positive semidefinite, its LDL^T factor has the pivot " + detail::num(dmin));
 }
 
-using Modeld = Model<double>;
-using Modelf = Model<float>;
+using Modeld = Model<double>;  ///< the dynamic-size model in double
+using Modelf = Model<float>;   ///< the dynamic-size model in float
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

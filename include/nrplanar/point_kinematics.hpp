@@ -3,12 +3,15 @@
 /// position, Jacobian (m x n, m = 2 or 3), its time derivative and Jd qd, in O(n) from fast_kinematics' results.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <string>
 
 #include "kinematics.hpp"
 #include "task/reference.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// \brief The kinematics of one point of the arm and, when asked, of phi_n = q_1 + ... + q_n (the absolute angle of
 /// the last link): the rows of a task of m = 2 (x, y) or m = 3 (x, y, phi). A workspace sized once from the model;
@@ -104,4 +107,5 @@ const PointKinematics<Scalar, N>& point_kinematics(const Model<Scalar, N>& model
   return point_kinematics(model, data, qd, ref.link, ref.along, ref.orientation, out);
 }
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -3,6 +3,8 @@
 /// used for validation and error messages only, never inside the arithmetic of an algorithm.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -12,6 +14,7 @@
 #include <utility>
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 namespace detail {
 template <typename S, typename = void>
@@ -38,6 +41,7 @@ double value_of(const S& x) {
 /// run file can mark the right field without reading the message.
 class ParameterError : public std::invalid_argument {
  public:
+  /// \param field the parameter's name, message the whole message, index the entry (-1: the whole parameter)
   ParameterError(std::string field, const std::string& message, long index = -1)
       : std::invalid_argument(message), field_(std::move(field)), index_(index) {}
   const std::string& field() const { return field_; }  ///< the parameter's name, as in the catalog ("L")
@@ -75,4 +79,5 @@ inline void check_size(const char* what, long actual, long expected) {
 }
 }  // namespace detail
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -3,12 +3,16 @@
 /// trigonometry of the recursive algorithms, which with libm's sin and cos took half of their instructions.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <Eigen/Core>
 #include <cfloat>
 #include <cmath>
 #include <type_traits>
 
-namespace nrplanar::detail {
+namespace nrplanar {
+inline namespace NRPLANAR_ABI {
+namespace detail {
 
 /// Angles up to this magnitude [rad] take the polynomial route; larger, infinite or NaN ones libm's sin and cos.
 /// At |x| = 1e6 the two-part reduction below is still exact to 1e-20 (|k| < 2^20, k P1 exact).
@@ -100,4 +104,6 @@ void sincos(const Eigen::MatrixBase<Dx>& x, Eigen::MatrixBase<Ds>& s, Eigen::Mat
   }
 }
 
-}  // namespace nrplanar::detail
+}  // namespace detail
+}  // namespace NRPLANAR_ABI
+}  // namespace nrplanar

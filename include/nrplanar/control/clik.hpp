@@ -2,15 +2,19 @@
 /// Closed-loop inverse kinematics: qd = J^+ (xd_r + K (x_r - x)) + (I - J^+ J) z, the kinematic controller.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "common.hpp"
 #include "null_space.hpp"
 #include "task_space.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of ClikControl. The null-space damping is not among them: at the velocity level there is no qd to damp.
 template <typename Scalar, int N = Eigen::Dynamic>
 struct ClikParams : NullSpace<Scalar, N>, SingularTolerance {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "clik", "ClikControl",
       "Closed-loop inverse kinematics for kinematic simulation: qd = J^+ (xd_r + K (x_r - x)) + (I - J^+ J) z, "
@@ -18,6 +22,7 @@ struct ClikParams : NullSpace<Scalar, N>, SingularTolerance {
       catalog::follows_task | catalog::velocity_level};
   Scalar K = Scalar(10);           ///< [1/s]
   Scalar dls_damping = Scalar(0);  ///< [m/rad]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     using NS = NullSpace<Scalar, N>;
     const auto ns = NS::fields();
@@ -86,4 +91,5 @@ class ClikControl {
   Vector zero_, z_, grad_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -2,6 +2,8 @@
 /// Pieces shared by the controllers: the singularity error, m x m algebra in closed form (m <= 3), task-space gains.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -14,6 +16,7 @@
 #include "../task/reference.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Thrown by a controller that needs (J J^T)^{-1} at a configuration where J loses rank.
 class SingularityError : public std::runtime_error {
@@ -122,6 +125,7 @@ template <typename Scalar>
 struct TaskGains {
   Scalar Kp = Scalar(100);  ///< [1/s^2]
   Scalar Kv = Scalar(20);   ///< [1/s]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::make_tuple(
         NRPLANAR_FIELD(Kp, "1/s^2", "task-space stiffness of the error dynamics e_dd + Kv e_d + Kp e = 0",
@@ -134,6 +138,7 @@ struct TaskGains {
 /// The smallest ratio sigma_min(J)/sigma_max(J) at which a controller still inverts J J^T (a field group).
 struct SingularTolerance {
   double singular_tolerance = 1e-6;
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::make_tuple(NRPLANAR_FIELD(singular_tolerance, "",
                                           "sigma_min(J)/sigma_max(J) below which the configuration counts as "
@@ -174,4 +179,5 @@ void add_null_space(Eigen::Matrix<Scalar, N, 1>& qdd, const Eigen::Matrix<Scalar
 }
 }  // namespace detail
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -3,11 +3,14 @@
 /// force along its normal, the force loop closed on the measured contact force (Raibert & Craig 1981; Khatib 1987).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <cmath>
 
 #include "task_inertia.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of HybridForceControl.
 template <typename Scalar, int N = Eigen::Dynamic>
@@ -90,4 +93,5 @@ class HybridForceControl {
   detail::TaskInertia<Scalar, N> inertia_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -2,9 +2,12 @@
 /// Task-space impedance control: the tip behaves as a spring and a damper about the reference (Hogan 1985).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "task_inertia.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of ImpedanceControl.
 template <typename Scalar, int N = Eigen::Dynamic>
@@ -66,4 +69,5 @@ class ImpedanceControl {
   detail::TaskInertia<Scalar, N> inertia_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -2,20 +2,25 @@
 /// The minimum joint torque resolution: the least ||tau|| that realises the task acceleration of eq. (16).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "common.hpp"
 #include "task_space.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of MinimumTorqueControl.
 template <typename Scalar, int N = Eigen::Dynamic>
 struct MinimumTorqueParams : TaskGains<Scalar>, SingularTolerance {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "minimum_torque", "MinimumTorqueControl",
       "The least-norm joint torque that realises the task acceleration of (16) (Hollerbach and Suh), with "
       "-torque_damping qd projected into the null space of J H^-1 to keep the self-motion bounded",
       catalog::follows_task};
   Scalar torque_damping = Scalar(0);  ///< [N m s/rad]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::tuple_cat(TaskGains<Scalar>::fields(),
                           std::make_tuple(NRPLANAR_FIELD(torque_damping, "N m s/rad",
@@ -82,4 +87,5 @@ class MinimumTorqueControl {
   Vector tau0_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

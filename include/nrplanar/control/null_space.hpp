@@ -3,6 +3,8 @@
 /// performance criterion, projected into the null space of the task Jacobian.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <functional>
 
 #include <Eigen/Dense>
@@ -10,6 +12,7 @@
 #include "../catalog.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// xi = -null_damping qd + criterion_gain grad w(q): a joint acceleration (or velocity, for the kinematic
 /// controller) that the controller projects into the null space of J, so that it changes the self-motion only,
@@ -24,6 +27,8 @@ struct NullSpace {
   Scalar null_damping = Scalar(0);    ///< [1/s]
   Gradient criterion;                 ///< empty: none
   Scalar criterion_gain = Scalar(0);  ///< [1/s^2] per unit of the criterion's gradient
+
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
 
   static auto fields() {
     return std::make_tuple(
@@ -46,4 +51,5 @@ struct NullSpace {
   }
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

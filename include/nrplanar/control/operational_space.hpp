@@ -2,20 +2,25 @@
 /// Operational-space control with the dynamically consistent (inertia-weighted) pseudoinverse (Khatib).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "common.hpp"
 #include "null_space.hpp"
 #include "task_space.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of OperationalSpaceControl.
 template <typename Scalar, int N = Eigen::Dynamic>
 struct OperationalSpaceParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTolerance {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "operational_space", "OperationalSpaceControl",
       "Operational-space control (Khatib): tau = J^T Lambda a + h + B qd + g + N^T H xi, Lambda = (J H^-1 J^T)^-1, "
       "a the bracket of (16): the inertia-weighted least-norm joint acceleration",
       catalog::follows_task};
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::tuple_cat(TaskGains<Scalar>::fields(), NullSpace<Scalar, N>::fields(), SingularTolerance::fields());
   }
@@ -89,4 +94,5 @@ class OperationalSpaceControl {
   Vector xi_, grad_, tau0_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

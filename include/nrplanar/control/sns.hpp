@@ -4,6 +4,8 @@
 /// until the task fits, and scaling the task down (reported) only when it cannot.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <cmath>
 #include <limits>
 #include <string>
@@ -14,6 +16,7 @@
 #include "task_space.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of SnsControl.
 template <typename Scalar, int N = Eigen::Dynamic>
@@ -327,4 +330,5 @@ class SnsControl {
   int nsat_ = 0;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

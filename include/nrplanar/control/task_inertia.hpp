@@ -3,10 +3,14 @@
 /// Khatib (1987), for the force controllers: a workspace sized once, allocation-free after.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "common.hpp"
 #include "null_space.hpp"
 
-namespace nrplanar::detail {
+namespace nrplanar {
+inline namespace NRPLANAR_ABI {
+namespace detail {
 
 /// Lambda and N^T tau0 = tau0 - J^T Lambda J H^-1 tau0 at one configuration (H and J from data).
 template <typename Scalar, int N>
@@ -53,4 +57,6 @@ class TaskInertia {
   Vector xi_, grad_, tau0_;
 };
 
-}  // namespace nrplanar::detail
+}  // namespace detail
+}  // namespace NRPLANAR_ABI
+}  // namespace nrplanar

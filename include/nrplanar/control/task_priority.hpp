@@ -4,6 +4,8 @@
 /// obstacle-avoidance task of Maciejewski and Klein (1985) on the arm's closest point.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <tuple>
 
 #include "../world/clearance.hpp"
@@ -13,6 +15,7 @@
 #include "task_space.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of TaskPriorityControl.
 template <typename Scalar, int N = Eigen::Dynamic>
@@ -255,4 +258,5 @@ class TaskPriorityControl {
   int levels_ = 0, m1_ = 2;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -3,12 +3,16 @@
 /// other point of the arm and the last link's orientation (m = 3) through point_kinematics.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <utility>
 
 #include "../point_kinematics.hpp"
 #include "common.hpp"
 
-namespace nrplanar::detail {
+namespace nrplanar {
+inline namespace NRPLANAR_ABI {
+namespace detail {
 
 /// True for a reference on the tip alone (m = 2), which the controllers resolve with data.J as they always have.
 template <typename Scalar>
@@ -78,4 +82,6 @@ struct TaskColumns {
   Eigen::Matrix<Scalar, N, 3> three;
 };
 
-}  // namespace nrplanar::detail
+}  // namespace detail
+}  // namespace NRPLANAR_ABI
+}  // namespace nrplanar

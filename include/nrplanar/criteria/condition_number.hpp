@@ -2,17 +2,22 @@
 /// The condition number sigma_max(J)/sigma_min(J) of the Jacobian and its analytic gradient.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <limits>
 
 #include "common.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of ConditionNumber (none).
 struct ConditionNumberParams {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"condition_number", "ConditionNumber",
                                       "Condition number kappa = sigma_max(J)/sigma_min(J) >= 1 of the Jacobian: "
                                       "descend it (criterion_gain < 0) towards isotropic configurations."};
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() { return std::tuple<>(); }
 };
 
@@ -67,4 +72,5 @@ class ConditionNumber {
   Scalar lmin_{0}, lmax_{0};
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -2,15 +2,20 @@
 /// Yoshikawa's dynamic manipulability sqrt(det(J H^-2 J^T)) and its analytic gradient.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "common.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of DynamicManipulability (none).
 struct DynamicManipulabilityParams {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"dynamic_manipulability", "DynamicManipulability",
                                       "Yoshikawa's dynamic manipulability w_d = sqrt(det(J H^-2 J^T)): the task "
                                       "accelerations that unit joint torques reach; climb it."};
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() { return std::tuple<>(); }
 };
 
@@ -101,4 +106,5 @@ class DynamicManipulability {
   detail::Matrix2<Scalar> A_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -2,18 +2,23 @@
 /// Liegeois' distance from the joint limits and its gradient.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "common.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of JointLimitDistance.
 template <typename Scalar, int N = Eigen::Dynamic>
 struct JointLimitDistanceParams {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"joint_limit_distance", "JointLimitDistance",
                                       "Liegeois' distance from the joint limits, 1/(2n) sum ((q - mid)/(q_max - "
                                       "q_min))^2: 0 in the middle of every range; descend it (criterion_gain < 0)."};
   Eigen::Matrix<Scalar, N, 1> q_min = catalog::unset<Eigen::Matrix<Scalar, N, 1>>();  ///< [rad]
   Eigen::Matrix<Scalar, N, 1> q_max = catalog::unset<Eigen::Matrix<Scalar, N, 1>>();  ///< [rad]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::make_tuple(NRPLANAR_FIELD(q_min, "rad", "lower joint limits", catalog::any(), catalog::required),
                            NRPLANAR_FIELD(q_max, "rad", "upper joint limits, each above its q_min", catalog::any(),
@@ -55,4 +60,5 @@ class JointLimitDistance {
   Vector mid_, range_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -2,15 +2,20 @@
 /// Yoshikawa's manipulability sqrt(det(J J^T)) and its analytic gradient.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "common.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of Manipulability (none).
 struct ManipulabilityParams {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"manipulability", "Manipulability",
                                       "Yoshikawa's manipulability w = sqrt(det(J J^T)) [m^2/rad^2]: climb it "
                                       "(criterion_gain > 0) to keep away from singularities."};
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() { return std::tuple<>(); }
 };
 
@@ -55,4 +60,5 @@ class Manipulability {
   detail::Matrix2<Scalar> A_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -3,10 +3,13 @@
 /// climbs it to keep the links away from the obstacles (issue 12).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "../world/clearance.hpp"
 #include "common.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of ObstacleClearance.
 template <typename Scalar>
@@ -77,4 +80,5 @@ class ObstacleClearance {
   Vector zero_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

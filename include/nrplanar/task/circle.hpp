@@ -2,16 +2,20 @@
 /// A circle travelled at constant angular velocity.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <cmath>
 
 #include "../catalog.hpp"
 #include "target.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of CircleTask.
 template <typename Scalar>
 struct CircleParams : TaskTarget<Scalar> {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "circle", "CircleTask",
       "A circle of centre center and radius radius at constant angular velocity omega: x_r = center + radius "
@@ -21,6 +25,7 @@ struct CircleParams : TaskTarget<Scalar> {
   Scalar omega = Scalar(1);                                                   ///< [rad/s]
   Scalar theta0 = Scalar(0);                                                  ///< [rad]
   Scalar t0 = Scalar(0);                                                      ///< [s]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::tuple_cat(
         std::make_tuple(NRPLANAR_FIELD(center, "m", "centre of the circle", catalog::any(), catalog::required),
@@ -56,4 +61,5 @@ class CircleTask {
   Params p_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -2,15 +2,19 @@
 /// A straight line from x0 to x1 with quintic timing: rest to rest, zero acceleration at both ends.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "../catalog.hpp"
 #include "target.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of LineTask.
 template <typename Scalar>
 struct LineParams : TaskTarget<Scalar> {
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "line", "LineTask",
       "A straight line from x0 to x1 in T seconds from t0, quintic timing: rest to rest with zero acceleration at "
@@ -19,6 +23,7 @@ struct LineParams : TaskTarget<Scalar> {
   Vector2 x1 = catalog::unset<Vector2>();  ///< [m]
   Scalar T = Scalar(1);          ///< [s]
   Scalar t0 = Scalar(0);         ///< [s]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::tuple_cat(
         std::make_tuple(NRPLANAR_FIELD(x0, "m",
@@ -63,4 +68,5 @@ class LineTask {
   Params p_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

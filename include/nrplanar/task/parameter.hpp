@@ -2,12 +2,15 @@
 /// A task as a parameter of a controller (a secondary task): any callable that writes the reference at a time.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <functional>
 
 #include "../catalog.hpp"
 #include "reference.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// \brief A task given to a controller as one of its parameters (TaskPriorityControl's secondary task): a callable
 /// f(t, ref) that fills the reference at time t [s], as every task of task.hpp does; empty for none. In Python and
@@ -18,4 +21,5 @@ struct TaskParameter : std::function<void(const Scalar&, TaskReference<Scalar>&)
   static constexpr catalog::Type catalog_type = catalog::Type::task;  ///< a catalog field of its own type
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -2,17 +2,22 @@
 /// A fixed point: x_r = const, xd_r = xdd_r = 0 (regulation).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "../catalog.hpp"
 #include "target.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of PointTask.
 template <typename Scalar>
 struct PointParams : TaskTarget<Scalar> {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"point", "PointTask",
                                       "Hold the tip (or another point of the arm) at x (regulation)."};
   Eigen::Matrix<Scalar, 2, 1> x = catalog::unset<Eigen::Matrix<Scalar, 2, 1>>();  ///< [m]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::tuple_cat(std::make_tuple(NRPLANAR_FIELD(x, "m", "the point", catalog::any(), catalog::required)),
                           TaskTarget<Scalar>::fields());
@@ -43,4 +48,5 @@ class PointTask {
   Params p_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -4,11 +4,14 @@
 /// measured force.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <Eigen/Dense>
 
 #include "../scalar.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// The reference at one time: position [m], velocity [m/s], acceleration [m/s^2] (dim 2 each) of the point
 /// (link, along), and, when `orientation` is set, the absolute angle phi_n = q_1 + ... + q_n of the last link with
@@ -56,4 +59,5 @@ bool quintic_move(const Scalar& t, const Scalar& t0, const Scalar& T, Scalar& s,
 }
 }  // namespace detail
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

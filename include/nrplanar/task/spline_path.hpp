@@ -2,6 +2,8 @@
 /// A path through given points with cubic splines between them, travelled at constant path velocity (paper Fig. 3).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <cmath>
 #include <string>
 
@@ -9,11 +11,13 @@
 #include "target.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of SplinePathTask.
 template <typename Scalar>
 struct SplinePathParams : TaskTarget<Scalar> {
   using Points = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "path", "SplinePathTask",
       "A natural cubic spline through the points, travelled at the constant path velocity v with a smooth start "
@@ -22,6 +26,7 @@ struct SplinePathParams : TaskTarget<Scalar> {
   Scalar v = Scalar(0.5);   ///< [m/s]
   Scalar t_ramp = Scalar(0.2);  ///< [s]
   Scalar t0 = Scalar(0);    ///< [s]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::tuple_cat(
         std::make_tuple(NRPLANAR_FIELD(points, "m", "the path's points, at least two, consecutive ones distinct",
@@ -254,4 +259,5 @@ class SplinePathTask {
   Scalar v_, ta_, t0_, T_{0}, length_{0};
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -3,6 +3,8 @@
 /// of the last link; a field group of every task's parameters.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <string>
 #include <vector>
 
@@ -10,6 +12,7 @@
 #include "reference.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// \brief The point a task moves and its optional orientation part (a field group of the tasks' parameters).
 ///
@@ -68,4 +71,5 @@ struct TaskTarget {
   }
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

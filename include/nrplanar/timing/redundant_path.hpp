@@ -3,6 +3,8 @@
 /// solution plus a smooth self-motion, and the self-motion is chosen to make the time-optimal motion fastest.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <cmath>
 #include <limits>
 #include <string>
@@ -15,6 +17,7 @@
 #include "time_optimal.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// \brief A tip path through points: the natural cubic spline in the cumulative chord length (the geometry of
 /// SplinePathTask, paper Fig. 3), s from 0 to the total chord length [m].
@@ -35,6 +38,7 @@ JointPath<Scalar, 2> spline_through(const Eigen::Matrix<Scalar, 2, Eigen::Dynami
 
 /// \brief Settings of the self-motion parameterisation and of its optimisation (a catalog kind).
 struct NullSpaceOptions {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"null_space_path", "NullSpaceOptions",
                                       "A joint path along a tip path: minimum-norm inverse kinematics plus a self-motion "
                                       "z(s) of `basis` Bernstein polynomials per joint, optimised for the traversal time"};
@@ -43,6 +47,8 @@ struct NullSpaceOptions {
   double gain = 20.0;        ///< closed-loop gain K of the integration along s [1/unit of s]
   int iterations = 40;       ///< most quasi-Newton iterations of the optimisation
   double tolerance = 1e-6;   ///< relative decrease of the duration at which the optimisation stops
+
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
 
   static auto fields() {
     return std::make_tuple(
@@ -68,9 +74,9 @@ struct NullSpaceOptions {
 template <typename Scalar, int N = Eigen::Dynamic>
 class NullSpacePath {
  public:
-  using Vector = Eigen::Matrix<Scalar, N, 1>;
-  using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
-  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  using Vector = Eigen::Matrix<Scalar, N, 1>;  ///< (dim n)
+  using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;  ///< a vector of any length
+  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;  ///< a planar point or vector
 
   /// \param model the arm (n joints)
   /// \param tip   the tip path x(s) [m]
@@ -192,8 +198,10 @@ struct RedundantTiming {
   double duration_min_norm = 0;  ///< time-optimal duration of the minimum-norm joint path [s]
   double duration = 0;           ///< that of the optimised joint path [s], never more than duration_min_norm
   Eigen::VectorXd parameters;    ///< the self-motion parameters (dim n basis)
-  JointPath<double, N> path, path_min_norm;               ///< the joint paths
-  TimeOptimalResult<double, N> result, result_min_norm;   ///< their time-optimal motions
+  JointPath<double, N> path;                  ///< the optimised joint path
+  JointPath<double, N> path_min_norm;         ///< the minimum-norm joint path
+  TimeOptimalResult<double, N> result;           ///< the optimised path's time-optimal motion
+  TimeOptimalResult<double, N> result_min_norm;  ///< the minimum-norm path's time-optimal motion
   double tip_error = 0;          ///< largest tip distance from the tip path along either joint path [m]
   int iterations = 0;            ///< quasi-Newton iterations taken
   int evaluations = 0;           ///< durations evaluated (with or without gradient)
@@ -302,4 +310,5 @@ RedundantTiming<N> redundancy_aware_timing(const Model<double, N>& model, const 
   return out;
 }
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

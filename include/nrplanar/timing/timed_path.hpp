@@ -3,11 +3,14 @@
 /// xd_r(t), xdd_r(t), for a simulation to track with any controller.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "../kinematics.hpp"
 #include "../task/reference.hpp"
 #include "time_optimal.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// \brief The motion s(t) of a TimeOptimalResult along its JointPath, at any time.
 ///
@@ -20,7 +23,7 @@ namespace nrplanar {
 template <typename Scalar, int N = Eigen::Dynamic>
 class TimedPath {
  public:
-  using Vector = Eigen::Matrix<Scalar, N, 1>;
+  using Vector = Eigen::Matrix<Scalar, N, 1>;  ///< (dim n)
 
   /// \param model  the arm (n joints), for the tip reference
   /// \param path   the joint path that was timed (copied)
@@ -105,4 +108,5 @@ class TimedPath {
   mutable Vector q_, qd_, qdd_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

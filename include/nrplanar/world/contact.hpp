@@ -40,6 +40,8 @@
 ///   for many links and obstacles; within reach everything is exact.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <cmath>
 #include <limits>
 #include <string>
@@ -49,6 +51,7 @@
 #include "point_proximity.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// The state of a contact pair: apart, sticking (the bristle's anchor holds) or slipping (|F_t| = mu F_n).
 enum class ContactMode { separated, stick, slip };
@@ -276,4 +279,5 @@ class Contact {
   Scalar potential_ = Scalar(0), dissipation_ = Scalar(0), power_ = Scalar(0);
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

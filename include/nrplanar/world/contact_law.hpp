@@ -29,11 +29,14 @@
 /// contact is passive.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <cmath>
 
 #include "../catalog.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of a compliant contact between the arm and the obstacles (a catalog kind: Contact in Python, the
 /// [contact] section of a run file). The defaults suit an arm of about 1 kg effective mass pressing a wall at
@@ -158,4 +161,5 @@ Scalar tangential_dissipation(const ContactParams<Scalar>& c, const FrictionStat
   return s.force * (vt - s.zd) + c.tangential_damping * s.zd * s.zd;
 }
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -13,6 +13,8 @@
 /// converter; with T = 0 the reading is the true force plus noise.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <cmath>
 #include <cstdint>
 
@@ -21,6 +23,7 @@
 #include "../catalog.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// Parameters of the tip force sensor (a catalog kind: ForceSensor in Python, the [force_sensor] section).
 template <typename Scalar>
@@ -92,4 +95,5 @@ class ForceSensor {
   Params p_;
 };
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

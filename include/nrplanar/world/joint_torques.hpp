@@ -2,12 +2,15 @@
 /// The joint torques that a force on a point of the arm produces, tau = J_p^T F (issue 13, part 3).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <limits>
 #include <string>
 
 #include "../kinematics.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// A point fixed on the centre line of a link: link `link` (0..n-1; -1 the last), `along` [m] from its joint
 /// (not given, NaN: the link's end, so the default point is the tip).
@@ -44,4 +47,5 @@ const Dt& joint_torques(const Model<Scalar, N>& model, Data<Scalar, N>& data, co
   return tau.derived();
 }
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -3,6 +3,8 @@
 /// and World, one container for a mix of them with everything the clearance queries need precomputed.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -15,6 +17,7 @@
 #include "../catalog.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 namespace detail {
 /// NaN in any scalar: the value of a required point or number that was not given, so that catalog::check names it.
@@ -44,10 +47,13 @@ enum class Shape { circle, segment, polygon };
 /// A disk: every point closer than `radius` to `center`.
 template <typename Scalar = double>
 struct Circle {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"circle", "Circle", "A disk of radius radius about center."};
-  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;  ///< a planar point or vector
   Vector2 center = Vector2::Constant(detail::not_given<Scalar>());  ///< [m]
   Scalar radius = detail::not_given<Scalar>();                      ///< [m] > 0
+
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
 
   static auto fields() {
     return std::make_tuple(
@@ -59,10 +65,13 @@ struct Circle {
 /// A wall: the line segment from a to b, of zero thickness.
 template <typename Scalar = double>
 struct Segment {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"segment", "Segment", "A wall: the line segment from a to b (a != b)."};
-  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;  ///< a planar point or vector
   Vector2 a = Vector2::Constant(detail::not_given<Scalar>());  ///< first end [m]
   Vector2 b = Vector2::Constant(detail::not_given<Scalar>());  ///< second end [m]
+
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
 
   static auto fields() {
     return std::make_tuple(NRPLANAR_FIELD(a, "m", "first end of the wall", catalog::any(), catalog::required),
@@ -80,10 +89,13 @@ struct Segment {
 /// counter-clockwise).
 template <typename Scalar = double>
 struct Polygon {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"polygon", "Polygon",
                                       "A convex polygon through vertices (2 x m, m >= 3), in order around it."};
-  using Points = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
+  using Points = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;  ///< planar points, one per column [m]
   Points vertices;  ///< one vertex per column [m] (dim 2 x m)
+
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
 
   static auto fields() {
     return std::make_tuple(NRPLANAR_FIELD(vertices, "m", "the corners in order around the polygon, either way round",
@@ -141,8 +153,8 @@ struct Disk {
 /// h_i = u_i . v_i its support value (the polygon is {x : u_i . x <= h_i for all i}), len_i its length.
 template <typename Scalar>
 struct Convex {
-  using Points = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
-  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using Points = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;  ///< planar points, one per column [m]
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;  ///< a vector of any length
   Points v, u;             ///< vertices counter-clockwise [m], outward unit normals of the edges (dim 2 x m)
   Vector h, len;           ///< support values u_i . v_i [m] and edge lengths [m] (dim m)
   int edges;               ///< distinct edges: m for a polygon, 1 for a segment
@@ -176,8 +188,8 @@ struct Convex {
 template <typename Scalar = double>
 class World {
  public:
-  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
-  using Points = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
+  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;  ///< a planar point or vector
+  using Points = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;  ///< planar points, one per column [m]
   static constexpr catalog::Type catalog_type = catalog::Type::obstacles;  ///< a catalog field of its own type
 
   World() = default;
@@ -305,4 +317,5 @@ class World {
 template <typename Scalar = double>
 using Obstacles = std::tuple<Circle<Scalar>, Segment<Scalar>, Polygon<Scalar>>;
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

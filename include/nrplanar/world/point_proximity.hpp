@@ -10,9 +10,12 @@
 /// (segment) has no inside: the distance is >= 0 and its normal flips when x crosses the wall.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include "clearance.hpp"
 
 namespace nrplanar {
+inline namespace NRPLANAR_ABI {
 
 /// \brief Signed distance between the point x and a circle: |x - c| - R, normal (x - c)/|x - c|.
 /// \param x the point [m]; \param disk the circle (World::disks())
@@ -83,4 +86,5 @@ Proximity<Scalar> proximity(const detail::Vec2<Scalar>& x, const detail::Convex<
   return out;
 }
 
+}  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

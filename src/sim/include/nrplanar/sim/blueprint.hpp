@@ -4,6 +4,8 @@
 /// the names of the parameters it can be differentiated by.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <functional>
 #include <memory>
 #include <string>
@@ -14,7 +16,9 @@
 #include "dual.hpp"
 #include "simulator.hpp"
 
-namespace nrplanar::sim {
+namespace nrplanar {
+inline namespace NRPLANAR_ABI {
+namespace sim {
 
 using DualReference = TaskReference<Dual>;
 /// tau(t, q, qd, ref) on Dual: the controller of a blueprint, built for one seeded arm and seeding.
@@ -155,4 +159,6 @@ inline Seeding seeding_of(const std::vector<Parameter>& ps, Parameter::Group gro
   return s;
 }
 
-}  // namespace nrplanar::sim
+}  // namespace sim
+}  // namespace NRPLANAR_ABI
+}  // namespace nrplanar

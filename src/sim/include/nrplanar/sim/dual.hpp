@@ -4,6 +4,8 @@
 /// derivative vector that is a unit vector for the parameters differentiated by and zero for the rest.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <cmath>
 #include <map>
 #include <string>
@@ -16,7 +18,9 @@
 #include <nrplanar/catalog.hpp>
 #include <nrplanar/model.hpp>
 
-namespace nrplanar::sim {
+namespace nrplanar {
+inline namespace NRPLANAR_ABI {
+namespace sim {
 
 /// The directions one Dual evaluation carries; more are evaluated in chunks of this size. A fixed size: Eigen's
 /// AutoDiff cannot mix the empty derivatives of constants with sized ones inside its expressions (dynamic sizes
@@ -188,4 +192,6 @@ inline DualModel lift_model(const Modeld& model, const Seeding& s) {
   return DualModel(p);
 }
 
-}  // namespace nrplanar::sim
+}  // namespace sim
+}  // namespace NRPLANAR_ABI
+}  // namespace nrplanar

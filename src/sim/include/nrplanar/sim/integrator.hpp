@@ -4,6 +4,8 @@
 /// the forced unwinding of a thread being ended.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <cmath>
 #if defined(__GLIBCXX__)
 #include <cxxabi.h>
@@ -30,18 +32,20 @@
 
 #include "options.hpp"
 
-namespace nrplanar::sim {
+namespace nrplanar {
+inline namespace NRPLANAR_ABI {
+namespace sim {
 
 /// What an integrator integrates: the right-hand side, the event (root) functions.
 class Integrable {
  public:
   virtual ~Integrable() = default;
-  virtual long dim() const = 0;
+  virtual long dim() const = 0;  ///< the dimension of the state y
   /// ydot = f(t, y); throws whatever the controller or task throws.
   virtual void rhs(double t, const double* y, double* ydot) = 0;
   /// The number of event functions and, for each, the direction that counts (-1 falling, +1 rising, 0 both).
   virtual int root_count() const { return 0; }
-  virtual void root_directions(int* /*dir*/) const {}
+  virtual void root_directions(int* /*dir*/) const {}  ///< writes root_count() directions into dir
   /// g_i(t, y) for the events; their zeros are the event times.
   virtual void roots(double /*t*/, const double* /*y*/, double* /*g*/) {}
 
@@ -56,7 +60,7 @@ class Integrable {
   virtual bool has_jacobian() const { return false; }
   virtual void jacobian(double /*t*/, const double* /*y*/, double* /*J*/) {}
 
-  static constexpr int kMaxNonfinite = 100;
+  static constexpr int kMaxNonfinite = 100;  ///< non-finite right-hand sides tolerated before the run fails
   int nonfinite_count = 0;   ///< recoverable failures so far
   std::exception_ptr error;  ///< what a callback caught
   std::string error_what;    ///< why it failed
@@ -237,6 +241,7 @@ struct CvodeDeleter {
 /// integrator goes before the solvers, matrix, vector and context it uses.
 class Integrator {
  public:
+  /// CVODES set up for `sys` from (t0, y) with the method, tolerances and limits of `o`; y is integrated in place.
   Integrator(Integrable& sys, Eigen::VectorXd& y, const Options& o, double t0) : sys_(sys) {
     SUNContext ctx = nullptr;
 #if SUNDIALS_VERSION_MAJOR >= 7
@@ -427,4 +432,6 @@ class Integrator {
   std::unique_ptr<void, detail::CvodeDeleter> mem_;
 };
 
-}  // namespace nrplanar::sim
+}  // namespace sim
+}  // namespace NRPLANAR_ABI
+}  // namespace nrplanar

@@ -3,6 +3,8 @@
 /// counters, and the callables a run may be given (observer, interrupt).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -11,7 +13,9 @@
 
 #include <nrplanar/catalog.hpp>
 
-namespace nrplanar::sim {
+namespace nrplanar {
+inline namespace NRPLANAR_ABI {
+namespace sim {
 
 /// CVODE's linear multistep families: Adams-Moulton (orders 1-12) for non-stiff, BDF (1-5) for stiff problems.
 enum class Method { adams, bdf };
@@ -33,10 +37,11 @@ using Interrupt = std::function<bool()>;
 /// Solver and output settings; every field but t_end has a usable default. simulate() checks them and throws
 /// ParameterError naming the field.
 struct Options {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{"solver", "SolverOptions",
                                       "CVODE's method and tolerances, the output times and the control period."};
-  Method method = Method::adams;
-  Iteration iteration = Iteration::automatic;
+  Method method = Method::adams;                ///< the linear multistep family
+  Iteration iteration = Iteration::automatic;   ///< how the implicit steps are solved
   double t0 = 0.0;          ///< start time [s]
   double t_end = std::numeric_limits<double>::quiet_NaN();  ///< end time [s], > t0; must be set
   double rtol = 1e-8;       ///< relative tolerance
@@ -55,6 +60,8 @@ struct Options {
 
   /// The most output samples and controller ticks a run may have: what a machine holds, with room to spare.
   static constexpr double kMaxSamples = 1e8;
+
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
 
   static auto fields() {
     return std::make_tuple(
@@ -141,4 +148,6 @@ struct Stats {
   long root_evals = 0;               ///< evaluations of the event functions
 };
 
-}  // namespace nrplanar::sim
+}  // namespace sim
+}  // namespace NRPLANAR_ABI
+}  // namespace nrplanar

@@ -4,6 +4,8 @@
 /// them a run is the plain one, bit for bit.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -15,13 +17,16 @@
 #include <nrplanar/world/contact_law.hpp>
 #include <nrplanar/world/obstacles.hpp>
 
-namespace nrplanar::sim {
+namespace nrplanar {
+inline namespace NRPLANAR_ABI {
+namespace sim {
 
 /// How a joint meets its stop: a stiff unilateral spring-damper, or an impact with a coefficient of restitution.
 enum class Stop { spring, impact };
 
 /// Per-joint limits of the plant. Every vector is optional (empty: no such limit) or has one entry per joint.
 struct Limits {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "limits", "Limits",
       "Actuator and joint limits of the simulated arm: the applied torque is saturated at tau_max, joints meet "
@@ -34,6 +39,8 @@ struct Limits {
   double stop_damping = 50.0;   ///< [N m s/rad]
   double restitution = 0.5;
   double rest_velocity = 1e-3;  ///< [rad/s]
+
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
 
   static auto fields() {
     return std::make_tuple(
@@ -96,4 +103,6 @@ inline double stop_torque(const Limits& l, int i, double q, double qd) {
 }
 }  // namespace detail
 
-}  // namespace nrplanar::sim
+}  // namespace sim
+}  // namespace NRPLANAR_ABI
+}  // namespace nrplanar

@@ -8,6 +8,8 @@
 /// eq. 5.1), with no difference quotient anywhere.
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <memory>
 #include <string>
 #include <vector>
@@ -16,7 +18,9 @@
 
 #include "blueprint.hpp"
 
-namespace nrplanar::sim {
+namespace nrplanar {
+inline namespace NRPLANAR_ABI {
+namespace sim {
 
 /// What to differentiate a dynamic run by, and how.
 struct Differentiation {
@@ -178,4 +182,6 @@ inline Result simulate_differentiated(const Modeld& model, const ControllerBluep
   return r;
 }
 
-}  // namespace nrplanar::sim
+}  // namespace sim
+}  // namespace NRPLANAR_ABI
+}  // namespace nrplanar

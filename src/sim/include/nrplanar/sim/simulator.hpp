@@ -8,6 +8,8 @@
 /// nrplanar::sim does).
 #pragma once
 
+#include <nrplanar/abi.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -35,10 +37,13 @@
 #include "plant.hpp"
 #include "result.hpp"
 
-namespace nrplanar::sim {
+namespace nrplanar {
+inline namespace NRPLANAR_ABI {
+namespace sim {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
+/// The task's reference at one time (x_r [m], xd_r [m/s], xdd_r [m/s^2]) as the simulator passes it.
 using Reference = TaskReference<double>;
 
 /// x_r(t), xd_r(t), xdd_r(t): any task of include/nrplanar/task/, or a user function.
@@ -53,12 +58,13 @@ using VelocityFunction = std::function<void(double t, const VectorXd& q, const R
 /// O(n) articulated-body algorithm (nrplanar::aba). Owns its workspace; allocation-free after construction.
 class ForwardDynamics {
  public:
+  /// Copies the model and sizes the workspace for it.
   explicit ForwardDynamics(const Modeld& model) : model_(model), data_(model_) {}
   /// \param q [rad], qd [rad/s], tau [N m] (dim n each); writes qdd [rad/s^2] (dim n)
   void operator()(const VectorXd& q, const VectorXd& qd, const VectorXd& tau, VectorXd& qdd) {
     qdd = aba(model_, data_, q, qd, tau);
   }
-  const Data<double>& data() const { return data_; }
+  const Data<double>& data() const { return data_; }  ///< the workspace of the last call (aba's quantities)
 
  private:
   Modeld model_;
@@ -875,4 +881,6 @@ inline Result simulate_kinematic(const Modeld& model, const VelocityFunction& co
   return detail::run(sys, q0, options);
 }
 
-}  // namespace nrplanar::sim
+}  // namespace sim
+}  // namespace NRPLANAR_ABI
+}  // namespace nrplanar
