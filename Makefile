@@ -13,7 +13,7 @@ PY_PACKAGES := numpy pytest hypothesis matplotlib scikit-build-core pybind11 "da
   playwright nbclient nbformat ipykernel
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps python stubs main bench bench-python build-dev test test-cpp test-asan test-python clean
+.PHONY: all deps python stubs docs main bench bench-python build-dev test test-cpp test-asan test-python clean
 all: main
 
 deps:  ## Debian packages, installed only when one is missing
@@ -33,13 +33,20 @@ python: deps $(VENV)/.ready  ## the Python package, built by scikit-build-core f
 
 main: deps python  ## the paper's model, its two examples and the timing table (Table 1), into $(OUT)/
 	cmake --preset dev >/dev/null
-	cmake --build --preset dev --target demo_5r controller_loop
+	cmake --build --preset dev --target demo_5r controller_loop sim_line5r user_controller observer_stop sampled_zoh
 	build/dev/examples/demo_5r
 	$(PY) examples/demo_5r.py
 	$(VENV)/bin/nrplanar run --example line5r --html --out $(OUT)
 	$(VENV)/bin/nrplanar run --example path4r --html --out $(OUT)
 	$(PY) examples/timing4r.py --out $(OUT)
+	$(PY) examples/obstacles7r.py --out $(OUT)
+	$(PY) examples/wipe4r.py --out $(OUT)
+	$(PY) examples/tune_gains.py $(OUT)/tune_gains.png
 	build/dev/examples/controller_loop
+	build/dev/examples/sim_line5r
+	build/dev/examples/user_controller
+	build/dev/examples/observer_stop
+	build/dev/examples/sampled_zoh
 	$(PY) bench/run.py --no-compare --no-callgrind --min-time 0.05 --repetitions 1 --out $(OUT)/bench
 
 bench: deps $(VENV)/.ready  ## the full bench: Table 1, Pinocchio and MuJoCo side by side, callgrind -> bench/results/
@@ -47,13 +54,14 @@ bench: deps $(VENV)/.ready  ## the full bench: Table 1, Pinocchio and MuJoCo sid
 	$(PY) bench/run.py
 	$(MAKE) python
 	$(PY) -m pip install -q scipy
-	$(PY) bench/sim_compare.py
+	cmake --preset bench >/dev/null && cmake --build --preset bench --target sim_loop
+	$(PY) bench/sim_compare.py --sim-loop build/bench/bench/sim_loop
 
 bench-python: deps  ## per-call cost from Python beside Pinocchio's bindings and the Robotics Toolbox
 	python3 -m venv build/pybench-venv
 	build/pybench-venv/bin/pip install -q pin roboticstoolbox-python scikit-build-core pybind11
 	build/pybench-venv/bin/pip install -q --no-build-isolation .
-	build/pybench-venv/bin/nrplanar bench
+	build/pybench-venv/bin/python bench/python_bench.py
 
 build-dev: deps $(VENV)/.ready  ## one build: the C++ tests, the examples and the Python module (build/dev/python)
 	cmake --preset dev -DNRPLANAR_BUILD_PYTHON=ON -DPython_EXECUTABLE=$(abspath $(PY)) >/dev/null
@@ -80,6 +88,14 @@ stubs: python  ## regenerate the type stubs and the README's catalog table from 
 	$(PY) -c "import re, pathlib; p = pathlib.Path('README.md'); t = pathlib.Path('build/catalog.md').read_text(); \
 	  p.write_text(re.sub(r'(<!-- catalog -->\n).*?(<!-- /catalog -->)', lambda m: m.group(1) + t + m.group(2), \
 	  p.read_text(), flags=re.S))"
+
+docs: deps python  ## the C++ (build/docs/cpp/html) and Python (build/docs/python) API references
+	dpkg -s doxygen >/dev/null 2>&1 || { $(SUDO) apt-get update -qq; $(SUDO) apt-get install -y -qq --no-install-recommends doxygen; }
+	mkdir -p build/docs/cpp
+	doxygen docs/Doxyfile
+	@echo "docs: $$(grep -c 'warning:' build/docs/cpp/warnings.log || true) warnings (build/docs/cpp/warnings.log)"
+	$(PY) -m pip install -q pdoc
+	$(PY) -m pdoc nrplanar -o build/docs/python
 
 clean:
 	rm -rf build $(OUT)

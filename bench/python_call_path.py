@@ -31,7 +31,7 @@ def best(fn, number):
 def pinocchio_arm(arm):
     """The arm in Pinocchio (revolute z joints along x, gravity -y), or None without pin."""
     try:
-        from nrplanar.benchmark import _pinocchio
+        from python_bench import _pinocchio  # bench/python_bench.py, beside this file
     except ImportError:
         return None
     return _pinocchio(arm)

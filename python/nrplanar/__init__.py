@@ -25,6 +25,23 @@ from .simulation import simulate, simulate_kinematic
 from .study import simulate_many
 from .viewer import gallery, report, show
 
+
+def _refuse_bare_new(cls):
+    """cls.__new__(cls) alone would make an object whose C++ value is never constructed (pybind11 allocates it on
+    first use, unconstructed): refuse it. cls(...) and unpickling pass their arguments, and go through."""
+    native_new = cls.__new__
+
+    def __new__(klass, *args, **kwargs):
+        if not args and not kwargs:
+            raise TypeError(f"{klass.__name__}() needs its parameters, as in {klass.__name__}(L, Lc, m, I) or "
+                            f"{klass.__name__}.uniform(n); {klass.__name__}.__new__ alone makes no model")
+        return native_new(klass)
+
+    cls.__new__ = __new__
+
+
+_refuse_bare_new(Model)
+
 __all__ = ["Model", "kinmodel", "dynmodel", "joint_positions",
            "rnea", "nonlinear_effects", "gravity", "crba", "aba", "forward_dynamics", "coriolis_matrix", "kinematics",
            "kinetic_energy", "potential_energy", "energy", "center_of_mass", "jacobian_com", "rnea_derivatives",

@@ -2,11 +2,12 @@
 nrplanar: kinematics, dynamics and simulation of n-R planar manipulators
 """
 from __future__ import annotations
+import collections.abc
 from nrplanar import ExcitationError
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['CollisionError', 'Controller', 'Criterion', 'ExcitationError', 'Identification', 'InfeasiblePathError', 'JointPath', 'Limits', 'Model', 'Obstacle', 'ParameterError', 'RedundantTiming', 'SimulationError', 'SimulationResult', 'SolverOptions', 'Task', 'TimeOptimalResult', 'aba', 'aba_derivatives', 'base_map', 'base_parameters', 'center_of_mass', 'clearance', 'coriolis_matrix', 'crba', 'dynmodel', 'energy', 'forward_dynamics', 'gravity', 'identify', 'jacobian_com', 'joint_positions', 'kinematics', 'kinetic_energy', 'kinmodel', 'nonlinear_effects', 'parameter_names', 'potential_energy', 'regressor', 'rnea', 'rnea_derivatives', 'simulate', 'simulate_kinematic', 'standard_parameters', 'time_optimal', 'time_optimal_redundant']
+__all__: list[str] = ['CollisionError', 'Contact', 'Controller', 'Criterion', 'ExcitationError', 'Identification', 'InfeasiblePathError', 'JointPath', 'Limits', 'Model', 'Obstacle', 'ParameterError', 'RedundantTiming', 'SimulationError', 'SimulationResult', 'SolverOptions', 'Task', 'TimeOptimalResult', 'aba', 'aba_derivatives', 'base_map', 'base_parameters', 'center_of_mass', 'clearance', 'coriolis_matrix', 'crba', 'dynmodel', 'energy', 'forward_dynamics', 'gravity', 'identify', 'jacobian_com', 'joint_positions', 'kinematics', 'kinetic_energy', 'kinmodel', 'nonlinear_effects', 'parameter_names', 'potential_energy', 'regressor', 'rnea', 'rnea_derivatives', 'simulate', 'simulate_kinematic', 'standard_parameters', 'time_optimal', 'time_optimal_redundant']
 class Model:
     """
     An n-R arm given link by link: link i has length L[i], its centre of mass at Lc[i] from joint i, mass m[i] and moment of inertia I[i] about its centre of mass; B is the viscous friction, m_load a point mass at the tip, g0 the gravity along -y.
@@ -30,6 +31,9 @@ class Model:
     
     Invalid values raise nrplanar.ParameterError (a ValueError) naming the parameter and the index.
     """
+    @staticmethod
+    def __new__(klass, *args, **kwargs):
+        ...
     @staticmethod
     def uniform(n: int = 3, length: float = 1.0, mass: float = 1.0, friction: float = 0.0, m_load: float = 0.0, g0: float = 9.81) -> Model:
         """
@@ -985,7 +989,7 @@ def rnea_derivatives(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, n
     q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s]; qdd (n,) joint accelerations [rad/s^2].
     Batch: any argument of shape (k, n) gives a leading axis of k on every output, computed in C++ without the GIL.
     """
-def simulate(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, qd0: typing.Any, options: typing.Any, observer: typing.Any = None, limits: typing.Any = None, obstacles: typing.Any = None, link_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0, cancel: typing.Any = None) -> SimulationResult:
+def simulate(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, qd0: typing.Any, options: typing.Any, observer: typing.Any = None, limits: typing.Any = None, obstacles: typing.Any = None, link_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0, cancel: typing.Any = None, contact: typing.Any = None, sensitivities: collections.abc.Sequence[str] = [], exact_jacobian: bool = False) -> SimulationResult:
     """
     Dynamic closed-loop simulation with CVODE; returns the native record.
     
@@ -994,9 +998,12 @@ def simulate(model: Model, controller: typing.Any, task: typing.Any, q0: typing.
     built-in task or a callable t -> (x, xd, xdd)), q0 [rad] (n,), qd0 [rad/s] (n,), options (SolverOptions),
     observer (None or a callable (t, q, x, steps) -> bool called after every output sample; False stops the run),
     limits (None or a Limits), obstacles (None or a list), link_radius [m] (the links' capsule radius), cancel
-    (None or a threading.Event: set, it stops the run within milliseconds, as Ctrl-C does).
+    (None or a threading.Event: set, it stops the run within milliseconds, as Ctrl-C does), contact (None or a
+    Contact: the obstacles become surfaces the arm presses and slides on), sensitivities (names of parameters: the
+    record's .sensitivity then holds d[q, qd]/dp for each), exact_jacobian (Newton's Jacobian from AutoDiff); both need
+    a built-in controller and task.
     """
-def simulate_kinematic(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, options: typing.Any, observer: typing.Any = None, limits: typing.Any = None, obstacles: typing.Any = None, link_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0, cancel: typing.Any = None) -> SimulationResult:
+def simulate_kinematic(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, options: typing.Any, observer: typing.Any = None, limits: typing.Any = None, obstacles: typing.Any = None, link_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0, cancel: typing.Any = None, contact: typing.Any = None) -> SimulationResult:
     """
     Kinematic closed-loop simulation (state q, input qd); returns the native record.
     

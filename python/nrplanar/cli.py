@@ -1,4 +1,4 @@
-"""The nrplanar command line: simulate run files, print the embedded examples, benchmark, open the window."""
+"""The nrplanar command line: simulate run files, print the embedded examples and the catalog, open the window."""
 
 from __future__ import annotations
 
@@ -12,9 +12,8 @@ EPILOG = """examples:
   nrplanar run --example line5r            the paper's Fig. 2: 5-R arm, straight line, control (16)
   nrplanar run --example path4r --out res  the paper's Fig. 3: 4-R arm, splined path, constant path velocity
   nrplanar example line5r > my.toml        start a run file of your own from an embedded one
-  nrplanar run my.toml                     simulate it; results, figure and animation go to [output] dir
+  nrplanar run my.toml --html              simulate it; results, figure, animation and viewer go to [output] dir
   nrplanar catalog                         every controller, task and criterion with its parameters
-  nrplanar bench                           per-call cost from Python, beside Pinocchio and the Robotics Toolbox
   nrplanar gui                             the simulation window
 """
 
@@ -76,12 +75,6 @@ def _catalog(args) -> int:
     return 0
 
 
-def _bench(args) -> int:
-    from . import benchmark
-
-    benchmark.main(["--quick"] if args.quick else [])
-    return 0
-
 
 def _gui(args) -> int:
     from .gui import main
@@ -114,9 +107,6 @@ def main(argv=None) -> int:
                        help="the compiled module's stub read from stdin, with the typed keywords of Model, "
                             "Model.uniform and SolverOptions")
     p.set_defaults(func=_catalog)
-    p = sub.add_parser("bench", help="per-call cost from Python beside Pinocchio and the Robotics Toolbox")
-    p.add_argument("--quick", action="store_true", help="fewer repetitions")
-    p.set_defaults(func=_bench)
     p = sub.add_parser("gui", help="open the simulation window")
     p.add_argument("file", nargs="?", help="a run file to load")
     p.set_defaults(func=_gui)

@@ -124,10 +124,11 @@ TEST_CASE("forward sensitivities of example 1 equal central differences of whole
     MatrixXd S(T, 2 * n);
     for (long k = 0; k < T; ++k)
       for (long i = 0; i < 2 * n; ++i) S(k, i) = r.sensitivity(k, 2 * n * j + i);
-    // Steps: large for the gains (small sensitivities, the runs' own errors dominate), small for the rest (the
-    // difference's truncation error dominates).
+    // Steps: large for the gains (small sensitivities, the runs' own errors dominate); for the rest the fourth-order
+    // difference's truncation error (h^4) and the runs' global errors (about 1e-10 over 10 s, divided by h)
+    // balance near h = 3e-4, and near 1e-4 for the lengths, on which the motion depends most strongly.
     const bool gain = name == "Kp" || name == "Kv" || name == "null_damping";
-    const double h = (gain ? 1e-2 : 1e-4) * (name == "Kp" ? 400 : name == "Kv" ? 40 : name == "g0" ? 9.81 : 1);
+    const double h = (gain ? 1e-2 : name == "L" || name == "Lc" ? 1e-4 : 3e-4) * (name == "Kp" ? 400 : name == "Kv" ? 40 : name == "g0" ? 9.81 : 1);
     const MatrixXd D = difference(e, name, entry[a], h);
     // y is not smooth in T at t = t0 + T (the reference's third derivative jumps there): the differences are
     // O(h) wrong at that sample, the sensitivities are not; compare the others.

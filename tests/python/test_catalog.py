@@ -4,6 +4,7 @@ same default."""
 import ast
 import inspect
 import pathlib
+import pickle
 import re
 
 import numpy as np
@@ -39,6 +40,7 @@ def required(e: catalog.Entry) -> dict:
         ("task", "points"): [x.tolist(), (x + [-0.05, 0.05]).tolist(), (x + [-0.1, 0.0]).tolist()],
         ("criterion", "q_min"): [q - 2.0 for q in Q0],
         ("criterion", "q_max"): [q + 2.0 for q in Q0],
+        ("solver", "t_end"): 1.0,
     }
     out = {}
     for f in e.fields:
@@ -170,3 +172,29 @@ def test_the_command_line_offers_the_embedded_runs():
     with pytest.raises(SystemExit):
         cli.main(["run", "--example", "nonesuch"])
     assert runfile.examples() == ["line5r", "path4r"]
+
+
+PICKLED = [e for e in catalog.ENTRIES if e.group in ("controller", "task", "criterion", "obstacle", "solver",
+                                                      "limits", "contact")]
+
+
+SHAPES = {"circle": {"center": [0.3, 0.2], "radius": 0.1}, "segment": {"a": [0, 1], "b": [1, 1]},
+          "polygon": {"vertices": [[0, 1], [1, 1], [0.5, 2]]}}
+
+
+@pytest.mark.parametrize("protocol", range(pickle.HIGHEST_PROTOCOL + 1))
+@pytest.mark.parametrize("e", PICKLED, ids=[f"{e.group}:{e.name}" for e in PICKLED])
+def test_every_kind_pickles_at_every_protocol_to_the_same_parameters(e, protocol):
+    params = SHAPES[e.name] if e.group == "obstacle" else required(e)
+    obj = catalog.build(e.group, e.name, nrplanar.Model.uniform(**ARM), params)
+    back = pickle.loads(pickle.dumps(obj, protocol=protocol))
+    assert type(back) is type(obj) and repr(back) == repr(obj)
+
+
+def test_a_bare_new_makes_no_model():
+    with pytest.raises(TypeError, match="__new__ alone"):
+        nrplanar.Model.__new__(nrplanar.Model)
+    arm = nrplanar.Model.uniform(3, friction=0.2)
+    for p in range(pickle.HIGHEST_PROTOCOL + 1):
+        back = pickle.loads(pickle.dumps(arm, protocol=p))
+        np.testing.assert_array_equal(back.B, arm.B)

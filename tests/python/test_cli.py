@@ -92,5 +92,5 @@ def test_example_prints_a_run_file_that_loads(capsys):
 
 def test_help_lists_the_commands():
     out = subprocess.run([sys.executable, "-m", "nrplanar", "--help"], capture_output=True, text=True, check=True).stdout
-    for word in ("run", "example", "bench", "gui", "--example line5r"):
+    for word in ("run", "example", "catalog", "gui", "--example line5r"):
         assert word in out

@@ -85,8 +85,8 @@ def _tasks(x0):
             nr.SplinePathTask(np.vstack([x0, x0 + [-0.1, 0.1], x0 + [-0.2, 0.0]]), v=0.3, t_ramp=0.2)]
 
 
-@pytest.mark.parametrize("c", range(6))
-@pytest.mark.parametrize("k", range(4))
+# controllers 0 and 1 are joint-space ones: they ignore the task, so they run with the first task only
+@pytest.mark.parametrize("c, k", [(c, k) for c in range(6) for k in range(4) if c >= 2 or k == 0])
 def test_every_builtin_controller_and_task_differentiates_exactly(c, k):
     """d y / d q0 evolves by the closed-loop Jacobian f_y alone: against central differences of whole runs it
     checks the AutoDiff pass through each controller and task (and d y / d Kp the parameter path)."""
@@ -94,8 +94,6 @@ def test_every_builtin_controller_and_task_differentiates_exactly(c, k):
     q = np.array([0.4, 0.6, 0.5])
     x0 = nr.kinmodel(m, q, np.zeros(3))[0]
     ctrl, task = _controllers(m, q)[c], _tasks(x0)[k]
-    if c < 2 and k > 0:
-        pytest.skip("the joint-space controllers ignore the task")
     opts = dict(rtol=1e-12, atol=1e-14, dt=0.05)
     r = nr.simulate(m, ctrl, task, 1.0, q, sensitivities=["q0", "Kp"], **opts)
     h = 1e-4

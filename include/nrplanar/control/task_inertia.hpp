@@ -31,7 +31,7 @@ class TaskInertia {
     llt_.compute(data.H);
     HinvJt_ = data.J.transpose();
     llt_.solveInPlace(HinvJt_);
-    Lambda_ = checked_inverse2(Matrix2<Scalar>(data.J * HinvJt_), tol, who);
+    Lambda_ = checked_inverse<Scalar, 2>(Matrix2<Scalar>(data.J * HinvJt_), tol, who);
     return Lambda_;
   }
 

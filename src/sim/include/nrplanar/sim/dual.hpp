@@ -148,8 +148,14 @@ rebind_t<Pd, Dual> lift_params(const Pd& p, const Seeding& s) {
         throw ParameterError(row.name, std::string(row.name) + ": a criterion of the null-space term is not "
                                            "differentiable yet (it is a double function); leave it out for "
                                            "sensitivities, gradients and the exact Jacobian");
-    } else {
+    } else if constexpr (std::is_enum_v<To> && std::is_enum_v<From>) {
+      to = static_cast<To>(from);  // the same enum, declared in the double and the Dual parameter struct
+    } else if constexpr (std::is_assignable_v<To&, const From&>) {
       to = from;
+    } else {  // a task or a world inside the parameters: its double objects have no Dual copy yet
+      throw ParameterError(row.name, std::string(row.name) + ": this kind holds a task or obstacles as a "
+                                         "parameter, which sensitivities, gradients and the exact Jacobian do not "
+                                         "differentiate yet");
     }
   });
   return out;

@@ -1,7 +1,7 @@
 """Cost of a call from Python, side by side with Pinocchio (``pin``) and the Robotics Toolbox
 (``roboticstoolbox-python``) on the same planar arm, and the throughput of batched calls.
 
-    python -m nrplanar.benchmark [--quick] [--n 2 5 10 20] [--json FILE]
+    python bench/python_bench.py [--quick] [--n 2 5 10 20] [--json FILE]
 
 Every library is checked to give the same torques and accelerations as nrplanar before it is timed; a library
 that is not installed is left out of the table. Times are the best of several repetitions (shared machines are
@@ -17,7 +17,7 @@ import timeit
 
 import numpy as np
 
-from . import _nrplanar as nr
+from nrplanar import _nrplanar as nr
 
 
 def _best(fn, number: int, repeat: int) -> float:
@@ -136,7 +136,7 @@ def markdown(rows: list[dict]) -> str:
 
 
 def main(argv=None) -> list[dict]:
-    ap = argparse.ArgumentParser(prog="nrplanar bench", description=__doc__.split("\n\n")[0])
+    ap = argparse.ArgumentParser(prog="python_bench.py", description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="fewer repetitions")
     ap.add_argument("--n", type=int, nargs="+", default=[2, 5, 10, 20], help="numbers of joints")
     ap.add_argument("--json", help="also write the rows to this JSON file")
