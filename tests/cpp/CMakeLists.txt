@@ -8,7 +8,10 @@ foreach(src IN LISTS NRPLANAR_TEST_SOURCES)
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE nrplanar::nrplanar Catch2::Catch2WithMain)
-  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  # -O1 in Release: these Eigen-heavy files then compile in about 0.7 of the time (CI builds all of them), and the
+  # arithmetic they check is the same (no fast-math, and no FMA contraction without -march). The bench and the
+  # consumer test (tests/cpp/consumer, built again with -O3 -march=native) cover the optimised code.
+  target_compile_options(${name} PRIVATE -Wall -Wextra $<$<CONFIG:Release>:-O1>)
   if(TARGET nrplanar_sim)
     target_link_libraries(${name} PRIVATE nrplanar::sim)
   endif()
