@@ -16,8 +16,7 @@
 #include <nrplanar/world/clearance.hpp>
 
 #include "geometry_reference.hpp"
-#include "recursive_common.hpp"
-#include "reference.hpp"
+#include "harness.hpp"
 #include "scene.hpp"
 
 using namespace nrplanar;
@@ -25,9 +24,9 @@ using georef::Pts;
 using georef::RefShape;
 using georef::Scene;
 using georef::V2;
-using rectest::AD1;
-using rectest::VecX;
-using rectest::within;
+using harness::AD1;
+using harness::VecX;
+using harness::within;
 
 namespace {
 
@@ -276,7 +275,7 @@ Scene random_scene(std::mt19937& rng, int count, double reach) {
 double ref_clearance(const Modeld& model, const VecX& q, const Scene& s, double r) {
   double best = std::numeric_limits<double>::infinity();
   for (int k = 0; k < model.n(); ++k) {
-    const V2 p0 = ref::joint<double>(model, q, k), p1 = ref::joint<double>(model, q, k + 1);
+    const V2 p0 = harness::joint<double>(model, q, k), p1 = harness::joint<double>(model, q, k + 1);
     for (const RefShape& shape : s.ref) best = std::min(best, ref_signed(p0, p1, shape, r));
   }
   return best;
@@ -289,8 +288,8 @@ AD1 ad_distance(const Modeld& model, const VecX& q, const VecX& dir, const World
   const auto amodel = model.cast<AD1>();
   Data<AD1> data(amodel);
   Clearance<AD1> out(amodel);
-  if (link < 0) return clearance(amodel, data, rectest::along(q, dir), world, AD1(r), out).distance;
-  fast_kinematics(amodel, data, rectest::along(q, dir), rectest::constant(VecX::Zero(q.size())));
+  if (link < 0) return clearance(amodel, data, harness::along(q, dir), world, AD1(r), out).distance;
+  fast_kinematics(amodel, data, harness::along(q, dir), harness::constant(VecX::Zero(q.size())));
   return pair_clearance(amodel, data, link, obstacle, world, AD1(r), out).distance;
 }
 
@@ -301,10 +300,10 @@ TEST_CASE("the whole arm: the smallest distance, its pair, and gradients against
   int fd_checked = 0, apart = 0, overlapping = 0;
   for (int n : {1, 2, 3, 5, 8, 20}) {
     for (int trial = 0; trial < (n > 8 ? 10 : 40); ++trial) {
-      const Modeld model = ref::random_model(n, rng, false);
+      const Modeld model = harness::random_model(n, rng, false);
       const Scene s = random_scene(rng, 6, model.L().sum());
       const World<AD1> aworld = s.world.cast<AD1>();
-      const VecX q = ref::random_vector(n, rng, 3.1);
+      const VecX q = harness::random_vector(n, rng, 3.1);
       const double r = trial % 2 ? 0.05 : 0.0;
       Data<double> data(model);
       Clearance<double> c(model);
@@ -312,7 +311,7 @@ TEST_CASE("the whole arm: the smallest distance, its pair, and gradients against
       (c.distance > 0 ? apart : overlapping) += 1;
       INFO("n " << n << " trial " << trial << " link " << c.link << " obstacle " << c.obstacle << " d " << c.distance);
       CHECK(within("arm: clearance vs reference minimum over all pairs", std::abs(c.distance - ref_clearance(model, q, s, r)), 1e-12));
-      const V2 p0 = ref::joint<double>(model, q, c.link), p1 = ref::joint<double>(model, q, c.link + 1);
+      const V2 p0 = harness::joint<double>(model, q, c.link), p1 = harness::joint<double>(model, q, c.link + 1);
       CHECK(within("arm: the reported pair attains it", std::abs(ref_signed(p0, p1, s.ref[c.obstacle], r) - c.distance), 1e-12));
       Proximity<double> as_pair;
       as_pair.distance = c.distance;
@@ -372,12 +371,12 @@ TEST_CASE("the gradient at a kink is the one-sided derivative documented: a cent
 
 TEST_CASE("pair_clearance agrees with the whole-arm query at its minimum; the from-joints overload") {
   std::mt19937 rng(16);
-  const Modeld model = ref::random_model(6, rng, false);
+  const Modeld model = harness::random_model(6, rng, false);
   const Scene s = random_scene(rng, 9, model.L().sum());
   Data<double> data(model);
   Clearance<double> c(model), again(model), pc(model);
   for (int trial = 0; trial < 50; ++trial) {
-    const VecX q = ref::random_vector(6, rng, 3.1);
+    const VecX q = harness::random_vector(6, rng, 3.1);
     clearance(model, data, q, s.world, 0.02, c);
     clearance(model, data, s.world, 0.02, again);  // data.joints are from the call above
     CHECK(again.distance == c.distance);
@@ -450,15 +449,15 @@ TEST_CASE("bad arguments: the error names the argument") {
 
 template <int K>
 void check_fixed(std::mt19937& rng) {
-  const Modeld model = ref::random_model(K, rng, false);
-  const auto fmodel = rectest::fixed<K>(model);
+  const Modeld model = harness::random_model(K, rng, false);
+  const auto fmodel = harness::fixed<K>(model);
   const Scene s = random_scene(rng, 9, model.L().sum());
   Data<double> data(model);
   Data<double, K> fdata(fmodel);
   Clearance<double> c(model);
   Clearance<double, K> fc(fmodel);
   for (int trial = 0; trial < 100; ++trial) {
-    const VecX q = ref::random_vector(K, rng, 3.1);
+    const VecX q = harness::random_vector(K, rng, 3.1);
     const Eigen::Matrix<double, K, 1> fq = q;
     clearance(model, data, q, s.world, 0.03, c);
     clearance(fmodel, fdata, fq, s.world, 0.03, fc);
@@ -484,11 +483,11 @@ TEST_CASE("float: the same distances and gradients to float precision") {
   std::mt19937 rng(18);
   int same_pair = 0;
   for (int trial = 0; trial < 200; ++trial) {
-    const Modeld model = ref::random_model(5, rng, false);
+    const Modeld model = harness::random_model(5, rng, false);
     const Scene s = random_scene(rng, 6, model.L().sum());
     const auto fmodel = model.cast<float>();
     const World<float> fworld = s.world.cast<float>();
-    const VecX q = ref::random_vector(5, rng, 3.1);
+    const VecX q = harness::random_vector(5, rng, 3.1);
     Data<double> data(model);
     Data<float> fdata(fmodel);
     Clearance<double> c(model);
@@ -507,9 +506,9 @@ TEST_CASE("float: the same distances and gradients to float precision") {
 TEST_CASE("the operation-counting scalar runs the same query: the same numbers, and the cost of one") {
   using C = OpCounter;
   std::mt19937 rng(19);
-  const Modeld model = ref::random_model(20, rng, false);
+  const Modeld model = harness::random_model(20, rng, false);
   const Scene s = random_scene(rng, 10, model.L().sum());
-  const VecX q = ref::random_vector(20, rng, 3.1);
+  const VecX q = harness::random_vector(20, rng, 3.1);
   Data<double> data(model);
   Clearance<double> c(model);
   clearance(model, data, q, s.world, 0.05, c);

@@ -1,7 +1,7 @@
 // Compliant contact (world/contact_law.hpp, point_proximity.hpp, contact.hpp) against independent routes: the laws
 // against their formulas written out here, the geometry against geometry_reference.hpp (perpendicular feet,
 // crossing-number inside test, Minkowski hulls), velocities and Jacobians of the contact point as a material point
-// of its link differentiated by AutoDiff through reference.hpp's link-by-link kinematics, the depth's gradient
+// of its link differentiated by AutoDiff through harness.hpp's link-by-link kinematics, the depth's gradient
 // against AutoDiff through the same code and central differences of the reference depth, and the energy
 // bookkeeping d/dt (V_n + V_t) + D = -P along random states. Worst errors are printed at exit.
 #include <catch2/catch.hpp>
@@ -15,9 +15,7 @@
 #include <nrplanar/world/contact.hpp>
 
 #include "geometry_reference.hpp"
-#include "material_point.hpp"
-#include "recursive_common.hpp"
-#include "reference.hpp"
+#include "harness.hpp"
 #include "scene.hpp"
 
 using namespace nrplanar;
@@ -25,9 +23,9 @@ using georef::Pts;
 using georef::RefShape;
 using georef::Scene;
 using georef::V2;
-using rectest::AD1;
-using rectest::VecX;
-using rectest::within;
+using harness::AD1;
+using harness::VecX;
+using harness::within;
 
 namespace {
 
@@ -105,9 +103,9 @@ Case random_case(std::mt19937& rng, int trial, bool links) {
   std::uniform_real_distribution<double> U(0, 1);
   Case c;
   const int n = 1 + trial % 5;
-  c.model = ref::random_model(n, rng);
-  c.q = ref::random_vector(n, rng);
-  c.qd = ref::random_vector(n, rng, 1.5);
+  c.model = harness::random_model(n, rng);
+  c.q = harness::random_vector(n, rng);
+  c.qd = harness::random_vector(n, rng, 1.5);
   c.params.links = links;
   c.params.radius = 0.01 + 0.05 * U(rng);
   c.params.exponent = (trial % 3 == 0) ? 1.0 : 1.0 + 1.5 * U(rng);
@@ -115,7 +113,7 @@ Case random_case(std::mt19937& rng, int trial, bool links) {
   c.params.damping = 1e5 * U(rng) * (trial % 4 == 1 ? 100 : 1);  // sometimes enough for the clamp to act
   const double r = c.params.radius;
   c.link = links ? static_cast<int>(U(rng) * n) : n - 1;
-  const V2 j0 = ref::joint<double>(c.model, c.q, c.link), j1 = ref::joint<double>(c.model, c.q, c.link + 1);
+  const V2 j0 = harness::joint<double>(c.model, c.q, c.link), j1 = harness::joint<double>(c.model, c.q, c.link + 1);
   const double s = links ? 0.2 + 0.6 * U(rng) : 1.0;
   const V2 x = j0 + s * (j1 - j0), e = (j1 - j0).normalized();
   const double a = (links ? 1.0 : 3.0) * (U(rng) - 0.5);  // off the link's normal (any direction at the tip)
@@ -345,7 +343,7 @@ TEST_CASE("contact pairs of the tip and of links: geometry, velocities, forces a
     for (int i = 0; i < contact.size(); ++i) {
       const ContactPair<double>& c = contact.pair(i);
       const RefShape& shape = cs.scene.ref[c.obstacle];
-      const V2 j0 = ref::joint<double>(cs.model, cs.q, c.link), j1 = ref::joint<double>(cs.model, cs.q, c.link + 1);
+      const V2 j0 = harness::joint<double>(cs.model, cs.q, c.link), j1 = harness::joint<double>(cs.model, cs.q, c.link + 1);
       const double d = links ? ref_distance(j0, j1, shape) : ref_distance(j1, shape);
       CHECK(c.link == (links ? c.element : n - 1));
       if (std::abs(c.depth - (P.radius - d)) > 1e-9) {
@@ -364,8 +362,8 @@ TEST_CASE("contact pairs of the tip and of links: geometry, velocities, forces a
       CHECK(std::abs(c.tangent.dot(c.normal)) < 1e-15);
       CHECK(std::abs(c.tangent.x() * c.normal.y() - c.tangent.y() * c.normal.x() + 1) < 1e-15);  // t = e_z x n
       // rates of the material points of the link at c and p, by AutoDiff through the reference kinematics
-      const V2 vc = ref::material_rate(cs.model, cs.q, cs.qd, c.link, c.centre);
-      const V2 vp = ref::material_rate(cs.model, cs.q, cs.qd, c.link, c.point);
+      const V2 vc = harness::material_rate(cs.model, cs.q, cs.qd, c.link, c.centre);
+      const V2 vp = harness::material_rate(cs.model, cs.q, cs.qd, c.link, c.point);
       CHECK(within("depth rate = -n . v_c", std::abs(c.depth_rate + c.normal.dot(vc)) / (1 + vc.norm()), 1e-12));
       CHECK(within("n . v_p = n . v_c", std::abs(c.normal.dot(vp) - c.normal.dot(vc)) / (1 + vc.norm()), 1e-12));
       CHECK(within("slip velocity = t . v_p", std::abs(c.slip_velocity - c.tangent.dot(vp)) / (1 + vp.norm()), 1e-12));
@@ -387,11 +385,11 @@ TEST_CASE("contact pairs of the tip and of links: geometry, velocities, forces a
       CHECK(within("F = F_n n - f t", (c.force - (c.normal_force * c.normal - c.friction.force * c.tangent)).norm(), 1e-15 * (1 + Fn)));
       CHECK(within("power = F . v_p", std::abs(c.power - c.force.dot(vp)) / (1 + std::abs(c.force.dot(vp))), 1e-12));
       // J_p^T F with the columns of J_p by AutoDiff of the material point
-      for (int j = 0; j < n; ++j) tau(j) += c.force.dot(ref::material_rate(cs.model, cs.q, VecX::Unit(n, j), c.link, c.point));
+      for (int j = 0; j < n; ++j) tau(j) += c.force.dot(harness::material_rate(cs.model, cs.q, VecX::Unit(n, j), c.link, c.point));
       total += c.force;
       if (c.link == n - 1) tip += c.force;
     }
-    CHECK(within("tau_c vs J_p^T F (AutoDiff Jacobian)", rectest::rel_err(contact.tau(), tau, 1.0), 1e-12));
+    CHECK(within("tau_c vs J_p^T F (AutoDiff Jacobian)", harness::rel_err(contact.tau(), tau, 1.0), 1e-12));
     CHECK(within("power = qd . tau_c", std::abs(contact.power() - cs.qd.dot(contact.tau())) / (1 + std::abs(contact.power())), 1e-12));
     CHECK(within("total force", (contact.force() - total).norm(), 1e-12));
     CHECK(within("tip force", (contact.tip_force() - tip).norm(), 1e-12));
@@ -418,7 +416,7 @@ TEST_CASE("the depth's gradient against AutoDiff through the same code and centr
     std::vector<Contact<AD1>> directional;
     for (int j = 0; j < n; ++j) {
       directional.emplace_back(amodel, aworld, cast_params<AD1>(cs.params));
-      directional.back().compute(rectest::along(cs.q, VecX::Unit(n, j)), rectest::constant(cs.qd), rectest::constant(cs.z));
+      directional.back().compute(harness::along(cs.q, VecX::Unit(n, j)), harness::constant(cs.qd), harness::constant(cs.z));
     }
     VecX grad(n);
     for (int i = 0; i < contact.size(); ++i) {
@@ -428,11 +426,11 @@ TEST_CASE("the depth's gradient against AutoDiff through the same code and centr
       for (int j = 0; j < n; ++j) ad(j) = directional[j].pair(i).depth.derivatives()(0);
       INFO("trial " << trial << " links " << links << " depth " << c.depth << "\ngrad " << grad.transpose() << "\nad   "
            << ad.transpose());
-      CHECK(within("depth gradient vs AutoDiff", rectest::rel_err(grad, ad, 1.0), 1e-11));
+      CHECK(within("depth gradient vs AutoDiff", harness::rel_err(grad, ad, 1.0), 1e-11));
       // central differences of the reference depth, where both one-sided differences agree (no kink in between)
       const RefShape& shape = cs.scene.ref[c.obstacle];
       const auto ref_depth = [&](const VecX& q) {
-        const V2 j0 = ref::joint<double>(cs.model, q, c.link), j1 = ref::joint<double>(cs.model, q, c.link + 1);
+        const V2 j0 = harness::joint<double>(cs.model, q, c.link), j1 = harness::joint<double>(cs.model, q, c.link + 1);
         return cs.params.radius - (links ? ref_distance(j0, j1, shape) : ref_distance(j1, shape));
       };
       const double h = 1e-6, d0 = ref_depth(cs.q);
@@ -468,7 +466,7 @@ TEST_CASE("energy bookkeeping: d/dt (V_n + V_t) + D = -P along random states, by
     Contact<AD1> acontact(amodel, cs.scene.world.cast<AD1>(), cast_params<AD1>(cs.params));
     Eigen::Matrix<AD1, Eigen::Dynamic, 1> za(contact.size());
     for (int i = 0; i < contact.size(); ++i) za(i) = AD1(cs.z(i), Eigen::Matrix<double, 1, 1>(zd(i)));
-    acontact.compute(rectest::along(cs.q, cs.qd), rectest::constant(cs.qd), za);
+    acontact.compute(harness::along(cs.q, cs.qd), harness::constant(cs.qd), za);
     const double dVdt = acontact.potential_energy().derivatives()(0);
     const double P = contact.power(), D = contact.dissipation();
     const double scale = std::abs(P) + std::abs(D) + std::abs(dVdt) + 1e-300;
@@ -583,18 +581,18 @@ TEST_CASE("float, fixed N and AutoDiff instantiate; fixed and dynamic N agree") 
     Contact<double> dyn(arm, world, p);
     const VecX z = VecX::LinSpaced(dyn.size(), -1e-4, 1e-4);
     dyn.compute(q, qd, z);
-    Contact<double, 3> fixed(rectest::fixed<3>(arm), world, p);
+    Contact<double, 3> fixed(harness::fixed<3>(arm), world, p);
     fixed.compute(q, qd, z);
     CHECK(fixed.tau() == dyn.tau());
     CHECK(fixed.zd() == dyn.zd());
     CHECK(fixed.potential_energy() == dyn.potential_energy());
     ContactParams<float> pf = cast_params<float>(p);
-    Contact<float, 3> single(rectest::fixed<3>(arm).cast<float>(), world.cast<float>(), pf);
+    Contact<float, 3> single(harness::fixed<3>(arm).cast<float>(), world.cast<float>(), pf);
     single.compute(q.cast<float>(), qd.cast<float>(), z.cast<float>());
-    CHECK(rectest::rel_err(single.tau().cast<double>(), dyn.tau(), 1.0) < 1e-3);
+    CHECK(harness::rel_err(single.tau().cast<double>(), dyn.tau(), 1.0) < 1e-3);
     Contact<AD1> ad(arm.cast<AD1>(), world.cast<AD1>(), cast_params<AD1>(p));
-    ad.compute(rectest::constant(q), rectest::constant(qd), rectest::constant(z));
-    CHECK(rectest::rel_err(rectest::values(ad.tau()), dyn.tau(), 1.0) < 1e-15);
+    ad.compute(harness::constant(q), harness::constant(qd), harness::constant(z));
+    CHECK(harness::rel_err(harness::values(ad.tau()), dyn.tau(), 1.0) < 1e-15);
   }
   // an empty world: no pairs, no states, nothing on the arm
   Contact<double> none(arm, World<double>());

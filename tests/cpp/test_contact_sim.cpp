@@ -22,14 +22,12 @@
 #include <nrplanar/rnea.hpp>
 #include <nrplanar/world/contact.hpp>
 
-#include "material_point.hpp"
-#include "recursive_common.hpp"
-#include "reference.hpp"
+#include "harness.hpp"
 
 using namespace nrplanar;
 using Eigen::Vector2d;
-using rectest::AD1;
-using rectest::VecX;
+using harness::AD1;
+using harness::VecX;
 
 namespace {
 
@@ -189,21 +187,21 @@ class Run {
 
 /// The arm's mechanical energy by the reference's link-by-link sums.
 double arm_energy(const Modeld& model, const VecX& q, const VecX& qd) {
-  return ref::kinetic_energy<double>(model, q, qd) + ref::potential_energy<double>(model, q);
+  return harness::kinetic_energy<double>(model, q, qd) + harness::potential_energy<double>(model, q);
 }
 
 /// g(q) = dV/dq by AutoDiff of the reference potential energy, one joint at a time.
 VecX gravity_ref(const Modeld& model, const VecX& q) {
   VecX g(q.size());
   for (int j = 0; j < q.size(); ++j)
-    g(j) = ref::potential_energy<AD1>(model, rectest::along(q, VecX::Unit(q.size(), j))).derivatives()(0);
+    g(j) = harness::potential_energy<AD1>(model, harness::along(q, VecX::Unit(q.size(), j))).derivatives()(0);
   return g;
 }
 
 /// J_p^T F for the material point p of link k, with the columns of J_p by AutoDiff of the reference kinematics.
 VecX jacobian_transpose_times(const Modeld& model, const VecX& q, int k, const Vector2d& p, const Vector2d& F) {
   VecX out(model.n());
-  for (int j = 0; j < model.n(); ++j) out(j) = F.dot(ref::material_rate(model, q, VecX::Unit(model.n(), j), k, p));
+  for (int j = 0; j < model.n(); ++j) out(j) = F.dot(harness::material_rate(model, q, VecX::Unit(model.n(), j), k, p));
   return out;
 }
 

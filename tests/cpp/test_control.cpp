@@ -9,7 +9,7 @@
 #include <nrplanar/control.hpp>
 #include <nrplanar/criteria.hpp>
 
-#include "reference.hpp"
+#include "harness.hpp"
 
 using namespace nrplanar;
 using Eigen::MatrixXd;
@@ -24,10 +24,10 @@ struct State {
 };
 
 State random_state(int n, std::mt19937& rng) {
-  State s{ref::random_vector(n, rng, 1.5), ref::random_vector(n, rng, 1.0), {}};
-  s.ref.x = ref::random_vector(2, rng, 1.0);
-  s.ref.xd = ref::random_vector(2, rng, 1.0);
-  s.ref.xdd = ref::random_vector(2, rng, 1.0);
+  State s{harness::random_vector(n, rng, 1.5), harness::random_vector(n, rng, 1.0), {}};
+  s.ref.x = harness::random_vector(2, rng, 1.0);
+  s.ref.xd = harness::random_vector(2, rng, 1.0);
+  s.ref.xdd = harness::random_vector(2, rng, 1.0);
   return s;
 }
 
@@ -42,7 +42,7 @@ VectorXd arm_qdd(const Modeld& model, const State& s, const VectorXd& tau) {
 Vector2d task_accel(const Modeld& model, const State& s, double kp, double kv) {
   Data<double> d(model);
   kinmodel(model, d, s.q, s.qd);
-  const Vector2d x = ref::joint<double>(model, s.q, model.n());
+  const Vector2d x = harness::joint<double>(model, s.q, model.n());
   return s.ref.xdd + kv * (s.ref.xd - d.J * s.qd) + kp * (s.ref.x - x) - d.Jd * s.qd;
 }
 
@@ -66,7 +66,7 @@ MatrixXd jacobian(const Modeld& model, const VectorXd& q) {
 TEST_CASE("control (16) realises the commanded task acceleration; the null-space term does not disturb it") {
   std::mt19937 rng(1);
   for (int n : {2, 3, 5, 8}) {
-    const Modeld model = ref::random_model(n, rng);
+    const Modeld model = harness::random_model(n, rng);
     const State s = random_state(n, rng);
     const Vector2d a = task_accel(model, s, 64, 16);
     const MatrixXd J = jacobian(model, s.q);
@@ -99,7 +99,7 @@ TEST_CASE("control (16) realises the commanded task acceleration; the null-space
 
 TEST_CASE("damped least squares equals (16) away from singularities and stays finite at one") {
   std::mt19937 rng(2);
-  const Modeld model = ref::random_model(4, rng);
+  const Modeld model = harness::random_model(4, rng);
   State s = random_state(4, rng);
   s.q << 0.3, 0.8, 0.9, 0.7;  // well away from a singularity
   VectorXd t1(4), t2(4);
@@ -121,7 +121,7 @@ TEST_CASE("damped least squares equals (16) away from singularities and stays fi
 TEST_CASE("operational-space control: the task is exact and qdd is the inertia-weighted least-norm solution") {
   std::mt19937 rng(3);
   for (int n : {3, 6}) {
-    const Modeld model = ref::random_model(n, rng);
+    const Modeld model = harness::random_model(n, rng);
     const State s = random_state(n, rng);
     const Vector2d a = task_accel(model, s, 50, 14);
     const MatrixXd J = jacobian(model, s.q);
@@ -153,7 +153,7 @@ TEST_CASE("operational-space control: the task is exact and qdd is the inertia-w
 TEST_CASE("minimum-torque control gives the least-norm torque that realises the task acceleration") {
   std::mt19937 rng(4);
   for (int n : {3, 5}) {
-    const Modeld model = ref::random_model(n, rng);
+    const Modeld model = harness::random_model(n, rng);
     const State s = random_state(n, rng);
     const Vector2d a = task_accel(model, s, 30, 11);
     const MatrixXd J = jacobian(model, s.q);
@@ -184,9 +184,9 @@ TEST_CASE("minimum-torque control gives the least-norm torque that realises the 
 
 TEST_CASE("computed torque and PD + gravity in joint space") {
   std::mt19937 rng(5);
-  const Modeld model = ref::random_model(4, rng);
+  const Modeld model = harness::random_model(4, rng);
   const State s = random_state(4, rng);
-  const VectorXd q_r = ref::random_vector(4, rng), qd_r = ref::random_vector(4, rng), qdd_r = ref::random_vector(4, rng);
+  const VectorXd q_r = harness::random_vector(4, rng), qd_r = harness::random_vector(4, rng), qdd_r = harness::random_vector(4, rng);
   ComputedTorqueParams<double> cp;
   cp.q_ref = q_r;
   cp.Kp = 25.0;
@@ -215,10 +215,10 @@ TEST_CASE("computed torque and PD + gravity in joint space") {
 
 TEST_CASE("closed-loop inverse kinematics commands J qd = xd_r + K e") {
   std::mt19937 rng(6);
-  const Modeld model = ref::random_model(5, rng);
+  const Modeld model = harness::random_model(5, rng);
   const State s = random_state(5, rng);
   const MatrixXd J = jacobian(model, s.q);
-  const Vector2d e = s.ref.x - ref::joint<double>(model, s.q, 5);
+  const Vector2d e = s.ref.x - harness::joint<double>(model, s.q, 5);
   VectorXd qd(5);
   JointLimitDistanceParams<double> limits;
   limits.q_min = VectorXd::Constant(5, -2.0);
@@ -241,7 +241,7 @@ TEST_CASE("closed-loop inverse kinematics commands J qd = xd_r + K e") {
 
 TEST_CASE("fixed-size controllers agree with the dynamic-size ones") {
   std::mt19937 rng(8);
-  const Modeld model = ref::random_model(3, rng);
+  const Modeld model = harness::random_model(3, rng);
   const Model<double, 3> fixed(model.L(), model.Lc(), model.m(), model.I(), model.B(), model.m_load(), model.g0());
   const State s = random_state(3, rng);
   VectorXd tau(3);
@@ -256,7 +256,7 @@ TEST_CASE("fixed-size controllers agree with the dynamic-size ones") {
 
 TEST_CASE("the controllers and criteria run on float as well") {
   std::mt19937 rng(9);
-  const Modeld model = ref::random_model(3, rng);
+  const Modeld model = harness::random_model(3, rng);
   const Model<float> mf = model.cast<float>();
   const State s = random_state(3, rng);
   TaskReference<float> rf;

@@ -1,7 +1,7 @@
 // The task-space controllers on tasks of any point of the arm and on the last link's orientation (m = 2 or 3 rows):
 // each realises the commanded task acceleration through an independent forward-dynamics route and solves the
 // optimisation it claims (least norm, inertia-weighted least norm, least torque: KKT systems), with J, Jd qd and the
-// point from the reference routes of reference.hpp; a tip task still goes the closed-form way.
+// point from the reference routes of harness.hpp; a tip task still goes the closed-form way.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -11,8 +11,7 @@
 #include <nrplanar/criteria.hpp>
 #include <nrplanar/nrplanar.hpp>
 
-#include "recursive_common.hpp"
-#include "reference.hpp"
+#include "harness.hpp"
 
 using namespace nrplanar;
 using Eigen::MatrixXd;
@@ -27,10 +26,10 @@ struct Case {
 
 /// A random state and a reference on link k at `along` (k = -1: the tip), with the orientation when asked.
 Case random_case(int n, int k, double along, bool orientation, std::mt19937& rng) {
-  Case c{ref::random_vector(n, rng, 1.5), ref::random_vector(n, rng, 1.0), {}};
-  c.ref.x = ref::random_vector(2, rng, 1.0);
-  c.ref.xd = ref::random_vector(2, rng, 1.0);
-  c.ref.xdd = ref::random_vector(2, rng, 1.0);
+  Case c{harness::random_vector(n, rng, 1.5), harness::random_vector(n, rng, 1.0), {}};
+  c.ref.x = harness::random_vector(2, rng, 1.0);
+  c.ref.xd = harness::random_vector(2, rng, 1.0);
+  c.ref.xdd = harness::random_vector(2, rng, 1.0);
   c.ref.link = k;
   c.ref.along = along;
   c.ref.orientation = orientation;
@@ -51,11 +50,11 @@ Rows rows(const Modeld& model, const Case& c) {
   const int k = c.ref.link < 0 ? n - 1 : c.ref.link;
   const double a = c.ref.link < 0 ? model.L()(n - 1) : c.ref.along;
   Rows r{MatrixXd::Ones(m, n), VectorXd(m), VectorXd(m), VectorXd::Zero(m)};
-  for (int j = 0; j < n; ++j) r.J.block(0, j, 2, 1) = ref::point_velocity<double>(model, c.q, VectorXd::Unit(n, j), k, a);
-  const double phi = ref::angle<double>(c.q, k);
-  r.x.head(2) = ref::joint<double>(model, c.q, k) + a * Eigen::Vector2d(std::cos(phi), std::sin(phi));
+  for (int j = 0; j < n; ++j) r.J.block(0, j, 2, 1) = harness::point_velocity<double>(model, c.q, VectorXd::Unit(n, j), k, a);
+  const double phi = harness::angle<double>(c.q, k);
+  r.x.head(2) = harness::joint<double>(model, c.q, k) + a * Eigen::Vector2d(std::cos(phi), std::sin(phi));
   r.xd = r.J * c.qd;
-  r.Jdqd.head(2) = rectest::derivatives(ref::point_velocity<rectest::AD1>(model, rectest::along(c.q, c.qd), c.qd, k, a));
+  r.Jdqd.head(2) = harness::derivatives(harness::point_velocity<harness::AD1>(model, harness::along(c.q, c.qd), c.qd, k, a));
   if (m == 3) r.x(2) = c.q.sum();
   return r;
 }
@@ -122,7 +121,7 @@ const Target targets[] = {{1, 0.5, false}, {2, 0.0, false}, {-1, 0.0, true}, {2,
 TEST_CASE("control (16), DLS, operational-space and minimum-torque control on any point and on the orientation") {
   std::mt19937 rng(81);
   for (int n : {5, 7}) {
-    const Modeld model = ref::random_model(n, rng);
+    const Modeld model = harness::random_model(n, rng);
     for (const Target& tg : targets) {
       const double along = tg.link < 0 ? 0.0 : tg.frac * model.L()(tg.link);
       const Case c = random_case(n, tg.link, along, tg.orientation, rng);
@@ -180,7 +179,7 @@ TEST_CASE("control (16), DLS, operational-space and minimum-torque control on an
 
 TEST_CASE("closed-loop inverse kinematics on any point and on the orientation commands J qd = xd_r + K e") {
   std::mt19937 rng(82);
-  const Modeld model = ref::random_model(6, rng);
+  const Modeld model = harness::random_model(6, rng);
   for (const Target& tg : targets) {
     const double along = tg.link < 0 ? 0.0 : tg.frac * model.L()(tg.link);
     Case c = random_case(6, tg.link, along, tg.orientation, rng);
@@ -205,7 +204,7 @@ TEST_CASE("closed-loop inverse kinematics on any point and on the orientation co
 
 TEST_CASE("an orientation task on two joints is singular; the damped controller stays finite") {
   std::mt19937 rng(83);
-  const Modeld model = ref::random_model(2, rng);
+  const Modeld model = harness::random_model(2, rng);
   const Case c = random_case(2, -1, 0.0, true, rng);
   VectorXd tau(2);
   CHECK_THROWS_AS(PseudoinverseControl<double>(model).compute(0, c.q, c.qd, c.ref, tau), SingularityError);
@@ -238,8 +237,8 @@ TEST_CASE("the m = 3 eigenvalue bounds of the singularity test are those of the 
 
 TEST_CASE("point and orientation tasks on fixed N and float agree with dynamic N") {
   std::mt19937 rng(85);
-  const Modeld model = ref::random_model(4, rng);
-  const auto fixed = rectest::fixed<4>(model);
+  const Modeld model = harness::random_model(4, rng);
+  const auto fixed = harness::fixed<4>(model);
   const Case c = random_case(4, 2, 0.2, true, rng);
   VectorXd tau(4);
   Eigen::Vector4d tau4;

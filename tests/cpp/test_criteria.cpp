@@ -9,7 +9,7 @@
 #include <nrplanar/nrplanar.hpp>
 #include <nrplanar/criteria.hpp>
 
-#include "reference.hpp"
+#include "harness.hpp"
 
 using namespace nrplanar;
 using Eigen::MatrixXd;
@@ -41,7 +41,7 @@ MatrixXd jacobian_fd(const Modeld& model, const VectorXd& q) {
     VectorXd qp = q, qm = q;
     qp(k) += h;
     qm(k) -= h;
-    J.col(k) = (ref::joint<double>(model, qp, model.n()) - ref::joint<double>(model, qm, model.n())) / (2 * h);
+    J.col(k) = (harness::joint<double>(model, qp, model.n()) - harness::joint<double>(model, qm, model.n())) / (2 * h);
   }
   return J;
 }
@@ -59,10 +59,10 @@ TEST_CASE("manipulability: closed form for 2-R, SVD in general, gradient") {
   std::mt19937 rng(1);
   double worst = 0;
   for (int n : {2, 3, 5, 9}) {
-    const Modeld model = ref::random_model(n, rng);
+    const Modeld model = harness::random_model(n, rng);
     Manipulability<double> m(model);
     for (int trial = 0; trial < 4; ++trial) {
-      const VectorXd q = ref::random_vector(n, rng);
+      const VectorXd q = harness::random_vector(n, rng);
       const Eigen::JacobiSVD<MatrixXd> svd(jacobian_fd(model, q));
       CHECK(m.value(q) == Approx(svd.singularValues().prod()).epsilon(1e-6));
       worst = std::max(worst, fd_mismatch(m, q));
@@ -76,10 +76,10 @@ TEST_CASE("condition number: SVD, gradient") {
   std::mt19937 rng(2);
   double worst = 0;
   for (int n : {2, 4, 7}) {
-    const Modeld model = ref::random_model(n, rng);
+    const Modeld model = harness::random_model(n, rng);
     ConditionNumber<double> c(model);
     for (int trial = 0; trial < 4; ++trial) {
-      const VectorXd q = ref::random_vector(n, rng);
+      const VectorXd q = harness::random_vector(n, rng);
       const Eigen::JacobiSVD<MatrixXd> svd(jacobian_fd(model, q));
       CHECK(c.value(q) == Approx(svd.singularValues()(0) / svd.singularValues()(1)).epsilon(1e-6));
       worst = std::max(worst, fd_mismatch(c, q));
@@ -94,11 +94,11 @@ TEST_CASE("dynamic manipulability: sqrt(det(J H^-2 J^T)), gradient, with and wit
   double worst = 0;
   for (int n : {2, 3, 6}) {
     for (bool extras : {false, true}) {
-      const Modeld model = ref::random_model(n, rng, extras);
+      const Modeld model = harness::random_model(n, rng, extras);
       DynamicManipulability<double> d(model);
       Data<double> data(model);
       for (int trial = 0; trial < 3; ++trial) {
-        const VectorXd q = ref::random_vector(n, rng);
+        const VectorXd q = harness::random_vector(n, rng);
         dynmodel(model, data, q, VectorXd::Zero(n));
         const MatrixXd Hinv = data.H.inverse();
         const MatrixXd A = data.J * Hinv * Hinv * data.J.transpose();

@@ -5,9 +5,9 @@
 #include <nrplanar/dynmodel.hpp>
 #include <nrplanar/forward_dynamics.hpp>
 
-#include "recursive_common.hpp"
+#include "harness.hpp"
 
-using namespace rectest;
+using namespace harness;
 using nrplanar::Data;
 using nrplanar::Modeld;
 

@@ -7,9 +7,9 @@
 #include <nrplanar/nrplanar.hpp>
 
 #include "previous_routes.hpp"
-#include "recursive_common.hpp"
+#include "harness.hpp"
 
-using namespace rectest;
+using namespace harness;
 using nrplanar::Data;
 using nrplanar::Modeld;
 

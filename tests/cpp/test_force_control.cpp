@@ -14,7 +14,7 @@
 #include <nrplanar/sim/simulator.hpp>
 #include <nrplanar/task.hpp>
 
-#include "reference.hpp"
+#include "harness.hpp"
 
 using namespace nrplanar;
 using Eigen::Vector2d;
@@ -23,7 +23,7 @@ using Eigen::VectorXd;
 namespace {
 
 /// The tip by the reference's link-by-link kinematics.
-Vector2d tip(const Modeld& model, const VectorXd& q) { return ref::joint<double>(model, q, model.n()); }
+Vector2d tip(const Modeld& model, const VectorXd& q) { return harness::joint<double>(model, q, model.n()); }
 
 template <typename C>
 sim::ControllerFunction wrap(C c) {
@@ -127,7 +127,7 @@ TEST_CASE("impedance control: tau = J^T (K e + D e_d) + g(q) without a null-spac
     const double h = 1e-6;
     const VectorXd e = VectorXd::Unit(3, j) * h;
     J.col(j) = (tip(model, VectorXd(q + e)) - tip(model, VectorXd(q - e))) / (2 * h);
-    g(j) = (ref::potential_energy<double>(model, VectorXd(q + e)) - ref::potential_energy<double>(model, VectorXd(q - e))) /
+    g(j) = (harness::potential_energy<double>(model, VectorXd(q + e)) - harness::potential_energy<double>(model, VectorXd(q - e))) /
            (2 * h);
   }
   const VectorXd expected = J.transpose() * (p.stiffness * (r.x - tip(model, q)) + p.damping * (r.xd - J * qd)) + g;

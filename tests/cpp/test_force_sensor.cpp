@@ -11,13 +11,12 @@
 #include <nrplanar/world/force_sensor.hpp>
 #include <nrplanar/world/joint_torques.hpp>
 
-#include "recursive_common.hpp"
-#include "reference.hpp"
+#include "harness.hpp"
 
 using namespace nrplanar;
 using Eigen::Vector2d;
-using rectest::AD1;
-using rectest::VecX;
+using harness::AD1;
+using harness::VecX;
 
 TEST_CASE("force sensor: parameters, the low-pass as an ODE state, readings") {
   ForceSensorParams<double> p;
@@ -103,33 +102,33 @@ TEST_CASE("joint_torques: J_p^T F against kinmodel's Jacobian, AutoDiff of the r
   std::mt19937 rng(8);
   for (int trial = 0; trial < 200; ++trial) {
     const int n = 1 + trial % 6;
-    const Modeld model = ref::random_model(n, rng);
-    const VecX q = ref::random_vector(n, rng);
-    const Vector2d F = ref::random_vector(2, rng, 20);
+    const Modeld model = harness::random_model(n, rng);
+    const VecX q = harness::random_vector(n, rng);
+    const Vector2d F = harness::random_vector(2, rng, 20);
     Data<double> data(model);
     VecX tau(n);
     // the tip: J^T F with J from kinmodel (eq. 5)
     joint_torques(model, data, q, F, ArmPoint<double>{}, tau);
     Data<double> km(model);
     kinmodel(model, km, q, VecX::Zero(n));
-    CHECK(rectest::close(tau, VecX(km.J.transpose() * F), 1e-13, "joint_torques at the tip vs kinmodel J^T F", 1.0));
+    CHECK(harness::close(tau, VecX(km.J.transpose() * F), 1e-13, "joint_torques at the tip vs kinmodel J^T F", 1.0));
     // a point along link k: AutoDiff of the reference position joint_k + along (cos phi_k, sin phi_k)
     const int k = static_cast<int>(trial / 6) % n;
     const double along = 0.7 * model.L()(k);
     joint_torques(model, data, q, F, ArmPoint<double>{k, along}, tau);
     VecX expected(n);
     for (int j = 0; j < n; ++j) {
-      const auto qa = rectest::along(q, VecX::Unit(n, j));
-      const Eigen::Matrix<AD1, 2, 1> p = ref::joint<AD1>(model, qa, k) +
-                                         along * Eigen::Matrix<AD1, 2, 1>(cos(ref::angle<AD1>(qa, k)), sin(ref::angle<AD1>(qa, k)));
+      const auto qa = harness::along(q, VecX::Unit(n, j));
+      const Eigen::Matrix<AD1, 2, 1> p = harness::joint<AD1>(model, qa, k) +
+                                         along * Eigen::Matrix<AD1, 2, 1>(cos(harness::angle<AD1>(qa, k)), sin(harness::angle<AD1>(qa, k)));
       expected(j) = p(0).derivatives()(0) * F.x() + p(1).derivatives()(0) * F.y();
     }
-    CHECK(rectest::close(tau, expected, 1e-13, "joint_torques on a link vs AutoDiff J_p^T F", 1.0));
+    CHECK(harness::close(tau, expected, 1e-13, "joint_torques on a link vs AutoDiff J_p^T F", 1.0));
     // virtual work: tau . dq = F . dp for a small dq (central, so to third order)
-    const VecX dq = 1e-6 * ref::random_vector(n, rng, 1.0);
+    const VecX dq = 1e-6 * harness::random_vector(n, rng, 1.0);
     const auto point = [&](const VecX& qq) {
       const double phi = qq.head(k + 1).sum();
-      return Vector2d(ref::joint<double>(model, qq, k) + along * Vector2d(std::cos(phi), std::sin(phi)));
+      return Vector2d(harness::joint<double>(model, qq, k) + along * Vector2d(std::cos(phi), std::sin(phi)));
     };
     const double dW = F.dot(point(q + dq / 2) - point(q - dq / 2));
     // rounding of the positions (~1e-16 of the reach) over a displacement of ~1e-6 of it: ~1e-10 relative

@@ -4,14 +4,14 @@
 
 #include <nrplanar/nrplanar.hpp>
 
-#include "reference.hpp"
+#include "harness.hpp"
 
 using nrplanar::Friction;
 using nrplanar::Modeld;
 
 TEST_CASE("the friction structure is found from B") {
   std::mt19937 rng(31);
-  const Modeld full = ref::random_model(4, rng);
+  const Modeld full = harness::random_model(4, rng);
   CHECK(full.friction() == Friction::full);
   CHECK(Modeld::uniform(4).friction() == Friction::none);
   CHECK(Modeld::uniform(4, 1.0, 1.0, 0.3).friction() == Friction::diagonal);
@@ -20,20 +20,20 @@ TEST_CASE("the friction structure is found from B") {
 
 TEST_CASE("B qd enters rnea, nonlinear_effects and aba the same for every structure") {
   std::mt19937 rng(32);
-  const Modeld base = ref::random_model(5, rng);
+  const Modeld base = harness::random_model(5, rng);
   Eigen::MatrixXd diagonal = Eigen::VectorXd::LinSpaced(5, 0.1, 0.5).asDiagonal();
   for (const Eigen::MatrixXd& B : {Eigen::MatrixXd(Eigen::MatrixXd::Zero(5, 5)), diagonal, base.B()}) {
     const Modeld model(base.L(), base.Lc(), base.m(), base.I(), B, base.m_load(), base.g0());
     const Modeld frictionless(base.L(), base.Lc(), base.m(), base.I(), Eigen::MatrixXd::Zero(5, 5), base.m_load(),
                               base.g0());
     nrplanar::Data<double> d(model), d0(frictionless);
-    const Eigen::VectorXd q = ref::random_vector(5, rng), qd = ref::random_vector(5, rng),
-                          qdd = ref::random_vector(5, rng);
+    const Eigen::VectorXd q = harness::random_vector(5, rng), qd = harness::random_vector(5, rng),
+                          qdd = harness::random_vector(5, rng);
     const Eigen::VectorXd tau = nrplanar::rnea(model, d, q, qd, qdd);
     const Eigen::VectorXd expected = nrplanar::rnea(frictionless, d0, q, qd, qdd) + B * qd;
-    CHECK(ref::close(tau, expected, 1e-13));
-    CHECK(ref::close(nrplanar::nonlinear_effects(model, d, q, qd),
+    CHECK(harness::close_each(tau, expected, 1e-13));
+    CHECK(harness::close_each(nrplanar::nonlinear_effects(model, d, q, qd),
                      Eigen::VectorXd(nrplanar::nonlinear_effects(frictionless, d0, q, qd) + B * qd), 1e-13));
-    CHECK(ref::close(nrplanar::aba(model, d, q, qd, tau), qdd, 1e-10));
+    CHECK(harness::close_each(nrplanar::aba(model, d, q, qd, tau), qdd, 1e-10));
   }
 }

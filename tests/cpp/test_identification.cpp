@@ -5,9 +5,9 @@
 #include <nrplanar/identification.hpp>
 #include <nrplanar/rnea.hpp>
 
-#include "recursive_common.hpp"
+#include "harness.hpp"
 
-using namespace rectest;
+using namespace harness;
 using nrplanar::Friction;
 using nrplanar::Modeld;
 

@@ -1,4 +1,4 @@
-// point_kinematics against the reference routes of reference.hpp (the arm written out link by link): the position as a
+// point_kinematics against the reference routes of harness.hpp (the arm written out link by link): the position as a
 // sum of link vectors, the velocity differentiated by hand, J column by column as the velocity of a unit joint
 // rate, Jd and Jd qd as AutoDiff derivatives of those along q + t qd; the tip against fast_kinematics bit for bit;
 // the orientation row; fixed N, float and AutoDiff instantiations; bad links and distances.
@@ -9,10 +9,9 @@
 #include <nrplanar/kinematics.hpp>
 #include <nrplanar/point_kinematics.hpp>
 
-#include "recursive_common.hpp"
-#include "reference.hpp"
+#include "harness.hpp"
 
-using namespace rectest;
+using namespace harness;
 using nrplanar::Data;
 using nrplanar::Modeld;
 using nrplanar::PointKinematics;
@@ -21,8 +20,8 @@ namespace {
 
 /// The point at `along` on link k by the reference route: joint k plus along times the link's direction.
 Eigen::Vector2d point_ref(const Modeld& model, const VecX& q, int k, double along) {
-  const double phi = ref::angle<double>(q, k);
-  return ref::joint<double>(model, q, k) + along * Eigen::Vector2d(std::cos(phi), std::sin(phi));
+  const double phi = harness::angle<double>(q, k);
+  return harness::joint<double>(model, q, k) + along * Eigen::Vector2d(std::cos(phi), std::sin(phi));
 }
 
 /// Everything point_kinematics returns, from the reference routes: J(:, j) is the point's velocity at qd = e_j;
@@ -33,13 +32,13 @@ struct Expected {
 };
 Expected expected(const Modeld& model, const VecX& q, const VecX& qd, int k, double along) {
   const int n = model.n();
-  Expected e{point_ref(model, q, k, along), ref::point_velocity<double>(model, q, qd, k, along), {}, MatX(2, n),
+  Expected e{point_ref(model, q, k, along), harness::point_velocity<double>(model, q, qd, k, along), {}, MatX(2, n),
              MatX(2, n)};
-  const auto qt = rectest::along(q, qd);
-  e.Jdqd = derivatives(ref::point_velocity<AD1>(model, qt, qd, k, along));
+  const auto qt = harness::along(q, qd);
+  e.Jdqd = derivatives(harness::point_velocity<AD1>(model, qt, qd, k, along));
   for (int j = 0; j < n; ++j) {
-    e.J.col(j) = ref::point_velocity<double>(model, q, VecX::Unit(n, j), k, along);
-    e.Jd.col(j) = derivatives(ref::point_velocity<AD1>(model, qt, VecX::Unit(n, j), k, along));
+    e.J.col(j) = harness::point_velocity<double>(model, q, VecX::Unit(n, j), k, along);
+    e.Jd.col(j) = derivatives(harness::point_velocity<AD1>(model, qt, VecX::Unit(n, j), k, along));
   }
   return e;
 }
@@ -134,7 +133,7 @@ TEST_CASE("point_kinematics: fixed N equals dynamic N, float is close, AutoDiff 
   Data<AD1> adata(amodel);
   PointKinematics<AD1> apk(amodel);
   const auto aqd = constant(qd);
-  nrplanar::fast_kinematics(amodel, adata, rectest::along(q, qd), aqd);
+  nrplanar::fast_kinematics(amodel, adata, harness::along(q, qd), aqd);
   nrplanar::point_kinematics(amodel, adata, aqd, 2, AD1(0.3), true, apk);
   CHECK(close(derivatives(apk.x), MatX(pk.xd), 1e-13, "point x derivative vs xd (AutoDiff)", 1.0));
   CHECK(close(derivatives(apk.J), MatX(pk.Jd), 1e-13, "point J derivative vs Jd (AutoDiff)", 1.0));

@@ -7,9 +7,9 @@
 #include <nrplanar/rnea.hpp>
 #include <nrplanar/scalar/op_counter.hpp>
 
-#include "recursive_common.hpp"
+#include "harness.hpp"
 
-using namespace rectest;
+using namespace harness;
 using nrplanar::Data;
 using nrplanar::Friction;
 using nrplanar::Modeld;
@@ -224,7 +224,7 @@ TEST_CASE("the regressors on float and on AutoDiffScalar<VectorXd> (derivatives 
   CHECK(close(fYb, Yb, 1e-4, "Yb float vs double"));
 
   // d Yb / d L_1 and d Yb / d L_2 by AutoDiff against central differences of the double regressor; every
-  // parameter carries derivatives of one size (see ref::coherent_cast)
+  // parameter carries derivatives of one size (see harness::coherent_cast)
   using AD = Eigen::AutoDiffScalar<Eigen::VectorXd>;
   const auto lift = [](double v) { return AD(v, VecX::Zero(2)); };
   Eigen::Matrix<AD, Eigen::Dynamic, 1> L = model.L().unaryExpr(lift);

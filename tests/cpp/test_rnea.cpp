@@ -5,9 +5,9 @@
 #include <nrplanar/rnea.hpp>
 #include <nrplanar/scalar/op_counter.hpp>
 
-#include "recursive_common.hpp"
+#include "harness.hpp"
 
-using namespace rectest;
+using namespace harness;
 using nrplanar::Data;
 using nrplanar::Modeld;
 

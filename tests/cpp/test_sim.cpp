@@ -13,8 +13,7 @@
 #include <nrplanar/sim/simulator.hpp>
 #include <nrplanar/task.hpp>
 
-#include "params.hpp"
-#include "reference.hpp"
+#include "harness.hpp"
 
 using namespace nrplanar;
 using sim::Options;
@@ -28,7 +27,7 @@ using Eigen::VectorXd;
 namespace {
 
 double energy(const Modeld& model, const VectorXd& q, const VectorXd& qd) {
-  return ref::kinetic_energy<double>(model, q, qd) + ref::potential_energy<double>(model, q);
+  return harness::kinetic_energy<double>(model, q, qd) + harness::potential_energy<double>(model, q);
 }
 
 sim::ControllerFunction passive() {
@@ -54,7 +53,7 @@ VectorXd q5() {
   return q;
 }
 
-Vector2d tip(const Modeld& model, const VectorXd& q) { return ref::joint<double>(model, q, model.n()); }
+Vector2d tip(const Modeld& model, const VectorXd& q) { return harness::joint<double>(model, q, model.n()); }
 
 /// Composite Simpson's rule on uniform samples (an even number of intervals).
 double simpson(const VectorXd& f, double h) {
@@ -152,12 +151,12 @@ VectorXd rk4(const Modeld& model, sim::ControllerFunction ctrl, const VectorXd& 
 
 TEST_CASE("CVODE agrees with an independent fixed-step RK4, continuous and sampled control") {
   std::mt19937 rng(7);
-  const Modeld model = ref::random_model(3, rng);
+  const Modeld model = harness::random_model(3, rng);
   VectorXd q0(3), qd0(3), q_ref(3);
   q0 << 0.1, 0.5, -0.2;
   qd0 << 0.3, -0.2, 0.4;
   q_ref << 0.8, -0.4, 0.6;
-  const auto ctrl = wrap(PdGravityControl<double>(model, params::joint<PdGravityParams<double>>(q_ref, 40.0, 8.0)));
+  const auto ctrl = wrap(PdGravityControl<double>(model, harness::joint_gains<PdGravityParams<double>>(q_ref, 40.0, 8.0)));
   Options o;
   o.t_end = 2.0;
   o.dt = 0.5;
@@ -181,7 +180,7 @@ TEST_CASE("sampled control holds the torque between ticks") {
   const Modeld model = Modeld::uniform(2);
   VectorXd q_ref(2);
   q_ref << 0.5, 0.5;
-  const auto ctrl = wrap(PdGravityControl<double>(model, params::joint<PdGravityParams<double>>(q_ref, 30.0, 5.0)));
+  const auto ctrl = wrap(PdGravityControl<double>(model, harness::joint_gains<PdGravityParams<double>>(q_ref, 30.0, 5.0)));
   Options o;
   o.t_end = 0.1;
   o.output_times = {0.0, 0.01, 0.015, 0.019, 0.02};
@@ -195,16 +194,16 @@ TEST_CASE("sampled control holds the torque between ticks") {
 
 TEST_CASE("control (16) with the exact model keeps a 5-R arm on the line") {
   std::mt19937 rng(3);
-  const Modeld model = ref::random_model(5, rng);
+  const Modeld model = harness::random_model(5, rng);
   const VectorXd q0 = q5();
   const Vector2d x0 = tip(model, q0);
-  const LineTask<double> line = params::line(x0, x0 + Vector2d(-0.6, 0.4), 2.0, 0.5);
+  const LineTask<double> line = harness::line(x0, x0 + Vector2d(-0.6, 0.4), 2.0, 0.5);
   Options o;
   o.t_end = 3.0;
   o.dt = 0.01;
   o.rtol = 1e-12;
   o.atol = 1e-12;
-  const Result r = sim::simulate(model, wrap(PseudoinverseControl<double>(model, params::gains<PseudoinverseParams<double>>(100.0, 20.0))),
+  const Result r = sim::simulate(model, wrap(PseudoinverseControl<double>(model, harness::gains<PseudoinverseParams<double>>(100.0, 20.0))),
                                  wrap_task(line), q0, VectorXd::Zero(5), o);
   const double worst = r.error.rowwise().norm().maxCoeff();
   std::cout << "control (16) on the line: max task error " << worst << " m, reference moved "
@@ -213,7 +212,7 @@ TEST_CASE("control (16) with the exact model keeps a 5-R arm on the line") {
   CHECK((r.x.bottomRows(1).transpose() - (x0 + Vector2d(-0.6, 0.4))).norm() <= 1e-8);
 
   // With self-motion damping the task stays exact as well, and the null-space velocity dies out.
-  auto ns = params::gains<PseudoinverseParams<double>>(100, 20);
+  auto ns = harness::gains<PseudoinverseParams<double>>(100, 20);
   ns.null_damping = 5.0;
   const Result rd = sim::simulate(model, wrap(PseudoinverseControl<double>(model, ns)),
                                   wrap_task(line), q0, VectorXd::Zero(5), o);
@@ -222,11 +221,11 @@ TEST_CASE("control (16) with the exact model keeps a 5-R arm on the line") {
 
 TEST_CASE("started off the path, the task error decays as the closed-loop gains predict") {
   std::mt19937 rng(5);
-  const Modeld model = ref::random_model(5, rng);
+  const Modeld model = harness::random_model(5, rng);
   const VectorXd q0 = q5();
   const Vector2d e0(0.05, -0.03);  // x_r(0) - x(0)
   const Vector2d xr0 = tip(model, q0) + e0;
-  const LineTask<double> line = params::line(xr0, xr0 + Vector2d(-0.5, 0.2), 1.5);
+  const LineTask<double> line = harness::line(xr0, xr0 + Vector2d(-0.5, 0.2), 1.5);
   const double wn = 8.0, zeta = 0.7;  // e_dd + 2 zeta wn e_d + wn^2 e = 0, e_d(0) = xd_r(0) - J qd0 = 0
   Options o;
   o.t_end = 1.5;
@@ -236,9 +235,9 @@ TEST_CASE("started off the path, the task error decays as the closed-loop gains 
   for (int variant = 0; variant < 3; ++variant) {
     const double kp = wn * wn, kv = 2 * zeta * wn;
     sim::ControllerFunction c =
-        variant == 0   ? wrap(PseudoinverseControl<double>(model, params::gains<PseudoinverseParams<double>>(kp, kv)))
-        : variant == 1 ? wrap(OperationalSpaceControl<double>(model, params::gains<OperationalSpaceParams<double>>(kp, kv)))
-                       : wrap(MinimumTorqueControl<double>(model, params::gains<MinimumTorqueParams<double>>(kp, kv)));
+        variant == 0   ? wrap(PseudoinverseControl<double>(model, harness::gains<PseudoinverseParams<double>>(kp, kv)))
+        : variant == 1 ? wrap(OperationalSpaceControl<double>(model, harness::gains<OperationalSpaceParams<double>>(kp, kv)))
+                       : wrap(MinimumTorqueControl<double>(model, harness::gains<MinimumTorqueParams<double>>(kp, kv)));
     const Result r = sim::simulate(model, c, wrap_task(line), q0, VectorXd::Zero(5), o);
     const double wd = wn * std::sqrt(1 - zeta * zeta);
     double worst = 0;
@@ -262,7 +261,7 @@ TEST_CASE("kinematic simulation: closed-loop IK on a splined path") {
   P.col(1) = x0 + Vector2d(-0.3, 0.2);
   P.col(2) = x0 + Vector2d(-0.6, 0.0);
   P.col(3) = x0 + Vector2d(-0.8, 0.3);
-  const SplinePathTask<double> path = params::path(P, 0.3, 0.4);
+  const SplinePathTask<double> path = harness::path(P, 0.3, 0.4);
   Options o;
   o.t_end = path.duration();
   o.dt = 0.01;
@@ -282,7 +281,7 @@ TEST_CASE("kinematic simulation: closed-loop IK on a splined path") {
 
   // Off the path: e_d = -K e, so e(t) = e0 exp(-K t).
   const Vector2d e0(0.02, 0.01);
-  const SplinePathTask<double> shifted = params::path(P.colwise() + e0, 0.3, 0.4);
+  const SplinePathTask<double> shifted = harness::path(P.colwise() + e0, 0.3, 0.4);
   ClikParams<double> k20;
   k20.K = 20.0;
   ClikControl<double> plain(model, k20);
@@ -298,7 +297,7 @@ TEST_CASE("a controller returning NaN at t = 0.5 gives a SimulationError at abou
   const Modeld model = Modeld::uniform(3);
   VectorXd q_ref(3);
   q_ref << 0.5, 0.2, -0.3;
-  PdGravityControl<double> pd(model, params::joint<PdGravityParams<double>>(q_ref, 50.0, 10.0));
+  PdGravityControl<double> pd(model, harness::joint_gains<PdGravityParams<double>>(q_ref, 50.0, 10.0));
   auto bad = [pd](double t, const VectorXd& q, const VectorXd& qd, const Reference& r, VectorXd& tau) mutable {
     pd.compute(t, q, qd, r, tau);
     if (t >= 0.5) tau(1) = std::numeric_limits<double>::quiet_NaN();
@@ -407,7 +406,7 @@ TEST_CASE("invalid options and sizes are rejected with the offending name") {
 TEST_CASE("a singular start: the plain pseudoinverse fails clearly, damped least squares passes through") {
   const Modeld model = Modeld::uniform(3);
   const VectorXd q0 = VectorXd::Zero(3);  // stretched along x: J loses rank
-  const PointTask<double> target = params::point(Vector2d(2.4, 0.6));
+  const PointTask<double> target = harness::point(Vector2d(2.4, 0.6));
   Options o;
   o.t_end = 4.0;
   o.dt = 0.01;
@@ -420,7 +419,7 @@ TEST_CASE("a singular start: the plain pseudoinverse fails clearly, damped least
     CHECK_THAT(e.what(), Catch::Contains("singular configuration"));
     CHECK_THROWS_AS(std::rethrow_exception(e.cause()), SingularityError);
   }
-  const Result r = sim::simulate(model, wrap(DampedLeastSquaresControl<double>(model, params::gains<DampedLeastSquaresParams<double>>(25, 10))),
+  const Result r = sim::simulate(model, wrap(DampedLeastSquaresControl<double>(model, harness::gains<DampedLeastSquaresParams<double>>(25, 10))),
                                  wrap_task(target), q0, q0, o);
   const double final_error = r.error.bottomRows(1).norm();
   std::cout << "damped least squares from the singularity: final error " << final_error << " m\n";
@@ -429,11 +428,11 @@ TEST_CASE("a singular start: the plain pseudoinverse fails clearly, damped least
 
 TEST_CASE("forward dynamics satisfies the equation of motion") {
   std::mt19937 rng(11);
-  const Modeld model = ref::random_model(4, rng);
+  const Modeld model = harness::random_model(4, rng);
   sim::ForwardDynamics fd(model);
   Data<double> data(model);
   for (int trial = 0; trial < 5; ++trial) {
-    const VectorXd q = ref::random_vector(4, rng), qd = ref::random_vector(4, rng), tau = ref::random_vector(4, rng, 20);
+    const VectorXd q = harness::random_vector(4, rng), qd = harness::random_vector(4, rng), tau = harness::random_vector(4, rng, 20);
     VectorXd qdd(4);
     fd(q, qd, tau, qdd);
     dynmodel(model, data, q, qd);
@@ -443,7 +442,7 @@ TEST_CASE("forward dynamics satisfies the equation of motion") {
 
 TEST_CASE("output times and controller ticks an ulp apart count as one") {
   const Modeld model = Modeld::uniform(3);
-  const auto ctrl = wrap(PdGravityControl<double>(model, params::joint<PdGravityParams<double>>(VectorXd::Constant(3, 0.3), 30.0, 6.0)));
+  const auto ctrl = wrap(PdGravityControl<double>(model, harness::joint_gains<PdGravityParams<double>>(VectorXd::Constant(3, 0.3), 30.0, 6.0)));
   for (double dt : {0.1, 0.05, 0.07}) {
     Options o;
     o.t_end = 3.0;

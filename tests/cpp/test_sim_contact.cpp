@@ -12,7 +12,7 @@
 #include <nrplanar/nrplanar.hpp>
 #include <nrplanar/sim/simulator.hpp>
 
-#include "material_point.hpp"
+#include "harness.hpp"
 
 using namespace nrplanar;
 using Eigen::Vector2d;
@@ -37,14 +37,14 @@ World<double> wall(const Vector2d& a, const Vector2d& b) {
 VectorXd gravity_ref(const Modeld& model, const VectorXd& q) {
   VectorXd g(q.size());
   for (int j = 0; j < q.size(); ++j)
-    g(j) = ref::potential_energy<rectest::AD1>(model, rectest::along(q, VectorXd::Unit(q.size(), j))).derivatives()(0);
+    g(j) = harness::potential_energy<harness::AD1>(model, harness::along(q, VectorXd::Unit(q.size(), j))).derivatives()(0);
   return g;
 }
 
 /// J_p^T F for the material point p of link k, J_p by AutoDiff of the reference kinematics.
 VectorXd jacobian_transpose_times(const Modeld& model, const VectorXd& q, int k, const Vector2d& p, const Vector2d& F) {
   VectorXd out(model.n());
-  for (int j = 0; j < model.n(); ++j) out(j) = F.dot(ref::material_rate(model, q, VectorXd::Unit(model.n(), j), k, p));
+  for (int j = 0; j < model.n(); ++j) out(j) = F.dot(harness::material_rate(model, q, VectorXd::Unit(model.n(), j), k, p));
   return out;
 }
 
@@ -120,7 +120,7 @@ TEST_CASE("energy balance with contact and friction work over 10 s; onset times 
                                              VectorXd& tau) { tau = Kp * (q_ref - q); };
   const auto E = [&](const sim::Result& r, long k) {
     const VectorXd q = r.q.row(k).transpose(), qd = r.qd.row(k).transpose();
-    return ref::kinetic_energy<double>(model, q, qd) + ref::potential_energy<double>(model, q) +
+    return harness::kinetic_energy<double>(model, q, qd) + harness::potential_energy<double>(model, q) +
            0.5 * Kp * (q_ref - q).squaredNorm();
   };
   const sim::Options o = tight(10.0, 0.01);

@@ -11,8 +11,7 @@
 #include <nrplanar/sim/simulator.hpp>
 #include <nrplanar/task.hpp>
 
-#include "params.hpp"
-#include "reference.hpp"
+#include "harness.hpp"
 
 using namespace nrplanar;
 using Eigen::Vector2d;
@@ -31,7 +30,7 @@ const sim::ControllerFunction passive = [](double, const VectorXd&, const Vector
                                            VectorXd& tau) { tau.setZero(); };
 
 double energy(const Modeld& m, const VectorXd& q, const VectorXd& qd) {
-  return ref::kinetic_energy<double>(m, q, qd) + ref::potential_energy<double>(m, q);
+  return harness::kinetic_energy<double>(m, q, qd) + harness::potential_energy<double>(m, q);
 }
 
 /// The run again with output samples delta before and after every event of `kind` (events too close to another
@@ -76,7 +75,7 @@ TEST_CASE("torque saturation: the applied torque never exceeds its limit, events
   VectorXd q0(4), q_ref(4);
   q0 << 0.3, -0.2, 0.4, 0.1;
   q_ref << 1.2, 0.6, -0.5, 0.8;
-  const auto ctrl = wrap(PdGravityControl<double>(arm, params::joint<PdGravityParams<double>>(q_ref, 120.0, 15.0)));
+  const auto ctrl = wrap(PdGravityControl<double>(arm, harness::joint_gains<PdGravityParams<double>>(q_ref, 120.0, 15.0)));
   sim::Plant plant;
   plant.limits.tau_max = VectorXd::Constant(4, 12.0);
   sim::Options o;

@@ -14,7 +14,7 @@
 #include <nrplanar/sim/simulator.hpp>
 #include <nrplanar/task/line.hpp>
 
-#include "reference.hpp"
+#include "harness.hpp"
 
 using namespace nrplanar;
 using Eigen::MatrixXd;
@@ -34,17 +34,17 @@ struct State {
 };
 
 State random_state(int n, std::mt19937& rng) {
-  State s{ref::random_model(n, rng), ref::random_vector(n, rng, 1.5), ref::random_vector(n, rng, 1.0), {}, {}, {},
+  State s{harness::random_model(n, rng), harness::random_vector(n, rng, 1.5), harness::random_vector(n, rng, 1.0), {}, {}, {},
           {}, {}};
-  s.ref.x = ref::random_vector(2, rng, 1.0);
-  s.ref.xd = ref::random_vector(2, rng, 1.0);
-  s.ref.xdd = ref::random_vector(2, rng, 1.0);
+  s.ref.x = harness::random_vector(2, rng, 1.0);
+  s.ref.xd = harness::random_vector(2, rng, 1.0);
+  s.ref.xdd = harness::random_vector(2, rng, 1.0);
   Data<double> d(s.model);
   dynmodel(s.model, d, s.q, s.qd);
   s.H = d.H;
   s.nle = d.h + s.model.B() * s.qd + d.g;
   s.J = d.J;
-  const Vector2d x = ref::joint<double>(s.model, s.q, n);
+  const Vector2d x = harness::joint<double>(s.model, s.q, n);
   s.a = s.ref.xdd + 16 * (s.ref.xd - d.J * s.qd) + 64 * (s.ref.x - x) - d.Jd * s.qd;
   return s;
 }

@@ -7,7 +7,7 @@
 
 #include <nrplanar/task.hpp>
 
-#include "params.hpp"
+#include "harness.hpp"
 
 using namespace nrplanar;
 using Eigen::Vector2d;
@@ -43,7 +43,7 @@ Eigen::Matrix<double, 2, Eigen::Dynamic> points() {
 
 TEST_CASE("line: rest to rest with quintic timing") {
   const Vector2d a(1, 2), b(-0.5, 3);
-  const LineTask<double> line = params::line(a, b, 2.0, 0.5);
+  const LineTask<double> line = harness::line(a, b, 2.0, 0.5);
   Ref r;
   line(0.0, r);
   CHECK((r.x - a).norm() == 0.0);
@@ -62,12 +62,12 @@ TEST_CASE("line: rest to rest with quintic timing") {
   line(1.1, r);
   const Vector2d d = (b - a).normalized();
   CHECK(std::abs(d.x() * (r.x - a).y() - d.y() * (r.x - a).x()) <= 1e-15);
-  CHECK_THROWS_AS(params::line(a, b, 0.0), ParameterError);
-  CHECK_THROWS_WITH(params::line(a, b, 0.0), Catch::Contains("T: must be > 0"));
+  CHECK_THROWS_AS(harness::line(a, b, 0.0), ParameterError);
+  CHECK_THROWS_WITH(harness::line(a, b, 0.0), Catch::Contains("T: must be > 0"));
 }
 
 TEST_CASE("circle: radius and derivatives") {
-  const CircleTask<double> c = params::circle(Vector2d(1, 1), 0.3, 2.0, 0.5);
+  const CircleTask<double> c = harness::circle(Vector2d(1, 1), 0.3, 2.0, 0.5);
   for (double t : {0.0, 0.4, 1.7}) {
     Ref r;
     c(t, r);
@@ -75,13 +75,13 @@ TEST_CASE("circle: radius and derivatives") {
     CHECK(r.xd.norm() == Approx(0.6));
   }
   CHECK(derivative_mismatch(c, 0.0, 3.0) <= 1e-6);
-  CHECK_THROWS_AS(params::circle(Vector2d(0, 0), -1.0, 1.0), ParameterError);
+  CHECK_THROWS_AS(harness::circle(Vector2d(0, 0), -1.0, 1.0), ParameterError);
 }
 
 TEST_CASE("splined path: constant path velocity, smooth start and stop, through every point") {
   const auto P = points();
   const double v = 0.4, ramp = 0.5;
-  const SplinePathTask<double> path = params::path(P, v, ramp, 0.2);
+  const SplinePathTask<double> path = harness::path(P, v, ramp, 0.2);
   const double T = path.duration();
   REQUIRE(T == Approx(0.2 + path.length() / v + ramp));
 
@@ -139,7 +139,7 @@ TEST_CASE("splined path: constant path velocity, smooth start and stop, through 
 TEST_CASE("splined path: a short path and bad arguments") {
   Eigen::Matrix<double, 2, Eigen::Dynamic> P(2, 2);
   P << 0, 0.1, 0, 0;
-  const SplinePathTask<double> path = params::path(P, 1.0, 1.0);  // v t_ramp > length: the ramps meet
+  const SplinePathTask<double> path = harness::path(P, 1.0, 1.0);  // v t_ramp > length: the ramps meet
   CHECK(path.ramp() == Approx(0.1));
   CHECK(path.duration() == Approx(0.2));
   Ref r;
@@ -149,12 +149,12 @@ TEST_CASE("splined path: a short path and bad arguments") {
 
   Eigen::Matrix<double, 2, Eigen::Dynamic> one(2, 1);
   one << 0, 0;
-  CHECK_THROWS_WITH(params::path(one, 1.0, 0.1), Catch::Contains("points"));
+  CHECK_THROWS_WITH(harness::path(one, 1.0, 0.1), Catch::Contains("points"));
   Eigen::Matrix<double, 2, Eigen::Dynamic> dup(2, 3);
   dup << 0, 1, 1, 0, 1, 1;
-  CHECK_THROWS_WITH(params::path(dup, 1.0, 0.1), Catch::Contains("coincide"));
-  CHECK_THROWS_WITH(params::path(P, 0.0, 0.1), Catch::Contains("v: must be > 0"));
-  CHECK_THROWS_WITH(params::path(P, 1.0, -0.1), Catch::Contains("t_ramp: must be >= 0"));
+  CHECK_THROWS_WITH(harness::path(dup, 1.0, 0.1), Catch::Contains("coincide"));
+  CHECK_THROWS_WITH(harness::path(P, 0.0, 0.1), Catch::Contains("v: must be > 0"));
+  CHECK_THROWS_WITH(harness::path(P, 1.0, -0.1), Catch::Contains("t_ramp: must be >= 0"));
 }
 
 TEST_CASE("every task names the point it moves and its orientation part: phi held, or moved with quintic timing") {

@@ -12,8 +12,7 @@
 #include <nrplanar/criteria.hpp>
 #include <nrplanar/nrplanar.hpp>
 
-#include "recursive_common.hpp"
-#include "reference.hpp"
+#include "harness.hpp"
 
 using namespace nrplanar;
 using Eigen::MatrixXd;
@@ -31,10 +30,10 @@ struct Rows {
 Rows rows(const Modeld& model, const VectorXd& q, const VectorXd& qd, int k, double along) {
   const int n = model.n();
   Rows r{MatrixXd(2, n), Vector2d(), Vector2d()};
-  for (int j = 0; j < n; ++j) r.J.col(j) = ref::point_velocity<double>(model, q, VectorXd::Unit(n, j), k, along);
-  const double phi = ref::angle<double>(q, k);
-  r.x = ref::joint<double>(model, q, k) + along * Vector2d(std::cos(phi), std::sin(phi));
-  r.Jdqd = rectest::derivatives(ref::point_velocity<rectest::AD1>(model, rectest::along(q, qd), qd, k, along));
+  for (int j = 0; j < n; ++j) r.J.col(j) = harness::point_velocity<double>(model, q, VectorXd::Unit(n, j), k, along);
+  const double phi = harness::angle<double>(q, k);
+  r.x = harness::joint<double>(model, q, k) + along * Vector2d(std::cos(phi), std::sin(phi));
+  r.Jdqd = harness::derivatives(harness::point_velocity<harness::AD1>(model, harness::along(q, qd), qd, k, along));
   return r;
 }
 
@@ -50,7 +49,7 @@ struct Arm {
   VectorXd nle;
 };
 Arm random_arm(int n, std::mt19937& rng) {
-  Arm a{ref::random_model(n, rng), ref::random_vector(n, rng, 1.5), ref::random_vector(n, rng, 1.0), {}, {}};
+  Arm a{harness::random_model(n, rng), harness::random_vector(n, rng, 1.5), harness::random_vector(n, rng, 1.0), {}, {}};
   Data<double> d(a.model);
   dynmodel(a.model, d, a.q, a.qd);
   a.H = d.H;
@@ -61,9 +60,9 @@ VectorXd arm_qdd(const Arm& a, const VectorXd& tau) { return a.H.fullPivLu().sol
 
 TaskReference<double> random_ref(std::mt19937& rng) {
   TaskReference<double> r;
-  r.x = ref::random_vector(2, rng, 1.0);
-  r.xd = ref::random_vector(2, rng, 1.0);
-  r.xdd = ref::random_vector(2, rng, 1.0);
+  r.x = harness::random_vector(2, rng, 1.0);
+  r.xd = harness::random_vector(2, rng, 1.0);
+  r.xdd = harness::random_vector(2, rng, 1.0);
   return r;
 }
 
@@ -84,7 +83,7 @@ TEST_CASE("task priority: the levels are those of Siciliano-Slotine and Khatib; 
     ref2.along = 0.3;
     const Rows r1 = rows(a.model, a.q, a.qd, n - 1, a.model.L()(n - 1)), r2 = rows(a.model, a.q, a.qd, 1, 0.3);
     const Vector2d a1 = commanded(r1, a.qd, ref1, 64, 16), a2 = commanded(r2, a.qd, ref2, 49, 14);
-    VectorXd posture = ref::random_vector(n, rng, 1.0);
+    VectorXd posture = harness::random_vector(n, rng, 1.0);
     for (auto projection : {Params::Projection::orthogonal, Params::Projection::dynamically_consistent}) {
       const bool dc = projection == Params::Projection::dynamically_consistent;
       Params p;
@@ -176,7 +175,7 @@ TEST_CASE("task priority: the clearance task of Maciejewski and Klein on the clo
   a.H = d.H;
   a.nle = d.h + a.model.B() * a.qd + d.g;
   // a circle beside the third joint, nearer to the arm than the activation distance
-  const Vector2d j3 = ref::joint<double>(a.model, a.q, 3);
+  const Vector2d j3 = harness::joint<double>(a.model, a.q, 3);
   const Vector2d side = Vector2d(-std::sin(0.75), std::cos(0.75));
   Params p;
   p.obstacles.add(Circle<double>{j3 + 0.25 * side, 0.1});
@@ -192,7 +191,7 @@ TEST_CASE("task priority: the clearance task of Maciejewski and Klein on the clo
   // the distance by brute force: the circle's centre against every link's segment, minus the radius
   double brute = 1e300;
   for (int k = 0; k < 7; ++k) {
-    const Vector2d p0 = ref::joint<double>(a.model, a.q, k), p1 = ref::joint<double>(a.model, a.q, k + 1);
+    const Vector2d p0 = harness::joint<double>(a.model, a.q, k), p1 = harness::joint<double>(a.model, a.q, k + 1);
     const Vector2d c = j3 + 0.25 * side;
     const double t = std::clamp((c - p0).dot(p1 - p0) / (p1 - p0).squaredNorm(), 0.0, 1.0);
     brute = std::min(brute, (p0 + t * (p1 - p0) - c).norm() - 0.1);

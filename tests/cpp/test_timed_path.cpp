@@ -8,9 +8,9 @@
 
 #include <random>
 
-#include "recursive_common.hpp"
+#include "harness.hpp"
 
-using namespace rectest;
+using namespace harness;
 
 namespace {
 struct Case {
