@@ -1,5 +1,5 @@
 // coriolis_matrix: C qd = h of dynmodel, Hdot = C + C^T with Hdot by AutoDiff (and central differences) of
-// dynmodel's H, the Christoffel symbols of dynmodel's H, linearity in qd, fixed N, float.
+// dynmodel's H, the Christoffel symbols of dynmodel's H, linearity in qd, every Scalar and N (float and double, N = 1, 2, 3, 5, 10, 30, Dynamic).
 #include <catch2/catch.hpp>
 #include <nrplanar/coriolis.hpp>
 #include <nrplanar/dynmodel.hpp>
@@ -69,31 +69,29 @@ TEST_CASE("coriolis_matrix is the Christoffel matrix of dynmodel's H, linear in 
   }
 }
 
-template <int K>
-void check_fixed(std::mt19937& rng) {
-  const Modeld model = random_model(K, rng);
-  const auto fmodel = fixed<K>(model);
-  Data<double> data(model);
-  auto fdata = std::make_unique<Data<double, K>>(fmodel);
-  const VecX q = uniform(K, -3, 3, rng), qd = uniform(K, -2, 2, rng);
-  INFO("N = " << K);
-  CHECK(MatX(nrplanar::coriolis_matrix(fmodel, *fdata, Eigen::Matrix<double, K, 1>(q), Eigen::Matrix<double, K, 1>(qd))) ==
-        nrplanar::coriolis_matrix(model, data, q, qd));
-}
-
-TEST_CASE("coriolis_matrix: fixed N gives the same numbers as dynamic N, float is close") {
+TEMPLATE_LIST_TEST_CASE("coriolis_matrix in every Scalar and N: C qd within tol of dynmodel's h, C + C^T of its "
+                        "AutoDiff Hdot, float C of double C; fixed N is dynamic N bit for bit", "[cases]", Cases) {
+  using S = typename TestType::Scalar;
+  constexpr int N = TestType::N;
+  using V = Eigen::Matrix<S, N, 1>;
   std::mt19937 rng(63);
-  check_fixed<1>(rng);
-  check_fixed<2>(rng);
-  check_fixed<3>(rng);
-  check_fixed<5>(rng);
-  check_fixed<10>(rng);
-  const Modeld model = random_model(6, rng);
-  Data<double> data(model);
-  const VecX q = uniform(6, -3, 3, rng), qd = uniform(6, -2, 2, rng);
-  const MatX C = nrplanar::coriolis_matrix(model, data, q, qd);
-  const auto fmodel = model.cast<float>();
-  Data<float> fdata(fmodel);
-  CHECK(close(MatX(nrplanar::coriolis_matrix(fmodel, fdata, q.cast<float>(), qd.cast<float>()).cast<double>()), C,
-              1e-4, "coriolis float vs double"));
+  for (int n : case_sizes<N>({1, 3, 6, 10})) {
+    const Modeld model = rounded<S>(random_model(n, rng));
+    const auto smodel = as<S, N>(model);
+    auto sdata = std::make_unique<Data<S, N>>(smodel);
+    Data<double> data(model), ref(model);
+    const VecX q = rounded<S>(uniform(n, -3, 3, rng)), qd = rounded<S>(uniform(n, -2, 2, rng));
+    nrplanar::dynmodel(model, ref, q, qd);
+    const auto amodel = model.cast<AD1>();
+    Data<AD1> adata(amodel);
+    nrplanar::dynmodel(amodel, adata, along(q, qd), constant(qd));
+    const MatX Hdot = derivatives(adata.H);
+    INFO("n = " << n);
+    const MatX C = nrplanar::coriolis_matrix(smodel, *sdata, V(q.cast<S>()), V(qd.cast<S>())).template cast<double>();
+    const MatX dyn = nrplanar::coriolis_matrix(model, data, q, qd);
+    check_case<S, N>("C qd vs dynmodel h", VecX(C * qd), VecX(dyn * qd), VecX(ref.h), n, 1.0);
+    check_case<S, N>("C + C^T vs AutoDiff Hdot", MatX(C + C.transpose()), MatX(dyn + dyn.transpose()), Hdot, n, 1.0);
+    check_bits<S, N>(C, dyn);
+    if constexpr (std::is_same_v<S, float>) CHECK(close(C, dyn, tol<S>(n), "coriolis float vs double"));
+  }
 }

@@ -1,5 +1,5 @@
 // crba against the paper's H (dynmodel, eqs. 8-11), against columns of rnea, symmetry and positive definiteness,
-// fixed N, float and AutoDiff.
+// every Scalar and N (float and double, N = 1, 2, 3, 5, 10, 30, Dynamic), AutoDiff.
 #include <catch2/catch.hpp>
 #include <nrplanar/crba.hpp>
 #include <nrplanar/dynmodel.hpp>
@@ -57,36 +57,32 @@ TEST_CASE("crba of two links is the textbook 2-R inertia matrix") {
   CHECK(close(MatX(nrplanar::crba(model, data, Eigen::Vector2d(0.3, q2))), MatX(H), 1e-14, "crba vs 2-R closed form"));
 }
 
-template <int K>
-void check_fixed(std::mt19937& rng) {
-  const Modeld model = random_model(K, rng);
-  const auto fmodel = fixed<K>(model);
-  Data<double> data(model);
-  auto fdata = std::make_unique<Data<double, K>>(fmodel);
-  const VecX q = uniform(K, -3, 3, rng);
-  INFO("N = " << K);
-  CHECK(MatX(nrplanar::crba(fmodel, *fdata, Eigen::Matrix<double, K, 1>(q))) == nrplanar::crba(model, data, q));
-}
-
-TEST_CASE("crba: fixed N gives the same numbers as dynamic N") {
+TEMPLATE_LIST_TEST_CASE("crba in every Scalar and N: within tol of dynmodel's H, fixed N is dynamic N bit for bit",
+                        "[cases]", Cases) {
+  using S = typename TestType::Scalar;
+  constexpr int N = TestType::N;
   std::mt19937 rng(23);
-  check_fixed<1>(rng);
-  check_fixed<2>(rng);
-  check_fixed<3>(rng);
-  check_fixed<5>(rng);
-  check_fixed<10>(rng);
+  for (int n : case_sizes<N>({1, 3, 10})) {
+    const Modeld model = rounded<S>(random_model(n, rng));
+    const auto smodel = as<S, N>(model);
+    auto sdata = std::make_unique<Data<S, N>>(smodel);
+    Data<double> data(model), ref(model);
+    const VecX q = rounded<S>(uniform(n, -3, 3, rng));
+    nrplanar::dynmodel(model, ref, q, VecX::Zero(n));
+    INFO("n = " << n);
+    const MatX H = nrplanar::crba(smodel, *sdata, Eigen::Matrix<S, N, 1>(q.cast<S>())).template cast<double>();
+    check_case<S, N>("crba vs dynmodel H", H, nrplanar::crba(model, data, q), MatX(ref.H), n);
+    CHECK(H == H.transpose());
+  }
 }
 
-TEST_CASE("crba with float, and with AutoDiff against central differences of dynmodel's H") {
+TEST_CASE("crba with AutoDiff against central differences of dynmodel's H") {
   std::mt19937 rng(24);
   for (int n : {1, 3, 10}) {
     const Modeld model = random_model(n, rng);
     Data<double> data(model), ref(model);
     const VecX q = uniform(n, -3, 3, rng), dir = uniform(n, -1, 1, rng);
     const MatX H = nrplanar::crba(model, data, q);
-    const auto fmodel = model.cast<float>();
-    Data<float> fdata(fmodel);
-    CHECK(close(MatX(nrplanar::crba(fmodel, fdata, q.cast<float>()).cast<double>()), H, 1e-4, "crba float vs double"));
 
     const auto amodel = model.cast<AD1>();
     Data<AD1> adata(amodel);

@@ -1,6 +1,7 @@
 // rnea_derivatives and aba_derivatives against AutoDiff of rnea/aba and central finite differences of the paper's
-// dynmodel route and of forward_dynamics, fixed N, float.
+// dynmodel route and of forward_dynamics, every Scalar and N (float and double, N = 1, 2, 3, 5, 10, 30, Dynamic).
 #include <catch2/catch.hpp>
+#include <nrplanar/crba.hpp>
 #include <nrplanar/derivatives.hpp>
 #include <nrplanar/dynmodel.hpp>
 #include <nrplanar/forward_dynamics.hpp>
@@ -98,40 +99,56 @@ TEST_CASE("aba_derivatives against AutoDiff of aba and central differences of fo
   }
 }
 
-template <int K>
-void check_fixed(std::mt19937& rng) {
-  const Modeld model = random_model(K, rng);
-  const auto fmodel = fixed<K>(model);
-  Data<double> data(model);
-  auto fdata = std::make_unique<Data<double, K>>(fmodel);
-  const VecX q = uniform(K, -3, 3, rng), qd = uniform(K, -2, 2, rng), a = uniform(K, -5, 5, rng);
-  const Eigen::Matrix<double, K, 1> fq = q, fqd = qd, fa = a;
-  INFO("N = " << K);
-  CHECK(MatX(nrplanar::rnea_derivatives(fmodel, *fdata, fq, fqd, fa)) == nrplanar::rnea_derivatives(model, data, q, qd, a));
-  CHECK(MatX(fdata->dtau_dqd) == data.dtau_dqd);
-  CHECK(MatX(nrplanar::aba_derivatives(fmodel, *fdata, fq, fqd, fa)) == nrplanar::aba_derivatives(model, data, q, qd, a));
-  CHECK(MatX(fdata->dqdd_dqd) == data.dqdd_dqd);
-  CHECK(MatX(fdata->Minv) == data.Minv);
-}
-
-TEST_CASE("derivatives: fixed N gives the same numbers as dynamic N, float is close") {
+TEMPLATE_LIST_TEST_CASE("rnea_derivatives and aba_derivatives in every Scalar and N: within tol of AutoDiff through "
+                        "double rnea and aba, fixed N is dynamic N bit for bit", "[cases]", Cases) {
+  using S = typename TestType::Scalar;
+  constexpr int N = TestType::N;
+  using V = Eigen::Matrix<S, N, 1>;
   std::mt19937 rng(83);
-  check_fixed<1>(rng);
-  check_fixed<2>(rng);
-  check_fixed<3>(rng);
-  check_fixed<5>(rng);
-  check_fixed<10>(rng);
-  const Modeld model = random_model(4, rng);
-  Data<double> data(model);
-  const VecX q = uniform(4, -3, 3, rng), qd = uniform(4, -2, 2, rng), a = uniform(4, -5, 5, rng);
-  const auto fmodel = model.cast<float>();
-  Data<float> fdata(fmodel);
-  const MatX dq = nrplanar::rnea_derivatives(model, data, q, qd, a);
-  CHECK(close(MatX(nrplanar::rnea_derivatives(fmodel, fdata, q.cast<float>(), qd.cast<float>(), a.cast<float>())
-                       .cast<double>()),
-              dq, 1e-4, "rnea_derivatives float vs double"));
-  const MatX dqq = nrplanar::aba_derivatives(model, data, q, qd, a);
-  CHECK(close(MatX(nrplanar::aba_derivatives(fmodel, fdata, q.cast<float>(), qd.cast<float>(), a.cast<float>())
-                       .cast<double>()),
-              dqq, 1e-3, "aba_derivatives float vs double"));
+  for (int n : case_sizes<N>({1, 3, 4, 10})) {
+    const Modeld model = rounded<S>(random_model(n, rng));
+    const auto smodel = as<S, N>(model);
+    auto sdata = std::make_unique<Data<S, N>>(smodel);
+    Data<double> data(model);
+    const VecX q = rounded<S>(uniform(n, -3, 3, rng)), qd = rounded<S>(uniform(n, -2, 2, rng)),
+               a = rounded<S>(uniform(n, -5, 5, rng));
+    const V sq = q.cast<S>(), sqd = qd.cast<S>(), sa = a.cast<S>();
+    const auto amodel = model.cast<AD1>();
+    Data<AD1> adata(amodel);
+    MatX tq(n, n), tqd(n, n), aq(n, n), aqd(n, n), atau(n, n);
+    for (int j = 0; j < n; ++j) {
+      const VecX e = VecX::Unit(n, j);
+      tq.col(j) = derivatives(nrplanar::rnea(amodel, adata, along(q, e), constant(qd), constant(a)));
+      tqd.col(j) = derivatives(nrplanar::rnea(amodel, adata, constant(q), along(qd, e), constant(a)));
+      aq.col(j) = derivatives(nrplanar::aba(amodel, adata, along(q, e), constant(qd), constant(a)));
+      aqd.col(j) = derivatives(nrplanar::aba(amodel, adata, constant(q), along(qd, e), constant(a)));
+      atau.col(j) = derivatives(nrplanar::aba(amodel, adata, constant(q), constant(qd), along(a, e)));
+    }
+    INFO("n = " << n);
+    Data<S, N>& s = *sdata;
+    const MatX dq = nrplanar::rnea_derivatives(model, data, q, qd, a);
+    check_case<S, N>("dtau_dq vs AutoDiff", MatX(nrplanar::rnea_derivatives(smodel, s, sq, sqd, sa).template cast<double>()),
+                     dq, tq, n);
+    check_case<S, N>("dtau_dqd vs AutoDiff", MatX(s.dtau_dqd.template cast<double>()), data.dtau_dqd, tqd, n);
+    // the derivatives of qdd pass through H^-1: in float, compared forward, their rounding grows with cond(H)
+    // instead of n; the backward identities H dqdd/dq = -dtau/dq at qdd, H dqdd/dqd = -dtau/dqd, H Minv = 1 do not
+    const MatX dqq = nrplanar::aba_derivatives(model, data, q, qd, a);
+    const MatX sdq = nrplanar::aba_derivatives(smodel, s, sq, sqd, sa).template cast<double>();
+    const MatX sdqd = s.dqdd_dqd.template cast<double>(), sMinv = s.Minv.template cast<double>();
+    const VecX qdd = nrplanar::aba(model, data, q, qd, a);
+    Data<double> at(model);
+    nrplanar::rnea_derivatives(model, at, q, qd, qdd);
+    const MatX H = nrplanar::crba(model, at, q);
+    const double growth = std::is_same_v<S, double> ? n : cond(H);
+    check_case<S, N>("dqdd_dq vs AutoDiff", sdq, dqq, aq, growth);
+    check_case<S, N>("dqdd_dqd vs AutoDiff", sdqd, data.dqdd_dqd, aqd, growth);
+    check_case<S, N>("Minv vs AutoDiff d qdd / d tau", sMinv, data.Minv, atau, growth);
+    const auto backward = [&](const char* what, const MatX& x, const MatX& rhs) {
+      CHECK(close(MatX(H * x), rhs, tol<S>(n), std::string(what) + " " + scalar_name<S>(),
+                  H.cwiseAbs().maxCoeff() * x.cwiseAbs().maxCoeff() + rhs.cwiseAbs().maxCoeff()));
+    };
+    backward("H dqdd_dq vs -dtau_dq at qdd", sdq, MatX(-at.dtau_dq));
+    backward("H dqdd_dqd vs -dtau_dqd at qdd", sdqd, MatX(-at.dtau_dqd));
+    backward("H Minv vs 1", sMinv, MatX::Identity(n, n));
+  }
 }

@@ -1,5 +1,5 @@
 // Energies and centre of mass against dynmodel (H, g, com), AutoDiff gradients, the power balance along a motion
-// of the full model, fixed N and float.
+// of the full model, every Scalar and N (float and double, N = 1, 2, 3, 5, 10, 30, Dynamic).
 #include <catch2/catch.hpp>
 #include <nrplanar/aba.hpp>
 #include <nrplanar/dynmodel.hpp>
@@ -78,20 +78,40 @@ TEST_CASE("center_of_mass and jacobian_com against dynmodel's centres of mass an
   }
 }
 
-TEST_CASE("energy: fixed N equals dynamic N, float is close, a massless arm has no centre of mass") {
+TEMPLATE_LIST_TEST_CASE("energy, center_of_mass and jacobian_com in every Scalar and N: within tol of the link-by-link "
+                        "energies and dynmodel, fixed N is dynamic N bit for bit", "[cases]", Cases) {
+  using S = typename TestType::Scalar;
+  constexpr int N = TestType::N;
+  using V = Eigen::Matrix<S, N, 1>;
+  using One = Eigen::Matrix<double, 1, 1>;
   std::mt19937 rng(74);
-  const Modeld model = random_model(5, rng);
-  const auto fmodel = fixed<5>(model);
-  Data<double> data(model);
-  Data<double, 5> fdata(fmodel);
-  const VecX q = uniform(5, -3, 3, rng), qd = uniform(5, -2, 2, rng);
-  const Eigen::Matrix<double, 5, 1> fq = q, fqd = qd;
-  CHECK(nrplanar::energy(fmodel, fdata, fq, fqd) == nrplanar::energy(model, data, q, qd));
-  CHECK(MatX(nrplanar::jacobian_com(fmodel, fdata, fq)) == nrplanar::jacobian_com(model, data, q));
-  const auto flmodel = model.cast<float>();
-  Data<float> fldata(flmodel);
-  CHECK(nrplanar::energy(flmodel, fldata, q.cast<float>(), qd.cast<float>()) ==
-        Approx(nrplanar::energy(model, data, q, qd)).epsilon(1e-5));
+  for (int n : case_sizes<N>({1, 3, 5, 10})) {
+    const Modeld model = rounded<S>(random_model(n, rng));
+    const auto smodel = as<S, N>(model);
+    auto sdata = std::make_unique<Data<S, N>>(smodel);
+    Data<double> data(model), ref(model);
+    const VecX q = rounded<S>(uniform(n, -3, 3, rng)), qd = rounded<S>(uniform(n, -2, 2, rng));
+    const V sq = q.cast<S>(), sqd = qd.cast<S>();
+    const double T = harness::kinetic_energy<double>(model, q, qd), P = harness::potential_energy<double>(model, q);
+    nrplanar::dynmodel(model, ref, q, VecX::Zero(n));
+    const double M = model.m().sum() + model.m_load();
+    const Eigen::Vector2d c = (ref.com * model.m() + model.m_load() * ref.x) / M;
+    INFO("n = " << n);
+    Data<S, N>& s = *sdata;
+    const double E = nrplanar::energy(smodel, s, sq, sqd);
+    check_case<S, N>("energy vs link by link", One(E), One(nrplanar::energy(model, data, q, qd)), One(T + P), n,
+                     std::abs(T) + std::abs(P));
+    check_case<S, N>("center_of_mass vs dynmodel", Eigen::Vector2d(nrplanar::center_of_mass(smodel, s, sq).template cast<double>()),
+                     nrplanar::center_of_mass(model, data, q), c, n, 1.0);
+    const MatX Jc = nrplanar::jacobian_com(smodel, s, sq).template cast<double>();
+    check_case<S, N>("g0 M Jcom(y) vs dynmodel g", VecX(model.g0() * M * Jc.row(1).transpose()),
+                     VecX(model.g0() * M * nrplanar::jacobian_com(model, data, q).row(1).transpose()), VecX(ref.g), n,
+                     std::abs(model.g0()) * M * (model.L().sum() + 1.0));
+    check_bits<S, N>(Jc, nrplanar::jacobian_com(model, data, q));
+  }
+}
+
+TEST_CASE("a massless arm has no centre of mass") {
   const Modeld empty(Eigen::Vector2d(1, 1), Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero());
   Data<double> edata(empty);
   CHECK_THROWS_AS(nrplanar::center_of_mass(empty, edata, Eigen::Vector2d::Zero()), std::invalid_argument);

@@ -1,5 +1,5 @@
 // forward_dynamics (Cholesky of H) against aba, against rnea (its inverse), against Eigen's LLT of dynmodel's H,
-// fixed N, float, AutoDiff, and the error on an inertia matrix that is not positive definite.
+// every Scalar and N (float and double, N = 1, 2, 3, 5, 10, 30, Dynamic), AutoDiff, and the error on an inertia matrix that is not positive definite.
 #include <catch2/catch.hpp>
 #include <nrplanar/aba.hpp>
 #include <nrplanar/dynmodel.hpp>
@@ -31,40 +31,42 @@ TEST_CASE("forward_dynamics inverts rnea, matches aba and Eigen's LLT solve, n =
   }
 }
 
-template <int K>
-void check_fixed(std::mt19937& rng) {
-  const Modeld model = random_model(K, rng);
-  const auto fmodel = fixed<K>(model);
-  Data<double> data(model);
-  auto fdata = std::make_unique<Data<double, K>>(fmodel);
-  const VecX q = uniform(K, -3, 3, rng), qd = uniform(K, -2, 2, rng), tau = uniform(K, -5, 5, rng);
-  const Eigen::Matrix<double, K, 1> fq = q, fqd = qd, ftau = tau;
-  INFO("N = " << K);
-  CHECK(VecX(nrplanar::forward_dynamics(fmodel, *fdata, fq, fqd, ftau)) ==
-        nrplanar::forward_dynamics(model, data, q, qd, tau));
-}
-
-TEST_CASE("forward_dynamics: fixed N gives the same numbers as dynamic N") {
+TEMPLATE_LIST_TEST_CASE("forward_dynamics in every Scalar and N: dynmodel's tau of its result within tol of tau "
+                        "(backward error), float within tol of double, fixed N is dynamic N bit for bit", "[cases]",
+                        Cases) {
+  using S = typename TestType::Scalar;
+  constexpr int N = TestType::N;
+  using V = Eigen::Matrix<S, N, 1>;
   std::mt19937 rng(42);
-  check_fixed<1>(rng);
-  check_fixed<2>(rng);
-  check_fixed<3>(rng);
-  check_fixed<5>(rng);
-  check_fixed<10>(rng);
+  for (int n : case_sizes<N>({1, 3, 10})) {
+    const Modeld model = rounded<S>(random_model(n, rng));
+    const auto smodel = as<S, N>(model);
+    auto sdata = std::make_unique<Data<S, N>>(smodel);
+    Data<double> data(model), ref(model);
+    const VecX q = rounded<S>(uniform(n, -3, 3, rng)), qd = rounded<S>(uniform(n, -2, 2, rng)),
+               tau = rounded<S>(uniform(n, -5, 5, rng));
+    const VecX qdd =
+        nrplanar::forward_dynamics(smodel, *sdata, V(q.cast<S>()), V(qd.cast<S>()), V(tau.cast<S>())).template cast<double>();
+    const VecX dyn = nrplanar::forward_dynamics(model, data, q, qd, tau);
+    // the backward error, on the scale of the terms of tau = H qdd + h + B qd + g (dynmodel's)
+    nrplanar::dynmodel(model, ref, q, qd);
+    const double scale = VecX(ref.H * qdd).cwiseAbs().maxCoeff() + ref.h.cwiseAbs().maxCoeff() +
+                         VecX(model.B() * qd).cwiseAbs().maxCoeff() + ref.g.cwiseAbs().maxCoeff();
+    INFO("n = " << n);
+    CHECK(close(VecX(ref.H * qdd + ref.h + model.B() * qd + ref.g), tau, tol<S>(n),
+                std::string("forward_dynamics backward error vs dynmodel ") + scalar_name<S>(), scale));
+    check_bits<S, N>(qdd, dyn);
+    if constexpr (std::is_same_v<S, float>) CHECK(close(qdd, dyn, tol<S>(n), "forward_dynamics float vs double"));
+  }
 }
 
-TEST_CASE("forward_dynamics with float and AutoDiff agrees with aba") {
+TEST_CASE("forward_dynamics with AutoDiff agrees with aba") {
   std::mt19937 rng(43);
   for (int n : {1, 3, 10}) {
     const Modeld model = random_model(n, rng);
     Data<double> data(model);
     const VecX q = uniform(n, -3, 3, rng), qd = uniform(n, -2, 2, rng), tau = uniform(n, -5, 5, rng);
     const VecX qdd = nrplanar::forward_dynamics(model, data, q, qd, tau);
-    const auto fmodel = model.cast<float>();
-    Data<float> fdata(fmodel);
-    CHECK(close(VecX(nrplanar::forward_dynamics(fmodel, fdata, q.cast<float>(), qd.cast<float>(), tau.cast<float>())
-                         .cast<double>()),
-                qdd, 1e-3, "forward_dynamics float vs double"));
     const auto amodel = model.cast<AD1>();
     Data<AD1> adata(amodel), bdata(amodel);
     const VecX dir = uniform(n, -1, 1, rng);

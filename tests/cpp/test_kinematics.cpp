@@ -1,5 +1,5 @@
 // fast_kinematics against the paper's kinmodel (eqs. 2-6) and dynmodel's centres of mass, against AutoDiff and
-// central differences of its own positions, fixed N and float.
+// central differences of its own positions, every Scalar and N (float and double, N = 1, 2, 3, 5, 10, 30, Dynamic).
 #include <catch2/catch.hpp>
 #include <nrplanar/dynmodel.hpp>
 #include <nrplanar/kinematics.hpp>
@@ -56,37 +56,31 @@ TEST_CASE("fast_kinematics: J and the joint velocities by AutoDiff, Jd by centra
   }
 }
 
-template <int K>
-void check_fixed(std::mt19937& rng) {
-  const Modeld model = random_model(K, rng);
-  const auto fmodel = fixed<K>(model);
-  Data<double> data(model);
-  auto fdata = std::make_unique<Data<double, K>>(fmodel);
-  const VecX q = uniform(K, -3, 3, rng), qd = uniform(K, -2, 2, rng);
-  nrplanar::fast_kinematics(model, data, q, qd);
-  nrplanar::fast_kinematics(fmodel, *fdata, Eigen::Matrix<double, K, 1>(q), Eigen::Matrix<double, K, 1>(qd));
-  INFO("N = " << K);
-  CHECK(MatX(fdata->J) == data.J);
-  CHECK(MatX(fdata->Jd) == data.Jd);
-  CHECK(fdata->Jdqd == data.Jdqd);
-  CHECK(MatX(fdata->joints) == data.joints);
-  CHECK(MatX(fdata->com) == data.com);
-}
-
-TEST_CASE("fast_kinematics: fixed N gives the same numbers as dynamic N, float is close") {
+TEMPLATE_LIST_TEST_CASE("fast_kinematics in every Scalar and N: within tol of kinmodel and dynmodel's centres of "
+                        "mass, fixed N is dynamic N bit for bit", "[cases]", Cases) {
+  using S = typename TestType::Scalar;
+  constexpr int N = TestType::N;
+  using V = Eigen::Matrix<S, N, 1>;
   std::mt19937 rng(53);
-  check_fixed<1>(rng);
-  check_fixed<2>(rng);
-  check_fixed<3>(rng);
-  check_fixed<5>(rng);
-  check_fixed<10>(rng);
-  const Modeld model = random_model(6, rng);
-  Data<double> data(model);
-  const VecX q = uniform(6, -3, 3, rng), qd = uniform(6, -2, 2, rng);
-  nrplanar::fast_kinematics(model, data, q, qd);
-  const auto fmodel = model.cast<float>();
-  Data<float> fdata(fmodel);
-  nrplanar::fast_kinematics(fmodel, fdata, q.cast<float>(), qd.cast<float>());
-  CHECK(close(MatX(fdata.J.cast<double>()), data.J, 1e-5, "fast_kinematics float J", 1.0));
-  CHECK(close(MatX(fdata.Jd.cast<double>()), data.Jd, 1e-5, "fast_kinematics float Jd", 1.0));
+  for (int n : case_sizes<N>({1, 3, 6, 10})) {
+    const Modeld model = rounded<S>(random_model(n, rng));
+    const auto smodel = as<S, N>(model);
+    auto sdata = std::make_unique<Data<S, N>>(smodel);
+    Data<double> data(model), ref(model);
+    const VecX q = rounded<S>(uniform(n, -3, 3, rng)), qd = rounded<S>(uniform(n, -2, 2, rng));
+    nrplanar::dynmodel(model, ref, q, qd);
+    nrplanar::fast_kinematics(model, data, q, qd);
+    Data<S, N>& s = *sdata;
+    nrplanar::fast_kinematics(smodel, s, V(q.cast<S>()), V(qd.cast<S>()));
+    INFO("n = " << n);
+    check_case<S, N>("fast_kinematics x vs kinmodel", VecX(s.x.template cast<double>()), data.x, ref.x, n, 1.0);
+    check_case<S, N>("fast_kinematics J vs kinmodel", MatX(s.J.template cast<double>()), data.J, ref.J, n, 1.0);
+    check_case<S, N>("fast_kinematics Jd vs kinmodel", MatX(s.Jd.template cast<double>()), data.Jd, ref.Jd, n, 1.0);
+    check_case<S, N>("fast_kinematics Jdqd vs kinmodel Jd qd", VecX(s.Jdqd.template cast<double>()), data.Jdqd,
+                     VecX(ref.Jd * qd), n, 1.0);
+    check_case<S, N>("fast_kinematics joints vs kinmodel", MatX(s.joints.template cast<double>()), data.joints,
+                     ref.joints, n, 1.0);
+    check_case<S, N>("fast_kinematics com vs dynmodel", MatX(s.com.template cast<double>()), data.com, ref.com, n,
+                     1.0);
+  }
 }

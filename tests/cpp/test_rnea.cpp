@@ -1,5 +1,5 @@
 // rnea, nonlinear_effects and gravity against the paper's Lagrangian route (dynmodel), the closed-form pendulum,
-// fixed N, float and AutoDiff.
+// every Scalar and N (float and double, N = 1, 2, 3, 5, 10, 30, Dynamic), AutoDiff.
 #include <catch2/catch.hpp>
 #include <nrplanar/dynmodel.hpp>
 #include <nrplanar/rnea.hpp>
@@ -54,43 +54,50 @@ TEST_CASE("rnea of one link is the pendulum equation") {
   CHECK(nrplanar::rnea(model, data, v(q), v(qd), v(qdd))(0) == Approx(expected).epsilon(1e-14));
 }
 
-template <int K>
-void check_fixed(std::mt19937& rng) {
-  const Modeld model = random_model(K, rng);
-  const auto fmodel = fixed<K>(model);
-  Data<double> data(model);
-  auto fdata = std::make_unique<Data<double, K>>(fmodel);
-  const VecX q = uniform(K, -3, 3, rng), qd = uniform(K, -2, 2, rng), qdd = uniform(K, -5, 5, rng);
-  const Eigen::Matrix<double, K, 1> fq = q, fqd = qd, fqdd = qdd;
-  INFO("N = " << K);
-  CHECK(VecX(nrplanar::rnea(fmodel, *fdata, fq, fqd, fqdd)) == nrplanar::rnea(model, data, q, qd, qdd));
-  CHECK(VecX(nrplanar::nonlinear_effects(fmodel, *fdata, fq, fqd)) == nrplanar::nonlinear_effects(model, data, q, qd));
-  CHECK(VecX(nrplanar::gravity(fmodel, *fdata, fq)) == nrplanar::gravity(model, data, q));
+namespace {
+/// max |H qdd| + max |h| + max |B qd| + max |g| of dynmodel's terms: the scale of rnea's rounding, which the
+/// cancellation in tau can make much larger than |tau| itself.
+double terms(const Modeld& model, const Data<double>& ref, const VecX& qd, const VecX& qdd) {
+  return VecX(ref.H * qdd).cwiseAbs().maxCoeff() + ref.h.cwiseAbs().maxCoeff() +
+         VecX(model.B() * qd).cwiseAbs().maxCoeff() + ref.g.cwiseAbs().maxCoeff();
 }
+}  // namespace
 
-TEST_CASE("fixed N gives the same numbers as dynamic N") {
+TEMPLATE_LIST_TEST_CASE("rnea, nonlinear_effects and gravity in every Scalar and N: within tol of dynmodel, "
+                        "fixed N is dynamic N bit for bit", "[cases]", Cases) {
+  using S = typename TestType::Scalar;
+  constexpr int N = TestType::N;
+  using V = Eigen::Matrix<S, N, 1>;
   std::mt19937 rng(3);
-  check_fixed<1>(rng);
-  check_fixed<2>(rng);
-  check_fixed<3>(rng);
-  check_fixed<5>(rng);
-  check_fixed<10>(rng);
-  check_fixed<30>(rng);
+  for (int n : case_sizes<N>({1, 3, 10})) {
+    const Modeld model = rounded<S>(random_model(n, rng));
+    const auto smodel = as<S, N>(model);
+    auto sdata = std::make_unique<Data<S, N>>(smodel);
+    Data<double> data(model), ref(model);
+    const VecX q = rounded<S>(uniform(n, -3, 3, rng)), qd = rounded<S>(uniform(n, -2, 2, rng)),
+               qdd = rounded<S>(uniform(n, -5, 5, rng));
+    const V sq = q.cast<S>(), sqd = qd.cast<S>(), sqdd = qdd.cast<S>();
+    nrplanar::dynmodel(model, ref, q, qd);
+    const double scale = terms(model, ref, qd, qdd);
+    INFO("n = " << n);
+    check_case<S, N>("rnea vs dynmodel", VecX(nrplanar::rnea(smodel, *sdata, sq, sqd, sqdd).template cast<double>()),
+                     nrplanar::rnea(model, data, q, qd, qdd), VecX(ref.H * qdd + ref.h + model.B() * qd + ref.g), n,
+                     scale);
+    check_case<S, N>("nonlinear_effects vs dynmodel",
+                     VecX(nrplanar::nonlinear_effects(smodel, *sdata, sq, sqd).template cast<double>()),
+                     nrplanar::nonlinear_effects(model, data, q, qd), VecX(ref.h + model.B() * qd + ref.g), n, scale);
+    check_case<S, N>("gravity vs dynmodel", VecX(nrplanar::gravity(smodel, *sdata, sq).template cast<double>()),
+                     nrplanar::gravity(model, data, q), VecX(ref.g), n, scale);
+  }
 }
 
-TEST_CASE("rnea with float and with AutoDiff (its qdd-derivative is a column of H)") {
+TEST_CASE("rnea with AutoDiff: its qdd-derivative is a column of H") {
   std::mt19937 rng(4);
   for (int n : {1, 3, 10}) {
     const Modeld model = random_model(n, rng);
     Data<double> data(model), ref(model);
     const VecX q = uniform(n, -3, 3, rng), qd = uniform(n, -2, 2, rng), qdd = uniform(n, -5, 5, rng);
     const VecX tau = nrplanar::rnea(model, data, q, qd, qdd);
-
-    const auto fmodel = model.cast<float>();
-    Data<float> fdata(fmodel);
-    const VecX ftau = nrplanar::rnea(fmodel, fdata, q.cast<float>(), qd.cast<float>(), qdd.cast<float>()).cast<double>();
-    CHECK(close(ftau, tau, 1e-4, "rnea float vs double"));
-
     const auto amodel = model.cast<AD1>();
     Data<AD1> adata(amodel);
     nrplanar::dynmodel(model, ref, q, qd);
