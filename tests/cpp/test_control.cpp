@@ -46,15 +46,6 @@ Vector2d task_accel(const Modeld& model, const State& s, double kp, double kv) {
   return s.ref.xdd + kv * (s.ref.xd - d.J * s.qd) + kp * (s.ref.x - x) - d.Jd * s.qd;
 }
 
-/// The parameters of a task-space controller with the gains kp, kv (and the null-space term, where it has one).
-template <typename P>
-P with_gains(double kp, double kv) {
-  P p;
-  p.Kp = kp;
-  p.Kv = kv;
-  return p;
-}
-
 MatrixXd jacobian(const Modeld& model, const VectorXd& q) {
   Data<double> d(model);
   kinmodel(model, d, q, VectorXd::Zero(model.n()));
@@ -71,7 +62,7 @@ TEST_CASE("control (16) realises the commanded task acceleration; the null-space
     const Vector2d a = task_accel(model, s, 64, 16);
     const MatrixXd J = jacobian(model, s.q);
     VectorXd tau(n);
-    PseudoinverseControl<double> c(model, with_gains<PseudoinverseParams<double>>(64, 16));
+    PseudoinverseControl<double> c(model, harness::gains<PseudoinverseParams<double>>(64, 16));
     c.compute(0.0, s.q, s.qd, s.ref, tau);
     const VectorXd qdd = arm_qdd(model, s, tau);
     CHECK((J * qdd - a).norm() <= 1e-9 * (1 + a.norm()));
@@ -79,7 +70,7 @@ TEST_CASE("control (16) realises the commanded task acceleration; the null-space
     const MatrixXd Jpinv = J.completeOrthogonalDecomposition().pseudoInverse();
     CHECK((qdd - Jpinv * a).norm() <= 1e-8 * (1 + qdd.norm()));
 
-    auto ns = with_gains<PseudoinverseParams<double>>(64, 16);
+    auto ns = harness::gains<PseudoinverseParams<double>>(64, 16);
     ns.null_damping = 3.0;
     ns.criterion_gain = 0.7;
     ns.criterion = gradient_of(Manipulability<double>(model));
@@ -128,7 +119,7 @@ TEST_CASE("operational-space control: the task is exact and qdd is the inertia-w
     Data<double> d(model);
     dynmodel(model, d, s.q, s.qd);
     VectorXd tau(n);
-    OperationalSpaceControl<double>(model, with_gains<OperationalSpaceParams<double>>(50, 14))
+    OperationalSpaceControl<double>(model, harness::gains<OperationalSpaceParams<double>>(50, 14))
         .compute(0.0, s.q, s.qd, s.ref, tau);
     const VectorXd qdd = arm_qdd(model, s, tau);
     // KKT of min 1/2 qdd^T H qdd subject to J qdd = a.
@@ -141,7 +132,7 @@ TEST_CASE("operational-space control: the task is exact and qdd is the inertia-w
     const VectorXd sol = K.fullPivLu().solve(rhs);
     CHECK((qdd - sol.head(n)).norm() <= 1e-8 * (1 + qdd.norm()));
 
-    auto ns = with_gains<OperationalSpaceParams<double>>(50, 14);
+    auto ns = harness::gains<OperationalSpaceParams<double>>(50, 14);
     ns.null_damping = 2.0;
     VectorXd tau_n(n);
     OperationalSpaceControl<double>(model, ns).compute(0.0, s.q, s.qd, s.ref, tau_n);
@@ -160,7 +151,7 @@ TEST_CASE("minimum-torque control gives the least-norm torque that realises the 
     Data<double> d(model);
     dynmodel(model, d, s.q, s.qd);
     VectorXd tau(n);
-    MinimumTorqueControl<double>(model, with_gains<MinimumTorqueParams<double>>(30, 11))
+    MinimumTorqueControl<double>(model, harness::gains<MinimumTorqueParams<double>>(30, 11))
         .compute(0.0, s.q, s.qd, s.ref, tau);
     CHECK((J * arm_qdd(model, s, tau) - a).norm() <= 1e-9 * (1 + a.norm()));
     // KKT of min 1/2 |tau|^2 subject to W tau = c, W = J H^{-1}, c = a + W (h + B qd + g).
@@ -175,7 +166,7 @@ TEST_CASE("minimum-torque control gives the least-norm torque that realises the 
     const VectorXd sol = K.fullPivLu().solve(rhs);
     CHECK((tau - sol.head(n)).norm() <= 1e-8 * (1 + tau.norm()));
     // The damped variant keeps the task.
-    auto damped = with_gains<MinimumTorqueParams<double>>(30, 11);
+    auto damped = harness::gains<MinimumTorqueParams<double>>(30, 11);
     damped.torque_damping = 2.0;
     MinimumTorqueControl<double>(model, damped).compute(0.0, s.q, s.qd, s.ref, tau);
     CHECK((J * arm_qdd(model, s, tau) - a).norm() <= 1e-9 * (1 + a.norm()));

@@ -99,14 +99,6 @@ VectorXd kkt(const MatrixXd& W, const MatrixXd& A, const VectorXd& b) {
   return K.fullPivLu().solve(rhs).head(n);
 }
 
-template <typename P>
-P gains(double kp, double kv) {
-  P p;
-  p.Kp = kp;
-  p.Kv = kv;
-  return p;
-}
-
 /// The tasks tried: (link, along as a fraction of the link, orientation).
 struct Target {
   int link;
@@ -131,12 +123,12 @@ TEST_CASE("control (16), DLS, operational-space and minimum-torque control on an
       INFO("n = " << n << ", link " << tg.link << ", along " << along << ", orientation " << tg.orientation);
       VectorXd tau(n);
 
-      PseudoinverseControl<double>(model, gains<PseudoinverseParams<double>>(49, 14)).compute(0, c.q, c.qd, c.ref, tau);
+      PseudoinverseControl<double>(model, harness::gains<PseudoinverseParams<double>>(49, 14)).compute(0, c.q, c.qd, c.ref, tau);
       const VectorXd qdd = arm_qdd(model, c, tau);
       CHECK((r.J * qdd - a).norm() <= 1e-9 * (1 + a.norm()));
       CHECK((qdd - r.J.completeOrthogonalDecomposition().pseudoInverse() * a).norm() <= 1e-8 * (1 + qdd.norm()));
 
-      auto ns = gains<PseudoinverseParams<double>>(49, 14);
+      auto ns = harness::gains<PseudoinverseParams<double>>(49, 14);
       ns.null_damping = 2.0;
       ns.criterion_gain = 0.5;
       ns.criterion = gradient_of(Manipulability<double>(model));
@@ -149,27 +141,27 @@ TEST_CASE("control (16), DLS, operational-space and minimum-torque control on an
       const VectorXd expected = qdd + (MatrixXd::Identity(n, n) - Jp * r.J) * (-2.0 * c.qd + 0.5 * grad);
       CHECK((qdd_n - expected).norm() <= 1e-8 * (1 + expected.norm()));
 
-      auto dp = gains<DampedLeastSquaresParams<double>>(49, 14);
+      auto dp = harness::gains<DampedLeastSquaresParams<double>>(49, 14);
       dp.epsilon = 1e-3;  // below sigma_min here: no damping, exactly (16)
       DampedLeastSquaresControl<double> dls(model, dp);
       dls.compute(0, c.q, c.qd, c.ref, tau);
       CHECK(dls.lambda2() == 0.0);
       CHECK((arm_qdd(model, c, tau) - qdd).norm() <= 1e-9 * (1 + qdd.norm()));
 
-      OperationalSpaceControl<double> osc(model, gains<OperationalSpaceParams<double>>(49, 14));
+      OperationalSpaceControl<double> osc(model, harness::gains<OperationalSpaceParams<double>>(49, 14));
       osc.compute(0, c.q, c.qd, c.ref, tau);
       const VectorXd qdd_o = arm_qdd(model, c, tau);
       CHECK((qdd_o - kkt(H, r.J, a)).norm() <= 1e-8 * (1 + qdd_o.norm()));
       const MatrixXd Lambda = (r.J * H.inverse() * r.J.transpose()).inverse();
       CHECK((MatrixXd(osc.Lambda()) - Lambda).norm() <= 1e-9 * Lambda.norm());
 
-      MinimumTorqueControl<double>(model, gains<MinimumTorqueParams<double>>(49, 14)).compute(0, c.q, c.qd, c.ref, tau);
+      MinimumTorqueControl<double>(model, harness::gains<MinimumTorqueParams<double>>(49, 14)).compute(0, c.q, c.qd, c.ref, tau);
       Data<double> d(model);
       dynmodel(model, d, c.q, c.qd);
       const MatrixXd W = r.J * H.inverse();
       const VectorXd rhs = a + W * (d.h + model.B() * c.qd + d.g);
       CHECK((tau - kkt(MatrixXd::Identity(n, n), W, rhs)).norm() <= 1e-8 * (1 + tau.norm()));
-      auto damped = gains<MinimumTorqueParams<double>>(49, 14);
+      auto damped = harness::gains<MinimumTorqueParams<double>>(49, 14);
       damped.torque_damping = 1.5;
       MinimumTorqueControl<double>(model, damped).compute(0, c.q, c.qd, c.ref, tau);
       CHECK((r.J * arm_qdd(model, c, tau) - a).norm() <= 1e-9 * (1 + a.norm()));
