@@ -101,18 +101,6 @@ inline nrplanar::Modeld random_model(int n, std::mt19937& rng, bool with_extras 
   return nrplanar::Modeld(L, Lc, m, I, B, uniform(1, 0.1, 2.0, rng)(0), uniform(1, -3.0, 15.0, rng)(0));
 }
 
-/// The same parameters in Scalar S with the number of joints N fixed at compile time (or Dynamic).
-template <typename S, int N>
-nrplanar::Model<S, N> as(const nrplanar::Modeld& m) {
-  return nrplanar::Model<S, N>(m.L().cast<S>(), m.Lc().cast<S>(), m.m().cast<S>(), m.I().cast<S>(),
-                               m.B().cast<S>(), S(m.m_load()), S(m.g0()));
-}
-/// The same parameters, in double, with N fixed at compile time.
-template <int K>
-nrplanar::Model<double, K> fixed(const nrplanar::Modeld& m) {
-  return as<double, K>(m);
-}
-
 /// v rounded to Scalar S and back: a double reference route fed with these inputs sees exactly what the route in S
 /// sees, so their difference is the rounding of S's arithmetic alone.
 template <typename S>
@@ -125,10 +113,42 @@ nrplanar::Modeld rounded(const nrplanar::Modeld& m) {
   return m.cast<S>().template cast<double>();
 }
 
+/// The same parameters in Scalar S with the number of joints N fixed at compile time (or Dynamic).
+template <typename S, int N>
+nrplanar::Model<S, N> as(const nrplanar::Modeld& m) {
+  return nrplanar::Model<S, N>(m.L().cast<S>(), m.Lc().cast<S>(), m.m().cast<S>(), m.I().cast<S>(),
+                               m.B().cast<S>(), S(m.m_load()), S(m.g0()));
+}
+/// The arm of one (Scalar, N) case: a random model rounded to S (see rounded), in double and as Model<S, N>, with a
+/// Data<S, N> on the heap (for N = 30 it is too large for the stack).
+template <typename S, int N>
+struct CaseArm {
+  nrplanar::Modeld model;
+  nrplanar::Model<S, N> smodel;
+  std::unique_ptr<nrplanar::Data<S, N>> sdata;
+  CaseArm(int n, std::mt19937& rng)
+      : model(rounded<S>(random_model(n, rng))), smodel(as<S, N>(model)),
+        sdata(std::make_unique<nrplanar::Data<S, N>>(smodel)) {}
+};
+
+/// The same parameters, in double, with N fixed at compile time.
+template <int K>
+nrplanar::Model<double, K> fixed(const nrplanar::Modeld& m) {
+  return as<double, K>(m);
+}
+
 /// The condition number |H| |H^-1| (2-norm) of a symmetric positive definite H: the growth of rounding in a solve.
 inline double cond(const MatX& H) {
   const VecX lambda = Eigen::SelfAdjointEigenSolver<MatX>(H, Eigen::EigenvaluesOnly).eigenvalues();
   return lambda.maxCoeff() / lambda.minCoeff();
+}
+
+/// max |H qdd| + max |h| + max |B qd| + max |g| of dynmodel's terms in `ref` (dynmodel at q, qd): the scale of the
+/// rounding in tau = H qdd + h + B qd + g, which the cancellation in tau can make much larger than |tau| itself.
+inline double terms(const nrplanar::Modeld& model, const nrplanar::Data<double>& ref, const VecX& qd,
+                    const VecX& qdd) {
+  return VecX(ref.H * qdd).cwiseAbs().maxCoeff() + ref.h.cwiseAbs().maxCoeff() +
+         VecX(model.B() * qd).cwiseAbs().maxCoeff() + ref.g.cwiseAbs().maxCoeff();
 }
 
 // ---- AutoDiff --------------------------------------------------------------------------------------------------

@@ -64,18 +64,18 @@ TEMPLATE_LIST_TEST_CASE("aba in every Scalar and N: rnea of its result gives tau
   using V = Eigen::Matrix<S, N, 1>;
   std::mt19937 rng(33);
   for (int n : case_sizes<N>({1, 3, 10})) {
-    const Modeld model = rounded<S>(random_model(n, rng));
-    const auto smodel = as<S, N>(model);
-    auto sdata = std::make_unique<Data<S, N>>(smodel);
+    const CaseArm<S, N> arm(n, rng);
+    const Modeld& model = arm.model;
+    const auto& smodel = arm.smodel;
+    Data<S, N>& s = *arm.sdata;
     Data<double> data(model), ref(model);
     const VecX q = rounded<S>(uniform(n, -3, 3, rng)), qd = rounded<S>(uniform(n, -2, 2, rng)),
                tau = rounded<S>(uniform(n, -5, 5, rng));
-    const VecX qdd = nrplanar::aba(smodel, *sdata, V(q.cast<S>()), V(qd.cast<S>()), V(tau.cast<S>())).template cast<double>();
+    const VecX qdd = nrplanar::aba(smodel, s, V(q.cast<S>()), V(qd.cast<S>()), V(tau.cast<S>())).template cast<double>();
     const VecX dyn = nrplanar::aba(model, data, q, qd, tau);
     // the backward error, on the scale of the terms of tau = H qdd + h + B qd + g (dynmodel's)
     nrplanar::dynmodel(model, ref, q, qd);
-    const double scale = VecX(ref.H * qdd).cwiseAbs().maxCoeff() + ref.h.cwiseAbs().maxCoeff() +
-                         VecX(model.B() * qd).cwiseAbs().maxCoeff() + ref.g.cwiseAbs().maxCoeff();
+    const double scale = terms(model, ref, qd, qdd);
     INFO("n = " << n);
     CHECK(close(VecX(ref.H * qdd + ref.h + model.B() * qd + ref.g), tau, tol<S>(n),
                 std::string("aba backward error vs dynmodel ") + scalar_name<S>(), scale));

@@ -76,9 +76,10 @@ TEMPLATE_LIST_TEST_CASE("coriolis_matrix in every Scalar and N: C qd within tol 
   using V = Eigen::Matrix<S, N, 1>;
   std::mt19937 rng(63);
   for (int n : case_sizes<N>({1, 3, 6, 10})) {
-    const Modeld model = rounded<S>(random_model(n, rng));
-    const auto smodel = as<S, N>(model);
-    auto sdata = std::make_unique<Data<S, N>>(smodel);
+    const CaseArm<S, N> arm(n, rng);
+    const Modeld& model = arm.model;
+    const auto& smodel = arm.smodel;
+    Data<S, N>& s = *arm.sdata;
     Data<double> data(model), ref(model);
     const VecX q = rounded<S>(uniform(n, -3, 3, rng)), qd = rounded<S>(uniform(n, -2, 2, rng));
     nrplanar::dynmodel(model, ref, q, qd);
@@ -87,7 +88,7 @@ TEMPLATE_LIST_TEST_CASE("coriolis_matrix in every Scalar and N: C qd within tol 
     nrplanar::dynmodel(amodel, adata, along(q, qd), constant(qd));
     const MatX Hdot = derivatives(adata.H);
     INFO("n = " << n);
-    const MatX C = nrplanar::coriolis_matrix(smodel, *sdata, V(q.cast<S>()), V(qd.cast<S>())).template cast<double>();
+    const MatX C = nrplanar::coriolis_matrix(smodel, s, V(q.cast<S>()), V(qd.cast<S>())).template cast<double>();
     const MatX dyn = nrplanar::coriolis_matrix(model, data, q, qd);
     check_case<S, N>("C qd vs dynmodel h", VecX(C * qd), VecX(dyn * qd), VecX(ref.h), n, 1.0);
     check_case<S, N>("C + C^T vs AutoDiff Hdot", MatX(C + C.transpose()), MatX(dyn + dyn.transpose()), Hdot, n, 1.0);

@@ -63,14 +63,15 @@ TEMPLATE_LIST_TEST_CASE("crba in every Scalar and N: within tol of dynmodel's H,
   constexpr int N = TestType::N;
   std::mt19937 rng(23);
   for (int n : case_sizes<N>({1, 3, 10})) {
-    const Modeld model = rounded<S>(random_model(n, rng));
-    const auto smodel = as<S, N>(model);
-    auto sdata = std::make_unique<Data<S, N>>(smodel);
+    const CaseArm<S, N> arm(n, rng);
+    const Modeld& model = arm.model;
+    const auto& smodel = arm.smodel;
+    Data<S, N>& s = *arm.sdata;
     Data<double> data(model), ref(model);
     const VecX q = rounded<S>(uniform(n, -3, 3, rng));
     nrplanar::dynmodel(model, ref, q, VecX::Zero(n));
     INFO("n = " << n);
-    const MatX H = nrplanar::crba(smodel, *sdata, Eigen::Matrix<S, N, 1>(q.cast<S>())).template cast<double>();
+    const MatX H = nrplanar::crba(smodel, s, Eigen::Matrix<S, N, 1>(q.cast<S>())).template cast<double>();
     check_case<S, N>("crba vs dynmodel H", H, nrplanar::crba(model, data, q), MatX(ref.H), n);
     CHECK(H == H.transpose());
   }

@@ -106,9 +106,10 @@ TEMPLATE_LIST_TEST_CASE("rnea_derivatives and aba_derivatives in every Scalar an
   using V = Eigen::Matrix<S, N, 1>;
   std::mt19937 rng(83);
   for (int n : case_sizes<N>({1, 3, 4, 10})) {
-    const Modeld model = rounded<S>(random_model(n, rng));
-    const auto smodel = as<S, N>(model);
-    auto sdata = std::make_unique<Data<S, N>>(smodel);
+    const CaseArm<S, N> arm(n, rng);
+    const Modeld& model = arm.model;
+    const auto& smodel = arm.smodel;
+    Data<S, N>& s = *arm.sdata;
     Data<double> data(model);
     const VecX q = rounded<S>(uniform(n, -3, 3, rng)), qd = rounded<S>(uniform(n, -2, 2, rng)),
                a = rounded<S>(uniform(n, -5, 5, rng));
@@ -125,7 +126,6 @@ TEMPLATE_LIST_TEST_CASE("rnea_derivatives and aba_derivatives in every Scalar an
       atau.col(j) = derivatives(nrplanar::aba(amodel, adata, constant(q), constant(qd), along(a, e)));
     }
     INFO("n = " << n);
-    Data<S, N>& s = *sdata;
     const MatX dq = nrplanar::rnea_derivatives(model, data, q, qd, a);
     check_case<S, N>("dtau_dq vs AutoDiff", MatX(nrplanar::rnea_derivatives(smodel, s, sq, sqd, sa).template cast<double>()),
                      dq, tq, n);

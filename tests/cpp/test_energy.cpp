@@ -86,9 +86,10 @@ TEMPLATE_LIST_TEST_CASE("energy, center_of_mass and jacobian_com in every Scalar
   using One = Eigen::Matrix<double, 1, 1>;
   std::mt19937 rng(74);
   for (int n : case_sizes<N>({1, 3, 5, 10})) {
-    const Modeld model = rounded<S>(random_model(n, rng));
-    const auto smodel = as<S, N>(model);
-    auto sdata = std::make_unique<Data<S, N>>(smodel);
+    const CaseArm<S, N> arm(n, rng);
+    const Modeld& model = arm.model;
+    const auto& smodel = arm.smodel;
+    Data<S, N>& s = *arm.sdata;
     Data<double> data(model), ref(model);
     const VecX q = rounded<S>(uniform(n, -3, 3, rng)), qd = rounded<S>(uniform(n, -2, 2, rng));
     const V sq = q.cast<S>(), sqd = qd.cast<S>();
@@ -97,7 +98,6 @@ TEMPLATE_LIST_TEST_CASE("energy, center_of_mass and jacobian_com in every Scalar
     const double M = model.m().sum() + model.m_load();
     const Eigen::Vector2d c = (ref.com * model.m() + model.m_load() * ref.x) / M;
     INFO("n = " << n);
-    Data<S, N>& s = *sdata;
     const double E = nrplanar::energy(smodel, s, sq, sqd);
     check_case<S, N>("energy vs link by link", One(E), One(nrplanar::energy(model, data, q, qd)), One(T + P), n,
                      std::abs(T) + std::abs(P));

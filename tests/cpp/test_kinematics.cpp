@@ -63,14 +63,14 @@ TEMPLATE_LIST_TEST_CASE("fast_kinematics in every Scalar and N: within tol of ki
   using V = Eigen::Matrix<S, N, 1>;
   std::mt19937 rng(53);
   for (int n : case_sizes<N>({1, 3, 6, 10})) {
-    const Modeld model = rounded<S>(random_model(n, rng));
-    const auto smodel = as<S, N>(model);
-    auto sdata = std::make_unique<Data<S, N>>(smodel);
+    const CaseArm<S, N> arm(n, rng);
+    const Modeld& model = arm.model;
+    const auto& smodel = arm.smodel;
+    Data<S, N>& s = *arm.sdata;
     Data<double> data(model), ref(model);
     const VecX q = rounded<S>(uniform(n, -3, 3, rng)), qd = rounded<S>(uniform(n, -2, 2, rng));
     nrplanar::dynmodel(model, ref, q, qd);
     nrplanar::fast_kinematics(model, data, q, qd);
-    Data<S, N>& s = *sdata;
     nrplanar::fast_kinematics(smodel, s, V(q.cast<S>()), V(qd.cast<S>()));
     INFO("n = " << n);
     check_case<S, N>("fast_kinematics x vs kinmodel", VecX(s.x.template cast<double>()), data.x, ref.x, n, 1.0);

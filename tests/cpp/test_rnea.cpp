@@ -54,15 +54,6 @@ TEST_CASE("rnea of one link is the pendulum equation") {
   CHECK(nrplanar::rnea(model, data, v(q), v(qd), v(qdd))(0) == Approx(expected).epsilon(1e-14));
 }
 
-namespace {
-/// max |H qdd| + max |h| + max |B qd| + max |g| of dynmodel's terms: the scale of rnea's rounding, which the
-/// cancellation in tau can make much larger than |tau| itself.
-double terms(const Modeld& model, const Data<double>& ref, const VecX& qd, const VecX& qdd) {
-  return VecX(ref.H * qdd).cwiseAbs().maxCoeff() + ref.h.cwiseAbs().maxCoeff() +
-         VecX(model.B() * qd).cwiseAbs().maxCoeff() + ref.g.cwiseAbs().maxCoeff();
-}
-}  // namespace
-
 TEMPLATE_LIST_TEST_CASE("rnea, nonlinear_effects and gravity in every Scalar and N: within tol of dynmodel, "
                         "fixed N is dynamic N bit for bit", "[cases]", Cases) {
   using S = typename TestType::Scalar;
@@ -70,9 +61,10 @@ TEMPLATE_LIST_TEST_CASE("rnea, nonlinear_effects and gravity in every Scalar and
   using V = Eigen::Matrix<S, N, 1>;
   std::mt19937 rng(3);
   for (int n : case_sizes<N>({1, 3, 10})) {
-    const Modeld model = rounded<S>(random_model(n, rng));
-    const auto smodel = as<S, N>(model);
-    auto sdata = std::make_unique<Data<S, N>>(smodel);
+    const CaseArm<S, N> arm(n, rng);
+    const Modeld& model = arm.model;
+    const auto& smodel = arm.smodel;
+    Data<S, N>& s = *arm.sdata;
     Data<double> data(model), ref(model);
     const VecX q = rounded<S>(uniform(n, -3, 3, rng)), qd = rounded<S>(uniform(n, -2, 2, rng)),
                qdd = rounded<S>(uniform(n, -5, 5, rng));
@@ -80,13 +72,13 @@ TEMPLATE_LIST_TEST_CASE("rnea, nonlinear_effects and gravity in every Scalar and
     nrplanar::dynmodel(model, ref, q, qd);
     const double scale = terms(model, ref, qd, qdd);
     INFO("n = " << n);
-    check_case<S, N>("rnea vs dynmodel", VecX(nrplanar::rnea(smodel, *sdata, sq, sqd, sqdd).template cast<double>()),
+    check_case<S, N>("rnea vs dynmodel", VecX(nrplanar::rnea(smodel, s, sq, sqd, sqdd).template cast<double>()),
                      nrplanar::rnea(model, data, q, qd, qdd), VecX(ref.H * qdd + ref.h + model.B() * qd + ref.g), n,
                      scale);
     check_case<S, N>("nonlinear_effects vs dynmodel",
-                     VecX(nrplanar::nonlinear_effects(smodel, *sdata, sq, sqd).template cast<double>()),
+                     VecX(nrplanar::nonlinear_effects(smodel, s, sq, sqd).template cast<double>()),
                      nrplanar::nonlinear_effects(model, data, q, qd), VecX(ref.h + model.B() * qd + ref.g), n, scale);
-    check_case<S, N>("gravity vs dynmodel", VecX(nrplanar::gravity(smodel, *sdata, sq).template cast<double>()),
+    check_case<S, N>("gravity vs dynmodel", VecX(nrplanar::gravity(smodel, s, sq).template cast<double>()),
                      nrplanar::gravity(model, data, q), VecX(ref.g), n, scale);
   }
 }
