@@ -101,13 +101,18 @@ TEMPLATE_LIST_TEST_CASE("energy, center_of_mass and jacobian_com in every Scalar
     const double E = nrplanar::energy(smodel, s, sq, sqd);
     check_case<S, N>("energy vs link by link", One(E), One(nrplanar::energy(model, data, q, qd)), One(T + P), n,
                      std::abs(T) + std::abs(P));
-    check_case<S, N>("center_of_mass vs dynmodel", Eigen::Vector2d(nrplanar::center_of_mass(smodel, s, sq).template cast<double>()),
-                     nrplanar::center_of_mass(model, data, q), c, n, 1.0);
+    // the centre of mass is bit for bit the dynamic N's up to N = 5 only: from N = 10 on Eigen's fixed-size
+    // reductions (the total mass, the mass-weighted sums) add in another order
+    const bool bits = std::is_same_v<S, double> && N != Eigen::Dynamic && N <= 5;
+    const Eigen::Vector2d com = nrplanar::center_of_mass(smodel, s, sq).template cast<double>();
+    check_case(std::string("center_of_mass vs dynmodel ") + scalar_name<S>(), tol<S>(n), bits, com,
+               nrplanar::center_of_mass(model, data, q), c, 1.0);
     const MatX Jc = nrplanar::jacobian_com(smodel, s, sq).template cast<double>();
-    check_case<S, N>("g0 M Jcom(y) vs dynmodel g", VecX(model.g0() * M * Jc.row(1).transpose()),
-                     VecX(model.g0() * M * nrplanar::jacobian_com(model, data, q).row(1).transpose()), VecX(ref.g), n,
-                     std::abs(model.g0()) * M * (model.L().sum() + 1.0));
-    check_bits<S, N>(Jc, nrplanar::jacobian_com(model, data, q));
+    const MatX dynJc = nrplanar::jacobian_com(model, data, q);
+    check_case(std::string("g0 M Jcom(y) vs dynmodel g ") + scalar_name<S>(), tol<S>(n), bits,
+               VecX(model.g0() * M * Jc.row(1).transpose()), VecX(model.g0() * M * dynJc.row(1).transpose()),
+               VecX(ref.g), std::abs(model.g0()) * M * (model.L().sum() + 1.0));
+    check_bits(bits, Jc, dynJc);
   }
 }
 
