@@ -56,7 +56,9 @@ TEMPLATE_LIST_TEST_CASE("forward_dynamics in every Scalar and N: dynmodel's tau 
     CHECK(close(VecX(ref.H * qdd + ref.h + model.B() * qd + ref.g), tau, tol<S>(n),
                 std::string("forward_dynamics backward error vs dynmodel ") + scalar_name<S>(), scale));
     check_bits<S, N>(qdd, dyn);
-    if constexpr (std::is_same_v<S, float>) CHECK(close(qdd, dyn, tol<S>(n), "forward_dynamics float vs double"));
+    // the forward error of the Cholesky solve grows with cond(H) (that of aba, measured, with n only)
+    if constexpr (std::is_same_v<S, float>)
+      CHECK(close(qdd, dyn, tol<S>(cond(MatX(ref.H))), "forward_dynamics float vs double"));
   }
 }
 
