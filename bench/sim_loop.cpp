@@ -1,7 +1,7 @@
 // The closed loop from C++ (issue 18): the paper's example 1 (line5r: a 5-R arm along a straight line under the
 // pseudoinverse control (16)) simulated for 10 s by sim::simulate, with 1001 output samples (dt = 0.01), and the
-// pieces of its cost timed alone: one right-hand side (task, controller, forward dynamics), one output sample's
-// extra work, and a run with a single output sample.
+// pieces of its cost timed alone: one right-hand side (task, controller, forward dynamics), the same run recording
+// the state alone, and a run with two output samples (what the 999 others cost is the difference).
 //
 //   sim_loop [--trajectory=FILE] [--once=K] [Google Benchmark flags]
 //
@@ -79,6 +79,19 @@ void BM_line5r_10s_two_samples(benchmark::State& state) {
   add_counters(state, r);
 }
 
+/// The same 1001 samples of the state, tip and reference alone (Options::record_torques = false): no controller
+/// or forward dynamics at the samples.
+void BM_line5r_10s_states(benchmark::State& state) {
+  Line5r s;
+  s.options.record_torques = false;
+  nrplanar::sim::Result r;
+  for (auto _ : state) {
+    r = s.run();
+    benchmark::DoNotOptimize(r.q.data());
+  }
+  add_counters(state, r);
+}
+
 /// One right-hand side's model work as the simulator does it: the task, the controller (through std::function),
 /// the forward dynamics (aba), at the states of the run.
 void BM_line5r_rhs(benchmark::State& state) {
@@ -102,6 +115,7 @@ void BM_line5r_rhs(benchmark::State& state) {
 }
 
 BENCHMARK(BM_line5r_10s)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_line5r_10s_states)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_line5r_10s_two_samples)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_line5r_rhs)->Unit(benchmark::kNanosecond);
 

@@ -46,10 +46,9 @@ class ComputedTorqueControl {
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s]; the task reference is not used.
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& /*ref*/,
                Vector& tau) {
-    detail::controller_terms(model_, data_, q, qd);
+    fast_kinematics(model_, data_, q, qd);  // x, J, Jd: all the law needs besides H qdd
     a_ = qdd_ref_ + p_.Kv * (qd_ref_ - qd) + p_.Kp * (q_ref_ - q);
-    tau.noalias() = data_.H * a_;
-    tau += data_.nle;
+    tau = rnea(model_, data_, q, qd, a_);  // H qdd + h + B qd + g in O(n), without forming H
   }
 
   /// Joint reference [rad], [rad/s], [rad/s^2] (dim n each).

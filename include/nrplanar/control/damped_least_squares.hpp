@@ -54,7 +54,7 @@ class DampedLeastSquaresControl {
 
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s] and the task reference at time t [s].
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
-    detail::controller_terms(model_, data_, q, qd);
+    fast_kinematics(model_, data_, q, qd);  // x, J, Jd: all the law needs besides H qdd
     detail::with_task(model_, data_, qd, ref, p_, point_, [&](const auto& J, const auto& a) { resolve(J, a, q, qd, tau); });
   }
 
@@ -84,8 +84,7 @@ class DampedLeastSquaresControl {
       p_.evaluate(q, qd, xi_, grad_);
       detail::add_null_space(qdd_, Jp, J, xi_);
     }
-    tau.noalias() = data_.H * qdd_;
-    tau += data_.nle;
+    tau = rnea(model_, data_, q, qd, qdd_);  // H qdd + h + B qd + g in O(n), without forming H
   }
 
   Model<Scalar, N> model_;

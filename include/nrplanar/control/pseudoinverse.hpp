@@ -32,6 +32,8 @@ struct PseudoinverseParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTo
 /// The commanded joint acceleration is qdd = J^+ a + (I - J^+ J) xi with a the bracket of (16) and xi the optional
 /// null-space term; tau = H qdd + h + B qd + g. With the exact model J qdd = a, so the task error obeys
 /// e_dd + Kv e_d + Kp e = 0 whatever xi is. Without a null-space term nothing controls the self-motion.
+/// One call is O(n) for a 2- or 3-row task: fast_kinematics, the m x m inverse, and rnea(q, qd, qdd) for
+/// H qdd + h + B qd + g without forming H.
 /// The task may name any point of the arm and the last link's orientation (TaskReference): J and a then have m = 2
 /// or 3 rows, and J J^T is m x m. Throws SingularityError when sigma_min(J)/sigma_max(J) <= singular_tolerance.
 template <typename Scalar, int N = Eigen::Dynamic>
@@ -47,7 +49,7 @@ class PseudoinverseControl {
 
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s] and the task reference at time t [s].
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
-    detail::controller_terms(model_, data_, q, qd);
+    fast_kinematics(model_, data_, q, qd);  // x, J, Jd: all the law needs besides H qdd
     detail::with_task(model_, data_, qd, ref, p_, point_, [&](const auto& J, const auto& a) { resolve(J, a, q, qd, tau); });
   }
 
@@ -68,8 +70,7 @@ class PseudoinverseControl {
       p_.evaluate(q, qd, xi_, grad_);
       detail::add_null_space(qdd_, Jp, J, xi_);
     }
-    tau.noalias() = data_.H * qdd_;
-    tau += data_.nle;
+    tau = rnea(model_, data_, q, qd, qdd_);  // H qdd + h + B qd + g in O(n), without forming H
   }
 
   Model<Scalar, N> model_;

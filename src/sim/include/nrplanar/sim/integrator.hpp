@@ -31,6 +31,7 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "options.hpp"
+#include "vector_ops.hpp"
 
 namespace nrplanar {
 inline namespace NRPLANAR_ABI {
@@ -253,8 +254,10 @@ class Integrator {
     const sunindextype n = y.size();
     y_.reset(N_VMake_Serial(n, y.data(), ctx));
     if (!y_) fail_alloc("N_VMake_Serial");
+    detail::use_inline_ops(y_.get());  // before CVodeInit: its history and work vectors are clones of y
     out_.reset(N_VMake_Serial(n, y.data(), ctx));  // re-pointed at the caller's buffer by interpolate()
     if (!out_) fail_alloc("N_VMake_Serial");
+    detail::use_inline_ops(out_.get());  // the interpolation's linear combination runs on its target's table
     mem_.reset(CVodeCreate(o.method == Method::bdf ? CV_BDF : CV_ADAMS, ctx));
     if (!mem_) fail_alloc("CVodeCreate");
 #if SUNDIALS_VERSION_MAJOR < 7
@@ -276,6 +279,7 @@ class Integrator {
       NLS_.reset(SUNNonlinSol_FixedPoint(y_.get(), 0, ctx));
       if (!NLS_) fail_alloc("SUNNonlinSol_FixedPoint");
       check(CVodeSetNonlinearSolver(mem_.get(), NLS_.get()), "CVodeSetNonlinearSolver");
+      check(CVodeSetMaxNonlinIters(mem_.get(), static_cast<int>(o.fixed_point_iterations)), "CVodeSetMaxNonlinIters");
     }
     if (sys.sensitivity_count() > 0) init_sensitivities(!newton);
     check(CVodeSetMaxNumSteps(mem_.get(), o.max_steps), "CVodeSetMaxNumSteps");

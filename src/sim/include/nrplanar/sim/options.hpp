@@ -50,6 +50,14 @@ struct Options {
   double dt = 0.01;         ///< output interval [s] when output_times is empty: t0, t0 + dt, ..., t_end
   std::vector<double> output_times;  ///< explicit output times, increasing, within [t0, t_end]
   long max_steps = 100000;  ///< largest number of internal steps between two outputs, ticks or events
+  /// Most fixed-point iterations per step before CVODE counts a convergence failure and shrinks the step. CVODE's
+  /// default, 3, fails on the rounding noise of an arm near rest (the iteration's rate estimate is noise there) and
+  /// makes the steps, and their number, depend on that noise; 5 takes fewer steps and is more accurate.
+  long fixed_point_iterations = 5;
+  /// Dynamic runs: record tau, tau_applied and qdd at every output sample, which runs the controller and the forward
+  /// dynamics once more per sample. false leaves those columns empty (0 columns) and records the state, the tip,
+  /// the reference and the contact alone: a densely sampled run then costs about half as much.
+  bool record_torques = true;
   /// 0: the controller is evaluated wherever CVODE needs the right-hand side (continuous control). > 0: a digital
   /// controller at this period [s] with zero-order hold: the integration stops at every tick t0 + k period, the
   /// controller runs once on the state there, and CVODE is re-initialised with the new, constant input.
@@ -84,6 +92,12 @@ struct Options {
         NRPLANAR_FIELD(output_times, "s", "explicit output times, increasing, within [t0, t_end] (empty: every dt)"),
         NRPLANAR_FIELD(max_steps, "", "largest number of internal steps between two outputs, ticks or events",
                        catalog::at_least(1)),
+        NRPLANAR_FIELD(fixed_point_iterations, "",
+                       "most fixed-point iterations per step before the step is shrunk (CVODE's default is 3)",
+                       catalog::at_least(1)),
+        NRPLANAR_FIELD(record_torques, "",
+                       "record tau, tau_applied and qdd at every output sample (dynamic runs; false: the state, tip, "
+                       "reference and contact alone, about half the cost of a densely sampled run)"),
         NRPLANAR_FIELD(control_period, "s",
                        "period of a sampled controller with zero-order hold (0: continuous control)",
                        catalog::nonnegative()));

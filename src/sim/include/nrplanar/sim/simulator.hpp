@@ -397,12 +397,16 @@ class DynamicLoop : public ClosedLoop {
   void record(double t, const double* y, Result& r, long row, bool tolerant) override {
     load(y);
     try {
-      if (sampled) reference_at(t);
-      else control(t);
-      dynamics();
-      r.tau.row(row) = tau_cmd_.transpose();
-      if (r.tau_applied.cols()) r.tau_applied.row(row) = tau_act_.transpose();
-      r.qdd.row(row) = qdd_.transpose();
+      if (!options_.record_torques) {  // the state alone: no controller or forward dynamics at the sample
+        reference_at(t);
+      } else {
+        if (sampled) reference_at(t);
+        else control(t);
+        dynamics();
+        r.tau.row(row) = tau_cmd_.transpose();
+        if (r.tau_applied.cols()) r.tau_applied.row(row) = tau_act_.transpose();
+        r.qdd.row(row) = qdd_.transpose();
+      }
       if (contact_) record_contact(y, r, row);
     } catch (...) {
       if (!tolerant) throw;
@@ -415,9 +419,10 @@ class DynamicLoop : public ClosedLoop {
 
   void allocate(Result& r, long rows) const override {
     allocate_common(r, rows);
-    r.qdd.resize(rows, n_);
-    r.tau.resize(rows, n_);
-    r.tau_applied.resize(rows, plant_.limits.saturates() ? n_ : 0);
+    const long inputs = options_.record_torques ? n_ : 0;
+    r.qdd.resize(rows, inputs);
+    r.tau.resize(rows, inputs);
+    r.tau_applied.resize(rows, plant_.limits.saturates() ? inputs : 0);
     const long c = contact_ ? rows : 0;
     r.contact_force.resize(c, contact_ ? 2 : 0);
     r.contact_point.resize(c, 2 * m_);

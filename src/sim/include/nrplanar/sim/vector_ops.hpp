@@ -1,0 +1,84 @@
+/// @file sim/vector_ops.hpp
+/// The vector operations CVODES spends its own time in, compiled in the caller's translation unit for the short
+/// state vectors of an arm (2n numbers, n of a few to a few hundred).
+///
+/// CVODES does its arithmetic through the N_Vector's table of operations. The serial library's entries are
+/// general (special cases, helper calls, no inlining across the library boundary) and, for a 10-number state, cost
+/// about 280 instructions per linear sum; the Adams predictor alone makes q (q + 1) / 2 of them per step. These
+/// loops replace the hot entries of a serial vector's table (its clones, CVODES's history and work vectors, inherit
+/// them) and keep the serial layout, so that the dense linear solver and N_VGetArrayPointer work as before.
+#pragma once
+
+#include <nrplanar/abi.hpp>
+
+#include <cmath>
+
+#include <nvector/nvector_serial.h>
+
+namespace nrplanar {
+inline namespace NRPLANAR_ABI {
+namespace sim {
+namespace detail {
+
+/// z = a x + b y (N_VLinearSum).
+inline void linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(x);
+  const sunrealtype *xd = NV_DATA_S(x), *yd = NV_DATA_S(y);
+  sunrealtype* zd = NV_DATA_S(z);
+  for (sunindextype i = 0; i < n; ++i) zd[i] = a * xd[i] + b * yd[i];
+}
+
+/// z = c x (N_VScale).
+inline void scale(sunrealtype c, N_Vector x, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(x);
+  const sunrealtype* xd = NV_DATA_S(x);
+  sunrealtype* zd = NV_DATA_S(z);
+  for (sunindextype i = 0; i < n; ++i) zd[i] = c * xd[i];
+}
+
+/// sqrt(sum_i (x_i w_i)^2 / n), the weighted root-mean-square norm of CVODES's error tests (N_VWrmsNorm).
+inline sunrealtype wrms_norm(N_Vector x, N_Vector w) {
+  const sunindextype n = NV_LENGTH_S(x);
+  const sunrealtype *xd = NV_DATA_S(x), *wd = NV_DATA_S(w);
+  sunrealtype sum = 0;
+  for (sunindextype i = 0; i < n; ++i) sum += (xd[i] * wd[i]) * (xd[i] * wd[i]);
+  return std::sqrt(sum / static_cast<sunrealtype>(n));
+}
+
+/// z = sum_k c_k X_k (N_VLinearCombination; z may be X_0): the predictor's and the interpolation's sums.
+inline int linear_combination(int nvec, sunrealtype* c, N_Vector* X, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(z);
+  sunrealtype* zd = NV_DATA_S(z);
+  for (sunindextype i = 0; i < n; ++i) {
+    sunrealtype s = c[0] * NV_DATA_S(X[0])[i];
+    for (int k = 1; k < nvec; ++k) s += c[k] * NV_DATA_S(X[k])[i];
+    zd[i] = s;
+  }
+  return 0;
+}
+
+/// Z_k = a_k x + Y_k for k < nvec (N_VScaleAddMulti; Z_k may be Y_k).
+inline int scale_add_multi(int nvec, sunrealtype* a, N_Vector x, N_Vector* Y, N_Vector* Z) {
+  const sunindextype n = NV_LENGTH_S(x);
+  const sunrealtype* xd = NV_DATA_S(x);
+  for (int k = 0; k < nvec; ++k) {
+    const sunrealtype *yd = NV_DATA_S(Y[k]);
+    sunrealtype* zd = NV_DATA_S(Z[k]);
+    for (sunindextype i = 0; i < n; ++i) zd[i] = a[k] * xd[i] + yd[i];
+  }
+  return 0;
+}
+
+/// Puts the operations above into the table of the serial vector v; the vectors cloned from it inherit them.
+inline void use_inline_ops(N_Vector v) {
+  v->ops->nvlinearsum = linear_sum;
+  v->ops->nvscale = scale;
+  v->ops->nvwrmsnorm = wrms_norm;
+  v->ops->nvlinearcombination = linear_combination;
+  v->ops->nvscaleaddmulti = scale_add_multi;
+}
+
+}  // namespace detail
+}  // namespace sim
+}  // namespace NRPLANAR_ABI
+}  // namespace nrplanar
