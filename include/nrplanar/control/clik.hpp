@@ -45,7 +45,9 @@ struct ClikParams : NullSpace<Scalar, N>, SingularTolerance {
 template <typename Scalar, int N = Eigen::Dynamic>
 class ClikControl {
  public:
+  /// Its parameters: gain K, null-space term, damped least-squares factor, singular tolerance.
   using Params = ClikParams<Scalar, N>;
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
   static constexpr bool kinematic = Params::kind.flags & catalog::velocity_level;  ///< its output is qd
 
@@ -61,7 +63,9 @@ class ClikControl {
                                [&](const auto& J, const auto& v) { resolve(J, v, q, qd); });
   }
 
+  /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
+  /// The workspace of the last compute(): the tip kinematics at its q (data().x, J).
   const Data<Scalar, N>& data() const { return data_; }
 
  private:

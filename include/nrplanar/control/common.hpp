@@ -21,9 +21,13 @@ inline namespace NRPLANAR_ABI {
 /// Thrown by a controller that needs (J J^T)^{-1} at a configuration where J loses rank.
 class SingularityError : public std::runtime_error {
  public:
+  /// `controller` names the controller in the message; sigma_min <= sigma_max are the singular values
+  /// of the inverted task Jacobian (of J, or of J H^(-1/2) for an inertia-weighted inverse).
   SingularityError(const std::string& controller, double sigma_min, double sigma_max)
       : std::runtime_error(message(controller, sigma_min, sigma_max)), sigma_min_(sigma_min), sigma_max_(sigma_max) {}
+  /// The smallest singular value of the inverted task Jacobian at the failing configuration.
   double sigma_min() const { return sigma_min_; }
+  /// The largest singular value of the inverted task Jacobian at the failing configuration.
   double sigma_max() const { return sigma_max_; }
 
  private:
@@ -137,6 +141,7 @@ struct TaskGains {
 
 /// The smallest ratio sigma_min(J)/sigma_max(J) at which a controller still inverts J J^T (a field group).
 struct SingularTolerance {
+  /// The ratio sigma_min/sigma_max at or below which the controller throws SingularityError.
   double singular_tolerance = 1e-6;
   /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {

@@ -35,7 +35,9 @@ struct ComputedTorqueParams {
 template <typename Scalar, int N = Eigen::Dynamic>
 class ComputedTorqueControl {
  public:
+  /// Its parameters: the joint set point and the joint gains.
   using Params = ComputedTorqueParams<Scalar, N>;
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
@@ -58,7 +60,9 @@ class ComputedTorqueControl {
     qd_ref_ = qd_ref;
     qdd_ref_ = qdd_ref;
   }
+  /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
+  /// The workspace of the last compute(): kinematics, data().H and data().nle at its q, qd.
   const Data<Scalar, N>& data() const { return data_; }
 
  private:

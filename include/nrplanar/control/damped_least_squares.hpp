@@ -44,7 +44,9 @@ struct DampedLeastSquaresParams : TaskGains<Scalar>, NullSpace<Scalar, N> {
 template <typename Scalar, int N = Eigen::Dynamic>
 class DampedLeastSquaresControl {
  public:
+  /// Its parameters: task gains, null-space term and the damping schedule (epsilon, lambda_max).
   using Params = DampedLeastSquaresParams<Scalar, N>;
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
@@ -60,7 +62,9 @@ class DampedLeastSquaresControl {
 
   const Scalar& lambda2() const { return lambda2_; }  ///< damping lambda^2 of the last call [m^2/rad^2]
   const Vector& qdd() const { return qdd_; }          ///< the commanded joint acceleration [rad/s^2]
+  /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
+  /// The workspace of the last compute(): kinematics, data().H and data().nle at its q, qd.
   const Data<Scalar, N>& data() const { return data_; }
 
  private:

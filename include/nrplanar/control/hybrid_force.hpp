@@ -15,7 +15,9 @@ inline namespace NRPLANAR_ABI {
 /// Parameters of HybridForceControl.
 template <typename Scalar, int N = Eigen::Dynamic>
 struct HybridForceParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTolerance {
+  /// A planar vector: a point, velocity or force in the base frame (dim 2).
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "hybrid_force", "HybridForceControl",
       "Hybrid position/force control along a surface of normal n (Raibert and Craig, in operational space): the "
@@ -27,6 +29,7 @@ struct HybridForceParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTole
   Scalar force = Scalar(10);                        ///< F_d [N]
   Scalar force_gain = Scalar(1);                    ///< Kf
   Scalar normal_damping = Scalar(50);               ///< Dn [1/s]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::tuple_cat(
         std::make_tuple(
@@ -59,8 +62,11 @@ struct HybridForceParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTole
 template <typename Scalar, int N = Eigen::Dynamic>
 class HybridForceControl {
  public:
+  /// Its parameters: surface normal, force set point and gains, task gains, null-space term.
   using Params = HybridForceParams<Scalar, N>;
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
+  /// A planar vector: a point, velocity or force in the base frame (dim 2).
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
@@ -82,7 +88,9 @@ class HybridForceControl {
     inertia_.add_null_space(p_, data_, q, qd, tau);
   }
 
+  /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
+  /// The workspace of the last compute(): kinematics, data().H and data().nle at its q, qd.
   const Data<Scalar, N>& data() const { return data_; }
 
  private:

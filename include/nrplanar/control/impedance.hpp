@@ -12,6 +12,7 @@ inline namespace NRPLANAR_ABI {
 /// Parameters of ImpedanceControl.
 template <typename Scalar, int N = Eigen::Dynamic>
 struct ImpedanceParams : NullSpace<Scalar, N>, SingularTolerance {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "impedance", "ImpedanceControl",
       "Task-space impedance control (Hogan): tau = J^T (K (x_r - x) + D (xd_r - xd)) + g(q) + N^T H xi, the tip a "
@@ -20,6 +21,7 @@ struct ImpedanceParams : NullSpace<Scalar, N>, SingularTolerance {
       catalog::follows_task};
   Scalar stiffness = Scalar(1000);  ///< K [N/m]
   Scalar damping = Scalar(60);      ///< D [N s/m]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::tuple_cat(
         std::make_tuple(NRPLANAR_FIELD(stiffness, "N/m", "target stiffness K of the tip, the same along x and y",
@@ -39,7 +41,9 @@ struct ImpedanceParams : NullSpace<Scalar, N>, SingularTolerance {
 template <typename Scalar, int N = Eigen::Dynamic>
 class ImpedanceControl {
  public:
+  /// Its parameters: tip stiffness and damping, null-space term, singular tolerance.
   using Params = ImpedanceParams<Scalar, N>;
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
@@ -59,7 +63,10 @@ class ImpedanceControl {
     }
   }
 
+  /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
+  /// The workspace of the last compute(): tip kinematics and data().g at its q, and data().H when the null-space
+  /// term is active.
   const Data<Scalar, N>& data() const { return data_; }
 
  private:

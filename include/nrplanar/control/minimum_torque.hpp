@@ -41,8 +41,11 @@ struct MinimumTorqueParams : TaskGains<Scalar>, SingularTolerance {
 template <typename Scalar, int N = Eigen::Dynamic>
 class MinimumTorqueControl {
  public:
+  /// Its parameters: task gains, null-space torque damping, singular tolerance.
   using Params = MinimumTorqueParams<Scalar, N>;
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
+  /// A joint-space matrix (dim n x n).
   using Matrix = Eigen::Matrix<Scalar, N, N>;
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
@@ -57,7 +60,9 @@ class MinimumTorqueControl {
     detail::with_task(model_, data_, qd, ref, p_, point_, [&](const auto& J, const auto& a) { resolve(J, a, qd, tau); });
   }
 
+  /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
+  /// The workspace of the last compute(): kinematics, data().H and data().nle at its q, qd.
   const Data<Scalar, N>& data() const { return data_; }
 
  private:

@@ -20,6 +20,7 @@ inline namespace NRPLANAR_ABI {
 /// distance). A field group of the task-space controllers' parameters.
 template <typename Scalar, int N = Eigen::Dynamic>
 struct NullSpace {
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
   /// Writes grad w(q) into its second argument; must not allocate (the criteria of criteria.hpp don't).
   using Gradient = std::function<void(const Vector& q, Vector& grad)>;
@@ -39,6 +40,7 @@ struct NullSpace {
                        "gain on the criterion's gradient: > 0 climbs it (manipulability), < 0 descends it"));
   }
 
+  /// True when the term is nonzero: null_damping != 0, or a criterion with criterion_gain != 0.
   bool active() const { return null_damping != Scalar(0) || (criterion && criterion_gain != Scalar(0)); }
 
   /// xi into `xi`, using `grad` as workspace (both dim n, preallocated). `qd` is ignored at the velocity level.

@@ -36,8 +36,11 @@ struct OperationalSpaceParams : TaskGains<Scalar>, NullSpace<Scalar, N>, Singula
 template <typename Scalar, int N = Eigen::Dynamic>
 class OperationalSpaceControl {
  public:
+  /// Its parameters: task gains, null-space term, singular tolerance.
   using Params = OperationalSpaceParams<Scalar, N>;
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
+  /// A joint-space matrix (dim n x n).
   using Matrix = Eigen::Matrix<Scalar, N, N>;
   /// Task-space inertia, m x m with m <= 3 (a fixed maximum size: no allocation).
   using MatrixLambda = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
@@ -57,7 +60,9 @@ class OperationalSpaceControl {
 
   /// Task-space inertia of the last call, m x m [kg] (for the position rows; kg m^2 for the orientation row).
   const MatrixLambda& Lambda() const { return Lambda_; }
+  /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
+  /// The workspace of the last compute(): kinematics, data().H and data().nle at its q, qd.
   const Data<Scalar, N>& data() const { return data_; }
 
  private:

@@ -35,7 +35,9 @@ struct PdGravityParams {
 template <typename Scalar, int N = Eigen::Dynamic>
 class PdGravityControl {
  public:
+  /// Its parameters: the joint set point and the joint gains.
   using Params = PdGravityParams<Scalar, N>;
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
@@ -50,10 +52,14 @@ class PdGravityControl {
     tau = kp_.cwiseProduct(q_ref_ - q) - kd_.cwiseProduct(qd) + data_.g;
   }
 
+  /// Replaces the joint set point q_r [rad] (dim n) for the following calls; the gains stay.
   void set_reference(const Vector& q_ref) { q_ref_ = q_ref; }
   Vector& kp() { return kp_; }  ///< per-joint stiffness [N m/rad] (dim n), from Kp at construction
   Vector& kd() { return kd_; }  ///< per-joint damping [N m s/rad] (dim n), from Kd at construction
+  /// The parameters it was built with, as the constructor checked them (set_reference, kp(), kd() do not
+  /// change them).
   const Params& params() const { return p_; }
+  /// The workspace of the last compute(): data().g, the gravity torques at its q.
   const Data<Scalar, N>& data() const { return data_; }
 
  private:

@@ -37,7 +37,9 @@ struct PseudoinverseParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTo
 template <typename Scalar, int N = Eigen::Dynamic>
 class PseudoinverseControl {
  public:
+  /// Its parameters: task gains, null-space term, singular tolerance.
   using Params = PseudoinverseParams<Scalar, N>;
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
@@ -52,7 +54,9 @@ class PseudoinverseControl {
   }
 
   const Vector& qdd() const { return qdd_; }  ///< the commanded joint acceleration of the last call [rad/s^2]
+  /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
+  /// The workspace of the last compute(): kinematics, data().H and data().nle at its q, qd.
   const Data<Scalar, N>& data() const { return data_; }
 
  private:

@@ -21,7 +21,9 @@ inline namespace NRPLANAR_ABI {
 /// Parameters of SnsControl.
 template <typename Scalar, int N = Eigen::Dynamic>
 struct SnsParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTolerance {
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "sns", "SnsControl",
       "Saturation in the null space (Flacco, De Luca and Khatib): the least-norm qdd of (16) that keeps every "
@@ -36,6 +38,7 @@ struct SnsParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTolerance {
   Vector tau_max = catalog::unset<Vector>();  ///< [N m]
   Scalar limit_gain = Scalar(10);             ///< [1/s]
 
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::tuple_cat(
         TaskGains<Scalar>::fields(),
@@ -90,8 +93,11 @@ struct SnsParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTolerance {
 template <typename Scalar, int N = Eigen::Dynamic>
 class SnsControl {
  public:
+  /// Its parameters: task gains, joint and torque limits, barrier rate, null-space term.
   using Params = SnsParams<Scalar, N>;
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
+  /// A joint-space matrix (dim n x n).
   using Matrix = Eigen::Matrix<Scalar, N, N>;
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
@@ -120,11 +126,14 @@ class SnsControl {
   const Scalar& scale() const { return scale_; }
   /// The number of joint and torque rows saturated in the last call.
   int saturated() const { return nsat_; }
-  /// The joint acceleration bounds of the last call [rad/s^2] (dim n; -inf/+inf where a joint has no limit).
+  /// The lower joint acceleration bounds of the last call [rad/s^2] (dim n; -inf where a joint has no limit).
   const Vector& lower() const { return lo_; }
+  /// The upper joint acceleration bounds of the last call [rad/s^2] (dim n; +inf where a joint has no limit).
   const Vector& upper() const { return hi_; }
   const Vector& qdd() const { return qdd_; }  ///< the commanded joint acceleration of the last call [rad/s^2]
+  /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
+  /// The workspace of the last compute(): kinematics, data().H and data().nle at its q, qd.
   const Data<Scalar, N>& data() const { return data_; }
 
  private:

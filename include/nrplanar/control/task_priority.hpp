@@ -20,7 +20,9 @@ inline namespace NRPLANAR_ABI {
 /// Parameters of TaskPriorityControl.
 template <typename Scalar, int N = Eigen::Dynamic>
 struct TaskPriorityParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTolerance {
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "task_priority", "TaskPriorityControl",
       "A stack of tasks at the acceleration level, each resolved in the null space of those above it (Siciliano and "
@@ -31,6 +33,7 @@ struct TaskPriorityParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTol
   /// How each level is inverted and the null spaces are weighted.
   enum class Projection { orthogonal, dynamically_consistent };
 
+  /// How the levels are inverted and weighted: orthogonal (P_0 = I) or dynamically_consistent (P_0 = H^-1).
   Projection projection = Projection::orthogonal;
   TaskParameter<Scalar> secondary;            ///< empty: none
   Scalar secondary_Kp = Scalar(100);          ///< [1/s^2]
@@ -44,6 +47,7 @@ struct TaskPriorityParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTol
   Scalar posture_Kp = Scalar(0);              ///< [1/s^2]
   Scalar damping = Scalar(0.01);              ///< [m/rad]
 
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::tuple_cat(
         TaskGains<Scalar>::fields(),
@@ -104,8 +108,11 @@ struct TaskPriorityParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTol
 template <typename Scalar, int N = Eigen::Dynamic>
 class TaskPriorityControl {
  public:
+  /// Its parameters: the task stack's gains and levels, null-space term, singular tolerance.
   using Params = TaskPriorityParams<Scalar, N>;
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
+  /// A joint-space matrix (dim n x n).
   using Matrix = Eigen::Matrix<Scalar, N, N>;
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
@@ -158,7 +165,9 @@ class TaskPriorityControl {
   /// The clearance of the last call (distance [m] +inf without obstacles; set only when activation > 0).
   const Clearance<Scalar, N>& clearance() const { return clearance_; }
   const Vector& qdd() const { return qdd_; }  ///< the commanded joint acceleration of the last call [rad/s^2]
+  /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
+  /// The workspace of the last compute(): kinematics, data().H and data().nle at its q, qd.
   const Data<Scalar, N>& data() const { return data_; }
 
  private:
