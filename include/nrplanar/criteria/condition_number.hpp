@@ -31,8 +31,11 @@ struct ConditionNumberParams {
 template <typename Scalar, int N = Eigen::Dynamic>
 class ConditionNumber {
  public:
+  /// Its parameters: none (ConditionNumberParams is empty, the kind's catalog entry only).
   using Params = ConditionNumberParams;
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
+  /// Copies `model` and sizes the workspace for it, the only allocation (the parameters hold nothing).
   explicit ConditionNumber(const Model<Scalar, N>& model, const Params& = {})
       : model_(model), data_(model_), zero_(Vector::Zero(model.n())), G_(Eigen::Matrix<Scalar, 2, N>::Zero(2, model.n())) {}
 

@@ -29,10 +29,15 @@ struct DynamicManipulabilityParams {
 template <typename Scalar, int N = Eigen::Dynamic>
 class DynamicManipulability {
  public:
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
+  /// A joint-space matrix (dim n x n).
   using Matrix = Eigen::Matrix<Scalar, N, N>;
+  /// A 2 x n matrix such as J or W = J H^-1 (dim 2 x n).
   using Matrix2N = Eigen::Matrix<Scalar, 2, N>;
+  /// Its parameters: none (DynamicManipulabilityParams is empty, the kind's catalog entry only).
   using Params = DynamicManipulabilityParams;
+  /// Copies `model` and sizes the workspace for it, the only allocation (the parameters hold nothing).
   explicit DynamicManipulability(const Model<Scalar, N>& model, const Params& = {})
       : model_(model), data_(model_), zero_(Vector::Zero(model.n())),
         llt_(Matrix::Identity(model.n(), model.n())),

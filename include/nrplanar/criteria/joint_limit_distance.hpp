@@ -24,6 +24,7 @@ struct JointLimitDistanceParams {
                            NRPLANAR_FIELD(q_max, "rad", "upper joint limits, each above its q_min", catalog::any(),
                                           catalog::required));
   }
+  /// The rule between the fields: q_max[i] > q_min[i] for every joint i.
   void check(long /*n*/) const {
     for (Eigen::Index i = 0; i < q_min.size(); ++i)
       if (!(value_of(q_max(i)) > value_of(q_min(i))))
@@ -39,7 +40,9 @@ struct JointLimitDistanceParams {
 template <typename Scalar, int N = Eigen::Dynamic>
 class JointLimitDistance {
  public:
+  /// Its parameters: the joint limits q_min, q_max.
   using Params = JointLimitDistanceParams<Scalar, N>;
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
   /// \throws ParameterError naming the limit that fails its check (sizes, q_max > q_min).
   JointLimitDistance(const Model<Scalar, N>& model, const Params& params)

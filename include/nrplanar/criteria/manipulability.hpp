@@ -28,8 +28,11 @@ struct ManipulabilityParams {
 template <typename Scalar, int N = Eigen::Dynamic>
 class Manipulability {
  public:
+  /// Its parameters: none (ManipulabilityParams is empty, the kind's catalog entry only).
   using Params = ManipulabilityParams;
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
+  /// Copies `model` and sizes the workspace for it, the only allocation (the parameters hold nothing).
   explicit Manipulability(const Model<Scalar, N>& model, const Params& = {})
       : model_(model), data_(model_), zero_(Vector::Zero(model.n())), G_(Eigen::Matrix<Scalar, 2, N>::Zero(2, model.n())) {}
 

@@ -14,6 +14,7 @@ inline namespace NRPLANAR_ABI {
 /// Parameters of ObstacleClearance.
 template <typename Scalar>
 struct ObstacleClearanceParams {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "obstacle_clearance", "ObstacleClearance",
       "The arm's clearance d(q), the smallest distance between a link and an obstacle: climb it (criterion_gain > "
@@ -22,6 +23,7 @@ struct ObstacleClearanceParams {
   World<Scalar> obstacles;                ///< the obstacles [m]
   Scalar link_radius = Scalar(0);         ///< [m]
   Scalar activation = Scalar(0);          ///< [m]; 0: w = d everywhere
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::make_tuple(
         NRPLANAR_FIELD(obstacles, "m", "the obstacles (a run file: the run's obstacles when left out)",
@@ -42,7 +44,9 @@ struct ObstacleClearanceParams {
 template <typename Scalar, int N = Eigen::Dynamic>
 class ObstacleClearance {
  public:
+  /// Its parameters: the obstacles, the links' capsule radius and the activation distance.
   using Params = ObstacleClearanceParams<Scalar>;
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
@@ -70,6 +74,7 @@ class ObstacleClearance {
   }
   /// The clearance of the last call: distance, closest pair and gradient (world/clearance.hpp).
   const Clearance<Scalar, N>& clearance() const { return clearance_; }
+  /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
 
  private:
