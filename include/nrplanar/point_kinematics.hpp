@@ -18,9 +18,12 @@ inline namespace NRPLANAR_ABI {
 /// point_kinematics() writes into it and allocates nothing. Rows 0..m-1 of every member hold the result.
 template <typename Scalar, int N = Eigen::Dynamic>
 struct PointKinematics {
+  /// A task-space vector: x, y [m] and phi_n [rad], or their rates (dim 3).
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  /// Task rows over the joints: x, y and phi_n (dim 3 x n).
   using Matrix3N = Eigen::Matrix<Scalar, 3, N>;
 
+  /// Sizes J and Jd for `model` (3 x n, zero), the only allocation.
   explicit PointKinematics(const Model<Scalar, N>& model)
       : J(Matrix3N::Zero(3, model.n())), Jd(Matrix3N::Zero(3, model.n())) {}
 

@@ -59,10 +59,12 @@ enum class ContactMode { separated, stick, slip };
 /// One element-obstacle pair at the last Contact::compute(). Vectors in the base frame.
 template <typename Scalar>
 struct ContactPair {
+  /// A planar vector: a point, velocity or force in the base frame (dim 2).
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
   int element = 0;   ///< 0 for the tip ball; the link 0..n-1 for capsules
   int link = 0;      ///< the link that carries the element (n - 1 for the tip ball)
   int obstacle = 0;  ///< index in the World
+  /// Apart, sticking or slipping at the last compute().
   ContactMode mode = ContactMode::separated;
   Scalar depth = Scalar(0);       ///< delta = r - d [m]: > 0 in contact
   Scalar depth_rate = Scalar(0);  ///< d delta / dt [m/s]
@@ -90,9 +92,13 @@ struct ContactPair {
 template <typename Scalar, int N = Eigen::Dynamic>
 class Contact {
  public:
+  /// Its parameters: the normal and friction laws, the element radius, tip ball or links.
   using Params = ContactParams<Scalar>;
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
+  /// A planar vector: a point, velocity or force in the base frame (dim 2).
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  /// The tangential states z, one bristle deflection per pair [m] (dim size()).
   using States = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   /// Switching functions per pair: onset (delta), the normal force's clamp, stick/slip, a wall's crossing.
   static constexpr int roots_per_pair = 4;
@@ -162,7 +168,7 @@ class Contact {
   /// None marks a jump of the state: z and its rate are continuous through every one of them (no re-set of z is
   /// needed at onset, release or a stick/slip change); they mark kinks of the right-hand side, where CVODE should
   /// stop and restart its multistep method, and the events the Result records.
-  /// \param g output (dim roots()), e.g. an Eigen::Map of CVODE's gout
+  /// \param g_out output (dim roots()), e.g. an Eigen::Map of CVODE's gout
   template <typename Dg>
   void switching(const Eigen::MatrixBase<Dg>& g_out) const {
     auto& g = const_cast<Eigen::MatrixBase<Dg>&>(g_out);
@@ -178,7 +184,7 @@ class Contact {
   }
 
   /// \brief d delta / dq of pair i at the last compute(): -(c - p_j) x n for the joints j <= link, 0 beyond.
-  /// \param grad output [m/rad] (dim n)
+  /// \param i the pair, 0 <= i < size(); \param grad_out output [m/rad] (dim n)
   template <typename Dg>
   void depth_gradient(int i, const Eigen::MatrixBase<Dg>& grad_out) const {
     auto& grad = const_cast<Eigen::MatrixBase<Dg>&>(grad_out);
@@ -204,6 +210,7 @@ class Contact {
   const Scalar& dissipation() const { return dissipation_; }     ///< sum of D_n + D_t >= 0 [W]
   /// Power delivered to the arm, qd . tau_c = -(d/dt potential_energy + dissipation) [W].
   const Scalar& power() const { return power_; }
+  /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
   /// The workspace of the last compute(): data().joints, x, J of the arm at q.
   const Data<Scalar, N>& data() const { return data_; }

@@ -44,6 +44,7 @@ inline namespace NRPLANAR_ABI {
 /// of 0.3 mm, a tool ball of 1 cm radius (a wall holds up to k radius^p = 100 N).
 template <typename Scalar>
 struct ContactParams {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "contact", "Contact",
       "Compliant contact of the tip (a ball of radius radius) or of every link (capsules) with the obstacles: "
@@ -58,6 +59,7 @@ struct ContactParams {
   Scalar radius = Scalar(0.01);                ///< r [m] >= 0
   bool links = false;                          ///< every link a capsule of radius r, not only the tip
 
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::make_tuple(
         NRPLANAR_FIELD(stiffness, "N/m^p", "normal stiffness k of F_n = delta^p (k + lambda deltad)",

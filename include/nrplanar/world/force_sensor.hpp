@@ -28,6 +28,7 @@ inline namespace NRPLANAR_ABI {
 /// Parameters of the tip force sensor (a catalog kind: ForceSensor in Python, the [force_sensor] section).
 template <typename Scalar>
 struct ForceSensorParams {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "force_sensor", "ForceSensor",
       "The contact force at the tip as a sensor reads it: a first-order low-pass s' = (F - s) / time_constant (a "
@@ -37,6 +38,7 @@ struct ForceSensorParams {
   Scalar noise = Scalar(0);          ///< sigma [N] >= 0 per axis
   long seed = 0;                     ///< >= 0
 
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::make_tuple(
         NRPLANAR_FIELD(time_constant, "s", "time constant of the low-pass (0: none); cut-off 1 / (2 pi T) Hz",
@@ -51,7 +53,9 @@ struct ForceSensorParams {
 template <typename Scalar>
 class ForceSensor {
  public:
+  /// Its parameters: the low-pass time constant, the noise and its seed.
   using Params = ForceSensorParams<Scalar>;
+  /// A planar force in the base frame [N] (dim 2).
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
 
   /// \throws ParameterError naming the field that fails its catalog check.
@@ -79,6 +83,7 @@ class ForceSensor {
     return p_.noise * Vector2(Scalar(r * std::cos(a)), Scalar(r * std::sin(a)));
   }
 
+  /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
 
  private:

@@ -16,7 +16,9 @@ inline namespace NRPLANAR_ABI {
 /// (not given, NaN: the link's end, so the default point is the tip).
 template <typename Scalar>
 struct ArmPoint {
+  /// The link, 0..n-1; -1: the last link.
   int link = -1;
+  /// The distance from the link's joint along its centre line [m]; NaN (the default): the link's end.
   Scalar along = Scalar(std::numeric_limits<double>::quiet_NaN());
 };
 
@@ -25,7 +27,7 @@ struct ArmPoint {
 ///
 /// With F the force the environment applies to the arm, the arm at rest balances g(q) = tau + J_p^T F.
 /// \param model the arm (n joints); \param data workspace (its positions are updated); \param q [rad] (dim n)
-/// \param F force [N]; \param point where it acts (ArmPoint{} is the tip); \param tau output [N m] (dim n)
+/// \param F force [N]; \param point where it acts (ArmPoint{} is the tip); \param tau_out output [N m] (dim n)
 /// \return tau. \throws ParameterError naming "point" for a link outside -1..n-1, or "q"/"tau" for wrong sizes.
 template <typename Scalar, int N, typename Dq, typename DF, typename Dt>
 const Dt& joint_torques(const Model<Scalar, N>& model, Data<Scalar, N>& data, const Eigen::MatrixBase<Dq>& q,
