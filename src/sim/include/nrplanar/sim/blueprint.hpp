@@ -20,6 +20,7 @@ namespace nrplanar {
 inline namespace NRPLANAR_ABI {
 namespace sim {
 
+/// The task reference on Dual: x, xd, xdd of the task with their derivatives.
 using DualReference = TaskReference<Dual>;
 /// tau(t, q, qd, ref) on Dual: the controller of a blueprint, built for one seeded arm and seeding.
 using DualController =
@@ -40,10 +41,15 @@ struct ControllerBlueprint {
 
 /// A task that can be built on double and on Dual from the same parameters (empty `make`: no task).
 struct TaskBlueprint {
+  /// The catalog class ("LineTask"), for messages.
   std::string title;
+  /// The parameters it can be differentiated by.
   std::vector<FieldSize> fields;
+  /// A fresh double task; empty: no task.
   std::function<TaskFunction()> make;
+  /// A fresh Dual task with its own parameters seeded by the Seeding.
   std::function<DualTask(const Seeding& seeding)> make_dual;
+  /// True without a task (no `make`).
   bool empty() const { return !make; }
 };
 
@@ -92,6 +98,11 @@ TaskBlueprint task_blueprint(const typename T::Params& params) {
 
 /// One named parameter of a differentiable run: its group, field, entries and place in the flat list.
 struct Parameter {
+  /// \var group
+  /// The Group the parameter belongs to.
+
+  /// The groups of a run's parameters: the controller's, the task's, the arm's (the plant's model) and the
+  /// initial state (q0, qd0).
   enum Group { controller, task, model, initial } group;
   std::string name;  ///< the field's name as given ("Kp", "m", "q0", "points")
   long size;         ///< its entries

@@ -30,20 +30,27 @@ inline constexpr int kMaxDirections = 8;
 using Derivatives = Eigen::Matrix<double, kMaxDirections, 1>;
 /// A number with its derivatives along up to kMaxDirections directions (Eigen's forward-mode AutoDiff).
 using Dual = Eigen::AutoDiffScalar<Derivatives>;
+/// A vector of Duals: joint angles, velocities or torques with their derivatives (dim n).
 using DualVector = Eigen::Matrix<Dual, Eigen::Dynamic, 1>;
+/// An arm on Dual: its parameters carry derivatives where a Seeding seeds them.
 using DualModel = Model<Dual>;
 
-/// rebind_t<C<double, N>, S> = C<S, N> and rebind_t<T<double>, S> = T<S>: a catalog class on another scalar.
+/// `rebind_t<C<double, N>, S>` = `C<S, N>` and `rebind_t<T<double>, S>` = `T<S>`: a catalog class on another scalar.
 template <typename T, typename S>
 struct rebind;
+/// A class template on a scalar and a size, `C<Old, N>`, moved to the scalar S.
 template <template <typename, int> class C, typename Old, int N, typename S>
 struct rebind<C<Old, N>, S> {
+  /// `C<S, N>`.
   using type = C<S, N>;
 };
+/// A class template on a scalar only, `C<Old>`, moved to the scalar S.
 template <template <typename> class C, typename Old, typename S>
 struct rebind<C<Old>, S> {
+  /// `C<S>`.
   using type = C<S>;
 };
+/// `rebind<T, S>::type`: T moved to the scalar S.
 template <typename T, typename S>
 using rebind_t = typename rebind<T, S>::type;
 
@@ -51,8 +58,11 @@ using rebind_t = typename rebind<T, S>::type;
 /// `name`'s entry e is parameter start.at(name) + e of the run's flat list; the directions of this evaluation are
 /// the parameters first .. first + size - 1 (size <= kMaxDirections; the directions beyond size stay zero).
 struct Seeding {
+  /// The number of directions of this evaluation, 0..kMaxDirections.
   int size = 0;
+  /// The index in the run's flat parameter list of this evaluation's first direction.
   int first = 0;
+  /// For each field's name, the index in the run's flat parameter list of its first entry.
   std::map<std::string, int> start;
 
   /// The value v of entry e of field `name` as a Dual: a unit derivative if it is one of this evaluation's
@@ -71,10 +81,13 @@ struct Seeding {
 /// scalar_of<T>::type: the Scalar of an Eigen type T, T itself otherwise.
 template <typename T, typename = void>
 struct scalar_of {
+  /// T itself: not an Eigen type.
   using type = T;
 };
+/// An Eigen type T (it has a Scalar and RowsAtCompileTime): its Scalar.
 template <typename T>
 struct scalar_of<T, std::void_t<typename T::Scalar, decltype(T::RowsAtCompileTime)>> {
+  /// `T::Scalar`.
   using type = typename T::Scalar;
 };
 
@@ -97,8 +110,11 @@ long field_size(const T& member) {
 /// A differentiable field of a parameter struct: its name, number of entries and typical magnitude (the largest
 /// |entry|, 1 when all are zero: the scale of CVODES's error weights for its sensitivities).
 struct FieldSize {
+  /// The field's name, as in its field table.
   std::string name;
+  /// Its number of entries (1 for a number, the size of an Eigen member).
   long size;
+  /// Its typical magnitude: the largest |entry|, 1 when all are zero.
   double scale = 1.0;
 };
 

@@ -53,11 +53,15 @@ class Integrable {
   /// (0: none), typical magnitudes |p_j| of the parameters (the error weights of s_j are those of y times |p_j|),
   /// the initial values s_j(t0) and the right-hand side sdot_j = f_y s_j + df/dp_j, all j in one call.
   virtual int sensitivity_count() const { return 0; }
+  /// Writes the sensitivity_count() typical magnitudes |p_j| into pbar.
   virtual void sensitivity_scales(double* /*pbar*/) const {}
+  /// Writes s_j(t0) into s0[j] (dim() entries each), for j < sensitivity_count().
   virtual void sensitivity_initial(double* const* /*s0*/) const {}
+  /// Writes sdot_j = f_y s_j + df/dp_j at (t, y, s) into sdot[j] (dim() entries each), for every j.
   virtual void sensitivity_rhs(double /*t*/, const double* /*y*/, const double* const* /*s*/, double* const* /*sdot*/) {}
   /// The exact Jacobian df/dy for Newton's method, column-major (dim x dim); false: CVODE differences f.
   virtual bool has_jacobian() const { return false; }
+  /// Writes df/dy at (t, y) into J, column-major (dim() x dim()); called only when has_jacobian().
   virtual void jacobian(double /*t*/, const double* /*y*/, double* /*J*/) {}
 
   static constexpr int kMaxNonfinite = 100;  ///< non-finite right-hand sides tolerated before the run fails
@@ -66,6 +70,7 @@ class Integrable {
   std::string error_what;    ///< why it failed
   bool dead = false;         ///< an unrecoverable failure happened: the run cannot go on
   std::vector<const double*> sens_in;  ///< the callbacks' views of the sensitivity vectors (sized by Integrator)
+  /// The callbacks' views of the sensitivities' rates sdot_j (sized by Integrator).
   std::vector<double*> sens_out;
 };
 
@@ -319,6 +324,7 @@ class Integrator {
     N_Vector* from = started_ ? sout_.get() : s_.get();
     for (int j = 0; j < ns; ++j) std::copy_n(N_VGetArrayPointer(from[j]), n, out + j * n);
   }
+  /// True when the run carries forward sensitivities (Integrable::sensitivity_count() > 0).
   bool sensitivities() const { return static_cast<bool>(s_); }
 
   /// After CV_ROOT_RETURN: for each event function, +1 or -1 if it crossed zero (rising, falling), else 0.

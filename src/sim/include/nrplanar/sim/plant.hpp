@@ -32,11 +32,14 @@ struct Limits {
       "Actuator and joint limits of the simulated arm: the applied torque is saturated at tau_max, joints meet "
       "stops at q_min and q_max (spring-dampers or impacts), joint velocities beyond qd_max are reported."};
   Eigen::VectorXd tau_max;  ///< [N m]
+  /// The lower joint stops [rad] (dim n; empty: no stops); q_max the upper ones.
   Eigen::VectorXd q_min, q_max;  ///< [rad]
   Eigen::VectorXd qd_max;   ///< [rad/s]
+  /// How the joints meet their stops: spring-dampers or impacts.
   Stop stop = Stop::spring;
   double stop_stiffness = 1e4;  ///< [N m/rad]
   double stop_damping = 50.0;   ///< [N m s/rad]
+  /// The coefficient of restitution of the impact stops, in [0, 1] (dimensionless).
   double restitution = 0.5;
   double rest_velocity = 1e-3;  ///< [rad/s]
 
@@ -76,8 +79,11 @@ struct Limits {
                              i);
   }
 
+  /// True when the applied torque is saturated (tau_max given).
   bool saturates() const { return tau_max.size() > 0; }
+  /// True when the joints have stops (q_min and q_max given).
   bool stops() const { return q_min.size() > 0; }
+  /// True when any limit is given: torque, stops or velocity.
   bool any() const { return saturates() || stops() || qd_max.size() > 0; }
 };
 
@@ -85,11 +91,14 @@ struct Limits {
 /// capsule of radius link_radius) touches it; with `contact` the obstacles are surfaces the arm presses and slides
 /// on (the tip ball, or every link with ContactParams::links), and nothing ends the run but a wall given way.
 struct Plant {
+  /// The arm's torque, joint and velocity limits.
   Limits limits;
+  /// The obstacles [m]: they end the run at a collision, or are touched with `contact`.
   World<double> world;
   double link_radius = 0.0;  ///< [m]
   std::optional<ContactParams<double>> contact;  ///< compliant contact with the obstacles; none: collisions
 
+  /// True when the arm meets nothing: no limits, no obstacles, no contact.
   bool empty() const { return !limits.any() && world.size() == 0 && !contact; }
 };
 
