@@ -62,7 +62,8 @@ struct HybridForceParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTole
 template <typename Scalar, int N = Eigen::Dynamic>
 class HybridForceControl {
  public:
-  /// Its parameters: surface normal, force set point and gains, task gains, null-space term.
+  /// Its parameters: surface normal, force set point and gain, normal damping, task gains, null-space term,
+  /// singular tolerance.
   using Params = HybridForceParams<Scalar, N>;
   /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;

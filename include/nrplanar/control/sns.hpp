@@ -93,7 +93,7 @@ struct SnsParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTolerance {
 template <typename Scalar, int N = Eigen::Dynamic>
 class SnsControl {
  public:
-  /// Its parameters: task gains, joint and torque limits, barrier rate, null-space term.
+  /// Its parameters: task gains, joint and torque limits, barrier rate, null-space term, singular tolerance.
   using Params = SnsParams<Scalar, N>;
   /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
