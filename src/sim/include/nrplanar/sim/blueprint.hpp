@@ -20,7 +20,7 @@ namespace nrplanar {
 inline namespace NRPLANAR_ABI {
 namespace sim {
 
-/// The task reference on Dual: x, xd, xdd of the task with their derivatives.
+/// The task reference on Dual: every quantity of TaskReference with its derivatives by the seeded parameters.
 using DualReference = TaskReference<Dual>;
 /// tau(t, q, qd, ref) on Dual: the controller of a blueprint, built for one seeded arm and seeding.
 using DualController =
