@@ -1,5 +1,6 @@
 """From a checked run (:class:`nrplanar.schema.Run`) to the objects of a simulation: the arm, the initial state,
-the task, the controller and the solver options, each built once from the checked values.
+the task, the controller, the limits, obstacles and contact, and the solver options, each built once from the
+checked values.
 
 Errors of the constructors (a point the arm cannot reach, a task without an end and no t_end) are raised as
 :class:`~nrplanar.schema.RunFileError` naming the section, the key and the line.
@@ -26,6 +27,9 @@ class Objects:
     task: object
     controller: object
     options: object  # SolverOptions
+    limits: object = None  # Limits, or None: no limits
+    obstacles: list = dataclasses.field(default_factory=list)  # native obstacles (Circle, Segment, Polygon)
+    contact: object = None  # Contact, or None: an obstacle touched ends the run
 
     @property
     def kinematic(self) -> bool:
@@ -68,9 +72,32 @@ def task(section: dict, arm_model, q0):
     return catalog.build("task", e.name, None, params)
 
 
-def controller(section: dict, arm_model):
-    """The built-in controller of a [controller] section."""
-    return catalog.build("controller", section["kind"], arm_model, {k: v for k, v in section.items() if k != "kind"})
+def with_world(e: catalog.Entry, params: dict, world: list) -> dict:
+    """`params` of kind `e` with the obstacle fields (from_world) it leaves out set to the run's obstacles `world`
+    (plain dicts), also inside a criterion given by name or as a table."""
+    out = dict(params)
+    for f in e.fields:
+        if f.from_world and f.name not in out:
+            out[f.name] = [dict(o) for o in world]
+        elif f.type == "criterion" and out.get(f.name) is not None:
+            inner = {"kind": out[f.name]} if isinstance(out[f.name], str) else dict(out[f.name])
+            out[f.name] = {"kind": inner["kind"], **with_world(catalog.entry("criterion", inner["kind"]),
+                                                               {k: v for k, v in inner.items() if k != "kind"},
+                                                               world)}
+    return out
+
+
+def controller(section: dict, arm_model, world: list = ()):
+    """The built-in controller of a [controller] section; its obstacle fields left out get `world`, the run's
+    [[obstacle]] tables."""
+    e = catalog.entry("controller", section["kind"])
+    return catalog.build("controller", e.name, arm_model,
+                         with_world(e, {k: v for k, v in section.items() if k != "kind"}, list(world)))
+
+
+def obstacle(table: dict):
+    """The native obstacle of one [[obstacle]] table."""
+    return catalog.build("obstacle", table["kind"], None, {k: v for k, v in table.items() if k != "kind"})
 
 
 def objects(run: Run) -> Objects:
@@ -79,10 +106,13 @@ def objects(run: Run) -> Objects:
     arm_model = model(run.arm)
     q0 = initial_configuration(arm_model, run.initial, check)
     the_task = task(run.task, arm_model, q0)
-    the_controller = controller(run.controller, arm_model)
+    the_controller = controller(run.controller, arm_model, run.obstacle)
     try:
         options = solver_options(run.solver, None, the_task)
     except TypeError as e:  # no t_end and a task without an end
         check.fail("solver", "t_end", str(e))
     qd0 = None if the_controller.kinematic else np.array(run.initial["qd"], dtype=float)
-    return Objects(arm_model, q0, qd0, the_task, the_controller, options)
+    limits = None if run.limits is None else catalog.build("limits", "limits", None, run.limits)
+    contact = None if run.contact is None else catalog.build("contact", "contact", None, run.contact)
+    return Objects(arm_model, q0, qd0, the_task, the_controller, options, limits,
+                   [obstacle(o) for o in run.obstacle], contact)

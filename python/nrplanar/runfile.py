@@ -12,7 +12,7 @@ import tomllib
 from importlib import resources
 from typing import Any
 
-from .schema import SECTIONS, Run, RunFileError, check_run
+from .schema import ARRAYS, OPTIONAL, SECTIONS, Run, RunFileError, check_run
 
 
 def loads(text: str, source: str = "<run>") -> Run:
@@ -57,7 +57,8 @@ def summary(name: str) -> str:
 
 
 def example(name: str) -> Run:
-    """One of the embedded runs: 'line5r' (the paper's Fig. 2) or 'path4r' (Fig. 3)."""
+    """One of the embedded runs (:func:`examples`): 'line5r' (the paper's Fig. 2), 'path4r' (Fig. 3), 'obstacles7r'
+    (a 7-R arm past two circles within joint limits), 'wipe4r' (a 4-R arm wiping a wall at 10 N)."""
     return loads(example_text(name), f"example {name}")
 
 
@@ -78,13 +79,19 @@ def _toml_value(v: Any) -> str:
 
 
 def dumps(run: Run | dict) -> str:
-    """The run as TOML text that :func:`loads` reads back to an equal Run (None values are left out)."""
+    """The run as TOML text that :func:`loads` reads back to an equal Run (None values are left out, and so are the
+    sections a run does not have: [limits], [contact], the [[obstacle]] tables)."""
     sections = run.as_dict() if isinstance(run, Run) else run
     lines = []
     for s in SECTIONS:
-        lines.append(f"[{s}]")
-        lines += [f"{k} = {_toml_value(v)}" for k, v in sections.get(s, {}).items() if v is not None]
-        lines.append("")
+        if s in ARRAYS:
+            tables = sections.get(s) or []
+        else:
+            tables = [sections.get(s, None if s in OPTIONAL else {})]
+        for table in filter(lambda t: t is not None, tables):
+            lines.append(f"[[{s}]]" if s in ARRAYS else f"[{s}]")
+            lines += [f"{k} = {_toml_value(v)}" for k, v in table.items() if v is not None]
+            lines.append("")
     return "\n".join(lines)
 
 

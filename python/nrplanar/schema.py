@@ -5,11 +5,18 @@
     [task]       kind = "none" or a task of the catalog, and its parameters
     [controller] kind = a controller of the catalog, and its parameters (criterion = "name" or {kind = ...})
     [initial]    q, qd, x
-    [solver]     the fields of SolverOptions (t_end: the task's end when left out)
+    [limits]     the fields of Limits: torque saturation, joint stops, velocity limits (no limits when left out)
+    [[obstacle]] one table per obstacle: kind = an obstacle of the catalog, and its parameters
+    [contact]    the fields of Contact: the obstacles become surfaces to press on (collisions end the run when left
+                 out)
+    [solver]     the fields of SolverOptions (t_end: the task's end when left out; method: BDF for a run with
+                 contact, as nrplanar.simulate chooses)
     [output]     dir, name, formats, figure, animation, fps
 
-The keys of the arm, task, controller and solver sections are the fields of the C++ tables (nrplanar.catalog),
-checked by the same C++ code as the Python keywords; [initial] and [output] are declared here. A key or value
+The keys of the arm, task, controller, limits, obstacle, contact and solver sections are the fields of the C++ tables (nrplanar.catalog),
+checked by the same C++ code as the Python keywords; [initial] and [output] are declared here. A field that takes
+obstacles (``from_world`` in its table, e.g. ObstacleClearance's) and is left out gets the run's obstacles when the
+run is built. A key or value
 that does not fit raises :class:`RunFileError` naming the section, the key (and the entry), and, with the run
 file's text at hand, the line.
 """
@@ -23,7 +30,10 @@ import re
 from . import arms, catalog
 from .catalog import Field
 
-SECTIONS = ("arm", "task", "controller", "initial", "solver", "output")
+SECTIONS = ("arm", "task", "controller", "initial", "limits", "obstacle", "contact", "solver", "output")
+# Sections a run may leave out altogether (None: no limits, no contact); [[obstacle]] is an array of tables.
+OPTIONAL = ("limits", "contact")
+ARRAYS = ("obstacle",)
 INF = math.inf
 
 
@@ -58,16 +68,18 @@ class RunFileError(ValueError):
     ``section`` and ``key`` say where (``key`` None when the error is not about one key), ``index`` the entry of a
     vector when known, ``line`` the line in the file when known, so that a form can mark the field."""
 
-    def __init__(self, message, section=None, key=None, line=None, index=None, inner=None):
+    def __init__(self, message, section=None, key=None, line=None, index=None, inner=None, entry=None):
         super().__init__(message)
         self.section, self.key, self.line, self.index = section, key, line, index
         self.inner = inner  # for a kind inside a field (a controller's criterion): the inner kind's field
+        self.entry = entry  # for an array of tables ([[obstacle]]): which table, from 0
 
 
 @dataclasses.dataclass
 class Run:
-    """A checked run: every section a plain dict with the defaults filled in (see the module doc). ``n`` is the
-    arm's number of joints; ``text`` the run file's text (for line numbers), when it came from one."""
+    """A checked run: every section a plain dict with the defaults filled in (see the module doc); ``limits`` and
+    ``contact`` None when the run has none, ``obstacle`` a list of dicts (each with its kind). ``n`` is the arm's
+    number of joints; ``text`` the run file's text (for line numbers), when it came from one."""
 
     arm: dict
     task: dict
@@ -78,20 +90,28 @@ class Run:
     n: int
     source: str = "<run>"
     text: str = ""
+    limits: dict | None = None
+    obstacle: list = dataclasses.field(default_factory=list)
+    contact: dict | None = None
 
     def as_dict(self) -> dict:
         return {s: getattr(self, s) for s in SECTIONS}
 
 
-def line_of(text: str, section: str | None, key: str | None) -> int | None:
-    """Line (1-based) of `key` in `[section]` of a TOML text, or of the section header; None if not found."""
-    current, header_line = None, None
+def line_of(text: str, section: str | None, key: str | None, entry: int | None = None) -> int | None:
+    """Line (1-based) of `key` in `[section]` of a TOML text (in its `entry`-th table, from 0, for an array of
+    tables such as `[[obstacle]]`), or of the section header; None if not found."""
+    current, header_line, seen = None, None, -1
     for number, raw in enumerate(text.splitlines(), 1):
         line = raw.strip()
-        m = re.match(r"^\[\s*([A-Za-z0-9_.-]+)\s*\]", line)
+        m = re.match(r"^\[(\[?)\s*([A-Za-z0-9_.-]+)\s*\]", line)
         if m:
-            current = m.group(1)
+            current = m.group(2)
             if current == section:
+                seen += 1
+                if entry is not None and seen != entry:
+                    current = None
+                    continue
                 header_line = number
                 if key is None:
                     return number
@@ -104,13 +124,18 @@ def line_of(text: str, section: str | None, key: str | None) -> int | None:
 class Checker:
     """Raises RunFileError for one run, with the file and line."""
 
-    def __init__(self, source: str = "<run>", text: str = ""):
-        self.source, self.text = source, text
+    def __init__(self, source: str = "<run>", text: str = "", entry: int | None = None):
+        self.source, self.text, self.entry = source, text, entry
+
+    def at(self, entry: int) -> "Checker":
+        """The checker of the `entry`-th table (from 0) of an array of tables: its errors name that table."""
+        return Checker(self.source, self.text, entry)
 
     def fail(self, section, key, message, index=None, inner=None):
-        line = line_of(self.text, section, key) if self.text else None
+        line = line_of(self.text, section, key, self.entry) if self.text else None
         where = f"{self.source}:{line}" if line else self.source
-        raise RunFileError(f"{where}: [{section}] {message}", section, key, line, index, inner)
+        head = f"[{section}]" if self.entry is None else f"[[{section}]] {self.entry + 1}:"
+        raise RunFileError(f"{where}: {head} {message}", section, key, line, index, inner, self.entry)
 
     def unknown(self, section, given, allowed):
         for key in given:
@@ -120,7 +145,7 @@ class Checker:
     def kind(self, group, section, given, name, n):
         """A C++ kind's parameters, checked by its table; errors mapped to the section and key."""
         e = catalog.entry(group, name)
-        self.unknown(section, given, [*(["kind"] if group in ("task", "controller") else []),
+        self.unknown(section, given, [*(["kind"] if group in ("task", "controller", "obstacle") else []),
                                       *(f.name for f in e.fields)])
         try:
             return catalog.check(group, name, given, n)
@@ -232,10 +257,40 @@ def check_controller(check: Checker, raw: dict, n: int, task_kind: str) -> dict:
     if kind not in catalog.names("controller"):
         check.fail("controller", "kind", f"kind: got {kind!r}; allowed values: {', '.join(catalog.names('controller'))}")
     controller = {"kind": kind, **check.kind("controller", "controller", raw, kind, n)}
+    _leave_out_world(catalog.entry("controller", kind), raw, controller)
     if catalog.entry("controller", kind).follows_task and task_kind == "none":
         check.fail("controller", "kind", f"kind: {kind} follows a task; give a [task] "
                                          f"(kind = {', '.join(catalog.names('task'))})")
     return controller
+
+
+def _leave_out_world(e: catalog.Entry, given: dict, checked: dict) -> None:
+    """Drop from `checked` the obstacle fields (from_world) that the run left out, also inside a criterion: the run's
+    own obstacles fill them when it is built, and the Run stays as written (dumps writes no copy of them)."""
+    for f in e.fields:
+        if f.from_world and f.name not in given:
+            checked.pop(f.name, None)
+        elif f.type == "criterion" and isinstance(checked.get(f.name), dict):
+            inner = given.get(f.name)
+            _leave_out_world(catalog.entry("criterion", checked[f.name]["kind"]),
+                             inner if isinstance(inner, dict) else {}, checked[f.name])
+
+
+def check_obstacles(check: Checker, raw, n: int) -> list:
+    """The [[obstacle]] tables: each its kind and that kind's parameters."""
+    if not isinstance(raw, list) or not all(isinstance(o, dict) for o in raw):
+        check.fail("obstacle", None, "expected tables [[obstacle]] (one per obstacle, each with its kind)")
+    out = []
+    for i, given in enumerate(raw):
+        at = check.at(i)
+        given = dict(given)
+        if "kind" not in given:
+            at.fail("obstacle", None, f"kind: needed; allowed values: {', '.join(catalog.names('obstacle'))}")
+        kind = given.pop("kind")
+        if kind not in catalog.names("obstacle"):
+            at.fail("obstacle", "kind", f"kind: got {kind!r}; allowed values: {', '.join(catalog.names('obstacle'))}")
+        out.append({"kind": kind, **at.kind("obstacle", "obstacle", given, kind, n)})
+    return out
 
 
 def check_initial(check: Checker, raw: dict, n: int, kinematic: bool) -> dict:
@@ -253,9 +308,12 @@ def check_initial(check: Checker, raw: dict, n: int, kinematic: bool) -> dict:
 TASK_END = "t_end"
 
 
-def check_solver(check: Checker, raw: dict, n: int) -> dict:
-    """The [solver] section: the fields of SolverOptions, t_end left out meaning the task's end."""
+def check_solver(check: Checker, raw: dict, n: int, contact: bool = False) -> dict:
+    """The [solver] section: the fields of SolverOptions, t_end left out meaning the task's end; a run with contact
+    that leaves the method out gets BDF, as nrplanar.simulate gives it (a contact is a stiff spring)."""
     raw = dict(raw)
+    if contact and "method" not in raw:
+        raw["method"] = "bdf"
     no_end = TASK_END not in raw
     if no_end:  # the task's end, found when the run is built: check the rest against a stand-in
         times = raw.get("output_times") or [0.0]
@@ -274,13 +332,19 @@ def check_run(raw: dict, source: str = "<run>", text: str = "") -> Run:
         if s not in SECTIONS:
             raise RunFileError(f"{source}:{line_of(text, s, None) or '?'}: unknown section [{s}]; allowed "
                                f"sections: {', '.join(SECTIONS)}", s)
-        if not isinstance(raw[s], dict):
+        if s in ARRAYS and not isinstance(raw[s], list):
+            raise RunFileError(f"{source}:{line_of(text, s, None) or '?'}: {s} must be tables [[{s}]], one per "
+                               f"{s}", s)
+        if s not in ARRAYS and not isinstance(raw[s], dict):
             raise RunFileError(f"{source}: {s} must be a [{s}] table", s)
     arm, n = check_arm(check, raw.get("arm", {}))
     task = check_task(check, raw.get("task", {"kind": "none"}), n)
     controller = check_controller(check, raw.get("controller", {}), n, task["kind"])
     kinematic = catalog.entry("controller", controller["kind"]).kinematic
     initial = check_initial(check, raw.get("initial", {}), n, kinematic)
-    solver = check_solver(check, raw.get("solver", {}), n)
+    limits = None if "limits" not in raw else check.kind("limits", "limits", raw["limits"], "limits", n)
+    obstacle = check_obstacles(check, raw.get("obstacle", []), n)
+    contact = None if "contact" not in raw else check.kind("contact", "contact", raw["contact"], "contact", n)
+    solver = check_solver(check, raw.get("solver", {}), n, contact is not None)
     output = check.section("output", raw.get("output", {}), OUTPUT, n)
-    return Run(arm, task, controller, initial, solver, output, n, source, text)
+    return Run(arm, task, controller, initial, solver, output, n, source, text, limits, obstacle, contact)

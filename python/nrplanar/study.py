@@ -25,7 +25,8 @@ def simulate_objects(objects: build.Objects, run: Run | None = None, observer=No
     """Simulate what :func:`nrplanar.build.objects` built (the window builds once, then runs this)."""
     try:
         result = simulate(objects.model, objects.controller, objects.task, None, objects.q0, objects.qd0,
-                          options=objects.options, observer=observer, progress=progress,
+                          options=objects.options, limits=objects.limits, obstacles=objects.obstacles or None,
+                          contact=objects.contact, observer=observer, progress=progress,
                           kinematic=objects.kinematic, cancel=cancel)
     except BaseException as exc:
         partial = getattr(exc, "partial_result", None)

@@ -135,7 +135,9 @@ def test_every_field_is_a_run_file_key_and_a_window_field_with_the_same_default(
         else:
             field_id = f"{e.group}.{e.name}.{f.name}"
         assert field_id in form.values or f.type == "points", f"the window has no field {field_id}"
-        if not f.required:
+        if f.from_world:  # left out of the checked run: the run's [[obstacle]] tables when it is built
+            assert f.name not in checked, f"{e.title}.{f.name}: the run's obstacles are not its default"
+        elif not f.required:
             assert checked[f.name] == f.default, f"{e.title}.{f.name}: the run file's default differs"
             if f.type not in ("criterion", "points"):
                 text = form.values[field_id]
@@ -171,7 +173,7 @@ def test_the_command_line_offers_the_embedded_runs():
 
     with pytest.raises(SystemExit):
         cli.main(["run", "--example", "nonesuch"])
-    assert runfile.examples() == ["line5r", "path4r"]
+    assert runfile.examples() == ["line5r", "obstacles7r", "path4r", "wipe4r"]
 
 
 PICKLED = [e for e in catalog.ENTRIES if e.group in ("controller", "task", "criterion", "obstacle", "solver",

@@ -58,9 +58,10 @@ def test_round_trip_of_every_embedded_run_and_of_a_full_one():
 
 
 def test_examples_are_listed_with_their_summary():
-    assert runfile.examples() == ["line5r", "path4r"]
+    assert runfile.examples() == ["line5r", "obstacles7r", "path4r", "wipe4r"]
     assert runfile.summary("line5r").startswith("The paper's first example (Fig. 2)")
-    with pytest.raises(RunFileError, match="allowed values: line5r, path4r"):
+    assert runfile.summary("wipe4r") == "A 4-R arm wiping a wall at 10 N"
+    with pytest.raises(RunFileError, match="allowed values: line5r, obstacles7r, path4r, wipe4r"):
         runfile.example("line6r")
 
 
