@@ -8,6 +8,10 @@ Every field holds the string a user types, under a field id made from the catalo
                                             task.<kind>.<key>.<i>.x / .y (point i = 1..)
     controller.kind, controller.<kind>.<key>, and for the criterion controller.<kind>.criterion.kind and
                                             controller.<kind>.criterion.<key> (the criterion's own fields)
+    limits.on, limits.<key>                 whether the run has [limits], and the fields of Limits
+    obstacle.<i>.kind, obstacle.<i>.<key>   the [[obstacle]] tables (i = 1..), each its kind's fields; a polygon's
+                                            vertices as "x, y; x, y; ..."
+    contact.on, contact.<key>               whether the run has [contact], and the fields of Contact
     solver.<key>                            the fields of SolverOptions
     playback.speed
 
@@ -36,6 +40,9 @@ TASK_KINDS = ("none", *catalog.names("task"))
 CONTROLLER_KINDS = tuple(catalog.names("controller"))
 CRITERIA = ("none", *catalog.names("criterion"))
 SOLVER_FIELDS = catalog.entry("solver", "solver").fields
+OBSTACLE_KINDS = tuple(catalog.names("obstacle"))
+# the sections a run may have or not (a window flag <section>.on), each one kind's table
+SWITCHED = {s: catalog.entry(s, s) for s in schema.OPTIONAL}
 EXAMPLES = tuple(runfile.examples())
 ARM_PRESETS = ("uniform", *arms.EXAMPLES)
 # A whole setup offered beside the embedded examples: a uniform n-R arm drawing a circle.
@@ -132,6 +139,8 @@ def parse_value(f: catalog.Field, text: str):
         return parse_vector(text)
     if f.type == "matrix":
         return parse_matrix(text)
+    if f.type == "points":
+        return [parse_vector(row) for row in text.split(";")]
     return text  # choice, text
 
 
@@ -203,6 +212,11 @@ class Form:
                     self.values[f"controller.{kind}.{f.name}"] = _default_text(f)
         for f in SOLVER_FIELDS:
             self.values[f"solver.{f.name}"] = _default_text(f)
+        for section, e in SWITCHED.items():
+            self.values[f"{section}.on"] = "false"
+            for f in e.fields:
+                self.values[f"{section}.{f.name}"] = _default_text(f)
+        self.obstacles = 0  # obstacle.1 .. obstacle.<obstacles>
         for f in schema.INITIAL:
             self.values[f"initial.{f.name}"] = ""
         self.values.update({"task.kind": "none", "controller.kind": "pseudoinverse", "playback.speed": DEFAULT_SPEED})
@@ -245,6 +259,16 @@ class Form:
         for f in SOLVER_FIELDS:
             value = run.solver.get(f.name)
             self.values[f"solver.{f.name}"] = "" if value is None or value == [] else value_text(value)
+        for section, e in SWITCHED.items():
+            given = getattr(run, section)
+            self.values[f"{section}.on"] = value_text(given is not None)
+            for f in e.fields:
+                value = (given or {}).get(f.name, f.default)
+                self.values[f"{section}.{f.name}"] = "" if value is None or value == [] else value_text(value)
+        while self.obstacles:
+            self.remove_obstacle(self.obstacles)
+        for table in run.obstacle:
+            self.add_obstacle(table["kind"], {k: v for k, v in table.items() if k != "kind"})
         self.output = copy.deepcopy(run.output)
 
     def apply_arm_preset(self, name: str, *, n: int | None = None) -> None:
@@ -334,6 +358,85 @@ class Form:
         self.values[field] = fmt_vector([round(float(v), CLICK_DIGITS) for v in (x, y)])
         return field
 
+    # obstacles ------------------------------------------------------------------------------------------------
+    def add_obstacle(self, kind: str, params: dict) -> int:
+        """Append an obstacle of `kind` with its parameters (numbers, or field strings); returns its index (1-based,
+        as in the ids obstacle.<i>.<key>)."""
+        if kind not in OBSTACLE_KINDS:
+            raise ValueError(f"kind: got {kind!r}; allowed values: {', '.join(OBSTACLE_KINDS)}")
+        self.obstacles += 1
+        self.values[f"obstacle.{self.obstacles}.kind"] = kind
+        for f in catalog.entry("obstacle", kind).fields:
+            value = params.get(f.name, f.default)
+            self.values[f"obstacle.{self.obstacles}.{f.name}"] = (
+                value if isinstance(value, str) else "" if value is None else value_text(value))
+        return self.obstacles
+
+    def remove_obstacle(self, index: int) -> None:
+        """Remove obstacle `index` (1-based); the ones after it move up."""
+        tables = [self.obstacle_fields(i) for i in range(1, self.obstacles + 1) if i != index]
+        for key in [k for k in self.values if k.startswith("obstacle.")]:
+            del self.values[key]
+        self.obstacles = 0
+        for table in tables:
+            self.add_obstacle(table.pop("kind"), table)
+
+    def obstacle_fields(self, index: int) -> dict:
+        """The field strings of obstacle `index` (1-based), by key, with its kind."""
+        head = f"obstacle.{index}."
+        return {k[len(head):]: v for k, v in self.values.items() if k.startswith(head)}
+
+    def obstacle_points(self, index: int) -> dict:
+        """The point-valued parameters of obstacle `index` (the circle's centre, a segment's ends, the polygon's
+        vertices) as arrays of shape (k, 2) [m], as far as they parse (a key that does not is left out)."""
+        kind = self.values[f"obstacle.{index}.kind"]
+        out = {}
+        for f in catalog.entry("obstacle", kind).fields:
+            if f.type in ("point", "points"):
+                try:
+                    out[f.name] = np.atleast_2d(np.array(parse_value(f, self.values[f"obstacle.{index}.{f.name}"])))
+                except ValueError:
+                    pass
+        return out
+
+    def move_obstacle(self, index: int, dx: float, dy: float) -> None:
+        """Translate obstacle `index` by (dx, dy) [m]: every point-valued parameter moves, rounded to a millimetre
+        like a click."""
+        for key, P in self.obstacle_points(index).items():
+            f = catalog.entry("obstacle", self.values[f"obstacle.{index}.kind"]).field(key)
+            moved = np.round(P + [dx, dy], CLICK_DIGITS)
+            self.values[f"obstacle.{index}.{key}"] = value_text(moved.tolist() if f.type == "points"
+                                                                else moved[0].tolist())
+
+    def obstacle_at(self, x: float, y: float, tolerance: float) -> int | None:
+        """The obstacle whose outline or inside is within `tolerance` [m] of (x, y) (the last drawn first), or None."""
+        for index in range(self.obstacles, 0, -1):
+            errors: dict = {}
+            table = self._obstacle_raw(index, errors)
+            try:
+                if not errors and _distance_to(table, np.array([x, y])) <= tolerance:
+                    return index
+            except (ValueError, TypeError):  # an obstacle that does not build cannot be hit
+                continue
+        return None
+
+    def _obstacle_raw(self, index: int, errors: dict) -> dict:
+        kind = self.values.get(f"obstacle.{index}.kind", "")
+        table = {"kind": kind}
+        if kind in OBSTACLE_KINDS:
+            for f in catalog.entry("obstacle", kind).fields:
+                field = f"obstacle.{index}.{f.name}"
+                text = self.values.get(field, "")
+                if not text.strip():
+                    if _needed(f):
+                        errors[field] = "a value is needed"
+                    continue
+                try:
+                    table[f.name] = parse_value(f, text)
+                except ValueError as e:
+                    errors[field] = str(e)
+        return table
+
     # checking and building the run ------------------------------------------------------------------------------
     def _parse(self):
         """The run's sections as a raw dict from the field strings, and {field_id: reason} for what fails."""
@@ -387,6 +490,13 @@ class Form:
         for f in SOLVER_FIELDS:
             if (v := take(f"solver.{f.name}", f, _needed(f) and f.name != schema.TASK_END)) is not None:
                 raw["solver"][f.name] = v
+        for section, e in SWITCHED.items():
+            if self.values.get(f"{section}.on") == "true":
+                raw[section] = {}
+                for f in e.fields:
+                    if (v := take(f"{section}.{f.name}", f, _needed(f))) is not None and v != f.default:
+                        raw[section][f.name] = v
+        raw["obstacle"] = [self._obstacle_raw(i, errors) for i in range(1, self.obstacles + 1)]
         return raw, errors
 
     def _sections(self, raw: dict) -> dict:
@@ -428,7 +538,9 @@ class Form:
                     return f"controller.{ckind}.criterion.{e.inner}"
                 return f"controller.{ckind}.criterion.kind"
             return f"controller.{ckind}.{key}"
-        if section in ("initial", "solver") and key:
+        if section == "obstacle" and e.entry is not None:
+            return f"obstacle.{e.entry + 1}.{key or 'kind'}"
+        if section in ("initial", "solver", *SWITCHED) and key:
             return f"{section}.{key}"
         return GENERAL
 
@@ -504,6 +616,11 @@ def field_info(field: str) -> catalog.Field | None:
         return next((f for f in schema.INITIAL if f.name == parts[1]), None)
     if parts[0] == "solver":
         return next((f for f in SOLVER_FIELDS if f.name == parts[1]), None)
+    if parts[0] in SWITCHED and len(parts) == 2 and parts[1] != "on":
+        return SWITCHED[parts[0]].field(parts[1])
+    if parts[0] == "obstacle" and len(parts) == 3 and parts[2] != "kind":
+        return next((f for name in OBSTACLE_KINDS for f in catalog.entry("obstacle", name).fields
+                     if f.name == parts[2]), None)
     if parts[0] == "task" and len(parts) >= 3:
         return catalog.entry("task", parts[1]).field(parts[2])
     if parts[0] == "controller" and len(parts) >= 3:
@@ -523,6 +640,8 @@ def describe(field: str) -> str:
         return f"{parts[1]} (link {parts[2]})"
     if len(parts) >= 4 and parts[0] == "task" and parts[3].isdigit():
         return f"{parts[2]}: point {parts[3]}" + (f" {parts[4]}" if len(parts) > 4 else "")
+    if parts[0] == "obstacle" and len(parts) == 3:
+        return f"{parts[2]} (obstacle {parts[1]})"
     if parts[0] == "controller" and len(parts) == 4:
         return "criterion" if parts[3] == "kind" else f"{parts[3]} (criterion)"
     return parts[-1] + ("" if len(parts) < 3 else f" ({parts[1]})")
@@ -536,6 +655,19 @@ class FieldError(ValueError):
         self.field, self.reason = field, reason
 
 
+def _distance_to(table: dict, p) -> float:
+    """Distance [m] from the point p to the obstacle of a checked table (<= 0 inside), by nrplanar.clearance's exact
+    link-obstacle distance: the obstacle moved by -p against a one-link arm 1 nm long, i.e. the point at the base."""
+    from .. import _nrplanar
+
+    moved = {"kind": table["kind"]}
+    for f in catalog.entry("obstacle", table["kind"]).fields:
+        v = table[f.name]
+        moved[f.name] = (np.asarray(v, dtype=float) - p).tolist() if f.type in ("point", "points") else v
+    probe = _nrplanar.Model.uniform(1, length=1e-9)
+    return float(_nrplanar.clearance(probe, np.zeros(1), [moved], 0.0)[0])
+
+
 def uniform_run(n: int) -> schema.Run:
     """A uniform n-R arm (1 m, 1 kg links) drawing a circle in front of it under the pseudoinverse control."""
     cx = 0.6 * n
@@ -547,5 +679,5 @@ def uniform_run(n: int) -> schema.Run:
 def _reason(e: schema.RunFileError) -> str:
     """The message of a RunFileError without the file, line and section in front of it."""
     text = str(e)
-    head = f"[{e.section}] "
+    head = f"[{e.section}] " if e.entry is None else f"[[{e.section}]] {e.entry + 1}: "
     return text.split(head, 1)[1] if head in text else text
