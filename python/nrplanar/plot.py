@@ -53,3 +53,116 @@ def snapshots(model, Q, ax=None, *, count=8, color="C0", path=True, path_color="
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     return ax
+
+
+# the world of a run: limits, obstacles, contact ------------------------------------------------------------------
+def _over_time(ax, ylabel):
+    if ax is None:
+        import matplotlib.pyplot as plt
+
+        _, ax = plt.subplots()
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel(ylabel)
+    ax.grid(True, color="0.9")
+    return ax
+
+
+def _limit(result, key):
+    """A per-joint limit of the run's Limits (result.meta["limits"]), as an array, or None."""
+    value = (result.meta.get("limits") or {}).get(key)
+    return None if value is None else np.asarray(value, dtype=float)
+
+
+def joint_limits(result, ax=None):
+    """q(t) [rad] of every joint with its stops q_min, q_max (dashed, in the joint's colour) when the run had them.
+    Returns the Axes."""
+    ax = _over_time(ax, "q [rad]")
+    lines = ax.plot(result.t, result.q, linewidth=1)
+    for key in ("q_min", "q_max"):
+        if (bound := _limit(result, key)) is not None:
+            for line, b in zip(lines, bound):
+                ax.axhline(b, color=line.get_color(), linestyle="--", linewidth=0.8)
+    return ax
+
+
+def saturation(result, ax=None):
+    """Torque saturation: the commanded tau (dotted) and the applied tau (solid) [N m] of every joint, with the
+    limits +-tau_max (dashed) when the run had them; a run without limits shows its tau alone. Returns the Axes."""
+    ax = _over_time(ax, "tau [N m]")
+    applied = result.tau if result.tau_applied is None else result.tau_applied
+    lines = ax.plot(result.t, applied, linewidth=1.2)
+    if result.tau_applied is not None:
+        for line, tau in zip(lines, result.tau.T):
+            ax.plot(result.t, tau, ":", color=line.get_color(), linewidth=1)
+    if (tau_max := _limit(result, "tau_max")) is not None:
+        for line, b in zip(lines, tau_max):
+            for sign in (-1.0, 1.0):
+                ax.axhline(sign * b, color=line.get_color(), linestyle="--", linewidth=0.8)
+    ax.set_title("applied (solid), commanded (dotted), limits (dashed)", fontsize="small")
+    return ax
+
+
+def clearance(result, ax=None, *, activation: float | None = None):
+    """The smallest link-obstacle distance over time [m] (Result.clearance), the zero line (a collision) and,
+    if given, the `activation` distance of an avoidance scheme; the minimum is marked. Returns the Axes."""
+    if result.clearance is None:
+        raise ValueError("the run has no clearance: simulate it with obstacles")
+    ax = _over_time(ax, "clearance [m]")
+    ax.plot(result.t, result.clearance, color="C0", linewidth=1.2, label="clearance")
+    k = int(np.argmin(result.clearance))
+    ax.plot(result.t[k], result.clearance[k], "v", color="C3", label=f"min {result.clearance[k]:.4g} m")
+    ax.axhline(0.0, color="k", linewidth=0.8)
+    if activation is not None:
+        ax.axhline(activation, color="0.5", linestyle=":", linewidth=0.8, label="activation")
+    ax.legend(fontsize="x-small")
+    return ax
+
+
+def contact_components(result):
+    """The normal and friction force of every contact pair, (F_n, F_t), each of shape (T, P) [N] (NaN while apart).
+
+    The environment's force on pair i is F = F_n n - f t (include/nrplanar/world/contact.hpp) with n the unit normal
+    from the contact point p towards the element's centre c, t = e_z x n; c is the tip for the tip ball (element
+    0 without ``links``) and otherwise the point of link k's centre line nearest to p (pair i = element *
+    obstacles + obstacle). Returned: F_n = F . n and F_t = F . t (the friction along t)."""
+    if result.contact_point is None:
+        raise ValueError("the run has no contact: simulate it with contact=nrplanar.Contact(...)")
+    T, P2 = result.contact_point.shape
+    pairs = P2 // 2
+    obstacles = max(len(result.meta.get("obstacles") or ()), 1)
+    links = bool((result.meta.get("contact") or {}).get("links", False))
+    p = result.contact_point.reshape(T, pairs, 2)
+    F = result.contact_pair_force.reshape(T, pairs, 2)
+    c = np.empty_like(p)
+    joints = joint_positions(result.model(), result.q) if links else None  # (T, 2, n + 1)
+    for i in range(pairs):
+        element = i // obstacles
+        if not links:
+            c[:, i] = result.x
+            continue
+        a, b = joints[:, :, element], joints[:, :, element + 1]
+        s = np.clip(np.einsum("ij,ij->i", p[:, i] - a, b - a) / np.einsum("ij,ij->i", b - a, b - a), 0.0, 1.0)
+        c[:, i] = a + s[:, None] * (b - a)
+    n = c - p
+    n /= np.linalg.norm(n, axis=2, keepdims=True)
+    t = np.stack([-n[..., 1], n[..., 0]], axis=2)
+    return np.einsum("tpk,tpk->tp", F, n), np.einsum("tpk,tpk->tp", F, t)
+
+
+def contact_forces(result, ax=None):
+    """The contact's normal force F_n and friction force F_t over time [N], summed over the pairs in contact, with
+    +-mu F_n (dotted: the friction cone) and the samples where a pair slips shaded. Returns the Axes."""
+    ax = _over_time(ax, "contact force [N]")
+    Fn, Ft = (np.nansum(v, axis=1) for v in contact_components(result))
+    ax.plot(result.t, Fn, color="C0", linewidth=1.2, label="normal $F_n$")
+    ax.plot(result.t, Ft, color="C2", linewidth=1.2, label="friction $F_t$")
+    mu = (result.meta.get("contact") or {}).get("friction")
+    if mu is not None:
+        ax.plot(result.t, mu * Fn, ":", color="k", linewidth=0.8, label=r"$\pm\mu F_n$")
+        ax.plot(result.t, -mu * Fn, ":", color="k", linewidth=0.8)
+    slip = (result.contact_state == 2).any(axis=1)
+    if slip.any():
+        ax.fill_between(result.t, 0, 1, where=slip, transform=ax.get_xaxis_transform(), color="C1", alpha=0.12,
+                        label="sliding")
+    ax.legend(fontsize="x-small")
+    return ax

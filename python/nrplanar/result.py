@@ -227,6 +227,31 @@ class Result:
         ax_v.set_ylabel("path velocity [m/s]")
         return self._written(fig, path)
 
+    def plot_world(self, path=None, *, activation: float | None = None):
+        """The run's world over time, one panel for each part the run has: the clearance (with obstacles), torque
+        saturation (commanded and applied tau with +-tau_max) and the joint stops (with limits), the contact's normal
+        and friction forces (with contact); see :mod:`nrplanar.plot`. Returns the Figure; writes it to `path`."""
+        from matplotlib.figure import Figure
+
+        from . import plot as draw
+
+        panels = []
+        if self.clearance is not None:
+            panels.append(lambda ax: draw.clearance(self, ax, activation=activation))
+        if self.meta.get("limits") is not None:
+            panels += [lambda ax: draw.saturation(self, ax), lambda ax: draw.joint_limits(self, ax)]
+        if self.contact_force is not None:
+            panels.append(lambda ax: draw.contact_forces(self, ax))
+        if not panels:
+            raise ValueError("the run has no obstacles, limits or contact to plot")
+        fig = Figure(figsize=(6, 2.4 * len(panels)), layout="constrained")
+        axes = fig.subplots(len(panels), 1, sharex=True, squeeze=False)[:, 0]
+        for ax, panel in zip(axes, panels):
+            panel(ax)
+        for ax in axes[:-1]:
+            ax.set_xlabel("")
+        return self._written(fig, path)
+
     def to_html(self, path, **options) -> str:
         """Write the interactive viewer of this run to `path`, one self-contained HTML file (no server, no network):
         the arm in the task plane with play/pause, scrubber, speed, zoom (wheel) and pan (drag), and plots of tau,
