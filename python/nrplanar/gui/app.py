@@ -20,14 +20,15 @@ from tkinter import filedialog, ttk
 from tkinter import font as tkfont
 
 import numpy as np
+from matplotlib import patches
 from matplotlib.backends.backend_tkagg import FigureCanvasTkAgg
 from matplotlib.figure import Figure
 
 from .. import catalog, runfile, schema
 from .._nrplanar import joint_positions
 from ..files import atomic_write
-from .form import (ARM_KEYS, ARM_PRESETS, CONTROLLER_KINDS, CRITERIA, EXAMPLES, LINK_KEYS, SOLVER_FIELDS, TASK_KINDS,
-                   FieldError, Form, describe, field_info)
+from .form import (ARM_KEYS, ARM_PRESETS, CONTROLLER_KINDS, CRITERIA, EXAMPLES, LINK_KEYS, OBSTACLE_KINDS,
+                   SOLVER_FIELDS, SWITCHED, TASK_KINDS, FieldError, Form, describe, field_info)
 from .form import _click_field, _criterion_entry, _points_field
 from .runner import Runner
 
@@ -37,6 +38,37 @@ RTF_WINDOW = 1.0  # [s] of wall time over which the real-time factor is measured
 BAD = "#ffb0b0"
 WIDTH, HEIGHT = 1280, 800
 FONT_SIZE = 9  # small enough for all panels to fit a 1280 x 800 screen
+GRAB = 0.015  # a press this close to an obstacle (a fraction of the plane's width) grabs it for dragging
+NEW_SIZE = 0.08  # a new obstacle's size, a fraction of the arm's reach
+def _circle(ax, points, values, i, style):
+    try:
+        radius = float(values[f"obstacle.{i}.radius"])
+    except ValueError:
+        return None
+    if "center" not in points or not radius > 0:
+        return None
+    return ax.add_patch(patches.Circle(points["center"][0], radius, **style))
+
+
+def _segment(ax, points, values, i, style):
+    if "a" not in points or "b" not in points:
+        return None
+    P = np.vstack([points["a"], points["b"]])
+    (line,) = ax.plot(P[:, 0], P[:, 1], "-", color=style["edgecolor"], linewidth=4, solid_capstyle="butt",
+                      zorder=style["zorder"])
+    return line
+
+
+def _polygon(ax, points, values, i, style):
+    P = points.get("vertices")
+    return None if P is None or len(P) < 3 or P.shape[1] != 2 else ax.add_patch(patches.Polygon(P, **style))
+
+
+# How the task plane draws each obstacle kind of the catalog from its parsed points (test_gui_window checks that
+# every kind has one): (axes, {key: (k, 2) array}, the form's values, index, patch style) -> the artist or None.
+DRAW = {"circle": _circle, "segment": _segment, "polygon": _polygon}
+
+
 class App:
     """The window on a Tk root. ``path`` is a run file to open (default: the line5r example)."""
 
@@ -59,6 +91,9 @@ class App:
         self.busy = False  # from Run until the run's end has been shown
         self._dirty = False  # the setup changed since the plane last showed it (a result stays until then)
         self.duration = None  # the path task's duration label, when shown
+        self._drag = None  # (obstacle index, press point, its fields at the press) while an obstacle is dragged
+        self.obstacle_artists: list = []  # what the task plane draws for each obstacle, in the form's order
+        self.contact_artists: list = []  # contact points and force arrows of the shown result
         self.reported: list = []  # exceptions raised in callbacks (shown in the status line), oldest first
         root.title("nrplanar: dynamic simulation of n-R planar manipulators")
         # the figures ask for little room, so the window's size is set here and they fill what is left
@@ -140,9 +175,19 @@ class App:
         for i, f in enumerate(schema.INITIAL):
             self._field(rest, f"initial.{f.name}", 2 + i, 0, width=32, span=3)
 
-        # Task panel
-        task = ttk.LabelFrame(left, text="Task", padding=4)
-        task.pack(fill="both", expand=True, pady=(4, 0))
+        # Task and world, a tab each: the task; the obstacles (add one of a kind, its fields in a row, drag it on
+        # the task plane); the limits and the contact (a switch, and the fields while on)
+        world = ttk.Notebook(left, padding=2)
+        world.pack(fill="both", expand=True, pady=(4, 0))
+        task = ttk.Frame(world, padding=4)
+        world.add(task, text="Task")
+        obstacles = ttk.Frame(world, padding=4)
+        world.add(obstacles, text="Obstacles")
+        self.switched = {}
+        for section, e in SWITCHED.items():
+            self.switched[section] = ttk.Frame(world, padding=4)
+            world.add(self.switched[section], text=e.title)
+        self.world = world
         kinds = ttk.Frame(task)
         kinds.pack(fill="x")
         self.vars["task.kind"] = tk.StringVar()
@@ -151,6 +196,16 @@ class App:
                             command=self._task_kind_changed).pack(side="left")
         self.task_fields = ttk.Frame(task)
         self.task_fields.pack(fill="both", expand=True, pady=2)
+
+        head = ttk.Frame(obstacles)
+        head.pack(fill="x")
+        self.obstacle_kind = tk.StringVar(value=OBSTACLE_KINDS[0])
+        ttk.Combobox(head, textvariable=self.obstacle_kind, values=OBSTACLE_KINDS, width=8,
+                     state="readonly").pack(side="left")
+        ttk.Button(head, text="Add", width=5, command=self.add_obstacle).pack(side="left", padx=2)
+        ttk.Label(head, text="drag them on the task plane", foreground="#666666").pack(side="left", padx=4)
+        self.obstacle_frame = ttk.Frame(obstacles)
+        self.obstacle_frame.pack(fill="x")
 
         # task plane and result plots
         figures = ttk.Frame(right)
@@ -183,6 +238,8 @@ class App:
         self.plane.mpl_connect("draw_event", self._drawn)
         self.plane.get_tk_widget().grid(row=0, column=0, sticky="nsew")
         self.plane.mpl_connect("button_press_event", self._clicked)
+        self.plane.mpl_connect("motion_notify_event", self._dragged)
+        self.plane.mpl_connect("button_release_event", self._released)
         self.plots_fig = Figure(figsize=(2.5, 3), dpi=100)
         self.plots_fig.subplots_adjust(left=0.17, right=0.97, bottom=0.09, top=0.87, hspace=0.45)
         self.plots = FigureCanvasTkAgg(self.plots_fig, master=figures)
@@ -272,17 +329,19 @@ class App:
         self._dirty = not self.runner.running
         self._quiet = True
         try:
-            for field in [f for f in self.widgets if re.match(r"(arm\.(L|Lc|m|I)\.|task\.\w+\.|controller\.\w+\.)",
-                                                              f)]:
-                del self.widgets[field]
+            rebuilt = r"(arm\.(L|Lc|m|I)\.|task\.\w+\.|controller\.\w+\.|obstacle\.|limits\.|contact\.)"
+            for field in [f for f in {*self.widgets, *self.vars} if re.match(rebuilt, f)]:
+                self.widgets.pop(field, None)
                 self.vars.pop(field, None)
             self.duration = None
-            for frame in (self.links, self.task_fields, self.gains):
+            for frame in (self.links, self.task_fields, self.gains, self.obstacle_frame, *self.switched.values()):
                 for child in frame.winfo_children():
                     child.destroy()
             self._build_links()
             self._build_task()
             self._build_gains()
+            self._build_obstacles()
+            self._build_plant()
             for field, var in self.vars.items():
                 if var.get() != self._value(field):
                     var.set(self._value(field))
@@ -368,7 +427,67 @@ class App:
             self._field(self.gains, f"controller.{kind}.criterion.{g.name}", row + 1 + i // 2, 2 * (i % 2),
                         width=14 if g.type == "joints" else 7)
 
+    def _build_obstacles(self):
+        """A row per obstacle: its number and kind, its fields (from its kind's table), a button to remove it."""
+        for i in range(1, self.form.obstacles + 1):
+            kind = self.form.values[f"obstacle.{i}.kind"]
+            row = ttk.Frame(self.obstacle_frame)
+            row.pack(fill="x")
+            ttk.Label(row, text=f"{i} {kind}", width=9).grid(row=0, column=0, sticky="w")
+            for j, f in enumerate(catalog.entry("obstacle", kind).fields):
+                self._field(row, f"obstacle.{i}.{f.name}", 0, 1 + 2 * j, width=22 if f.type == "points" else
+                            10 if f.type == "point" else 6)
+            ttk.Button(row, text="✕", width=2, command=lambda i=i: self.remove_obstacle(i)).grid(row=0, column=9)
+
+    def _build_plant(self):
+        """[limits] and [contact], a tab each: a switch (the run has the section or not), its fields while on."""
+        for section, e in SWITCHED.items():
+            frame = self.switched[section]
+            var = self.vars[f"{section}.on"] = tk.StringVar(value=self.form.values[f"{section}.on"])
+            ttk.Checkbutton(frame, text=f"on ([{section}] in the run)", variable=var, onvalue="true",
+                            offvalue="false",
+                            command=lambda section=section: self.switch(section, self.vars[f"{section}.on"].get())
+                            ).grid(row=0, column=0, columnspan=4, sticky="w")
+            if self.form.values[f"{section}.on"] != "true":
+                ttk.Label(frame, text=e.summary, wraplength=390, foreground="#666666").grid(
+                    row=1, column=0, columnspan=4, sticky="w")
+                continue
+            for i, f in enumerate(e.fields):
+                self._field(frame, f"{section}.{f.name}", 1 + i, 0, width=26 if f.type == "joints" else 8)
+
     # reacting to the user ----------------------------------------------------------------------------------------
+    def switch(self, section: str, on: str):
+        """Give the run a [limits] or [contact] section ("true") or none ("false")."""
+        self.form.values[f"{section}.on"] = on
+        self._rebuild()
+
+    def add_obstacle(self, kind: str | None = None):
+        """Add an obstacle of `kind` (default: the chosen one) in the middle of the task plane, sized by the arm's
+        reach: each point a step apart, each number NEW_SIZE of the reach (the polygon a triangle); then drag it."""
+        kind = kind or self.obstacle_kind.get()
+        (x0, x1), (y0, y1) = self.ax.get_xlim(), self.ax.get_ylim()
+        centre = np.array([(x0 + x1) / 2, (y0 + y1) / 2])
+        model = self.form.preview()[0]
+        size = NEW_SIZE * (float(np.sum(model.L)) if model is not None else 1.0)
+        params, step = {}, 0
+        for f in catalog.entry("obstacle", kind).fields:
+            if f.type == "point":
+                params[f.name] = np.round(centre + [size * step, size * step], 3).tolist()
+                step += 1
+            elif f.type == "points":
+                angles = 2 * np.pi * np.arange(3) / 3 + np.pi / 2
+                params[f.name] = np.round(centre + size * np.column_stack([np.cos(angles), np.sin(angles)]), 3).tolist()
+            elif f.type == "number":
+                params[f.name] = round(size, 3)
+        index = self.form.add_obstacle(kind, params)
+        self._rebuild()
+        self.status_text(f"added obstacle {index} ({kind}): drag it on the task plane")
+        return index
+
+    def remove_obstacle(self, index: int):
+        self.form.remove_obstacle(index)
+        self._rebuild()
+
     def _changed(self, field: str):
         if self._quiet:
             return
@@ -436,6 +555,11 @@ class App:
         """A left click on the task plane places the task (path points, the point, the line's end, the centre)."""
         if event.inaxes is not self.ax or event.button != 1 or self.runner.running:
             return
+        x0, x1 = self.ax.get_xlim()
+        index = self.form.obstacle_at(event.xdata, event.ydata, GRAB * (x1 - x0))
+        if index is not None:  # a press on an obstacle grabs it: dragging moves it
+            self._drag = (index, (event.xdata, event.ydata), self.form.obstacle_fields(index))
+            return
         try:
             field = self.form.click(event.xdata, event.ydata)
         except ValueError as e:
@@ -443,6 +567,29 @@ class App:
             return
         self._rebuild()
         self.status_text(f"{describe(field)} set to ({event.xdata:.3f}, {event.ydata:.3f})")
+
+    def _dragged(self, event):
+        """While an obstacle is grabbed: it follows the pointer, moved from where it was at the press (so that the
+        millimetre rounding does not add up along the way)."""
+        if self._drag is None or event.inaxes is not self.ax:
+            return
+        index, (x, y), fields = self._drag
+        for key, text in fields.items():
+            self.form.values[f"obstacle.{index}.{key}"] = text
+        self.form.move_obstacle(index, event.xdata - x, event.ydata - y)
+        self._draw_obstacles()
+        self.plane.draw_idle()
+
+    def _released(self, event):
+        """The end of a drag: the obstacle's fields show where it went, and the setup is checked again."""
+        if self._drag is None:
+            return
+        self._dragged(event)
+        index = self._drag[0]
+        self._drag = None
+        self._dirty = True
+        self._rebuild()
+        self.status_text(f"obstacle {index} moved")
 
     def _revalidate(self) -> dict:
         """Check the form, mark its invalid fields, redraw the arm at its initial configuration."""
@@ -506,6 +653,8 @@ class App:
         self.trace_line.set_data([], [])
         self.time_text.set_text("")
         self._draw_reference(task)
+        self._draw_obstacles()
+        self._draw_contacts(None)
         if model is not None:
             reference = np.column_stack([self.ref_line.get_data(), self.points_line.get_data()]).T
             self._set_limits(model, q0, reference)
@@ -538,6 +687,42 @@ class App:
         if task is not None and self.duration is not None:
             self.duration.configure(text=f"path duration {task.duration:.3f} s (length / velocity, with ramps)")
 
+    def _draw_obstacles(self):
+        """The form's obstacles in the task plane, as far as their fields parse (red: one the run rejects)."""
+        for artist in self.obstacle_artists:
+            artist.remove()
+        self.obstacle_artists = []
+        for i in range(1, self.form.obstacles + 1):
+            kind = self.form.values[f"obstacle.{i}.kind"]
+            points = self.form.obstacle_points(i)
+            bad = any(f.startswith(f"obstacle.{i}.") for f in self.errors)
+            style = {"facecolor": "#f4a0a0" if bad else "#c9b8a8", "edgecolor": "#804040", "linewidth": 1.5,
+                     "alpha": 0.8, "zorder": 1}
+            artist = DRAW[kind](self.ax, points, self.form.values, i, style)
+            if artist is not None:
+                self.obstacle_artists.append(artist)
+
+    def _draw_contacts(self, result):
+        """The contact points and the environment's force on the arm at the last sample of `result` (arrows, 1 cm
+        per newton's share of the arm's reach); nothing for None or a run without contact."""
+        for artist in self.contact_artists:
+            artist.remove()
+        self.contact_artists = []
+        if result is None or result.contact_point is None or not len(result.t):
+            return
+        P = result.contact_point[-1].reshape(-1, 2)
+        F = result.contact_pair_force[-1].reshape(-1, 2)
+        touching = np.isfinite(P).all(axis=1)
+        if not touching.any():
+            return
+        reach = float(np.sum(self._model.L))
+        scale = 0.25 * reach / max(float(np.max(np.linalg.norm(F[touching], axis=1))), 1e-12)
+        (dots,) = self.ax.plot(P[touching, 0], P[touching, 1], "o", color="C1", markersize=6, zorder=4,
+                               label="contact")
+        arrows = self.ax.quiver(P[touching, 0], P[touching, 1], scale * F[touching, 0], scale * F[touching, 1],
+                                angles="xy", scale_units="xy", scale=1, color="C1", zorder=4, width=0.006)
+        self.contact_artists = [dots, arrows]
+
     def _drawn(self, event):
         """After a full redraw: keep the figure without its moving parts, then draw them on top."""
         self._background = self.plane.copy_from_bbox(self.plane_fig.bbox)
@@ -559,33 +744,49 @@ class App:
         self.ax.autoscale_view()
 
     def _plot_result(self):
-        """tau(t), q(t) and the task error of the last result (empty axes before a run)."""
+        """tau(t) (applied and commanded, with the torque limits), q(t) (with the joint stops), the task error and,
+        for a run with contact or obstacles, the contact's forces or the clearance, of the last result (empty axes
+        before a run)."""
+        from .. import plot as draw
+
         fig = self.plots_fig
         fig.clear()
-        axes = fig.subplots(3, 1, sharex=True)
         r = self.result
-        titles = ("control signals tau [N m]", "joint angles q [rad]", "task error [mm]")
-        for ax, title in zip(axes, titles):
-            ax.set_title(title, fontsize="small", loc="right")  # the axis' scale factor goes on the left
-            ax.tick_params(labelsize="small")
-            ax.grid(True, color="0.9")
-        axes[-1].set_xlabel("t [s]", fontsize="small")
-        if r is not None and len(r.t):
+        have = r is not None and len(r.t)
+        titles = ["control signals tau [N m]", "joint angles q [rad]", "task error [mm]"]
+        if have and r.contact_force is not None:
+            titles.append("contact force [N]")
+        elif have and r.clearance is not None:
+            titles.append("clearance [m]")
+        axes = fig.subplots(len(titles), 1, sharex=True)
+        if have:
             if r.tau.shape[1]:
-                axes[0].plot(r.t, r.tau, linewidth=1)
+                draw.saturation(r, axes[0])
             else:
                 axes[0].text(0.5, 0.5, "kinematic run: no torques", ha="center", va="center",
                              transform=axes[0].transAxes, color="0.5")
-            lines = axes[1].plot(r.t, r.q, linewidth=1)
+            draw.joint_limits(r, axes[1])
+            lines = axes[1].get_lines()[: r.n]
             if np.isfinite(r.error).all():
                 axes[2].plot(r.t, r.error * 1e3, linewidth=1)
                 axes[2].legend(["e_x", "e_y"], fontsize="x-small", loc="upper right")
+            if len(titles) == 4:
+                (draw.contact_forces if r.contact_force is not None else draw.clearance)(r, axes[3])
+                axes[3].legend(fontsize="xx-small", loc="upper right")
             # one legend of the joints, above the plots, so that it hides no curve
             fig.legend(lines, [f"joint {i + 1}" for i in range(r.n)], loc="upper center", ncol=min(r.n, 4),
                        fontsize="x-small", frameon=False)
         else:
             axes[1].text(0.5, 0.5, "plots appear after a run", ha="center", va="center",
                          transform=axes[1].transAxes, color="0.5")
+        for ax, title in zip(axes, titles):
+            ax.set_title(title, fontsize="small", loc="right")  # the axis' scale factor goes on the left
+            ax.set_title("", loc="center")
+            ax.set_xlabel("")
+            ax.set_ylabel("")
+            ax.tick_params(labelsize="small")
+            ax.grid(True, color="0.9")
+        axes[-1].set_xlabel("t [s]", fontsize="small")
         self.plots.draw_idle()
 
     # running ----------------------------------------------------------------------------------------------------
@@ -710,6 +911,7 @@ class App:
             self.arm_line.set_data(P[0], P[1])
             self.trace_line.set_data(result.x[:, 0], result.x[:, 1])
             self.time_text.set_text(f"t = {result.t[-1]:.3f} s")
+            self._draw_contacts(result)
             self.plane.draw_idle()
         self.run_button.configure(state="normal")
         self.pause_button.configure(state="disabled", text="Pause")
