@@ -56,6 +56,47 @@ def snapshots(model, Q, ax=None, *, count=8, color="C0", path=True, path_color="
 
 
 # the world of a run: limits, obstacles, contact ------------------------------------------------------------------
+def _circle(ax, table, style):
+    from matplotlib.patches import Circle
+
+    return ax.add_patch(Circle(table["center"], table["radius"], **style))
+
+
+def _segment(ax, table, style):
+    (line,) = ax.plot(*np.transpose([table["a"], table["b"]]), "-", color=style["edgecolor"], linewidth=4,
+                      solid_capstyle="butt", zorder=style["zorder"])
+    return line
+
+
+def _polygon(ax, table, style):
+    from matplotlib.patches import Polygon
+
+    P = np.asarray(table["vertices"], dtype=float)
+    if P.ndim != 2 or P.shape[1] != 2 or len(P) < 3:
+        raise ValueError(f"vertices: expected three or more points (x, y), got shape {P.shape}")
+    return ax.add_patch(Polygon(P, **style))
+
+
+# How each obstacle kind of the catalog is drawn from its table (test_plot_world checks that every kind has one).
+OBSTACLE_DRAWINGS = {"circle": _circle, "segment": _segment, "polygon": _polygon}
+
+
+def obstacle(table: dict, ax=None, **style):
+    """Draw one obstacle given as a table ({"kind": "circle", "center": ..., "radius": ...}, or an obstacle's
+    ``{"kind": o.kind, **o.params}``) in metres; `style` goes to the patch (facecolor, ...). Returns the artist."""
+    ax = _axes(ax)
+    style = {"facecolor": "#c9b8a8", "edgecolor": "#804040", "linewidth": 1.5, "alpha": 0.8, "zorder": 1, **style}
+    return OBSTACLE_DRAWINGS[table["kind"]](ax, table, style)
+
+
+def obstacles(tables, ax=None, **style):
+    """Draw the obstacles of a run (Result.meta["obstacles"], a Run's obstacle tables); returns the Axes."""
+    ax = _axes(ax)
+    for table in tables or ():
+        obstacle(table, ax, **style)
+    return ax
+
+
 def _over_time(ax, ylabel):
     if ax is None:
         import matplotlib.pyplot as plt

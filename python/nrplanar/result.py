@@ -181,6 +181,7 @@ class Result:
         fig = Figure(figsize=(11, 5), layout="constrained")
         grid = fig.add_gridspec(2, 2, width_ratios=[1.1, 1])
         plane = fig.add_subplot(grid[:, 0])
+        draw.obstacles(self.meta.get("obstacles"), plane)
         draw.snapshots(model or self.model(), self.q, plane, count=snapshots)
         upper = fig.add_subplot(grid[0, 1])
         lower = fig.add_subplot(grid[1, 1], sharex=upper)

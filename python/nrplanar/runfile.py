@@ -96,7 +96,8 @@ def dumps(run: Run | dict) -> str:
 
 
 def write_outputs(run: Run, result, out_dir=None, *, partial: bool = False) -> list:
-    """Write what the [output] section asks for (results, the figure, the animation) into `out_dir` (default: the
+    """Write what the [output] section asks for (results, the figure and for a run with obstacles, limits or contact
+    NAME.world.png (Result.plot_world), the animation) into `out_dir` (default: the
     section's dir); every file goes through a temporary name, so a failure leaves no half-written file. The partial
     result of a failed run is written as NAME.partial.npz (.csv) alone."""
     out = run.output
@@ -114,6 +115,9 @@ def write_outputs(run: Run, result, out_dir=None, *, partial: bool = False) -> l
         else:
             result.plot(f"{base}.png")
         written.append(f"{base}.png")
+        if run.obstacle or run.limits is not None or run.contact is not None:  # the world over time beside it
+            result.plot_world(f"{base}.world.png")
+            written.append(f"{base}.world.png")
     if out["animation"] != "none":
         path = f"{base}.{out['animation']}"
         result.animate(path, fps=out["fps"])

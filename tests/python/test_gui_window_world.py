@@ -47,12 +47,6 @@ def mouse(app, kind, x, y):
     return landed
 
 
-def test_every_obstacle_kind_is_drawn():
-    from nrplanar.gui.app import DRAW
-
-    assert set(DRAW) == set(catalog.names("obstacle"))
-
-
 def test_obstacles_are_drawn_and_a_drag_moves_one_by_the_dragged_distance(app):
     app.load_example("obstacles7r")
     pump(app, 0.2)

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import nrplanar as nr
-from nrplanar import plot, runfile, study
+from nrplanar import catalog, plot, runfile, study
 
 
 @pytest.fixture(scope="module")
@@ -93,6 +93,19 @@ def test_clearance_and_joint_limits(obstacles):
     ax = plot.joint_limits(obstacles)
     flat = sorted({float(line.get_ydata()[0]) for line in ax.get_lines()[7:]})
     assert flat == [-1.2, 1.0, 1.2, 1.7]
+
+
+def test_every_obstacle_kind_is_drawn_and_the_figures_show_the_obstacles(obstacles):
+    assert set(plot.OBSTACLE_DRAWINGS) == set(catalog.names("obstacle"))
+    ax = plot.obstacles([{"kind": "circle", "center": [0.1, 0.2], "radius": 0.3},
+                         {"kind": "segment", "a": [0.0, 0.0], "b": [1.0, 0.5]},
+                         {"kind": "polygon", "vertices": [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]}])
+    circle, triangle = ax.patches
+    assert tuple(circle.center) == (0.1, 0.2) and circle.radius == 0.3
+    assert np.array_equal(triangle.get_xy()[:3], [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
+    assert np.array_equal(np.column_stack(ax.get_lines()[0].get_data()), [[0.0, 0.0], [1.0, 0.5]])
+    plane = obstacles.plot().axes[0]
+    assert [tuple(p.center) for p in plane.patches] == [(0.45, 0.99), (0.05, 0.58)]
 
 
 def test_plot_world_has_a_panel_for_each_part_of_the_world(wipe, obstacles, saturated, tmp_path):

@@ -206,3 +206,14 @@ def test_wipe4r_run_presses_with_the_set_force():
                             "b": [ex.X_WALL, 1.0]}], contact=contact, method="bdf", rtol=1e-9, atol=1e-11, dt=0.005,
                             max_steps=1000000)
     assert np.array_equal(r.contact_force, reference.contact_force) and np.array_equal(r.q, reference.q)
+
+
+def test_the_command_line_writes_the_world_figure(tmp_path):
+    from nrplanar import cli
+
+    assert cli.main(["run", "--example", "wipe4r", "--out", str(tmp_path)]) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["wipe4r.npz", "wipe4r.png", "wipe4r.world.png"]
+    assert (tmp_path / "wipe4r.world.png").stat().st_size > 10_000
+    saved = nr.Result.load(tmp_path / "wipe4r.npz")
+    assert saved.meta["run"] == runfile.example("wipe4r").as_dict()
+    assert np.array_equal(saved.contact_force, study.simulate_run(runfile.example("wipe4r")).contact_force)

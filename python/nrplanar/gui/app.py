@@ -20,11 +20,11 @@ from tkinter import filedialog, ttk
 from tkinter import font as tkfont
 
 import numpy as np
-from matplotlib import patches
 from matplotlib.backends.backend_tkagg import FigureCanvasTkAgg
 from matplotlib.figure import Figure
 
 from .. import catalog, runfile, schema
+from .. import plot as draw
 from .._nrplanar import joint_positions
 from ..files import atomic_write
 from .form import (ARM_KEYS, ARM_PRESETS, CONTROLLER_KINDS, CRITERIA, EXAMPLES, LINK_KEYS, OBSTACLE_KINDS,
@@ -40,35 +40,6 @@ WIDTH, HEIGHT = 1280, 800
 FONT_SIZE = 9  # small enough for all panels to fit a 1280 x 800 screen
 GRAB = 0.015  # a press this close to an obstacle (a fraction of the plane's width) grabs it for dragging
 NEW_SIZE = 0.08  # a new obstacle's size, a fraction of the arm's reach
-def _circle(ax, points, values, i, style):
-    try:
-        radius = float(values[f"obstacle.{i}.radius"])
-    except ValueError:
-        return None
-    if "center" not in points or not radius > 0:
-        return None
-    return ax.add_patch(patches.Circle(points["center"][0], radius, **style))
-
-
-def _segment(ax, points, values, i, style):
-    if "a" not in points or "b" not in points:
-        return None
-    P = np.vstack([points["a"], points["b"]])
-    (line,) = ax.plot(P[:, 0], P[:, 1], "-", color=style["edgecolor"], linewidth=4, solid_capstyle="butt",
-                      zorder=style["zorder"])
-    return line
-
-
-def _polygon(ax, points, values, i, style):
-    P = points.get("vertices")
-    return None if P is None or len(P) < 3 or P.shape[1] != 2 else ax.add_patch(patches.Polygon(P, **style))
-
-
-# How the task plane draws each obstacle kind of the catalog from its parsed points (test_gui_window checks that
-# every kind has one): (axes, {key: (k, 2) array}, the form's values, index, patch style) -> the artist or None.
-DRAW = {"circle": _circle, "segment": _segment, "polygon": _polygon}
-
-
 class App:
     """The window on a Tk root. ``path`` is a run file to open (default: the line5r example)."""
 
@@ -693,14 +664,16 @@ class App:
             artist.remove()
         self.obstacle_artists = []
         for i in range(1, self.form.obstacles + 1):
-            kind = self.form.values[f"obstacle.{i}.kind"]
-            points = self.form.obstacle_points(i)
+            unparsed: dict = {}
+            table = self.form._obstacle_raw(i, unparsed)
+            if unparsed:
+                continue
             bad = any(f.startswith(f"obstacle.{i}.") for f in self.errors)
-            style = {"facecolor": "#f4a0a0" if bad else "#c9b8a8", "edgecolor": "#804040", "linewidth": 1.5,
-                     "alpha": 0.8, "zorder": 1}
-            artist = DRAW[kind](self.ax, points, self.form.values, i, style)
-            if artist is not None:
-                self.obstacle_artists.append(artist)
+            try:
+                artist = draw.obstacle(table, self.ax, facecolor="#f4a0a0" if bad else "#c9b8a8")
+            except (ValueError, TypeError, KeyError):  # parsed, but no shape (a polygon of two vertices)
+                continue
+            self.obstacle_artists.append(artist)
 
     def _draw_contacts(self, result):
         """The contact points and the environment's force on the arm at the last sample of `result` (arrows, 1 cm
@@ -747,8 +720,6 @@ class App:
         """tau(t) (applied and commanded, with the torque limits), q(t) (with the joint stops), the task error and,
         for a run with contact or obstacles, the contact's forces or the clearance, of the last result (empty axes
         before a run)."""
-        from .. import plot as draw
-
         fig = self.plots_fig
         fig.clear()
         r = self.result
