@@ -76,9 +76,13 @@ def test_the_uniform_example_is_a_valid_run():
     ("solver.max_steps", "1.5", "not a whole number"),
     ("playback.speed", "0", "must be > 0"),
     ("initial.x", "9, 9", "cannot reach"),
+    ("obstacle.2.radius", "-0.07", "radius: must be > 0, got -0.07"),
+    ("obstacle.1.center", "0.45", "center: expected 2 numbers (x, y)"),
+    ("obstacle.2.radius", "wide", "not a number: 'wide'"),
+    ("limits.q_max", "1.7, 1.2, 1.2, 1.2, 1.2, 1.2, -1.3", "q_max[6]: must exceed q_min[6]"),
 ])
 def test_a_bad_value_names_its_field_and_blocks_the_run(field, text, reason):
-    form = F.Form.example("line5r")
+    form = F.Form.example("obstacles7r" if field.startswith(("obstacle.", "limits.")) else "line5r")
     form.values[field] = text
     errors = form.validate()
     if field == "controller.pseudoinverse.criterion.kind":  # both of the criterion's limits are missing

@@ -1,7 +1,6 @@
 """The window's form with a world: limits and contact switched on and off, obstacles added, placed, dragged and
 removed, their fields checked and mapped back to the field; the run built from the form has them."""
 import numpy as np
-import pytest
 
 from nrplanar import build, catalog, runfile
 from nrplanar.gui import form as F
@@ -47,16 +46,3 @@ def test_a_dragged_obstacle_moves_by_the_dragged_distance_and_the_run_has_it():
     assert controller.params["criterion"]["obstacles"] == form.to_run().obstacle
     form.remove_obstacle(1)
     assert [o["kind"] for o in form.to_run().obstacle] == ["circle", "polygon"]
-
-
-@pytest.mark.parametrize("field, text, reason", [
-    ("obstacle.2.radius", "-0.07", "radius: must be > 0, got -0.07"),
-    ("obstacle.1.center", "0.45", "center: expected 2 numbers (x, y)"),
-    ("obstacle.2.radius", "wide", "not a number: 'wide'"),
-    ("limits.q_max", "1.7, 1.2, 1.2, 1.2, 1.2, 1.2, -1.3", "q_max[6]: must exceed q_min[6]"),
-])
-def test_a_bad_world_field_is_marked(field, text, reason):
-    form = F.Form.example("obstacles7r")
-    form.values[field] = text
-    errors = form.validate()
-    assert list(errors) == [field] and errors[field].startswith(reason)

@@ -1,39 +1,21 @@
 """The window with a world on a real display (Xvfb in CI): obstacles drawn, added, dragged with the mouse and
 removed; limits and contact switched on; the limits, the contact force and the clearance in the plots; the contact
 points and forces in the task plane. Skipped when there is no display or Tk cannot start."""
-import os
-import time
-
 import numpy as np
-import pytest
 
 from nrplanar import catalog, plot, runfile, study
 
-tk = pytest.importorskip("tkinter")
+from test_gui_window import app, pump  # noqa: F401 (the window fixture, module-scoped: one window here too)
 
 
-@pytest.fixture(scope="module")
-def app():
-    if not os.environ.get("DISPLAY"):
-        pytest.skip("no DISPLAY (run under xvfb-run)")
-    try:
-        root = tk.Tk()
-    except tk.TclError as e:
-        pytest.skip(f"Tk cannot start: {e}")
-    from nrplanar.gui.app import App
-
-    window = App(root)
-    root.update()
-    yield window
-    assert window.reported == []  # no callback failed along the way
-    window.close()
-
-
-def pump(app, seconds):
-    end = time.monotonic() + seconds
-    while time.monotonic() < end:
-        app.root.update()
-        time.sleep(0.005)
+def run_example(app, name, speed):
+    """Load an embedded run into the window, run it to the end at `speed`; returns the same run by study."""
+    app.load_example(name)
+    app.vars["playback.speed"].set(speed)
+    pump(app, 0.3)
+    app.run()
+    assert app.wait(timeout=60)
+    return study.simulate_run(runfile.example(name), progress=False)
 
 
 def mouse(app, kind, x, y):
@@ -100,12 +82,7 @@ def test_limits_switched_on_in_the_window(app):
 
 
 def test_a_run_with_limits_and_obstacles_shows_them_in_the_plots(app):
-    app.load_example("obstacles7r")
-    app.vars["playback.speed"].set("50")
-    pump(app, 0.3)
-    app.run()
-    assert app.wait(timeout=60)
-    expected = study.simulate_run(runfile.example("obstacles7r"), progress=False)
+    expected = run_example(app, "obstacles7r", "50")
     assert np.array_equal(app.result.q, expected.q)
     axes = app.plots_fig.axes
     assert len(axes) == 4
@@ -115,12 +92,7 @@ def test_a_run_with_limits_and_obstacles_shows_them_in_the_plots(app):
 
 
 def test_a_contact_run_shows_the_force_and_the_contact_point(app):
-    app.load_example("wipe4r")
-    app.vars["playback.speed"].set("100")
-    pump(app, 0.3)
-    app.run()
-    assert app.wait(timeout=60)
-    expected = study.simulate_run(runfile.example("wipe4r"), progress=False)
+    expected = run_example(app, "wipe4r", "100")
     assert np.array_equal(app.result.contact_force, expected.contact_force)
     Fn, Ft = plot.contact_components(expected)
     lines = app.plots_fig.axes[3].get_lines()
