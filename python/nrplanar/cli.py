@@ -11,6 +11,8 @@ import numpy as np
 EPILOG = """examples:
   nrplanar run --example line5r            the paper's Fig. 2: 5-R arm, straight line, control (16)
   nrplanar run --example path4r --out res  the paper's Fig. 3: 4-R arm, splined path, constant path velocity
+  nrplanar run --example obstacles7r       a 7-R arm past two circles within joint limits (SNS, clearance)
+  nrplanar run --example wipe4r            a 4-R arm wiping a wall at 10 N (hybrid force control, contact)
   nrplanar example line5r > my.toml        start a run file of your own from an embedded one
   nrplanar run my.toml --html              simulate it; results, figure, animation and viewer go to [output] dir
   nrplanar catalog                         every controller, task and criterion with its parameters
@@ -46,6 +48,10 @@ def _run(args) -> int:
     s = result.stats
     error = np.linalg.norm(result.error, axis=1)
     accuracy = f"max task error {np.max(error):.3g} m" if np.isfinite(error).all() else "no task"
+    if result.clearance is not None:
+        accuracy += f"; min clearance {np.min(result.clearance):.4g} m"
+    if result.contact_force is not None:
+        accuracy += f"; contact force up to {np.max(np.linalg.norm(result.contact_force, axis=1)):.4g} N"
     print(f"{run.source}: {result.t[-1]:g} s simulated in {wall * 1e3:.1f} ms ({s['steps']} steps, "
           f"{s['rhs_evals']} right-hand sides); {accuracy}")
     for path in written:

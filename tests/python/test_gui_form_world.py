@@ -46,3 +46,18 @@ def test_a_dragged_obstacle_moves_by_the_dragged_distance_and_the_run_has_it():
     assert controller.params["criterion"]["obstacles"] == form.to_run().obstacle
     form.remove_obstacle(1)
     assert [o["kind"] for o in form.to_run().obstacle] == ["circle", "polygon"]
+
+
+def test_a_controllers_own_obstacles_survive_the_form():
+    text = runfile.example_text("obstacles7r").replace(
+        'activation = 0.15}', 'activation = 0.15, obstacles = [{kind = "circle", center = [9.0, 9.0], radius = 1.0}]}')
+    run = runfile.loads(text)
+    assert run.controller["criterion"]["obstacles"] == [{"kind": "circle", "center": [9.0, 9.0], "radius": 1.0}]
+    form = F.Form()
+    form.from_run(run)
+    assert form.to_run().as_dict() == run.as_dict()
+    tp = runfile.loads(runfile.dumps({**run.as_dict(), "controller": {
+        "kind": "task_priority", "obstacles": [{"kind": "segment", "a": [0.0, 2.0], "b": [1.0, 2.0]}]}}))
+    form.from_run(tp)
+    assert form.to_run().as_dict() == tp.as_dict()
+    assert build.objects(form.to_run()).controller.params["obstacles"] == tp.controller["obstacles"]

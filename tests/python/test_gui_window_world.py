@@ -33,6 +33,7 @@ def test_obstacles_are_drawn_and_a_drag_moves_one_by_the_dragged_distance(app):
     app.load_example("obstacles7r")
     pump(app, 0.2)
     assert len(app.obstacle_artists) == 2
+    assert "controller.sns.criterion.obstacles" not in app.vars  # not typed: the criterion takes the run's
     circle = app.obstacle_artists[1]
     assert tuple(circle.center) == (0.05, 0.58) and circle.radius == 0.07
     start = mouse(app, "button_press_event", 0.05, 0.58)

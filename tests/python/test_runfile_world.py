@@ -208,12 +208,16 @@ def test_wipe4r_run_presses_with_the_set_force():
     assert np.array_equal(r.contact_force, reference.contact_force) and np.array_equal(r.q, reference.q)
 
 
-def test_the_command_line_writes_the_world_figure(tmp_path):
+def test_the_command_line_writes_the_world_figure(tmp_path, capsys):
     from nrplanar import cli
 
     assert cli.main(["run", "--example", "wipe4r", "--out", str(tmp_path)]) == 0
+    r = study.simulate_run(runfile.example("wipe4r"))
+    printed = capsys.readouterr().out
+    assert f"min clearance {r.clearance.min():.4g} m" in printed
+    assert f"contact force up to {np.linalg.norm(r.contact_force, axis=1).max():.4g} N" in printed
     assert sorted(p.name for p in tmp_path.iterdir()) == ["wipe4r.npz", "wipe4r.png", "wipe4r.world.png"]
     assert (tmp_path / "wipe4r.world.png").stat().st_size > 10_000
     saved = nr.Result.load(tmp_path / "wipe4r.npz")
     assert saved.meta["run"] == runfile.example("wipe4r").as_dict()
-    assert np.array_equal(saved.contact_force, study.simulate_run(runfile.example("wipe4r")).contact_force)
+    assert np.array_equal(saved.contact_force, r.contact_force)

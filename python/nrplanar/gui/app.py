@@ -9,6 +9,7 @@ checks it and builds the run; the window marks what the form rejects. The simula
 from __future__ import annotations
 
 import collections
+import json
 import math
 import queue
 import re
@@ -274,7 +275,11 @@ class App:
         label = ttk.Label(parent, text=info.label if info else field.split(".")[-1])
         label.grid(row=row, column=column, sticky="w", padx=(0, 3))
         choices = choices or (info.choices if info is not None and info.type == "choice" else None)
-        if choices:
+        if info is not None and info.type == "obstacles":  # not typed: the run's obstacles, or the run file's own
+            own = self.form.values.get(field, "")
+            widget = ttk.Label(parent, text=f"its own {len(json.loads(own))} (from the run file)" if own else
+                               "the run's (Obstacles tab)", foreground="#666666")
+        elif choices:
             var = self.vars.setdefault(field, tk.StringVar())
             var.set(self._value(field))
             var.trace_add("write", lambda *a, field=field: self._changed(field))

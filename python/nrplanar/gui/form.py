@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import json
 import math
 import re
 
@@ -141,6 +142,8 @@ def parse_value(f: catalog.Field, text: str):
         return parse_matrix(text)
     if f.type == "points":
         return [parse_vector(row) for row in text.split(";")]
+    if f.type == "obstacles":  # a kind's own obstacles, kept as the run file gave them (JSON tables)
+        return json.loads(text)
     return text  # choice, text
 
 
@@ -152,6 +155,8 @@ def value_text(value) -> str:
         return value
     if isinstance(value, int):
         return str(value)
+    if isinstance(value, (list, tuple)) and value and isinstance(value[0], dict):  # obstacle tables
+        return json.dumps(value)
     if isinstance(value, (list, tuple)):
         return fmt_matrix(value) if value and isinstance(value[0], (list, tuple)) else fmt_vector(value)
     return fmt(value)
