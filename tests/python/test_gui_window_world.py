@@ -67,6 +67,14 @@ def test_obstacles_added_and_removed_and_the_run_has_them(app):
     pump(app, 0.2)
     assert [o["kind"] for o in app.form.to_run().obstacle] == ["circle", "polygon"]
     assert len(app.obstacle_artists) == 2
+    # Place, then a click on the plane: the new obstacle's first point is where the click landed
+    app.obstacle_kind.set("segment")
+    app.place_obstacle()
+    at = mouse(app, "button_press_event", -0.4, 1.1)
+    pump(app, 0.25)
+    placed = app.form.to_run().obstacle[-1]
+    assert placed["kind"] == "segment" and np.all(np.abs(np.subtract(placed["a"], at)) <= 5e-4 + 1e-12)
+    assert app._placing is None and len(app.obstacle_artists) == 3
 
 
 def test_limits_switched_on_in_the_window(app):

@@ -64,6 +64,7 @@ class App:
         self._dirty = False  # the setup changed since the plane last showed it (a result stays until then)
         self.duration = None  # the path task's duration label, when shown
         self._drag = None  # (obstacle index, press point, its fields at the press) while an obstacle is dragged
+        self._placing = None  # the kind of obstacle the next click on the task plane places
         self.obstacle_artists: list = []  # what the task plane draws for each obstacle, in the form's order
         self.contact_artists: list = []  # contact points and force arrows of the shown result
         self.reported: list = []  # exceptions raised in callbacks (shown in the status line), oldest first
@@ -174,8 +175,9 @@ class App:
         self.obstacle_kind = tk.StringVar(value=OBSTACLE_KINDS[0])
         ttk.Combobox(head, textvariable=self.obstacle_kind, values=OBSTACLE_KINDS, width=8,
                      state="readonly").pack(side="left")
-        ttk.Button(head, text="Add", width=5, command=self.add_obstacle).pack(side="left", padx=2)
-        ttk.Label(head, text="drag them on the task plane", foreground="#666666").pack(side="left", padx=4)
+        ttk.Button(head, text="Place", width=6, command=self.place_obstacle).pack(side="left", padx=2)
+        ttk.Label(head, text="then click on the task plane; drag to move", foreground="#666666").pack(
+            side="left", padx=4)
         self.obstacle_frame = ttk.Frame(obstacles)
         self.obstacle_frame.pack(fill="x")
 
@@ -437,12 +439,18 @@ class App:
         self.form.values[f"{section}.on"] = on
         self._rebuild()
 
-    def add_obstacle(self, kind: str | None = None):
-        """Add an obstacle of `kind` (default: the chosen one) in the middle of the task plane, sized by the arm's
-        reach: each point a step apart, each number NEW_SIZE of the reach (the polygon a triangle); then drag it."""
+    def place_obstacle(self):
+        """Place: the next left click on the task plane puts an obstacle of the chosen kind there."""
+        self._placing = self.obstacle_kind.get()
+        self.status_text(f"click on the task plane to place the {self._placing}")
+
+    def add_obstacle(self, kind: str | None = None, at=None):
+        """Add an obstacle of `kind` (default: the chosen one) at the point `at` [m] (default: the middle of the
+        task plane), sized by the arm's reach: its first point at `at`, each further one a step away, each number
+        NEW_SIZE of the reach (a polygon is a triangle around `at`). Returns its index."""
         kind = kind or self.obstacle_kind.get()
         (x0, x1), (y0, y1) = self.ax.get_xlim(), self.ax.get_ylim()
-        centre = np.array([(x0 + x1) / 2, (y0 + y1) / 2])
+        centre = np.array([(x0 + x1) / 2, (y0 + y1) / 2] if at is None else at, dtype=float)
         model = self.form.preview()[0]
         size = NEW_SIZE * (float(np.sum(model.L)) if model is not None else 1.0)
         params, step = {}, 0
@@ -457,7 +465,7 @@ class App:
                 params[f.name] = round(size, 3)
         index = self.form.add_obstacle(kind, params)
         self._rebuild()
-        self.status_text(f"added obstacle {index} ({kind}): drag it on the task plane")
+        self.status_text(f"added obstacle {index} ({kind}) at ({centre[0]:.3f}, {centre[1]:.3f}): drag it to move it")
         return index
 
     def remove_obstacle(self, index: int):
@@ -530,6 +538,10 @@ class App:
     def _clicked(self, event):
         """A left click on the task plane places the task (path points, the point, the line's end, the centre)."""
         if event.inaxes is not self.ax or event.button != 1 or self.runner.running:
+            return
+        if self._placing is not None:
+            kind, self._placing = self._placing, None
+            self.add_obstacle(kind, (event.xdata, event.ydata))
             return
         x0, x1 = self.ax.get_xlim()
         index = self.form.obstacle_at(event.xdata, event.ydata, GRAB * (x1 - x0))
