@@ -176,7 +176,7 @@ class App:
         ttk.Combobox(head, textvariable=self.obstacle_kind, values=OBSTACLE_KINDS, width=8,
                      state="readonly").pack(side="left")
         ttk.Button(head, text="Place", width=6, command=self.place_obstacle).pack(side="left", padx=2)
-        ttk.Label(head, text="then click on the task plane; drag to move", foreground="#666666").pack(
+        ttk.Label(head, text="then click on the plane;\ndrag one there to move it", foreground="#666666").pack(
             side="left", padx=4)
         self.obstacle_frame = ttk.Frame(obstacles)
         self.obstacle_frame.pack(fill="x")
@@ -411,10 +411,10 @@ class App:
             kind = self.form.values[f"obstacle.{i}.kind"]
             row = ttk.Frame(self.obstacle_frame)
             row.pack(fill="x")
-            ttk.Label(row, text=f"{i} {kind}", width=9).grid(row=0, column=0, sticky="w")
+            ttk.Label(row, text=f"{i} {kind}", width=8).grid(row=0, column=0, sticky="w")
             for j, f in enumerate(catalog.entry("obstacle", kind).fields):
                 self._field(row, f"obstacle.{i}.{f.name}", 0, 1 + 2 * j, width=22 if f.type == "points" else
-                            10 if f.type == "point" else 6)
+                            9 if f.type == "point" else 6)
             ttk.Button(row, text="✕", width=2, command=lambda i=i: self.remove_obstacle(i)).grid(row=0, column=9)
 
     def _build_plant(self):
@@ -427,11 +427,11 @@ class App:
                             command=lambda section=section: self.switch(section, self.vars[f"{section}.on"].get())
                             ).grid(row=0, column=0, columnspan=4, sticky="w")
             if self.form.values[f"{section}.on"] != "true":
-                ttk.Label(frame, text=e.summary, wraplength=390, foreground="#666666").grid(
+                ttk.Label(frame, text=e.summary, wraplength=350, foreground="#666666").grid(
                     row=1, column=0, columnspan=4, sticky="w")
                 continue
             for i, f in enumerate(e.fields):
-                self._field(frame, f"{section}.{f.name}", 1 + i, 0, width=26 if f.type == "joints" else 8)
+                self._field(frame, f"{section}.{f.name}", 1 + i, 0, width=24 if f.type == "joints" else 8)
 
     # reacting to the user ----------------------------------------------------------------------------------------
     def switch(self, section: str, on: str):
