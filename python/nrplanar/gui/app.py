@@ -682,7 +682,7 @@ class App:
         self.obstacle_artists = []
         for i in range(1, self.form.obstacles + 1):
             unparsed: dict = {}
-            table = self.form._obstacle_raw(i, unparsed)
+            table = self.form.obstacle_table(i, unparsed)
             if unparsed:
                 continue
             bad = any(f.startswith(f"obstacle.{i}.") for f in self.errors)

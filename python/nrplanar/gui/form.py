@@ -417,7 +417,7 @@ class Form:
         """The obstacle whose outline or inside is within `tolerance` [m] of (x, y) (the last drawn first), or None."""
         for index in range(self.obstacles, 0, -1):
             errors: dict = {}
-            table = self._obstacle_raw(index, errors)
+            table = self.obstacle_table(index, errors)
             try:
                 if not errors and _distance_to(table, np.array([x, y])) <= tolerance:
                     return index
@@ -425,7 +425,9 @@ class Form:
                 continue
         return None
 
-    def _obstacle_raw(self, index: int, errors: dict) -> dict:
+    def obstacle_table(self, index: int, errors: dict) -> dict:
+        """Obstacle `index` (1-based) as a run's [[obstacle]] table, as far as its fields parse; what does not is
+        left out and put into `errors` ({field_id: reason})."""
         kind = self.values.get(f"obstacle.{index}.kind", "")
         table = {"kind": kind}
         if kind in OBSTACLE_KINDS:
@@ -499,9 +501,9 @@ class Form:
             if self.values.get(f"{section}.on") == "true":
                 raw[section] = {}
                 for f in e.fields:
-                    if (v := take(f"{section}.{f.name}", f, _needed(f))) is not None and v != f.default:
+                    if (v := take(f"{section}.{f.name}", f, _needed(f))) is not None:
                         raw[section][f.name] = v
-        raw["obstacle"] = [self._obstacle_raw(i, errors) for i in range(1, self.obstacles + 1)]
+        raw["obstacle"] = [self.obstacle_table(i, errors) for i in range(1, self.obstacles + 1)]
         return raw, errors
 
     def _sections(self, raw: dict) -> dict:
