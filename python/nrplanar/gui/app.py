@@ -28,8 +28,8 @@ from .. import catalog, runfile, schema
 from .. import plot as draw
 from .._nrplanar import joint_positions
 from ..files import atomic_write
-from .form import (ARM_KEYS, ARM_PRESETS, CONTROLLER_KINDS, CRITERIA, EXAMPLES, LINK_KEYS, OBSTACLE_KINDS,
-                   SOLVER_FIELDS, SWITCHED, TASK_KINDS, FieldError, Form, describe, field_info)
+from .form import (ARM_KEYS, ARM_PRESETS, CLICK_DIGITS, CONTROLLER_KINDS, CRITERIA, EXAMPLES, LINK_KEYS,
+                   OBSTACLE_KINDS, SOLVER_FIELDS, SWITCHED, TASK_KINDS, FieldError, Form, describe, field_info)
 from .form import _click_field, _criterion_entry, _points_field
 from .runner import Runner
 
@@ -456,19 +456,21 @@ class App:
         params, step = {}, 0
         for f in catalog.entry("obstacle", kind).fields:
             if f.type == "point":
-                params[f.name] = np.round(centre + [size * step, size * step], 3).tolist()
+                params[f.name] = np.round(centre + [size * step, size * step], CLICK_DIGITS).tolist()
                 step += 1
             elif f.type == "points":
                 angles = 2 * np.pi * np.arange(3) / 3 + np.pi / 2
-                params[f.name] = np.round(centre + size * np.column_stack([np.cos(angles), np.sin(angles)]), 3).tolist()
+                ring = centre + size * np.column_stack([np.cos(angles), np.sin(angles)])
+                params[f.name] = np.round(ring, CLICK_DIGITS).tolist()
             elif f.type == "number":
-                params[f.name] = round(size, 3)
+                params[f.name] = round(size, CLICK_DIGITS)
         index = self.form.add_obstacle(kind, params)
         self._rebuild()
         self.status_text(f"added obstacle {index} ({kind}) at ({centre[0]:.3f}, {centre[1]:.3f}): drag it to move it")
         return index
 
     def remove_obstacle(self, index: int):
+        """Remove obstacle `index` (1-based); the ones after it move up."""
         self.form.remove_obstacle(index)
         self._rebuild()
 
@@ -693,8 +695,9 @@ class App:
             self.obstacle_artists.append(artist)
 
     def _draw_contacts(self, result):
-        """The contact points and the environment's force on the arm at the last sample of `result` (arrows, 1 cm
-        per newton's share of the arm's reach); nothing for None or a run without contact."""
+        """The contact points and the environment's force on the arm at the last sample of `result` (arrows, the
+        largest a quarter of the arm's reach); nothing for None or a run without contact. The live samples carry no
+        contact, so the arrows show when the run ends."""
         for artist in self.contact_artists:
             artist.remove()
         self.contact_artists = []
