@@ -15,11 +15,10 @@
 
 The keys of the arm, task, controller, limits, obstacle, contact and solver sections are the fields of the C++
 tables (nrplanar.catalog), checked by the same C++ code as the Python keywords; [initial] and [output] are declared
-here. A field that takes
-obstacles (``from_world`` in its table, e.g. ObstacleClearance's) and is left out gets the run's obstacles when the
-run is built. A key or value
-that does not fit raises :class:`RunFileError` naming the section, the key (and the entry), and, with the run
-file's text at hand, the line.
+here. A field that takes obstacles (``from_world`` in its table, e.g. ObstacleClearance's) and is left out gets the
+run's obstacles when the run is built. A key or value that does not fit raises :class:`RunFileError` naming the
+section, the key (and the entry: an [[obstacle]] table by its number), and, with the run file's text at hand, the
+line.
 """
 
 from __future__ import annotations
