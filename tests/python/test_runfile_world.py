@@ -221,3 +221,27 @@ def test_the_command_line_writes_the_world_figure(tmp_path, capsys):
     saved = nr.Result.load(tmp_path / "wipe4r.npz")
     assert saved.meta["run"] == runfile.example("wipe4r").as_dict()
     assert np.array_equal(saved.contact_force, r.contact_force)
+
+
+def _other_value(f, k, n):
+    """A valid value of field `f` (the k-th of its table) that is not its default: the next choice, the other
+    flag, a number a quarter above the default, or per joint 1 + k / 2 (rising with k, so that a table's q_min
+    comes out below its q_max)."""
+    if f.type == "choice":
+        return next(c for c in f.choices if c != f.default)
+    if f.type == "flag":
+        return not f.default
+    if f.type == "number":
+        return f.default + 0.25
+    return [1.0 + 0.5 * k] * n
+
+
+@pytest.mark.parametrize("section", ["limits", "contact"])
+def test_every_field_of_limits_and_contact_round_trips_and_builds(section):
+    e = catalog.entry(section, section)
+    given = {f.name: _other_value(f, k, 3) for k, f in enumerate(e.fields)}
+    assert all(given[f.name] != f.default for f in e.fields)
+    run = runfile.loads(runfile.dumps({**runfile.loads(WORLD).as_dict(), section: given}))
+    assert getattr(run, section) == given
+    assert runfile.loads(runfile.dumps(run)).as_dict() == run.as_dict()
+    assert getattr(build.objects(run), section).to_dict() == given
