@@ -6,14 +6,14 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 OUT ?= out
 APT_PACKAGES := cmake ninja-build g++ make libeigen3-dev libsundials-dev catch2 libbenchmark-dev \
-  xvfb xauth imagemagick chromium
+  xvfb xauth imagemagick chromium doxygen
 # The tests' references and optional routes: scipy (identification, timing), toppra (the time-optimal reference),
 # playwright driving the system chromium (the viewer), nbclient and ipykernel (the notebook), dask (studies).
 PY_PACKAGES := numpy pytest hypothesis matplotlib scikit-build-core pybind11 "dask[distributed]" tqdm scipy toppra \
   playwright nbclient nbformat ipykernel
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps python stubs docs main bench bench-python build-dev test test-cpp test-asan test-python clean
+.PHONY: all deps python stubs docs main bench bench-python build-dev test test-cpp test-docs test-asan test-python clean
 all: main
 
 deps:  ## Debian packages, installed only when one is missing
@@ -77,7 +77,11 @@ test-python: build-dev  ## the module of that build, under a virtual display so 
 	cd tests/python && NRPLANAR_REQUIRE_BROWSER=1 PYTHONPATH=$(abspath build/dev/python) \
 	  xvfb-run -a -s "-screen 0 1280x800x24" ../../$(PY) -m pytest
 
-test: test-cpp test-python  ## everything CI runs
+test-docs: deps  ## the C++ reference (build/docs/cpp/html); an undocumented public symbol or a doc error fails it
+	mkdir -p build/docs/cpp
+	doxygen docs/Doxyfile || { cat build/docs/cpp/warnings.log; echo "docs: undocumented symbols or doc errors above"; exit 1; }
+
+test: test-docs test-cpp test-python  ## everything CI runs
 
 stubs: python  ## regenerate the type stubs and the README's catalog table from the compiled module
 	$(PY) -m pip install -q pybind11-stubgen
@@ -90,10 +94,7 @@ stubs: python  ## regenerate the type stubs and the README's catalog table from 
 	  p.read_text(), flags=re.S))"
 
 docs: deps python  ## the C++ (build/docs/cpp/html) and Python (build/docs/python) API references
-	dpkg -s doxygen >/dev/null 2>&1 || { $(SUDO) apt-get update -qq; $(SUDO) apt-get install -y -qq --no-install-recommends doxygen; }
-	mkdir -p build/docs/cpp
-	doxygen docs/Doxyfile
-	@echo "docs: $$(grep -c 'warning:' build/docs/cpp/warnings.log || true) warnings (build/docs/cpp/warnings.log)"
+	$(MAKE) test-docs
 	$(PY) -m pip install -q pdoc
 	$(PY) -m pdoc nrplanar -o build/docs/python
 

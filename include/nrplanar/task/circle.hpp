@@ -41,10 +41,12 @@ struct CircleParams : TaskTarget<Scalar> {
 template <typename Scalar>
 class CircleTask {
  public:
+  /// Its parameters: centre, radius, angular rate, start angle and time, and the target point.
   using Params = CircleParams<Scalar>;
   /// \throws ParameterError naming the parameter that fails its catalog check.
   explicit CircleTask(const Params& params) : p_((catalog::check(params), params)) {}
 
+  /// Writes the reference at time t [s] into ref: x, xd, xdd of the point, and the orientation part if any.
   void operator()(const Scalar& t, TaskReference<Scalar>& ref) const {
     using std::cos;
     using std::sin;
@@ -55,6 +57,7 @@ class CircleTask {
     ref.xdd << -r * w * w * c, -r * w * w * s;
     p_.target(t, ref);
   }
+  /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
 
  private:

@@ -13,6 +13,7 @@ inline namespace NRPLANAR_ABI {
 /// Parameters of LineTask.
 template <typename Scalar>
 struct LineParams : TaskTarget<Scalar> {
+  /// A planar point or vector in the base frame (dim 2).
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
   /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
@@ -41,11 +42,14 @@ struct LineParams : TaskTarget<Scalar> {
 template <typename Scalar>
 class LineTask {
  public:
+  /// Its parameters: end points, duration and start time, and the target point.
   using Params = LineParams<Scalar>;
+  /// A planar point or vector in the base frame (dim 2).
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
   /// \throws ParameterError naming the parameter that fails its catalog check.
   explicit LineTask(const Params& params) : p_((catalog::check(params), params)) {}
 
+  /// Writes the reference at time t [s] into ref: x, xd, xdd of the point, and the orientation part if any.
   void operator()(const Scalar& t, TaskReference<Scalar>& ref) const {
     Scalar s, sd, sdd;
     const bool moving = detail::quintic_move(t, p_.t0, p_.T, s, sd, sdd);
@@ -62,6 +66,7 @@ class LineTask {
   }
   /// End time of the motion [s].
   Scalar duration() const { return p_.t0 + p_.T; }
+  /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
 
  private:

@@ -28,7 +28,9 @@ struct PointParams : TaskTarget<Scalar> {
 template <typename Scalar>
 class PointTask {
  public:
+  /// Its parameters: the point x and the target point.
   using Params = PointParams<Scalar>;
+  /// A planar point or vector in the base frame (dim 2).
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
   /// \throws ParameterError naming the parameter that fails its catalog check.
   explicit PointTask(const Params& params) : x_((catalog::check(params), params.x)), p_(params) {}
@@ -40,7 +42,9 @@ class PointTask {
     ref.xdd.setZero();
     p_.target(t, ref);
   }
+  /// The point x_r it holds [m].
   const Vector2& point() const { return x_; }
+  /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
 
  private:

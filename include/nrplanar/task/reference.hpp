@@ -19,9 +19,13 @@ inline namespace NRPLANAR_ABI {
 /// Also what a force-controlled arm measures at that time.
 template <typename Scalar>
 struct TaskReference {
+  /// A planar point or vector in the base frame (dim 2).
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  /// x_r, the point's reference position [m].
   Vector2 x = Vector2::Zero();
+  /// xd_r, its reference velocity [m/s].
   Vector2 xd = Vector2::Zero();
+  /// xdd_r, its reference acceleration [m/s^2].
   Vector2 xdd = Vector2::Zero();
   int link = -1;              ///< the link the point is on, 0..n-1 (link k runs from joint k to joint k+1); -1: the tip
   Scalar along = Scalar(0);   ///< distance of the point from joint `link` along its link [m] (unused for the tip)

@@ -16,6 +16,7 @@ inline namespace NRPLANAR_ABI {
 /// Parameters of SplinePathTask.
 template <typename Scalar>
 struct SplinePathParams : TaskTarget<Scalar> {
+  /// The path's points, one per column [m] (dim 2 x m).
   using Points = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
   /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
@@ -61,8 +62,11 @@ struct SplinePathParams : TaskTarget<Scalar> {
 template <typename Scalar>
 class SplinePathTask {
  public:
+  /// Its parameters: the points, path velocity, ramp time, start time, and the target point.
   using Params = SplinePathParams<Scalar>;
+  /// A planar point or vector in the base frame (dim 2).
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  /// The path's points, one per column [m] (dim 2 x m).
   using Points = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
   static constexpr int kSub = 16;  ///< arc-length sub-intervals per spline segment
 
@@ -79,6 +83,7 @@ class SplinePathTask {
     T_ = length_ / v_ + ta_;
   }
 
+  /// Writes the reference at time t [s] into ref: x, xd, xdd of the point, and the orientation part if any.
   void operator()(const Scalar& t, TaskReference<Scalar>& ref) const {
     Scalar s, sd, sdd;
     timing(t - t0_, s, sd, sdd);
@@ -103,6 +108,7 @@ class SplinePathTask {
   const Scalar& ramp() const { return ta_; }
   /// Arc length from the start to point k [m]: the path passes through point k at that s.
   Scalar arc_length_at_point(long k) const { return cum_(k * kSub); }
+  /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
   /// Time at which the reference passes arc length s [s].
   Scalar time_at(const Scalar& s) const {

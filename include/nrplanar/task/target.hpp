@@ -29,6 +29,7 @@ struct TaskTarget {
   Scalar phi_T = Scalar(1);    ///< [s]
   Scalar phi_t0 = Scalar(0);   ///< [s]
 
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::make_tuple(
         NRPLANAR_FIELD(link, "", "the link whose point the task moves, 0..n-1 (link k runs from joint k to joint "
