@@ -1,6 +1,7 @@
 """Simulation speed of the paper's example 1 (line5r: 5-R arm, straight line, control (16)) for 10 s, side by side:
 
-  nrplanar from C++ (bench/sim_loop: sim::simulate, Google Benchmark), when --sim-loop names its binary
+  nrplanar from C++ (bench/sim_loop: sim::simulate, Google Benchmark), when --sim-loop names its binary, also
+    recording the state alone (Options::record_torques = false)
   nrplanar from Python, built-in controller (CVODE Adams, the loop in C++ without the GIL)
   nrplanar from Python, the same control law as a Python callable
   scipy.integrate.solve_ivp (LSODA and RK45, same rtol/atol) on a numpy implementation of the model and law
@@ -106,7 +107,7 @@ def cxx_route(binary, t_end):
         header = path.read_text().splitlines()[0].split()
         data = np.loadtxt(path)
     counters = dict(zip(header[1::2], map(int, header[2::2])))
-    out = subprocess.run([binary, "--benchmark_filter=BM_line5r_10s$|BM_line5r_10s_two_samples|BM_line5r_rhs",
+    out = subprocess.run([binary, "--benchmark_filter=BM_line5r_10s$|BM_line5r_10s_states|BM_line5r_10s_two_samples|BM_line5r_rhs",
                           "--benchmark_format=json", "--benchmark_min_time=0.5"], check=True, capture_output=True,
                          text=True).stdout
     times = {b["name"]: b for b in json.loads(out)["benchmarks"]}
@@ -114,7 +115,8 @@ def cxx_route(binary, t_end):
     get = lambda name, key: times[name][key] * scale[times[name]["time_unit"]]  # noqa: E731
     run = "BM_line5r_10s"
     return dict(wall=get(run, "real_time"), cpu=get(run, "cpu_time"), q=data[:, 1:6], counters=counters,
-                two_samples_cpu=get("BM_line5r_10s_two_samples", "cpu_time"), rhs_cpu=get("BM_line5r_rhs", "cpu_time"))
+                two_samples_cpu=get("BM_line5r_10s_two_samples", "cpu_time"), rhs_cpu=get("BM_line5r_rhs", "cpu_time"),
+                states_wall=get("BM_line5r_10s_states", "real_time"), states_cpu=get("BM_line5r_10s_states", "cpu_time"))
 
 
 def main(argv=None):
@@ -173,6 +175,8 @@ def main(argv=None):
         c = cxx_route(args.sim_loop, args.t_end)
         rows.insert(0, ("nrplanar from C++, sim::simulate (bench/sim_loop)", c["wall"], c["cpu"], c["counters"]["steps"],
                         c["counters"]["rhs_evals"], c["q"], 0.0))
+        rows.insert(1, ("nrplanar from C++, the state alone (record_torques = false)", c["states_wall"], c["states_cpu"],
+                        c["counters"]["steps"], c["counters"]["rhs_evals"], c["q"], 0.0))
         n_rhs = c["counters"]["rhs_evals"]
         work = n_rhs * c["rhs_cpu"]
         notes += [f"C++ run, CPU time {c['cpu'] * 1e3:.3f} ms: model work (task, controller (16), aba) "

@@ -214,7 +214,7 @@ class SolverOptions:
     __hash__: typing.ClassVar[None] = None
     def __eq__(self, arg0: SolverOptions) -> bool:
         ...
-    def __init__(self, *, method: str = 'adams', iteration: str = 'auto', t0: float = 0.0, t_end: float, rtol: float = 1e-08, atol: float = 1e-10, max_step: float = 0.0, dt: float = 0.01, output_times: numpy.typing.ArrayLike = [], max_steps: int = 100000, control_period: float = 0.0) -> None:
+    def __init__(self, *, method: str = 'adams', iteration: str = 'auto', t0: float = 0.0, t_end: float, rtol: float = 1e-08, atol: float = 1e-10, max_step: float = 0.0, dt: float = 0.01, output_times: numpy.typing.ArrayLike = [], max_steps: int = 100000, fixed_point_iterations: int = 5, record_torques: bool = True, control_period: float = 0.0) -> None:
         ...
     def __reduce__(self) -> tuple[typing.Any, tuple[str, str, None, dict]]:
         ...
@@ -247,6 +247,14 @@ class SolverOptions:
         """
     @dt.setter
     def dt(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def fixed_point_iterations(self) -> typing.Any:
+        """
+        most fixed-point iterations per step before the step is shrunk (CVODE's default is 3)
+        """
+    @fixed_point_iterations.setter
+    def fixed_point_iterations(self, arg1: typing.Any) -> None:
         ...
     @property
     def iteration(self) -> typing.Any:
@@ -287,6 +295,14 @@ class SolverOptions:
         """
     @output_times.setter
     def output_times(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def record_torques(self) -> typing.Any:
+        """
+        record tau, tau_applied and qdd at every output sample (dynamic runs; false: the state, tip, reference and contact alone, about half the cost of a densely sampled run)
+        """
+    @record_torques.setter
+    def record_torques(self, arg1: typing.Any) -> None:
         ...
     @property
     def rtol(self) -> typing.Any:

@@ -202,10 +202,13 @@ class Result:
             ax.plot(self.x_ref[:, 0], self.x_ref[:, 1], "--", color="k", linewidth=1, label="reference")
         ax.legend(loc="best", fontsize="small")
         ax.set_title("motion in the x-y plane")
-        ax_tau.plot(self.t, self.tau)
         ax_tau.set_ylabel("tau [N m]")
-        ax_tau.legend([f"tau{i + 1}" for i in range(self.n)], fontsize="x-small", ncol=min(self.n, 5))
-        ax_tau.set_title("control signals")
+        if self.tau.shape[1]:
+            ax_tau.plot(self.t, self.tau)
+            ax_tau.legend([f"tau{i + 1}" for i in range(self.n)], fontsize="x-small", ncol=min(self.n, 5))
+            ax_tau.set_title("control signals")
+        else:  # a kinematic run, or a dynamic one with record_torques=False
+            ax_tau.set_title("control signals (not recorded)")
         ax_err.plot(self.t, self.error * 1e3)
         ax_err.set_ylabel("task error [mm]")
         ax_err.legend(["e_x", "e_y"], fontsize="x-small")

@@ -76,8 +76,8 @@ def test_animation_rejects_bad_arguments(tmp_path):
 
 # Every kind of result, both formats: what is saved loads back the same, and a damaged file is refused ---------------
 def result_of(kind):
-    """A result of each kind the simulator returns: dynamic, kinematic, with the plant's optional arrays, failed
-    (the partial result of a cancelled run), and empty."""
+    """A result of each kind the simulator returns: dynamic, kinematic, with the plant's optional arrays, dynamic
+    with the state alone (record_torques=False), failed (the partial result of a cancelled run), and empty."""
     arm = nrplanar.Model.uniform(3, friction=0.1)
     q0 = np.array([0.3, 0.4, 0.5])
     x0 = nrplanar.kinmodel(arm, q0, np.zeros(3))[0]
@@ -89,6 +89,9 @@ def result_of(kind):
     if kind == "plant":
         return nrplanar.simulate(arm, nrplanar.PseudoinverseControl(arm), line, 0.4, q0, dt=0.01, tau_max=[20.0] * 3,
                                  obstacles=[{"kind": "circle", "center": [0.0, -2.0], "radius": 0.3}])
+    if kind == "states":  # a dynamic run that records the state alone
+        return nrplanar.simulate(arm, nrplanar.PseudoinverseControl(arm), line, 0.4, q0, dt=0.01, tau_max=[20.0] * 3,
+                                 record_torques=False)
     if kind == "failed":
         cancel = threading.Event()
         cancel.set()
@@ -99,7 +102,7 @@ def result_of(kind):
     return Result(**{k: getattr(r, k)[:0] for k in r.arrays()}, stats=r.stats, meta=r.meta)
 
 
-KINDS = ["dynamic", "kinematic", "plant", "failed", "empty"]
+KINDS = ["dynamic", "kinematic", "plant", "states", "failed", "empty"]
 
 
 @pytest.mark.parametrize("suffix", [".npz", ".csv"])
@@ -112,7 +115,7 @@ def test_every_kind_of_result_round_trips(tmp_path, kind, suffix):
         assert getattr(back, k).shape == a.shape, k
         np.testing.assert_array_equal(getattr(back, k), a, err_msg=k)
     assert back.stats == r.stats and back.events == r.events
-    if kind == "kinematic":
+    if kind in ("kinematic", "states"):
         assert back.qdd.shape == (len(r.t), 0) and back.tau.shape == (len(r.t), 0)
     if kind == "plant":
         assert back.tau_applied.shape == r.q.shape and back.clearance.shape == r.t.shape
@@ -194,3 +197,24 @@ def test_a_path_through_a_link_to_another_file_system_is_written(tmp_path):
         assert sorted(os.listdir(other)) == ["inner", "x.npz"]
     finally:
         shutil.rmtree(other)
+
+
+def test_a_state_only_run_has_the_full_runs_states_and_still_plots_and_views(tmp_path):
+    """record_torques=False changes what the samples record, never the integration: the states equal the full
+    run's bit for bit, and the figure and the page are written without the torque columns."""
+    states = result_of("states")
+    arm = nrplanar.Model.uniform(3, friction=0.1)
+    q0 = np.array([0.3, 0.4, 0.5])
+    x0 = nrplanar.kinmodel(arm, q0, np.zeros(3))[0]
+    full = nrplanar.simulate(arm, nrplanar.PseudoinverseControl(arm), nrplanar.LineTask(x0, x0 + [0.1, -0.1], T=0.3),
+                             0.4, q0, dt=0.01, tau_max=[20.0] * 3)
+    for k in ("t", "q", "qd", "x", "xd", "x_ref", "error"):
+        np.testing.assert_array_equal(getattr(states, k), getattr(full, k), err_msg=k)
+    assert full.tau.shape == full.tau_applied.shape == full.q.shape and states.tau_applied is None  # not recorded
+    assert states.stats["steps"] == full.stats["steps"]
+    states.plot(tmp_path / "states.png")
+    with Image.open(tmp_path / "states.png") as im:
+        assert im.size[0] > 600
+    with open(states.to_html(tmp_path / "states.html"), encoding="utf-8") as f:
+        html = f.read()
+    assert "<html" in html.lower() and len(html) > 10_000
