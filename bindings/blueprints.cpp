@@ -47,14 +47,19 @@ template <typename T>
 bool try_task(const PyTask& t, sim::TaskBlueprint& out) {
   using P = typename T::Params;
   if (t.name != P::kind.name) return false;
-  py::dict specs;
-  const P params = params_from<P>(t.params, Context{}, specs);
-  try {
-    out = sim::task_blueprint<T>(params);
-  } catch (const ParameterError& e) {
-    raise_parameter_error(P::kind.title, e);
+  if constexpr (needs_model<T>::value) {  // its parameters do not lift: the reference is a solution built from them
+    throw py::type_error("sensitivities: " + t.description + " cannot be differentiated: its reference is the "
+                         "time-optimal solution built from the arm, not a function of its parameters on dual numbers");
+  } else {
+    py::dict specs;
+    const P params = params_from<P>(t.params, Context{}, specs);
+    try {
+      out = sim::task_blueprint<T>(params);
+    } catch (const ParameterError& e) {
+      raise_parameter_error(P::kind.title, e);
+    }
+    return true;
   }
-  return true;
 }
 
 template <typename... T>

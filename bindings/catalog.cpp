@@ -289,24 +289,61 @@ void add_controller() {
   registry().push_back(std::move(e));
 }
 
+/// A task of a kind that needs the arm: built at once when the arm and the start q0 are known, else when a run
+/// supplies them (PyTask::bind); until then calling it says so.
 template <typename T>
-void add_task() {
+py::object needing_model(const py::object& model, const py::dict& kw) {
   using P = typename T::Params;
-  Entry e = entry<P>("task");
-  e.build = [](const py::object&, const py::dict& kw) -> py::object {
-    py::dict specs;
-    const P params = params_from<P>(kw, Context{}, specs);
-    PyTask t;
-    static_cast<Built&>(t) = built("task", py::none(), params, specs);
+  py::dict specs;
+  const P params = params_from<P>(kw, model.is_none() ? Context{} : context_of(model), specs);
+  PyTask t;
+  static_cast<Built&>(t) = built("task", model, params, specs);
+  t.bind = [params](const Model<double>& arm, const Eigen::VectorXd& q0, double& duration) -> sim::TaskFunction {
     try {
-      auto shared = std::make_shared<const T>(params);
-      if constexpr (has_duration<T>::value) t.duration = value_of(shared->duration());
-      t.fn = [shared](double time, sim::Reference& r) { (*shared)(time, r); };
+      auto shared = std::make_shared<const T>(arm, params, q0);
+      duration = value_of(shared->duration());
+      return [shared](double time, sim::Reference& r) { (*shared)(time, r); };
+    } catch (const InfeasiblePathError& err) {  // keeps .s and .grid_index (bindings/timing.cpp)
+      throw InfeasiblePathError(err.field(), std::string(P::kind.title) + ": " + err.what(), err.index(), err.s(),
+                                err.grid_index());
     } catch (const ParameterError& err) {
       raise_parameter_error(P::kind.title, err);
     }
-    return py::cast(std::move(t));
   };
+  if (!model.is_none() && params.q0.size()) {
+    t.fn = t.bind(model.cast<const PyModel&>().model, params.q0, t.duration);
+    t.bind = nullptr;
+  } else {
+    t.fn = [](double, sim::Reference&) {
+      throw py::value_error(std::string(P::kind.title) + ": its reference needs the arm: simulate() builds it for the "
+                            "run's model and initial configuration (or build it with a model and q0)");
+    };
+  }
+  return py::cast(std::move(t));
+}
+
+template <typename T>
+py::object independent_of_model(const py::object&, const py::dict& kw) {
+  using P = typename T::Params;
+  py::dict specs;
+  const P params = params_from<P>(kw, Context{}, specs);
+  PyTask t;
+  static_cast<Built&>(t) = built("task", py::none(), params, specs);
+  try {
+    auto shared = std::make_shared<const T>(params);
+    if constexpr (has_duration<T>::value) t.duration = value_of(shared->duration());
+    t.fn = [shared](double time, sim::Reference& r) { (*shared)(time, r); };
+  } catch (const ParameterError& err) {
+    raise_parameter_error(P::kind.title, err);
+  }
+  return py::cast(std::move(t));
+}
+
+template <typename T>
+void add_task() {
+  Entry e = entry<typename T::Params>("task");
+  if constexpr (needs_model<T>::value) e.build = &needing_model<T>;
+  else e.build = &independent_of_model<T>;
   registry().push_back(std::move(e));
 }
 
@@ -496,7 +533,22 @@ void bind_catalog(py::module_& m) {
           },
           py::arg("t"))
       .def_property_readonly("duration", [](const PyTask& t) { return t.duration; },
-                             "end time of the motion [s] (0 for a task that never ends: a point, a circle)");
+                             "end time of the motion [s] (0 for a task that never ends: a point, a circle, or that "
+                             "needs the arm and was built without it)")
+      .def(
+          "bound",
+          [](const PyTask& t, const py::object& model, const py::object& q0) {
+            if (!t.bind) return t;
+            if (!py::isinstance<PyModel>(model)) throw py::type_error("model: expected an nrplanar.Model, got " + describe(model));
+            const Modeld& arm = model.cast<const PyModel&>().model;
+            PyTask out = t;
+            out.fn = t.bind(arm, vector_of(q0, "q0", arm.n()), out.duration);
+            out.bind = nullptr;
+            return out;
+          },
+          "This task for the arm `model` starting at q0 [rad] (n,): what simulate() does with a task that needs the "
+          "arm (TimeOptimalPathTask); any other task is returned as it is. Its kind and parameters stay the same.",
+          py::arg("model"), py::arg("q0"));
 
   py::class_<PyController> controller(m, "Controller", "A built-in controller; it runs in C++, without Python in the loop.");
   bind_built(controller);

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <string>
+#include <type_traits>
 
 #include <nrplanar/sim/simulator.hpp>
 
@@ -47,6 +48,15 @@ struct PyObstacle : Built {
 struct PyTask : Built {
   sim::TaskFunction fn;
   double duration = 0;  ///< where the motion ends [s], 0 for tasks that never end
+  /// A task whose reference needs the arm (a kind with `needs_model`) built before the arm was known: the task for a
+  /// run's arm and initial configuration q0 [rad], its end time into `duration` [s]; empty when `fn` is the task.
+  std::function<sim::TaskFunction(const Model<double>& model, const Eigen::VectorXd& q0, double& duration)> bind;
 };
+
+/// needs_model<T>::value: the task kind T is built from the arm as well as from its parameters (T::needs_model).
+template <typename T, typename = void>
+struct needs_model : std::false_type {};
+template <typename T>
+struct needs_model<T, std::void_t<decltype(T::needs_model)>> : std::bool_constant<T::needs_model> {};
 
 }  // namespace nrplanar::python

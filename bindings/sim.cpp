@@ -121,9 +121,13 @@ sim::Interrupt interrupt_into(const std::shared_ptr<PendingSignal>& pending, con
   throw py::error_already_set();
 }
 
-sim::TaskFunction task_from(const py::object& task, bool& python_involved) {
+sim::TaskFunction task_from(const py::object& task, const Modeld& model, const VectorXd& q0, bool& python_involved) {
   if (task.is_none()) return {};
-  if (py::isinstance<PyTask>(task)) return task.cast<const PyTask&>().fn;
+  if (py::isinstance<PyTask>(task)) {
+    const PyTask& t = task.cast<const PyTask&>();
+    double duration = 0;
+    return t.bind ? t.bind(model, q0, duration) : t.fn;  // a task that needs the arm: this run's
+  }
   if (!PyCallable_Check(task.ptr()))
     throw py::type_error("task: expected None, a built-in task or a callable t -> (x, xd, xdd), got " + describe(task));
   python_involved = true;
@@ -219,7 +223,7 @@ sim::Result run_dynamic(PyModel& p, const py::object& controller, const py::obje
     return run_released(python_involved, o, cancel,
                         [&] { return sim::simulate_differentiated(p.model, cb, tb, q, qd, d, o, plant); });
   }
-  const sim::TaskFunction task_fn = task_from(task, python_involved);
+  const sim::TaskFunction task_fn = task_from(task, p.model, q, python_involved);
   sim::ControllerFunction ctrl;
   if (py::isinstance<PyController>(controller)) {
     ctrl = builtin(controller, n, false).make();
@@ -245,7 +249,7 @@ sim::Result run_kinematic(PyModel& p, const py::object& controller, const py::ob
   sim::Options o = options_of(options, observer);
   const sim::Plant plant = plant_of(limits, obstacles, link_radius, contact);
   bool python_involved = !observer.is_none();
-  const sim::TaskFunction task_fn = task_from(task, python_involved);
+  const sim::TaskFunction task_fn = task_from(task, p.model, q, python_involved);
   sim::VelocityFunction ctrl;
   if (py::isinstance<PyController>(controller)) {
     ctrl = builtin(controller, n, true).make_velocity();

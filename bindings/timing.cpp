@@ -1,5 +1,6 @@
 // Time-optimal motion along a path: the spline joint path, TOPP-RA and the redundancy-aware joint path.
 #include <nrplanar/timing/redundant_path.hpp>
+#include <nrplanar/timing/timed_path.hpp>
 
 #include "bindings.hpp"
 
@@ -10,6 +11,7 @@ namespace {
 using Path = JointPath<double>;
 using TimingResult = TimeOptimalResult<double>;
 using Redundant = RedundantTiming<Eigen::Dynamic>;
+using Timed = TimedPath<double>;
 
 PathLimits<double> limits_args(const py::object& qd_max, const py::object& qdd_max, const py::object& tau_max, long n);
 TimeOptimalOptions timing_args(int grid, const std::string& discretization, double sd_start, double sd_end);
@@ -152,6 +154,43 @@ void bind_timing(py::module_& m) {
         return "nrplanar.TimeOptimalResult(duration=" + detail::num(r.duration) + " s, grid=" +
                std::to_string(r.s.size() - 1) + ")";
       });
+
+  py::class_<Timed>(m, "TimedPath",
+                    "A time-optimal motion at any time: the joint path q(s) with the timing s(t) of its "
+                    "TimeOptimalResult, waiting at the start before t0 and at the end after duration. Called with t "
+                    "[s] it gives the tip reference (x, xd, xdd), so it can be simulate()'s task.")
+      .def(py::init([](PyModel& p, const Path& path, const TimingResult& r, double t0) {
+             return Timed(p.model, path, r, t0);
+           }),
+           py::arg("model"), py::arg("path"), py::arg("result"), py::arg("t0") = 0.0)
+      .def(
+          "__call__",
+          [](const Timed& timed, double t) {
+            TaskReference<double> ref;
+            timed(t, ref);
+            return py::make_tuple(Eigen::Vector2d(ref.x), Eigen::Vector2d(ref.xd), Eigen::Vector2d(ref.xdd));
+          },
+          "the tip reference at t [s]: (x [m], xd [m/s], xdd [m/s^2]), each (2,)", py::arg("t"))
+      .def(
+          "joint_reference",
+          [](const Timed& timed, double t) {
+            Eigen::VectorXd q, qd, qdd;
+            q = timed.q_r(t);
+            qd.resize(q.size());
+            qdd.resize(q.size());
+            timed.joint_reference(t, q, qd, qdd);
+            return py::make_tuple(q, qd, qdd);
+          },
+          "the joint reference at t [s]: (q [rad], qd [rad/s], qdd [rad/s^2]), each (n,)", py::arg("t"))
+      .def(
+          "path_state",
+          [](const Timed& timed, double t) {
+            double s, sd, sdd;
+            timed.path_state(t, s, sd, sdd);
+            return py::make_tuple(s, sd, sdd);
+          },
+          "(s, s_dot, s_ddot) at t [s]", py::arg("t"))
+      .def_property_readonly("duration", &Timed::duration, "end time of the motion, t0 + the traversal time [s]");
 
   m.def(
       "time_optimal",
