@@ -17,7 +17,7 @@ from ._nrplanar import (ExcitationError, Identification, base_map, base_paramete
 from . import kinds, viewer
 from .kinds import *  # noqa: F401,F403  the controllers, tasks, criteria and obstacles of the catalog
 from .arms import example_arm
-from ._nrplanar import (InfeasiblePathError, JointPath, RedundantTiming, TimeOptimalResult, time_optimal,
+from ._nrplanar import (InfeasiblePathError, JointPath, RedundantTiming, TimedPath, TimeOptimalResult, time_optimal,
                         time_optimal_redundant)
 from .excitation import FourierTrajectory, excitation_trajectory, stacked_condition
 from .result import Result
@@ -52,6 +52,6 @@ __all__ = ["Model", "kinmodel", "dynmodel", "joint_positions",
            "Contact", "SimulationResult", "SimulationError", "CollisionError", "ParameterError", "Controller", "Task",
            "Criterion", "Obstacle",
            "viewer", "show", "gallery", "report",
-           "time_optimal", "time_optimal_redundant", "JointPath", "TimeOptimalResult", "RedundantTiming",
+           "time_optimal", "time_optimal_redundant", "JointPath", "TimeOptimalResult", "RedundantTiming", "TimedPath",
            "InfeasiblePathError",
            *kinds.__all__]
