@@ -539,7 +539,8 @@ void bind_catalog(py::module_& m) {
           "bound",
           [](const PyTask& t, const py::object& model, const py::object& q0) {
             if (!t.bind) return t;
-            if (!py::isinstance<PyModel>(model)) throw py::type_error("model: expected an nrplanar.Model, got " + describe(model));
+            if (!py::isinstance<PyModel>(model))
+              throw py::type_error("model: expected an nrplanar.Model, got " + describe(model));
             const Modeld& arm = model.cast<const PyModel&>().model;
             PyTask out = t;
             out.fn = t.bind(arm, vector_of(q0, "q0", arm.n()), out.duration);

@@ -119,7 +119,8 @@ def test_requests_it_cannot_serve_are_refused_by_name():
         nrplanar.simulate(arm, ctrl, weak, 1.0, Q0, np.zeros(4))
     assert e.value.field == "tau_max" and e.value.index == 3 and e.value.grid_index in (0, 500)
     far = nrplanar.TimeOptimalPathTask(points=[points[0], [3.0, 0.0]], tau_max=TAU_MAX)
-    with pytest.raises(nrplanar.ParameterError, match=r"TimeOptimalPathTask: .*cannot follow the tip path at s = ") as e:
+    out_of_reach = r"TimeOptimalPathTask: .*cannot follow the tip path at s = "
+    with pytest.raises(nrplanar.ParameterError, match=out_of_reach) as e:
         nrplanar.simulate(arm, ctrl, far, 1.0, Q0, np.zeros(4))
     assert e.value.field == "tip"
     task = nrplanar.TimeOptimalPathTask(points=points, tau_max=TAU_MAX, grid=100)

@@ -21,7 +21,9 @@ inline namespace NRPLANAR_ABI {
 /// Parameters of TimeOptimalPathTask.
 template <typename Scalar>
 struct TimeOptimalPathParams {
+  /// The path's points, one per column [m] (dim 2 x m).
   using Points = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
+  /// A joint vector (dim n), or empty.
   using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
@@ -68,7 +70,8 @@ struct TimeOptimalPathParams {
     size_ok(qdd_max, "qdd_max");
     size_ok(tau_max, "tau_max");
     if (qd_max.empty() && qdd_max.empty() && tau_max.empty())
-      detail::fail("qd_max", "give at least one of qd_max, qdd_max, tau_max (without limits there is no fastest motion)");
+      detail::fail("qd_max",
+                   "give at least one of qd_max, qdd_max, tau_max (without limits there is no fastest motion)");
     for (long k = 1; k < points.cols(); ++k)
       if (!(value_of((points.col(k) - points.col(k - 1)).norm()) > 0))
         throw ParameterError("points", "points[" + std::to_string(k) + "]: coincides with point " +
@@ -76,7 +79,7 @@ struct TimeOptimalPathParams {
     if (points.cols() == 1) detail::fail("points", "a path needs at least 2 points, got 1");
   }
 
-  /// The limits for an arm of n joints: a single number repeated for every joint.
+  /// The limits for an arm of n joints, a single number repeated for every joint (PathLimits, dim n or empty).
   PathLimits<Scalar> limits(long n) const {
     const auto per_joint = [n](const std::vector<double>& v) {
       Vector out(v.empty() ? 0 : n);
@@ -99,8 +102,9 @@ struct TimeOptimalPathParams {
 template <typename Scalar>
 class TimeOptimalPathTask {
  public:
+  /// Its parameters: the points, the limits, the grid, the joint path's choice and start, the start time.
   using Params = TimeOptimalPathParams<Scalar>;
-  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;  ///< (dim n)
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;  ///< a joint vector (dim n)
   /// Built from the arm as well as from its parameters: the bindings build it when a run supplies the arm.
   static constexpr bool needs_model = true;
 
@@ -118,7 +122,7 @@ class TimeOptimalPathTask {
   void operator()(const Scalar& t, TaskReference<Scalar>& ref) const { timed_(t, ref); }
 
   Scalar duration() const { return timed_.duration(); }  ///< end time of the motion, t0 + the traversal time [s]
-  const Params& params() const { return p_; }
+  const Params& params() const { return p_; }  ///< the parameters it was built with, as checked
   const JointPath<Scalar>& path() const { return solution_.path; }              ///< the joint path q(s) timed
   const TimeOptimalResult<Scalar>& result() const { return solution_.result; }  ///< its time-optimal motion
   const TimedPath<Scalar>& timed() const { return timed_; }  ///< the motion at any time, joint reference included
