@@ -12,7 +12,7 @@ import tomllib
 from importlib import resources
 from typing import Any
 
-from .schema import SECTIONS, Run, RunFileError, check_run
+from .schema import ARRAYS, OPTIONAL, SECTIONS, Run, RunFileError, check_run
 
 
 def loads(text: str, source: str = "<run>") -> Run:
@@ -57,7 +57,8 @@ def summary(name: str) -> str:
 
 
 def example(name: str) -> Run:
-    """One of the embedded runs: 'line5r' (the paper's Fig. 2) or 'path4r' (Fig. 3)."""
+    """One of the embedded runs (:func:`examples`): 'line5r' (the paper's Fig. 2), 'path4r' (Fig. 3), 'obstacles7r'
+    (a 7-R arm past two circles within joint limits), 'wipe4r' (a 4-R arm wiping a wall at 10 N)."""
     return loads(example_text(name), f"example {name}")
 
 
@@ -78,18 +79,25 @@ def _toml_value(v: Any) -> str:
 
 
 def dumps(run: Run | dict) -> str:
-    """The run as TOML text that :func:`loads` reads back to an equal Run (None values are left out)."""
+    """The run as TOML text that :func:`loads` reads back to an equal Run (None values are left out, and so are the
+    sections a run does not have: [limits], [contact], the [[obstacle]] tables)."""
     sections = run.as_dict() if isinstance(run, Run) else run
     lines = []
     for s in SECTIONS:
-        lines.append(f"[{s}]")
-        lines += [f"{k} = {_toml_value(v)}" for k, v in sections.get(s, {}).items() if v is not None]
-        lines.append("")
+        if s in ARRAYS:
+            tables = sections.get(s) or []
+        else:
+            tables = [sections.get(s, None if s in OPTIONAL else {})]
+        for table in filter(lambda t: t is not None, tables):
+            lines.append(f"[[{s}]]" if s in ARRAYS else f"[{s}]")
+            lines += [f"{k} = {_toml_value(v)}" for k, v in table.items() if v is not None]
+            lines.append("")
     return "\n".join(lines)
 
 
 def write_outputs(run: Run, result, out_dir=None, *, partial: bool = False) -> list:
-    """Write what the [output] section asks for (results, the figure, the animation) into `out_dir` (default: the
+    """Write what the [output] section asks for (results, the figure and for a run with obstacles, limits or contact
+    NAME.world.png (Result.plot_world), the animation) into `out_dir` (default: the
     section's dir); every file goes through a temporary name, so a failure leaves no half-written file. The partial
     result of a failed run is written as NAME.partial.npz (.csv) alone."""
     out = run.output
@@ -107,6 +115,9 @@ def write_outputs(run: Run, result, out_dir=None, *, partial: bool = False) -> l
         else:
             result.plot(f"{base}.png")
         written.append(f"{base}.png")
+        if run.obstacle or run.limits is not None or run.contact is not None:  # the world over time beside it
+            result.plot_world(f"{base}.world.png")
+            written.append(f"{base}.world.png")
     if out["animation"] != "none":
         path = f"{base}.{out['animation']}"
         result.animate(path, fps=out["fps"])

@@ -35,7 +35,9 @@ struct ComputedTorqueParams {
 template <typename Scalar, int N = Eigen::Dynamic>
 class ComputedTorqueControl {
  public:
+  /// Its parameters: the joint set point and the joint gains.
   using Params = ComputedTorqueParams<Scalar, N>;
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
@@ -46,10 +48,9 @@ class ComputedTorqueControl {
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s]; the task reference is not used.
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& /*ref*/,
                Vector& tau) {
-    detail::controller_terms(model_, data_, q, qd);
+    fast_kinematics(model_, data_, q, qd);  // x, J, Jd: all the law needs besides H qdd
     a_ = qdd_ref_ + p_.Kv * (qd_ref_ - qd) + p_.Kp * (q_ref_ - q);
-    tau.noalias() = data_.H * a_;
-    tau += data_.nle;
+    tau = rnea(model_, data_, q, qd, a_);  // H qdd + h + B qd + g in O(n), without forming H
   }
 
   /// Joint reference [rad], [rad/s], [rad/s^2] (dim n each).
@@ -58,7 +59,9 @@ class ComputedTorqueControl {
     qd_ref_ = qd_ref;
     qdd_ref_ = qdd_ref;
   }
+  /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
+  /// The workspace of the last compute(): kinematics, data().H and data().nle at its q, qd.
   const Data<Scalar, N>& data() const { return data_; }
 
  private:
