@@ -54,8 +54,9 @@ bench: deps $(VENV)/.ready  ## the full bench: Table 1, Pinocchio and MuJoCo sid
 	$(PY) bench/run.py
 	$(MAKE) python
 	$(PY) -m pip install -q scipy
-	cmake --preset bench >/dev/null && cmake --build --preset bench --target sim_loop
+	cmake --preset bench >/dev/null && cmake --build --preset bench --target sim_loop sim_obstacles
 	$(PY) bench/sim_compare.py --sim-loop build/bench/bench/sim_loop
+	build/bench/bench/sim_obstacles
 
 bench-python: deps  ## per-call cost from Python beside Pinocchio's bindings and the Robotics Toolbox
 	python3 -m venv build/pybench-venv

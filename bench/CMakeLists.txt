@@ -103,4 +103,6 @@ if(TARGET nrplanar_sim)
   target_link_libraries(sim_loop PRIVATE nrplanar::sim)
   target_include_directories(sim_loop PRIVATE ${PROJECT_SOURCE_DIR}/examples)  # example1.hpp: the same setup
   target_compile_options(sim_loop PRIVATE -g)
+  nrplanar_add_bench(sim_obstacles sim_obstacles.cpp)  # issue 12: the world's cost beside the plain run
+  target_link_libraries(sim_obstacles PRIVATE nrplanar::sim)
 endif()

@@ -69,7 +69,7 @@ def task(section: dict, arm_model, q0):
     for f in e.fields:
         if f.from_tip and f.name not in params:
             params[f.name] = tip.tolist()
-    return catalog.build("task", e.name, None, params)
+    return catalog.build("task", e.name, None, params).bound(arm_model, q0)
 
 
 def with_world(e: catalog.Entry, params: dict, world: list) -> dict:
