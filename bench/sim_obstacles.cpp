@@ -1,13 +1,11 @@
 // Issue 12's cost of the world from C++: the 7-R arm of examples/obstacles7r.py along its 1 m line past two circles,
 // 10 s simulated (1001 samples), under each controller that keeps it clear, beside the plain run of the same arm
 // and task in empty space (control (16) with self-motion damping, no obstacles in the plant). Each benchmark also
-// reports the run's steps, right-hand sides, minimum clearance and its CPU time against the plain run's (x_plain).
+// reports the run's steps, right-hand sides and minimum clearance; compare the CPU times with the plain run's.
 //
 //   sim_obstacles [Google Benchmark flags]
 #include <benchmark/benchmark.h>
 
-#include <algorithm>
-#include <ctime>
 #include <memory>
 
 #include <nrplanar/control/pseudoinverse.hpp>
@@ -87,46 +85,19 @@ struct Scene {
   }
 };
 
-/// The process's CPU time [s]: the steadier measure on a shared machine.
-double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
-
-/// CPU seconds of one plain run (the reference of the ratios), measured once per process.
-double plain_seconds() {
-  static const double seconds = [] {
-    Scene s;
-    nrplanar::PseudoinverseParams<double> p;
-    p.Kp = 400.0;
-    p.Kv = 40.0;
-    p.null_damping = 2.0;
-    nrplanar::PseudoinverseControl<double> control(s.model, p);
-    double best = 1e9;
-    for (int k = 0; k < 20; ++k) {
-      const double start = cpu_seconds();
-      benchmark::DoNotOptimize(s.run(control, {}).q.data());
-      best = std::min(best, cpu_seconds() - start);
-    }
-    return best;
-  }();
-  return seconds;
-}
-
 template <typename Make>
 void timed(benchmark::State& state, Make make, bool obstacles, bool limits) {
   Scene s;
   auto control = make(s);
   const nrplanar::sim::Plant plant = obstacles ? s.with_world(limits) : nrplanar::sim::Plant{};
   nrplanar::sim::Result r;
-  double best = 1e9;
   for (auto _ : state) {
-    const double start = cpu_seconds();
     r = s.run(control, plant);
-    best = std::min(best, cpu_seconds() - start);
     benchmark::DoNotOptimize(r.q.data());
   }
   state.counters["steps"] = static_cast<double>(r.stats.steps);
   state.counters["rhs"] = static_cast<double>(r.stats.rhs_evals);
   if (r.clearance.size()) state.counters["min_clearance_mm"] = 1e3 * r.clearance.minCoeff();
-  state.counters["x_plain"] = best / plain_seconds();  // best CPU time of the iterations against the plain run's
 }
 
 nrplanar::PseudoinverseParams<double> gains16() {

@@ -7,7 +7,7 @@ from nrplanar import ExcitationError
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['CollisionError', 'Contact', 'Controller', 'Criterion', 'ExcitationError', 'Identification', 'InfeasiblePathError', 'JointPath', 'Limits', 'Model', 'Obstacle', 'ParameterError', 'RedundantTiming', 'SimulationError', 'SimulationResult', 'SolverOptions', 'Task', 'TimeOptimalResult', 'aba', 'aba_derivatives', 'base_map', 'base_parameters', 'center_of_mass', 'clearance', 'coriolis_matrix', 'crba', 'dynmodel', 'energy', 'forward_dynamics', 'gravity', 'identify', 'jacobian_com', 'joint_positions', 'kinematics', 'kinetic_energy', 'kinmodel', 'nonlinear_effects', 'parameter_names', 'potential_energy', 'regressor', 'rnea', 'rnea_derivatives', 'simulate', 'simulate_kinematic', 'standard_parameters', 'time_optimal', 'time_optimal_redundant']
+__all__: list[str] = ['CollisionError', 'Contact', 'Controller', 'Criterion', 'ExcitationError', 'Identification', 'InfeasiblePathError', 'JointPath', 'Limits', 'Model', 'Obstacle', 'ParameterError', 'RedundantTiming', 'SimulationError', 'SimulationResult', 'SolverOptions', 'Task', 'TimeOptimalResult', 'TimedPath', 'aba', 'aba_derivatives', 'base_map', 'base_parameters', 'center_of_mass', 'clearance', 'coriolis_matrix', 'crba', 'dynmodel', 'energy', 'forward_dynamics', 'gravity', 'identify', 'jacobian_com', 'joint_positions', 'kinematics', 'kinetic_energy', 'kinmodel', 'nonlinear_effects', 'parameter_names', 'potential_energy', 'regressor', 'rnea', 'rnea_derivatives', 'simulate', 'simulate_kinematic', 'standard_parameters', 'time_optimal', 'time_optimal_redundant']
 class Model:
     """
     An n-R arm given link by link: link i has length L[i], its centre of mass at Lc[i] from joint i, mass m[i] and moment of inertia I[i] about its centre of mass; B is the viscous friction, m_load a point mass at the tip, g0 the gravity along -y.
@@ -162,10 +162,14 @@ class Task:
         ...
     def __repr__(self) -> str:
         ...
+    def bound(self, model: typing.Any, q0: typing.Any) -> Task:
+        """
+        This task for the arm `model` starting at q0 [rad] (n,): what simulate() does with a task that needs the arm (TimeOptimalPathTask); any other task is returned as it is. Its kind and parameters stay the same.
+        """
     @property
     def duration(self) -> float:
         """
-        end time of the motion [s] (0 for a task that never ends: a point, a circle)
+        end time of the motion [s] (0 for a task that never ends: a point, a circle, or that needs the arm and was built without it)
         """
     @property
     def kind(self) -> str:
@@ -748,6 +752,29 @@ class TimeOptimalResult:
     def tau(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         """
         joint torques [N m] (grid+1, n)
+        """
+class TimedPath:
+    """
+    A time-optimal motion at any time: the joint path q(s) with the timing s(t) of its TimeOptimalResult, waiting at the start before t0 and at the end after duration. Called with t [s] it gives the tip reference (x, xd, xdd), so it can be simulate()'s task.
+    """
+    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]]:
+        """
+        the tip reference at t [s]: (x [m], xd [m/s], xdd [m/s^2]), each (2,)
+        """
+    def __init__(self, model: Model, path: JointPath, result: TimeOptimalResult, t0: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+        ...
+    def joint_reference(self, t: typing.SupportsFloat | typing.SupportsIndex) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]]:
+        """
+        the joint reference at t [s]: (q [rad], qd [rad/s], qdd [rad/s^2]), each (n,)
+        """
+    def path_state(self, t: typing.SupportsFloat | typing.SupportsIndex) -> tuple[float, float, float]:
+        """
+        (s, s_dot, s_ddot) at t [s]
+        """
+    @property
+    def duration(self) -> float:
+        """
+        end time of the motion, t0 + the traversal time [s]
         """
 class RedundantTiming:
     """
