@@ -100,8 +100,10 @@ void timed(benchmark::State& state, Make make, bool obstacles, bool limits) {
   if (r.clearance.size()) state.counters["min_clearance_mm"] = 1e3 * r.clearance.minCoeff();
 }
 
-nrplanar::PseudoinverseParams<double> gains16() {
-  nrplanar::PseudoinverseParams<double> p;
+/// Params of any of the controllers with the example's gains: Kp = 400 1/s^2, Kv = 40 1/s, self-motion damping 2 1/s.
+template <typename Params>
+Params gains() {
+  Params p;
   p.Kp = 400.0;
   p.Kv = 40.0;
   p.null_damping = 2.0;
@@ -109,11 +111,13 @@ nrplanar::PseudoinverseParams<double> gains16() {
 }
 
 void BM_plain_no_obstacles(benchmark::State& state) {
-  timed(state, [](const Scene& s) { return nrplanar::PseudoinverseControl<double>(s.model, gains16()); }, false, false);
+  timed(state, [](const Scene& s) {
+    return nrplanar::PseudoinverseControl<double>(s.model, gains<nrplanar::PseudoinverseParams<double>>());
+  }, false, false);
 }
 void BM_clearance_criterion(benchmark::State& state) {
   timed(state, [](const Scene& s) {
-    auto p = gains16();
+    auto p = gains<nrplanar::PseudoinverseParams<double>>();
     p.criterion = s.clearance_gradient();
     p.criterion_gain = 400.0;
     return nrplanar::PseudoinverseControl<double>(s.model, p);
@@ -121,10 +125,7 @@ void BM_clearance_criterion(benchmark::State& state) {
 }
 void BM_task_priority(benchmark::State& state) {
   timed(state, [](const Scene& s) {
-    nrplanar::TaskPriorityParams<double> p;
-    p.Kp = 400.0;
-    p.Kv = 40.0;
-    p.null_damping = 2.0;
+    auto p = gains<nrplanar::TaskPriorityParams<double>>();
     p.obstacles = s.world;
     p.activation = activation;
     return nrplanar::TaskPriorityControl<double>(s.model, p);
@@ -132,10 +133,7 @@ void BM_task_priority(benchmark::State& state) {
 }
 void BM_sns_joint_limits(benchmark::State& state) {
   timed(state, [](const Scene& s) {
-    nrplanar::SnsParams<double> p;
-    p.Kp = 400.0;
-    p.Kv = 40.0;
-    p.null_damping = 2.0;
+    auto p = gains<nrplanar::SnsParams<double>>();
     p.criterion = s.clearance_gradient();
     p.criterion_gain = 400.0;
     p.q_min = s.q_min;
