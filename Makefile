@@ -54,9 +54,11 @@ bench: deps $(VENV)/.ready  ## the full bench: Table 1, Pinocchio and MuJoCo sid
 	$(PY) bench/run.py
 	$(MAKE) python
 	$(PY) -m pip install -q scipy
-	cmake --preset bench >/dev/null && cmake --build --preset bench --target sim_loop sim_obstacles
+	cmake --preset bench >/dev/null && cmake --build --preset bench --target sim_loop sim_obstacles sim_snake
 	$(PY) bench/sim_compare.py --sim-loop build/bench/bench/sim_loop
 	build/bench/bench/sim_obstacles
+	build/bench/bench/sim_snake
+	build/bench/bench/sim_snake --accuracy
 
 bench-python: deps  ## per-call cost from Python beside Pinocchio's bindings and the Robotics Toolbox
 	python3 -m venv build/pybench-venv

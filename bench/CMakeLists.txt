@@ -105,4 +105,6 @@ if(TARGET nrplanar_sim)
   target_compile_options(sim_loop PRIVATE -g)
   nrplanar_add_bench(sim_obstacles sim_obstacles.cpp)  # issue 12: the world's cost beside the plain run
   target_link_libraries(sim_obstacles PRIVATE nrplanar::sim)
+  nrplanar_add_bench(sim_snake sim_snake.cpp)  # issue 17: 10 ... 1000 links on a circle, the growth with n
+  target_link_libraries(sim_snake PRIVATE nrplanar::sim)
 endif()

@@ -274,6 +274,25 @@ py::array view(const M& m, py::handle owner) {
                    m.data(), owner);
 }
 
+/// The blocks of a sensitivity matrix (Result::sensitivity, tau_sensitivity: column d j + i is component i's
+/// derivative by the flat parameter j) by parameter name, each (T, d, size) (a copy).
+py::dict named_sensitivities(const sim::Result& r, const Eigen::MatrixXd& m, long d) {
+  py::dict out;
+  const long T = r.size();
+  if (m.cols() == 0) return out;
+  long j0 = 0;
+  for (const auto& [name, size] : r.sensitivity_parameters) {
+    py::array_t<double> a({T, d, size});
+    auto v = a.mutable_unchecked<3>();
+    for (long k = 0; k < T; ++k)
+      for (long i = 0; i < d; ++i)
+        for (long j = 0; j < size; ++j) v(k, i, j) = m(k, d * (j0 + j) + i);
+    out[py::str(name)] = a;
+    j0 += size;
+  }
+  return out;
+}
+
 }  // namespace
 
 void bind_sim(py::module_& m) {
@@ -361,23 +380,17 @@ void bind_sim(py::module_& m) {
           },
           "the solver's counters (dict)")
       .def_property_readonly(
-          "sensitivity",
-          [](const sim::Result& r) {
-            py::dict out;
-            const long T = r.size(), d = r.q.cols() + r.qd.cols();
-            long j0 = 0;
-            for (const auto& [name, size] : r.sensitivity_parameters) {
-              py::array_t<double> a({T, d, size});
-              auto v = a.mutable_unchecked<3>();
-              for (long k = 0; k < T; ++k)
-                for (long i = 0; i < d; ++i)
-                  for (long j = 0; j < size; ++j) v(k, i, j) = r.sensitivity(k, d * (j0 + j) + i);
-              out[py::str(name)] = a;
-              j0 += size;
-            }
-            return out;
-          },
+          "sensitivity", [](const sim::Result& r) { return named_sensitivities(r, r.sensitivity, 2 * r.q.cols()); },
           "forward sensitivities d[q, qd](t)/dp by parameter name, each (T, 2n, size) (a copy); empty without")
+      .def_property_readonly(
+          "tau_sensitivity",
+          [](const sim::Result& r) { return named_sensitivities(r, r.tau_sensitivity, r.q.cols()); },
+          "the commanded torques' sensitivities d tau(t)/dp by parameter name, each (T, n, size) (a copy); empty "
+          "without sensitivities or with record_torques=False")
+      .def_property_readonly(
+          "error_sensitivity", [](const sim::Result& r) { return named_sensitivities(r, r.error_sensitivity, 2); },
+          "the task error's sensitivities d(x_ref - x)(t)/dp by parameter name, each (T, 2, size) (a copy); empty "
+          "without sensitivities or without a task")
       .def("__len__", [](const sim::Result& r) { return r.size(); })
       .def("__repr__", [](const sim::Result& r) {
         std::ostringstream os;

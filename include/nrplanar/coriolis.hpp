@@ -37,6 +37,7 @@ const typename Data<Scalar, N>::Matrix& coriolis_matrix(const Model<Scalar, N>& 
   using Vector3 = detail::Vector3<Scalar>;
   detail::check_joint_vector(model, data, "q", q);
   detail::check_joint_vector(model, data, "qd", qd);
+  detail::require_full(data, "coriolis_matrix");
   detail::update_joint_sincos(data, q);
   const int n = model.n();
   Vector3 v = Vector3::Zero();

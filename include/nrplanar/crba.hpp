@@ -52,6 +52,7 @@ const typename Data<Scalar, N>::Matrix& crba(const Model<Scalar, N>& model, Data
                                              const Eigen::MatrixBase<Dq>& q) {
   using Matrix3 = detail::Matrix3<Scalar>;
   detail::check_joint_vector(model, data, "q", q);
+  detail::require_full(data, "crba");
   detail::update_joint_sincos(data, q);
   const int n = model.n();
   Scalar* const Fx = data.Fxy.col(0).data();

@@ -16,6 +16,14 @@ namespace detail {
 inline constexpr int derivative_terms = 24;
 }  // namespace detail
 
+/// What a Data holds (dynamic N): every member (`full`, the default), or only those that grow like n (`linear`):
+/// the n x n matrices (H, Hchol, C, the derivative matrices, Minv, Wsolve) are then empty. A linear Data serves
+/// the kinematics, rnea, aba, nonlinear_effects, energy and point kinematics, which is all a closed loop under an
+/// O(n) controller needs; a hyper-redundant arm of 1000 joints then needs 0.8 MB per Data instead of 89 MB. The
+/// algorithms that fill an n x n matrix (dynmodel, crba, forward_dynamics, coriolis_matrix, the derivatives) throw
+/// ParameterError naming `data` when given a linear one. With a fixed N every member is inline and both are full.
+enum class Storage { full, linear };
+
 /// Workspace and results for one thread. Building it is the only step that allocates (dynamic N);
 /// every algorithm afterwards writes into the members below and allocates nothing.
 template <typename Scalar_, int N_ = Eigen::Dynamic>
@@ -30,8 +38,10 @@ struct Data {
   using Matrix2N1 = Eigen::Matrix<Scalar, 2, N1>;   ///< (dim 2 x (n + 1)), e.g. the joint positions and the tip
 
   /// Every quantity sized for `model` (and zero): the workspace of all algorithms, allocated here only.
-  explicit Data(const Model<Scalar, N>& model)
+  /// `storage` = Storage::linear leaves the n x n matrices empty (dynamic N): O(n) memory, see Storage.
+  explicit Data(const Model<Scalar, N>& model, Storage storage = Storage::full)
       : n(model.n()),
+        n_matrix(N != Eigen::Dynamic || storage == Storage::full ? n : 0),
         phi(Vector::Zero(n)),
         cphi(Vector::Zero(n)),
         sphi(Vector::Zero(n)),
@@ -41,13 +51,17 @@ struct Data {
         J(Matrix2N::Zero(2, n)),
         Jd(Matrix2N::Zero(2, n)),
         com(Matrix2N::Zero(2, n)),
-        H(Matrix::Zero(n, n)),
+        H(Matrix::Zero(n_matrix, n_matrix)),
         h(Vector::Zero(n)),
         g(Vector::Zero(n)),
         JL(Matrix2N::Zero(2, n)),
         JLd(Matrix2N::Zero(2, n)) {}
 
-  int n;  ///< number of joints
+  int n;   ///< number of joints
+  int n_matrix;  ///< the size of the n x n matrices: n, or 0 in a linear Data (Storage::linear)
+
+  /// True when the n x n matrices are there (not a linear Data): what crba and the derivatives need.
+  bool full() const { return n_matrix == n; }
 
   // kinmodel (eqs. 2-6)
   Vector phi;        ///< absolute link angles phi_i = q_1 + ... + q_i [rad] (eq. 2) (dim n)
@@ -94,24 +108,24 @@ struct Data {
   Vector tau = Vector::Zero(n);         ///< rnea: joint torques H qdd + h + B qd + g [N m] (dim n)
   Vector nle = Vector::Zero(n);         ///< nonlinear_effects: h + B qd + g [N m] (dim n)
   Vector qdd = Vector::Zero(n);         ///< aba, forward_dynamics: joint accelerations [rad/s^2] (dim n)
-  Matrix Hchol = Matrix::Zero(n, n);    ///< forward_dynamics: Cholesky factor L of H = L L^T, lower triangle (dim n x n)
-  Matrix C = Matrix::Zero(n, n);        ///< coriolis_matrix: C qd = h, Hdot - 2 C skew [kg m^2/s] (dim n x n)
+  Matrix Hchol = Matrix::Zero(n_matrix, n_matrix);    ///< forward_dynamics: Cholesky factor L of H = L L^T, lower triangle (dim n x n)
+  Matrix C = Matrix::Zero(n_matrix, n_matrix);        ///< coriolis_matrix: C qd = h, Hdot - 2 C skew [kg m^2/s] (dim n x n)
   Vector2 Jdqd = Vector2::Zero();       ///< fast_kinematics: Jd qd, the tip acceleration at qdd = 0 [m/s^2]
   Vector2 com_total = Vector2::Zero();  ///< center_of_mass: centre of mass of links and load [m]
   Matrix2N Jcom = Matrix2N::Zero(2, n); ///< jacobian_com: d com_total / dq [m/rad] (dim 2 x n)
   Scalar kinetic_energy = Scalar(0);    ///< [J]
   Scalar potential_energy = Scalar(0);  ///< g0 times the heights of the masses above the base [J]
   Scalar mechanical_energy = Scalar(0); ///< kinetic + potential [J]
-  Matrix dtau_dq = Matrix::Zero(n, n);  ///< rnea_derivatives: d tau / dq [N m/rad] (dim n x n)
-  Matrix dtau_dqd = Matrix::Zero(n, n); ///< rnea_derivatives: d tau / dqd [N m s/rad] (dim n x n)
-  Matrix dqdd_dq = Matrix::Zero(n, n);  ///< aba_derivatives: d qdd / dq [1/s^2] (dim n x n)
-  Matrix dqdd_dqd = Matrix::Zero(n, n); ///< aba_derivatives: d qdd / dqd [1/s] (dim n x n)
-  Matrix Minv = Matrix::Zero(n, n);     ///< aba_derivatives: d qdd / dtau = H^-1 [1/(kg m^2)] (dim n x n)
+  Matrix dtau_dq = Matrix::Zero(n_matrix, n_matrix);  ///< rnea_derivatives: d tau / dq [N m/rad] (dim n x n)
+  Matrix dtau_dqd = Matrix::Zero(n_matrix, n_matrix); ///< rnea_derivatives: d tau / dqd [N m s/rad] (dim n x n)
+  Matrix dqdd_dq = Matrix::Zero(n_matrix, n_matrix);  ///< aba_derivatives: d qdd / dq [1/s^2] (dim n x n)
+  Matrix dqdd_dqd = Matrix::Zero(n_matrix, n_matrix); ///< aba_derivatives: d qdd / dqd [1/s] (dim n x n)
+  Matrix Minv = Matrix::Zero(n_matrix, n_matrix);     ///< aba_derivatives: d qdd / dtau = H^-1 [1/(kg m^2)] (dim n x n)
   Eigen::Matrix<Scalar, N, detail::derivative_terms> Dw =
       Eigen::Matrix<Scalar, N, detail::derivative_terms>::Zero(n, detail::derivative_terms);  ///< rnea_derivatives:
                                         ///< per-joint terms in the base frame, detail::DerivativeTerm (dim n x 24)
   Eigen::Matrix<Scalar, N, N3, Eigen::RowMajor> Wsolve =
-      Eigen::Matrix<Scalar, N, N3, Eigen::RowMajor>::Zero(n, 3 * n);  ///< aba_derivatives: the right-hand sides
+      Eigen::Matrix<Scalar, N, N3, Eigen::RowMajor>::Zero(n_matrix, 3 * n_matrix);  ///< aba_derivatives: the right-hand sides
                                         ///< [-dtau/dq, -dtau/dqd, I] and their solutions, row-major (dim n x 3n)
   Eigen::Matrix<Scalar, N3, 3> Psolve = Eigen::Matrix<Scalar, N3, 3>::Zero(3 * n, 3);  ///< aba_derivatives: the
                                         ///< bias forces, then accelerations, of every right-hand side (dim 3n x 3)
@@ -120,7 +134,7 @@ struct Data {
 /// True when `data` was built for a model of the same size.
 template <typename Scalar, int N>
 bool check(const Model<Scalar, N>& model, const Data<Scalar, N>& data) {
-  return data.n == model.n() && data.H.rows() == model.n();
+  return data.n == model.n() && data.cq.rows() == model.n();
 }
 
 namespace detail {
@@ -130,6 +144,14 @@ namespace detail {
   if (cols != 1) fail(what, "must be a column vector");
   check_size(what, rows, model_n);
   fail(what, "does not fit the model");  // unreachable: one of the above failed
+}
+
+/// The check of the algorithms that fill an n x n matrix: `data` must be full (not Storage::linear).
+template <typename Scalar, int N>
+void require_full(const Data<Scalar, N>& data, const char* algorithm) {
+  if (!data.full())
+    fail("data", std::string("was built with Storage::linear, without the n x n matrices that ") + algorithm +
+                     " fills; build it with Data(model)");
 }
 
 /// Size checks shared by the algorithms: q-like arguments must have n entries.

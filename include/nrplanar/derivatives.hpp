@@ -112,6 +112,7 @@ const typename Data<Scalar, N>::Matrix& rnea_derivatives(const Model<Scalar, N>&
                                                          const Eigen::MatrixBase<Dqdd>& qdd) {
   using namespace detail;
   rnea(model, data, q, qd, qdd);
+  require_full(data, "rnea_derivatives");
   const int n = model.n();
   auto& D = data.Dw;
   Scalar px(0), py(0);                                     // joint i
@@ -232,6 +233,7 @@ const typename Data<Scalar, N>::Matrix& aba_derivatives(const Model<Scalar, N>& 
                                                         const Eigen::MatrixBase<Dq>& q,
                                                         const Eigen::MatrixBase<Dqd>& qd,
                                                         const Eigen::MatrixBase<Dtau>& tau) {
+  detail::require_full(data, "aba_derivatives");
   aba(model, data, q, qd, tau);
   rnea_derivatives(model, data, q, qd, data.qdd);
   const int n = model.n();

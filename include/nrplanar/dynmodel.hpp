@@ -65,6 +65,7 @@ template <typename Scalar, int N, typename Dq, typename Dqd>
 const Data<Scalar, N>& dynmodel(const Model<Scalar, N>& model, Data<Scalar, N>& data,
                                const Eigen::MatrixBase<Dq>& q, const Eigen::MatrixBase<Dqd>& qd) {
   kinmodel(model, data, q, qd);
+  detail::require_full(data, "dynmodel");
   const int n = model.n();
   const auto& Lc = model.Lc();
   data.H.setZero();

@@ -70,6 +70,7 @@ const typename Data<Scalar, N>::Vector& forward_dynamics(const Model<Scalar, N>&
                                                          const Eigen::MatrixBase<Dqd>& qd,
                                                          const Eigen::MatrixBase<Dtau>& tau) {
   detail::check_joint_vector(model, data, "tau", tau);
+  detail::require_full(data, "forward_dynamics");
   crba(model, data, q);
   nonlinear_effects(model, data, q, qd);
   data.Hchol = data.H;

@@ -278,3 +278,50 @@ TEST_CASE("the controllers and criteria run on float as well") {
   Manipulability<float>(mf).gradient(q, gf);
   CHECK((gf.cast<double>() - g).norm() <= 1e-3 * (1 + g.norm()));
 }
+
+TEST_CASE("the O(n) operational-space laws equal their dense formulas with H from the Lagrangian route, n = 2..100") {
+  std::mt19937 rng(17);
+  for (int n : {2, 3, 10, 30, 100}) {
+    INFO("n = " << n);
+    const Modeld model = ref::random_model(n, rng);
+    State s = random_state(n, rng);
+    s.ref.measured_force = ref::random_vector(2, rng, 5.0);
+    Data<double> d(model);
+    dynmodel(model, d, s.q, s.qd);  // H, h, g by eqs. (8)-(15)
+    const MatrixXd& H = d.H;
+    const MatrixXd J = jacobian(model, s.q);
+    const MatrixXd HinvJt = H.fullPivLu().solve(J.transpose());
+    const MatrixXd Lambda = (J * HinvJt).inverse();
+    const VectorXd nle = d.h + model.B() * s.qd + d.g;
+    const double damping = 1.5;
+    const VectorXd xi = -damping * s.qd;
+    const VectorXd NtHxi = H * xi - J.transpose() * (Lambda * (J * xi));  // N^T H xi, Khatib (1987)
+    // The tolerance follows H's conditioning: the dense route's LU and the articulated-body solve part there.
+    const double tol = 1e-14 * H.jacobiSvd().singularValues()(0) / H.jacobiSvd().singularValues()(n - 1);
+    const auto check = [&](const char* what, const VectorXd& tau, const VectorXd& expected) {
+      INFO(what << ": |difference| " << (tau - expected).norm() << ", |tau| " << expected.norm() << ", tol " << tol);
+      CHECK((tau - expected).norm() <= std::max(tol, 1e-12) * (1 + expected.norm()));
+    };
+
+    auto osc = with_gains<OperationalSpaceParams<double>>(50, 14);
+    VectorXd tau(n), tau_null(n);
+    OperationalSpaceControl<double>(model, osc).compute(0.0, s.q, s.qd, s.ref, tau);
+    const VectorXd osc_tau = J.transpose() * (Lambda * task_accel(model, s, 50, 14)) + nle;
+    check("operational space", tau, osc_tau);
+    osc.null_damping = damping;
+    OperationalSpaceControl<double>(model, osc).compute(0.0, s.q, s.qd, s.ref, tau_null);
+    check("operational space, null-space damping", tau_null, VectorXd(osc_tau + NtHxi));
+
+    ImpedanceParams<double> imp;
+    ImpedanceControl<double>(model, imp).compute(0.0, s.q, s.qd, s.ref, tau);
+    imp.null_damping = damping;
+    ImpedanceControl<double>(model, imp).compute(0.0, s.q, s.qd, s.ref, tau_null);
+    check("impedance, null-space damping", tau_null, VectorXd(tau + NtHxi));
+
+    HybridForceParams<double> hyb;
+    HybridForceControl<double>(model, hyb).compute(0.0, s.q, s.qd, s.ref, tau);
+    hyb.null_damping = damping;
+    HybridForceControl<double>(model, hyb).compute(0.0, s.q, s.qd, s.ref, tau_null);
+    check("hybrid, null-space damping", tau_null, VectorXd(tau + NtHxi));
+  }
+}

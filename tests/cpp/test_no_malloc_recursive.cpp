@@ -69,3 +69,20 @@ TEST_CASE("no allocation in the recursive algorithms, dynamic N") {
     run_all(model, data, q, qd, qdd);
   }
 }
+
+TEST_CASE("no allocation in the O(n) algorithms on a linear Data (Storage::linear), dynamic N") {
+  for (int n : {1, 7, 40}) {
+    const auto model = nrplanar::Modeld::uniform(n, 0.7, 1.1, 0.3, 0.4, 9.81);
+    nrplanar::Data<double> data(model, nrplanar::Storage::linear);
+    const Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(n, -1, 1), qd = Eigen::VectorXd::LinSpaced(n, 0.5, -0.5),
+                          qdd = Eigen::VectorXd::LinSpaced(n, 1, 2);
+    INFO("n = " << n);
+    NoMalloc guard;
+    REQUIRE_NOTHROW(nrplanar::rnea(model, data, q, qd, qdd));
+    REQUIRE_NOTHROW(nrplanar::nonlinear_effects(model, data, q, qd));
+    REQUIRE_NOTHROW(nrplanar::aba(model, data, q, qd, data.tau));
+    REQUIRE_NOTHROW(nrplanar::fast_kinematics(model, data, q, qd));
+    REQUIRE_NOTHROW(nrplanar::energy(model, data, q, qd));
+    REQUIRE_NOTHROW(nrplanar::jacobian_com(model, data, q));
+  }
+}

@@ -53,7 +53,7 @@ class ClikControl {
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
   explicit ClikControl(const Model<Scalar, N>& model, const Params& params = {})
-      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)), point_(model_),
+      : model_(model), data_(model_, Storage::linear), p_((catalog::check(params, model.n()), params)), point_(model_),
         Jp_(model.n()), zero_(Vector::Zero(model.n())), z_(Vector::Zero(model.n())), grad_(Vector::Zero(model.n())) {}
 
   /// Writes the joint velocity qd [rad/s] (dim n) for the joint angles q [rad] at time t [s].

@@ -42,7 +42,7 @@ class ComputedTorqueControl {
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
   ComputedTorqueControl(const Model<Scalar, N>& model, const Params& params)
-      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)), q_ref_(params.q_ref),
+      : model_(model), data_(model_, Storage::linear), p_((catalog::check(params, model.n()), params)), q_ref_(params.q_ref),
         qd_ref_(Vector::Zero(model.n())), qdd_ref_(Vector::Zero(model.n())), a_(Vector::Zero(model.n())) {}
 
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s]; the task reference is not used.
@@ -61,7 +61,7 @@ class ComputedTorqueControl {
   }
   /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
-  /// The workspace of the last compute(): kinematics, data().H and data().nle at its q, qd.
+  /// The workspace of the last compute(): the kinematics and rnea's quantities at its q, qd (a linear Data).
   const Data<Scalar, N>& data() const { return data_; }
 
  private:

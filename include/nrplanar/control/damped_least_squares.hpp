@@ -51,7 +51,7 @@ class DampedLeastSquaresControl {
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
   explicit DampedLeastSquaresControl(const Model<Scalar, N>& model, const Params& params = {})
-      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)), point_(model_),
+      : model_(model), data_(model_, Storage::linear), p_((catalog::check(params, model.n()), params)), point_(model_),
         Jp_(model.n()), qdd_(Vector::Zero(model.n())), xi_(Vector::Zero(model.n())), grad_(Vector::Zero(model.n())) {}
 
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s] and the task reference at time t [s].
@@ -64,7 +64,7 @@ class DampedLeastSquaresControl {
   const Vector& qdd() const { return qdd_; }          ///< the commanded joint acceleration [rad/s^2]
   /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
-  /// The workspace of the last compute(): kinematics, data().H and data().nle at its q, qd.
+  /// The workspace of the last compute(): the kinematics and rnea's quantities at its q, qd (a linear Data).
   const Data<Scalar, N>& data() const { return data_; }
 
  private:

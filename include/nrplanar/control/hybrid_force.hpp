@@ -72,26 +72,26 @@ class HybridForceControl {
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
   explicit HybridForceControl(const Model<Scalar, N>& model, const Params& params = {})
-      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)),
+      : model_(model), data_(model_, Storage::linear), p_((catalog::check(params, model.n()), params)),
         n_(params.normal / params.normal.norm()), inertia_(model.n()) {}
 
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s], the task reference and the measured force.
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
-    detail::controller_terms(model_, data_, q, qd);
-    const detail::Matrix2<Scalar>& Lambda = inertia_.factor(data_, p_.singular_tolerance, Params::kind.title);
+    fast_kinematics(model_, data_, q, qd);
+    nonlinear_effects(model_, data_, q, qd);
+    const detail::Matrix2<Scalar>& Lambda =
+        inertia_.template factor<2>(model_, data_, q, data_.J, p_.singular_tolerance, Params::kind.title);
     const Vector2 Jdqd = data_.Jd * qd, xd = data_.J * qd, Fm = ref.measured_force;
     const Vector2 a = detail::task_acceleration(data_, qd, ref, p_) + Jdqd;  // the bracket of (16)
     const Scalar f = p_.force + p_.force_gain * (p_.force - n_.dot(Fm));
     const Vector2 acc = a - n_ * n_.dot(a) - Jdqd - p_.normal_damping * n_.dot(xd) * n_;
     const Vector2 F = Lambda * acc - f * n_ - (Fm - n_ * n_.dot(Fm));
-    tau = data_.nle;
-    tau.noalias() += data_.J.transpose() * F;
-    inertia_.add_null_space(p_, data_, q, qd, tau);
+    inertia_.torque(p_, model_, data_, q, qd, qd, data_.nle, data_.J, F, tau);  // nle + J^T F + N^T H xi, O(n)
   }
 
   /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
-  /// The workspace of the last compute(): kinematics, data().H and data().nle at its q, qd.
+  /// The workspace of the last compute(): kinematics and data().nle at its q, qd (a linear Data).
   const Data<Scalar, N>& data() const { return data_; }
 
  private:

@@ -48,25 +48,25 @@ class ImpedanceControl {
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
   explicit ImpedanceControl(const Model<Scalar, N>& model, const Params& params = {})
-      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)), inertia_(model.n()) {}
+      : model_(model), data_(model_, Storage::linear), p_((catalog::check(params, model.n()), params)), inertia_(model.n()) {}
 
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s] and the task reference at time t [s].
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
     fast_kinematics(model_, data_, q, qd);
     const Eigen::Matrix<Scalar, 2, 1> F = p_.stiffness * (ref.x - data_.x) + p_.damping * (ref.xd - data_.J * qd);
-    tau = gravity(model_, data_, q);
-    tau.noalias() += data_.J.transpose() * F;
-    if (p_.active()) {
-      crba(model_, data_, q);
-      inertia_.factor(data_, p_.singular_tolerance, Params::kind.title);
-      inertia_.add_null_space(p_, data_, q, qd, tau);
+    if (p_.active()) {  // g + J^T F + N^T H xi, O(n)
+      inertia_.template factor<2>(model_, data_, q, data_.J, p_.singular_tolerance, Params::kind.title);
+      inertia_.torque(p_, model_, data_, q, qd, inertia_.zero(), data_.g, data_.J, F, tau);
+    } else {
+      tau = gravity(model_, data_, q);
+      tau.noalias() += data_.J.transpose() * F;
     }
   }
 
   /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
-  /// The workspace of the last compute(): tip kinematics and data().g at its q, and data().H when the null-space
-  /// term is active.
+  /// The workspace of the last compute(): tip kinematics at its q, and data().g when there is no null-space term
+  /// (a linear Data).
   const Data<Scalar, N>& data() const { return data_; }
 
  private:

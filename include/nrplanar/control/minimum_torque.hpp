@@ -5,6 +5,7 @@
 #include <nrplanar/abi.hpp>
 
 #include "common.hpp"
+#include "task_inertia.hpp"
 #include "task_space.hpp"
 
 namespace nrplanar {
@@ -37,7 +38,8 @@ struct MinimumTorqueParams : TaskGains<Scalar>, SingularTolerance {
 /// constraint W tau = a + W n on tau, and W^+ gives its least-norm solution (Hollerbach and Suh, 1987). Pure
 /// torque minimisation is known to let the self-motion velocity grow over long motions; the optional
 /// tau0 = -torque_damping qd, projected into the null space of W, damps it without touching the task.
-/// Any point and orientation task (TaskReference, m = 2 or 3 rows) works the same way.
+/// Any point and orientation task (TaskReference, m = 2 or 3 rows) works the same way. One call is O(n): W^T =
+/// H^{-1} J^T from the articulated-body factors (detail::TaskInertia), never H.
 template <typename Scalar, int N = Eigen::Dynamic>
 class MinimumTorqueControl {
  public:
@@ -45,34 +47,31 @@ class MinimumTorqueControl {
   using Params = MinimumTorqueParams<Scalar, N>;
   /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
-  /// A joint-space matrix (dim n x n).
-  using Matrix = Eigen::Matrix<Scalar, N, N>;
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
   explicit MinimumTorqueControl(const Model<Scalar, N>& model, const Params& params = {})
-      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)), point_(model_),
-        llt_(Matrix::Identity(model.n(), model.n())), Wt_(model.n()), Wp_(model.n()), tau0_(Vector::Zero(model.n())) {}
+      : model_(model), data_(model_, Storage::linear), p_((catalog::check(params, model.n()), params)),
+        point_(model_), inertia_(model.n()), Wp_(model.n()), tau0_(Vector::Zero(model.n())) {}
 
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s] and the task reference at time t [s].
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
-    detail::controller_terms(model_, data_, q, qd);
-    llt_.compute(data_.H);
-    detail::with_task(model_, data_, qd, ref, p_, point_, [&](const auto& J, const auto& a) { resolve(J, a, qd, tau); });
+    fast_kinematics(model_, data_, q, qd);  // x, J, Jd
+    nonlinear_effects(model_, data_, q, qd);
+    detail::with_task(model_, data_, qd, ref, p_, point_, [&](const auto& J, const auto& a) { resolve(J, a, q, qd, tau); });
   }
 
   /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
-  /// The workspace of the last compute(): kinematics, data().H and data().nle at its q, qd.
+  /// The workspace of the last compute(): kinematics and data().nle at its q, qd (a linear Data).
   const Data<Scalar, N>& data() const { return data_; }
 
  private:
-  // tau = W^+ (a + W n) + (I - W^+ W) tau0 for a task of M rows (llt_ holds H).
+  // tau = W^+ (a + W n) + (I - W^+ W) tau0 for a task of M rows.
   template <typename DJ, int M>
-  void resolve(const Eigen::MatrixBase<DJ>& J, const Eigen::Matrix<Scalar, M, 1>& a, const Vector& qd, Vector& tau) {
-    auto& Wt = Wt_.template get<M>();
+  void resolve(const Eigen::MatrixBase<DJ>& J, const Eigen::Matrix<Scalar, M, 1>& a, const Vector& q, const Vector& qd,
+               Vector& tau) {
+    const auto Wt = inertia_.template solve<M>(model_, data_, q, J);  // W^T = H^{-1} J^T (H symmetric), O(n)
     auto& Wp = Wp_.template get<M>();
-    Wt = J.transpose();
-    llt_.solveInPlace(Wt);  // W^T = H^{-1} J^T (H symmetric)
     const detail::MatrixM<Scalar, M> A = Wt.transpose() * Wt;
     Wp.noalias() = Wt * detail::checked_inverse(A, p_.singular_tolerance, Params::kind.title);
     const Eigen::Matrix<Scalar, M, 1> c = a + Wt.transpose() * data_.nle;
@@ -87,8 +86,8 @@ class MinimumTorqueControl {
   Data<Scalar, N> data_;
   Params p_;
   PointKinematics<Scalar, N> point_;
-  Eigen::LLT<Matrix> llt_;  // factorised from I at construction: one sized only has no valid info() to copy
-  detail::TaskColumns<Scalar, N> Wt_, Wp_;
+  detail::TaskInertia<Scalar, N> inertia_;
+  detail::TaskColumns<Scalar, N> Wp_;
   Vector tau0_;
 };
 

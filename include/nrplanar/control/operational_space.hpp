@@ -6,6 +6,7 @@
 
 #include "common.hpp"
 #include "null_space.hpp"
+#include "task_inertia.hpp"
 #include "task_space.hpp"
 
 namespace nrplanar {
@@ -33,6 +34,8 @@ struct OperationalSpaceParams : TaskGains<Scalar>, NullSpace<Scalar, N>, Singula
 /// inertia-weighted pseudoinverse Jbar, the one that minimises the kinetic-energy norm qdd^T H qdd. The null-space
 /// torque is tau0 = H xi with xi the null-space term, and N^T keeps it out of the task: J qdd = a exactly.
 /// Any point and orientation task (TaskReference, m = 2 or 3 rows) works the same way, Lambda then m x m.
+/// One call is O(n): H^{-1} J^T from the articulated-body factors (detail::TaskInertia), and N^T H xi + h + B qd
+/// + g = rnea(q, qd, xi) - J^T Lambda J xi, so that H is never formed.
 template <typename Scalar, int N = Eigen::Dynamic>
 class OperationalSpaceControl {
  public:
@@ -40,21 +43,18 @@ class OperationalSpaceControl {
   using Params = OperationalSpaceParams<Scalar, N>;
   /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
-  /// A joint-space matrix (dim n x n).
-  using Matrix = Eigen::Matrix<Scalar, N, N>;
   /// Task-space inertia, m x m with m <= 3 (a fixed maximum size: no allocation).
   using MatrixLambda = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
   explicit OperationalSpaceControl(const Model<Scalar, N>& model, const Params& params = {})
-      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)), point_(model_),
-        llt_(Matrix::Identity(model.n(), model.n())), HinvJt_(model.n()), xi_(Vector::Zero(model.n())),
-        grad_(Vector::Zero(model.n())), tau0_(Vector::Zero(model.n())) {}
+      : model_(model), data_(model_, Storage::linear), p_((catalog::check(params, model.n()), params)),
+        point_(model_), inertia_(model.n()) {}
 
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s] and the task reference at time t [s].
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
-    detail::controller_terms(model_, data_, q, qd);
-    llt_.compute(data_.H);
+    fast_kinematics(model_, data_, q, qd);  // x, J, Jd
+    nonlinear_effects(model_, data_, q, qd);
     detail::with_task(model_, data_, qd, ref, p_, point_, [&](const auto& J, const auto& a) { resolve(J, a, q, qd, tau); });
   }
 
@@ -62,30 +62,16 @@ class OperationalSpaceControl {
   const MatrixLambda& Lambda() const { return Lambda_; }
   /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
-  /// The workspace of the last compute(): kinematics, data().H and data().nle at its q, qd.
+  /// The workspace of the last compute(): kinematics and data().nle at its q, qd (a linear Data).
   const Data<Scalar, N>& data() const { return data_; }
 
  private:
-  // tau = J^T Lambda a + h + B qd + g + N^T H xi for a task of M rows (llt_ holds H).
+  // tau = J^T Lambda a + h + B qd + g + N^T H xi for a task of M rows.
   template <typename DJ, int M>
   void resolve(const Eigen::MatrixBase<DJ>& J, const Eigen::Matrix<Scalar, M, 1>& a, const Vector& q, const Vector& qd,
                Vector& tau) {
-    auto& HinvJt = HinvJt_.template get<M>();
-    HinvJt = J.transpose();
-    llt_.solveInPlace(HinvJt);
-    const detail::MatrixM<Scalar, M> A = J * HinvJt;  // Lambda^{-1}; its rank is that of J
-    const detail::MatrixM<Scalar, M> Lambda = detail::checked_inverse(A, p_.singular_tolerance, Params::kind.title);
-    const Eigen::Matrix<Scalar, M, 1> F = Lambda * a;
-    tau.noalias() = J.transpose() * F;
-    tau += data_.nle;
-    if (p_.active()) {
-      p_.evaluate(q, qd, xi_, grad_);
-      tau0_.noalias() = data_.H * xi_;
-      // N^T tau0 = tau0 - J^T Lambda J H^{-1} tau0, and J H^{-1} tau0 = (H^{-1} J^T)^T tau0.
-      const Eigen::Matrix<Scalar, M, 1> f0 = Lambda * (HinvJt.transpose() * tau0_);
-      tau += tau0_;
-      tau.noalias() -= J.transpose() * f0;
-    }
+    const auto& Lambda = inertia_.template factor<M>(model_, data_, q, J, p_.singular_tolerance, Params::kind.title);
+    inertia_.torque(p_, model_, data_, q, qd, qd, data_.nle, J, Eigen::Matrix<Scalar, M, 1>(Lambda * a), tau);
     Lambda_ = Lambda;
   }
 
@@ -93,10 +79,8 @@ class OperationalSpaceControl {
   Data<Scalar, N> data_;
   Params p_;
   PointKinematics<Scalar, N> point_;
-  Eigen::LLT<Matrix> llt_;  // factorised from I at construction: one sized only has no valid info() to copy
-  detail::TaskColumns<Scalar, N> HinvJt_;
+  detail::TaskInertia<Scalar, N> inertia_;
   MatrixLambda Lambda_ = MatrixLambda::Zero(2, 2);
-  Vector xi_, grad_, tau0_;
 };
 
 }  // namespace NRPLANAR_ABI

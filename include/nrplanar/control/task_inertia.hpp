@@ -1,10 +1,13 @@
 /// @file control/task_inertia.hpp
 /// The task-space inertia Lambda = (J H^-1 J^T)^-1 and the dynamically consistent null-space torque N^T H xi of
-/// Khatib (1987), for the force controllers: a workspace sized once, allocation-free after.
+/// Khatib (1987) in O(n): H^-1 J^T from the articulated-body factors, never H. A workspace sized once,
+/// allocation-free after.
 #pragma once
 
 #include <nrplanar/abi.hpp>
 
+#include "../aba.hpp"
+#include "../derivatives.hpp"
 #include "common.hpp"
 #include "null_space.hpp"
 
@@ -12,49 +15,81 @@ namespace nrplanar {
 inline namespace NRPLANAR_ABI {
 namespace detail {
 
-/// Lambda and N^T tau0 = tau0 - J^T Lambda J H^-1 tau0 at one configuration (H and J from data).
+/// Lambda, H^-1 J^T and the torques of the operational-space laws at one configuration, for a task of up to 3 rows.
 template <typename Scalar, int N>
 class TaskInertia {
  public:
   using Vector = Eigen::Matrix<Scalar, N, 1>;
-  using Matrix = Eigen::Matrix<Scalar, N, N>;
-  using MatrixN2 = Eigen::Matrix<Scalar, N, 2>;
+  /// H^-1 J^T, one row per joint (row-major: aba_solve_in_place's layout); the first M columns are in use.
+  using Columns = Eigen::Matrix<Scalar, N, 3, Eigen::RowMajor>;
 
   explicit TaskInertia(int n)
-      : llt_(Matrix::Identity(n, n)), HinvJt_(MatrixN2::Zero(n, 2)), xi_(Vector::Zero(n)), grad_(Vector::Zero(n)),
-        tau0_(Vector::Zero(n)) {}
+      : HinvJt_(Columns::Zero(n, 3)), zero_(Vector::Zero(n)), xi_(Vector::Zero(n)), grad_(Vector::Zero(n)) {}
 
-  /// Factorises data.H and forms Lambda [kg] (data.H from crba, data.J from the kinematics); SingularityError
-  /// named `who` where J loses rank (sigma_min / sigma_max <= tol).
-  template <typename D>
-  const Matrix2<Scalar>& factor(const D& data, double tol, const char* who) {
-    llt_.compute(data.H);
-    HinvJt_ = data.J.transpose();
-    llt_.solveInPlace(HinvJt_);
-    Lambda_ = checked_inverse<Scalar, 2>(Matrix2<Scalar>(data.J * HinvJt_), tol, who);
-    return Lambda_;
+  /// H^-1 J^T (dim n x M) for the task Jacobian J (M x n) at q, in O(n M): aba at q (zero velocity and torque)
+  /// leaves the articulated-body factors in data, and aba_solve_in_place applies H^-1 to the M columns of J^T.
+  /// Overwrites aba's members of data (v, a, c, pA, IA, u, UD, qdd), not the kinematics.
+  template <int M, typename DJ, typename Dq>
+  auto solve(const Model<Scalar, N>& model, Data<Scalar, N>& data, const Eigen::MatrixBase<Dq>& q,
+             const Eigen::MatrixBase<DJ>& J) {
+    aba(model, data, q, zero_, zero_);
+    auto W = HinvJt_.template leftCols<M>();
+    W = J.transpose();
+    aba_solve_in_place(model, data, W);
+    return W;
   }
 
-  /// tau += N^T H xi with xi the null-space term of `ns` at (q, qd), after factor(): it moves the self-motion
-  /// alone, and at rest it leaves the tip force the controller commands unchanged (Jbar^T N^T = 0).
-  template <typename D>
-  void add_null_space(const NullSpace<Scalar, N>& ns, const D& data, const Vector& q, const Vector& qd,
-                      Vector& tau) {
-    if (!ns.active()) return;
-    ns.evaluate(q, qd, xi_, grad_);
-    tau0_.noalias() = data.H * xi_;
-    const Eigen::Matrix<Scalar, 2, 1> f0 = Lambda_ * (HinvJt_.transpose() * tau0_);
-    tau += tau0_;
-    tau.noalias() -= data.J.transpose() * f0;
+  /// Lambda [kg] of the task Jacobian J (M x n) at q, with H^-1 J^T (solve()) kept for the torques.
+  /// SingularityError named `who` where J loses rank (sigma_min / sigma_max <= tol).
+  template <int M, typename DJ, typename Dq>
+  const MatrixM<Scalar, M>& factor(const Model<Scalar, N>& model, Data<Scalar, N>& data, const Eigen::MatrixBase<Dq>& q,
+                                   const Eigen::MatrixBase<DJ>& J, double tol, const char* who) {
+    const auto W = solve<M>(model, data, q, J);
+    lambda<M>() = checked_inverse<Scalar, M>(MatrixM<Scalar, M>(J * W), tol, who);
+    return lambda<M>();
   }
 
-  const Matrix2<Scalar>& Lambda() const { return Lambda_; }  ///< of the last factor() [kg]
+  /// tau = base + J^T F + N^T H xi after factor(), with base = rnea(q, v, 0) (h + B qd + g for v = qd, g for
+  /// v = zero()) and xi the null-space term of `ns` at (q, qd). Since N^T H xi = H xi - J^T Lambda J xi, this is
+  /// J^T (F - Lambda J xi) + rnea(q, v, xi): O(n), with neither H nor N formed. Without a null-space term it is
+  /// base + J^T F, with `base` as given.
+  template <int M, typename DJ, typename Dv>
+  void torque(const NullSpace<Scalar, N>& ns, const Model<Scalar, N>& model, Data<Scalar, N>& data, const Vector& q,
+              const Vector& qd, const Eigen::MatrixBase<Dv>& v, const Vector& base, const Eigen::MatrixBase<DJ>& J,
+              Eigen::Matrix<Scalar, M, 1> F, Vector& tau) {
+    if (ns.active()) {
+      ns.evaluate(q, qd, xi_, grad_);
+      F.noalias() -= lambda<M>() * (J * xi_);
+      tau = rnea(model, data, q, v, xi_);
+    } else {
+      tau = base;
+    }
+    tau.noalias() += J.transpose() * F;
+  }
+
+  /// Lambda of the last factor() with M rows [kg; kg m^2 for an orientation row].
+  template <int M>
+  const MatrixM<Scalar, M>& Lambda() const {
+    if constexpr (M == 2) return Lambda2_;
+    else return Lambda3_;
+  }
+  /// H^-1 J^T of the last factor() (dim n x M) [1/kg, ...].
+  template <int M>
+  auto HinvJt() const { return HinvJt_.template leftCols<M>(); }
+  /// A zero joint vector (dim n): the velocity argument of torque() for laws whose base is g alone.
+  const Vector& zero() const { return zero_; }
 
  private:
-  Eigen::LLT<Matrix> llt_;  // factorised from I at construction: one sized only has no valid info() to copy
-  MatrixN2 HinvJt_;
-  Matrix2<Scalar> Lambda_ = Matrix2<Scalar>::Zero();
-  Vector xi_, grad_, tau0_;
+  template <int M>
+  MatrixM<Scalar, M>& lambda() {
+    if constexpr (M == 2) return Lambda2_;
+    else return Lambda3_;
+  }
+
+  Columns HinvJt_;
+  MatrixM<Scalar, 2> Lambda2_ = MatrixM<Scalar, 2>::Zero();
+  MatrixM<Scalar, 3> Lambda3_ = MatrixM<Scalar, 3>::Zero();
+  Vector zero_, xi_, grad_;
 };
 
 }  // namespace detail

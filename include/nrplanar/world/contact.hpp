@@ -106,7 +106,7 @@ class Contact {
   /// \throws ParameterError naming the field that fails its catalog check, or "radius" when the world has a wall
   ///         and r = 0 (a point cannot press on a wall of zero thickness).
   Contact(const Model<Scalar, N>& model, const World<Scalar>& world, const Params& params = {})
-      : model_(model), world_(world), p_((catalog::check(params), params)), data_(model_),
+      : model_(model), world_(world), p_((catalog::check(params), params)), data_(model_, Storage::linear),
         elements_(params.links ? model.n() : 1), pairs_(elements_ * world.size()), tau_(Vector::Zero(model.n())),
         phid_(Vector::Zero(model.n())), zd_(States::Zero(pairs_.size())) {
     for (int k = 0; k < world_.size(); ++k)

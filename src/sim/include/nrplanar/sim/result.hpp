@@ -80,6 +80,13 @@ struct Result {
   /// Forward sensitivities (sim/sensitivity.hpp), T x (2n p): column 2n j + i of row k is d y_i / d p_j at t(k),
   /// y = [q, qd], p the run's flat parameter list; zero columns without sensitivities.
   Eigen::MatrixXd sensitivity;
+  /// The commanded torques' sensitivities beside them, T x (n p): column n j + i of row k is d tau_i / d p_j at
+  /// t(k) (the torque of Result::tau, through the controller, the task and the state's sensitivities); zero columns
+  /// without sensitivities or with Options::record_torques = false.
+  Eigen::MatrixXd tau_sensitivity;
+  /// The task error's sensitivities, T x (2 p): column 2 j + i of row k is d error_i / d p_j at t(k), that is
+  /// d x_ref / dp_j - J(q) dq / dp_j; zero columns without sensitivities or without a task.
+  Eigen::MatrixXd error_sensitivity;
   /// The parameters of `sensitivity` in order: name and number of entries (p is the sum of the sizes).
   std::vector<std::pair<std::string, long>> sensitivity_parameters;
   std::vector<Event> events;  ///< in time order

@@ -67,6 +67,10 @@ class DualLoop {
   double derivative(long i, int k) const {
     return i < n_ ? qd_(i).derivatives()(k) : (*qdd_)(i - n_).derivatives()(k);
   }
+  /// Derivative k of the controller's torque tau_i at the last evaluation.
+  double tau_derivative(long i, int k) const { return tau_(i).derivatives()(k); }
+  /// Derivative k of the reference position x_ref,i at the last evaluation (non-zero for the task's parameters).
+  double reference_derivative(long i, int k) const { return ref_.x(i).derivatives()(k); }
 
  private:
   int size_;
@@ -116,6 +120,26 @@ class DifferentiatedLoop final : public DynamicLoop {
       loop->evaluate(t, y, [&](long i, int k) { return s[f + k][i]; });
       for (int k = 0; k < kMaxDirections && f + k < count_; ++k)
         for (long i = 0; i < dim(); ++i) sdot[f + k][i] = loop->derivative(i, k);
+    }
+  }
+  long tau_sensitivity_columns() const override { return options_.record_torques ? n_ * count_ : 0; }
+  long error_sensitivity_columns() const override { return task_ ? 2 * count_ : 0; }
+  /// At an output sample: d tau / dp_j = tau_y s_j + dtau/dp_j from the sensitivities' Dual pass, read at tau, and
+  /// d error / dp_j = d x_ref / dp_j - J(q) (dq / dp_j) with J from record() of the same sample.
+  void record_sensitivity(double t, const double* y, const double* s, Result& r, long row) override {
+    const long d = dim();
+    for (auto& [first, loop] : sens_) {
+      const int f = first;
+      loop->evaluate(t, y, [&](long i, int k) { return s[d * (f + k) + i]; });
+      for (int k = 0; k < kMaxDirections && f + k < count_; ++k) {
+        if (options_.record_torques)
+          for (long i = 0; i < n_; ++i) r.tau_sensitivity(row, n_ * (f + k) + i) = loop->tau_derivative(i, k);
+        if (task_) {
+          const Eigen::Map<const VectorXd> dq(s + d * (f + k), n_);
+          for (long i = 0; i < 2; ++i)
+            r.error_sensitivity(row, 2 * (f + k) + i) = loop->reference_derivative(i, k) - kin_.J.row(i).dot(dq);
+        }
+      }
     }
   }
   bool has_jacobian() const override { return !jac_.empty(); }

@@ -59,7 +59,7 @@ using VelocityFunction = std::function<void(double t, const VectorXd& q, const R
 class ForwardDynamics {
  public:
   /// Copies the model and sizes the workspace for it.
-  explicit ForwardDynamics(const Modeld& model) : model_(model), data_(model_) {}
+  explicit ForwardDynamics(const Modeld& model) : model_(model), data_(model_, Storage::linear) {}
   /// \param q [rad], qd [rad/s], tau [N m] (dim n each); writes qdd [rad/s^2] (dim n)
   void operator()(const VectorXd& q, const VectorXd& qd, const VectorXd& tau, VectorXd& qdd) {
     qdd = aba(model_, data_, q, qd, tau);
@@ -120,8 +120,8 @@ struct Watch {
 class ClosedLoop : public Integrable {
  public:
   ClosedLoop(const Modeld& model, const TaskFunction& task, const Plant& plant, const Options& o)
-      : model_(model), kin_(model_), n_(model.n()), task_(task), plant_(plant), options_(o), clear_(model_),
-        started_(std::chrono::steady_clock::now()) {
+      : model_(model), kin_(model_, Storage::linear), n_(model.n()), task_(task), plant_(plant), options_(o),
+        clear_(model_), started_(std::chrono::steady_clock::now()) {
     catalog::check(plant.limits, n_);
     if (!(plant.link_radius >= 0) || !std::isfinite(plant.link_radius))
       fail("link_radius", "must be >= 0 and finite, got " + num(plant.link_radius));
@@ -132,6 +132,12 @@ class ClosedLoop : public Integrable {
   /// Writes output row `row` for (t, y); `tolerant` fills what cannot be evaluated with NaN instead of throwing.
   virtual void record(double t, const double* y, Result& r, long row, bool tolerant) = 0;
   virtual void allocate(Result& r, long rows) const = 0;
+  /// Columns of Result::tau_sensitivity and error_sensitivity (differentiated runs), and their row at an output
+  /// sample from the state y and its sensitivities s (Result::sensitivity's layout), after record() of that sample.
+  virtual long tau_sensitivity_columns() const { return 0; }
+  virtual long error_sensitivity_columns() const { return 0; }
+  virtual void record_sensitivity(double /*t*/, const double* /*y*/, const double* /*s*/, Result& /*r*/,
+                                  long /*row*/) {}
   /// At the start: the events already under way (a saturated joint, a joint on its stop), a collision.
   virtual void begin(double t, double* y, Result& r) = 0;
   /// After CVODE stopped at events: record them, apply impacts (y may change). A collision is left in collision().
@@ -263,7 +269,7 @@ class ClosedLoop : public Integrable {
   }
 
   Modeld model_;
-  Data<double> kin_;  // x and J of the output samples, the clearance's joint positions
+  Data<double> kin_;  // x and J of the output samples (of the last one recorded), the clearance's joint positions
   long n_;
   const TaskFunction& task_;
   const Plant& plant_;
@@ -286,16 +292,18 @@ class DynamicLoop : public ClosedLoop {
  public:
   DynamicLoop(const Modeld& model, const ControllerFunction& c, const TaskFunction& task, const Plant& plant,
               const Options& o)
-      : ClosedLoop(model, task, plant, o), controller_(c), fd_(model_), H_(model_), q_(n_), qd_(n_),
+      : ClosedLoop(model, task, plant, o), controller_(c), fd_(model_),
+        H_(model_, impacts(plant) ? Storage::full : Storage::linear), q_(n_), qd_(n_),
         tau_cmd_(VectorXd::Zero(n_)), tau_act_(VectorXd::Zero(n_)), tau_(VectorXd::Zero(n_)), qdd_(n_),
-        unit_(VectorXd::Zero(n_)), locked_(n_, 0), lambda_(VectorXd::Zero(n_)), M_(MatrixXd::Zero(n_, n_)),
-        R_(MatrixXd::Zero(n_, n_)), saturated_(n_, false) {
+        unit_(VectorXd::Zero(n_)), locked_(n_, 0), lambda_(VectorXd::Zero(n_)),
+        M_(MatrixXd::Zero(impacts(plant) ? n_ : 0, impacts(plant) ? n_ : 0)),
+        R_(MatrixXd::Zero(impacts(plant) ? n_ : 0, impacts(plant) ? n_ : 0)), saturated_(n_, false) {
     const Limits& l = plant.limits;
     stops_enforced_ = l.stops();
     if (l.saturates() && !o.control_period)
       for (int i = 0; i < n_; ++i) watch_.push_back({Watch::saturation, i});
     watch_common(true);
-    if (l.stops() && l.stop == Stop::impact)
+    if (impacts(plant))
       for (int i = 0; i < n_; ++i) watch_.push_back({Watch::lock, i});
     if (plant.contact) {
       contact_ = std::make_unique<Contact<double>>(model_, plant.world, *plant.contact);
@@ -590,6 +598,9 @@ class DynamicLoop : public ClosedLoop {
 
   const ControllerFunction& controller_;
   ForwardDynamics fd_;
+  // Joint stops as impacts, the only part of the loop that needs n x n matrices (a linear Data otherwise).
+  static bool impacts(const Plant& plant) { return plant.limits.stops() && plant.limits.stop == Stop::impact; }
+
   Data<double> H_;  // the inertia matrix at impacts
   VectorXd q_, qd_, tau_cmd_, tau_act_, tau_, qdd_, unit_, out_ = VectorXd::Zero(n_);
   std::vector<int> locked_;  // +1 resting on the lower stop, -1 on the upper, 0 free
@@ -683,7 +694,7 @@ inline void resize_rows(Result& r, long rows) {
   r.t.conservativeResize(rows);
   if (r.clearance.size()) r.clearance.conservativeResize(rows);
   for (auto* m : {&r.q, &r.qd, &r.qdd, &r.tau, &r.tau_applied, &r.x, &r.xd, &r.x_ref, &r.xd_ref, &r.error,
-                  &r.sensitivity})
+                  &r.sensitivity, &r.tau_sensitivity, &r.error_sensitivity})
     m->conservativeResize(rows, m->cols());
   if (r.contact_force.cols())
     for (auto* m : {&r.contact_force, &r.contact_point, &r.contact_pair_force, &r.contact_state, &r.contact_energy})
@@ -707,6 +718,8 @@ inline Result run(ClosedLoop& sys, VectorXd y, const Options& o) {
   const long max_rows = static_cast<long>(outs.size()) + 1;
   sys.allocate(r, std::min<long>(max_rows, 1024));
   r.sensitivity.resize(r.t.size(), sys.dim() * sys.sensitivity_count());
+  r.tau_sensitivity.resize(r.t.size(), sys.tau_sensitivity_columns());
+  r.error_sensitivity.resize(r.t.size(), sys.error_sensitivity_columns());
   Eigen::RowVectorXd sens(r.sensitivity.cols());
   long row = 0;
   auto room = [&] {
@@ -725,6 +738,8 @@ inline Result run(ClosedLoop& sys, VectorXd y, const Options& o) {
     room();
     if (row == 0 || r.t(row - 1) < t) {
       r.sensitivity.row(row).setConstant(std::numeric_limits<double>::quiet_NaN());  // not interpolated here
+      r.tau_sensitivity.row(row).setConstant(std::numeric_limits<double>::quiet_NaN());
+      r.error_sensitivity.row(row).setConstant(std::numeric_limits<double>::quiet_NaN());
       sys.record(t, y.data(), r, row++, true);
     }
     resize_rows(r, row);
@@ -740,6 +755,8 @@ inline Result run(ClosedLoop& sys, VectorXd y, const Options& o) {
     room();
     if (row == 0 || r.t(row - 1) < t) {
       r.sensitivity.row(row).setConstant(std::numeric_limits<double>::quiet_NaN());  // not interpolated here
+      r.tau_sensitivity.row(row).setConstant(std::numeric_limits<double>::quiet_NaN());
+      r.error_sensitivity.row(row).setConstant(std::numeric_limits<double>::quiet_NaN());
       sys.record(t, y.data(), r, row++, true);
     }
     resize_rows(r, row);
@@ -780,6 +797,7 @@ inline Result run(ClosedLoop& sys, VectorXd y, const Options& o) {
     if (sens.size()) {
       cv->interpolate_sensitivities(tout, sens.data());
       r.sensitivity.row(row) = sens;
+      guarded([&] { sys.record_sensitivity(tout, y_at, sens.data(), r, row); });
     }
     ++row;
     bool go = true;
