@@ -20,6 +20,7 @@ from .arms import example_arm
 from ._nrplanar import (InfeasiblePathError, JointPath, RedundantTiming, TimedPath, TimeOptimalResult, time_optimal,
                         time_optimal_redundant)
 from .excitation import FourierTrajectory, excitation_trajectory, stacked_condition
+from .gradient import Gradient, Tuning, gradient, tune
 from .result import Result
 from .simulation import simulate, simulate_kinematic
 from .study import simulate_many
@@ -48,7 +49,7 @@ __all__ = ["Model", "kinmodel", "dynmodel", "joint_positions",
            "aba_derivatives", "clearance",
            "regressor", "base_parameters", "standard_parameters", "parameter_names", "base_map", "identify",
            "Identification", "ExcitationError", "FourierTrajectory", "excitation_trajectory", "stacked_condition",
-           "simulate", "simulate_kinematic", "simulate_many", "Result", "example_arm", "SolverOptions", "Limits",
+           "simulate", "simulate_kinematic", "simulate_many", "Result", "gradient", "tune", "Gradient", "Tuning", "example_arm", "SolverOptions", "Limits",
            "Contact", "SimulationResult", "SimulationError", "CollisionError", "ParameterError", "Controller", "Task",
            "Criterion", "Obstacle",
            "viewer", "show", "gallery", "report",

@@ -15,6 +15,8 @@ EPILOG = """examples:
   nrplanar run --example wipe4r            a 4-R arm wiping a wall at 10 N (hybrid force control, contact)
   nrplanar example line5r > my.toml        start a run file of your own from an embedded one
   nrplanar run my.toml --html              simulate it; results, figure, animation and viewer go to [output] dir
+  nrplanar tune --example line5r --cost tracking=1e6 --cost effort=1e-6
+                                           tune Kp, Kv of line5r by the run's exact gradient
   nrplanar catalog                         every controller, task and criterion with its parameters
   nrplanar gui                             the simulation window
 """
@@ -56,6 +58,45 @@ def _run(args) -> int:
           f"{s['rhs_evals']} right-hand sides); {accuracy}")
     for path in written:
         print(f"wrote {path}")
+    return 0
+
+
+def _terms(items) -> dict:
+    """--cost TERM[=WEIGHT] arguments as the weights of nrplanar.gradient's cost."""
+    out = {}
+    for item in items or ["tracking"]:
+        name, _, weight = item.partition("=")
+        try:
+            out[name] = float(weight) if weight else 1.0
+        except ValueError:
+            raise ValueError(f"--cost: {item!r} is not TERM or TERM=WEIGHT with a number") from None
+    return out
+
+
+def _tune(args) -> int:
+    import os
+
+    from . import runfile
+    from .gradient import tune
+    from .schema import RunFileError
+
+    if (args.file is None) == (args.example is None):
+        raise RunFileError("tune: give a run file or --example NAME (one of the two)")
+    run = runfile.example(args.example) if args.example else runfile.load(args.file)
+    wall = time.perf_counter()
+    t = tune(run, _terms(args.cost), args.wrt, max_iterations=args.max_iterations,
+             penalty={k: 1.0 for k in args.wrt} if args.penalty else None)
+    wall = time.perf_counter() - wall
+    print(f"{run.source}: cost {t.cost_start:.6g} -> {t.cost_tuned:.6g} in {t.optimizer.nit} iterations, "
+          f"{t.runs} differentiated runs, {wall:.2f} s ({t.optimizer.message})")
+    for k in args.wrt:
+        print(f"  {k}: {t.start[k]:.6g} -> {t.tuned[k]:.6g}")
+    out = args.out or t.run.output.get("dir") or "."
+    os.makedirs(out, exist_ok=True)
+    path = os.path.join(out, f"{t.run.output.get('name', 'run')}.tuned.toml")
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(runfile.dumps(t.run))
+    print(f"wrote {path}")
     return 0
 
 
@@ -105,6 +146,17 @@ def main(argv=None) -> int:
     p = sub.add_parser("example", help="print an embedded run file")
     p.add_argument("name", choices=examples())
     p.set_defaults(func=_example)
+    p = sub.add_parser("tune", help="tune controller or task parameters of a run by its exact gradient (L-BFGS-B)")
+    p.add_argument("file", nargs="?", help="the run file")
+    p.add_argument("--example", choices=examples(), help="an embedded run instead of a file")
+    p.add_argument("--wrt", nargs="+", default=["Kp", "Kv"], help="the scalar parameters to tune (default: Kp Kv)")
+    p.add_argument("--cost", action="append", metavar="TERM[=WEIGHT]",
+                   help="a cost term and its weight, repeatable: tracking, effort, terminal (default: tracking)")
+    p.add_argument("--penalty", action="store_true",
+                   help="add (p / p_start)^2 for each parameter, so that the gains stay moderate")
+    p.add_argument("--max-iterations", type=int, default=50, help="L-BFGS-B's iteration limit (default: 50)")
+    p.add_argument("--out", help="folder for NAME.tuned.toml (default: the run file's [output] dir)")
+    p.set_defaults(func=_tune)
     p = sub.add_parser("catalog", help="list the controllers, tasks, criteria and options with their parameters")
     group = p.add_mutually_exclusive_group()
     group.add_argument("--markdown", action="store_true", help="as the README's table")

@@ -19,6 +19,9 @@ ARRAYS = ("t", "q", "qd", "qdd", "tau", "x", "xd", "x_ref", "xd_ref", "error")
 # present only in runs that have them; P = the contact's pairs (elements x obstacles)
 OPTIONAL = ("tau_applied", "clearance", "contact_force", "contact_point", "contact_pair_force", "contact_state",
             "contact_energy")
+# the sensitivities' dicts, saved as one array per parameter under "<dict>.<name>": (T, 2n, size), (T, n, size)
+# and (T, 2, size)
+SENSITIVITIES = ("sensitivity", "tau_sensitivity", "error_sensitivity")
 FORMAT = 1  # of the files: the header records every array's shape, so that a load can check what it reads
 
 
@@ -51,9 +54,12 @@ class Result:
     contact_energy: np.ndarray | None = None
     # what happened on the way, in time order: dicts with time [s], kind, index, other, value (see SimulationResult)
     events: list = dataclasses.field(default_factory=list)
-    # forward sensitivities by parameter name, each (T, 2n, size): d[q, qd](t)/dp (simulate(sensitivities=...));
-    # kept in memory only, not in the files
+    # forward sensitivities by parameter name (simulate(sensitivities=...)), each (T, 2n, size): d[q, qd](t)/dp;
+    # beside them the commanded torques', each (T, n, size): d tau(t)/dp (empty with record_torques=False), and
+    # the task error's, each (T, 2, size): d(x_ref - x)(t)/dp (empty without a task)
     sensitivity: dict = dataclasses.field(default_factory=dict)
+    tau_sensitivity: dict = dataclasses.field(default_factory=dict)
+    error_sensitivity: dict = dataclasses.field(default_factory=dict)
 
     @classmethod
     def from_native(cls, native, meta: dict | None = None) -> "Result":
@@ -67,7 +73,9 @@ class Result:
         stats = native.stats if isinstance(native.stats, dict) else {
             k: getattr(native.stats, k) for k in dir(native.stats) if not k.startswith("_")}
         return cls(**arrays, stats=dict(stats), meta=dict(meta or {}), events=list(getattr(native, "events", [])),
-                   sensitivity=dict(getattr(native, "sensitivity", {})))
+                   sensitivity=dict(getattr(native, "sensitivity", {})),
+                   tau_sensitivity=dict(getattr(native, "tau_sensitivity", {})),
+                   error_sensitivity=dict(getattr(native, "error_sensitivity", {})))
 
     @property
     def n(self) -> int:
@@ -103,6 +111,7 @@ class Result:
         header records the shape of every array, which :meth:`load` checks."""
         path = os.fspath(path)
         arrays = self.arrays()
+        arrays.update({f"{d}.{name}": np.asarray(a) for d in SENSITIVITIES for name, a in getattr(self, d).items()})
         header = {"format": FORMAT, "stats": self.stats, "meta": self.meta, "events": self.events,
                   "shapes": {k: list(a.shape) for k, a in arrays.items()}}
         if path.endswith(".npz"):
@@ -168,7 +177,10 @@ class Result:
                 width = int(np.prod(shape[1:])) if len(shape) > 1 else 1
                 arrays[k] = table[:, col:col + width].reshape(shape)
                 col += width
-        return cls(**arrays, stats=header["stats"], meta=header["meta"], events=header.get("events", []))
+        sensitivities = {d: {k.split(".", 1)[1]: arrays.pop(k) for k in list(arrays) if k.startswith(d + ".")}
+                         for d in SENSITIVITIES}
+        return cls(**arrays, stats=header["stats"], meta=header["meta"], events=header.get("events", []),
+                   **sensitivities)
 
     # pictures ----------------------------------------------------------------------------------------------
     def _layout(self, model, snapshots: int):
@@ -322,6 +334,8 @@ def _column_names(shapes: dict) -> list:
             names.append(k)
         elif k in ("x", "xd", "x_ref", "xd_ref", "error", "contact_force"):
             names += [f"{k}_x", f"{k}_y"]
+        elif len(shape) == 3:  # a sensitivity: component i, parameter entry j
+            names += [f"{k}_{i + 1}_{j + 1}" for i in range(shape[1]) for j in range(shape[2])]
         else:
             names += [f"{k}{i + 1}" for i in range(shape[1])]
     return names
@@ -343,7 +357,17 @@ def _checked_header(header, bad) -> dict:
                 "contact_point": [T, 2 * P], "contact_pair_force": [T, 2 * P], "contact_state": [T, P],
                 "contact_energy": [T, 4],
                 **{k: [T, 2] for k in ("x", "xd", "x_ref", "xd_ref", "error")}}
+    names = {d: [k.split(".", 1)[1] for k in shapes if k.startswith(d + ".")] for d in SENSITIVITIES}
+    for d in SENSITIVITIES[1:]:
+        if names[d] and names[d] != names["sensitivity"]:
+            bad(f"{d} has the parameters {names[d]}, sensitivity {names['sensitivity']}")
+    rows_of = {"sensitivity": 2 * n, "tau_sensitivity": n, "error_sensitivity": 2}
     for k, shape in shapes.items():
+        if k.split(".", 1)[0] in SENSITIVITIES and "." in k:
+            rows = rows_of[k.split(".", 1)[0]]
+            if len(shape) != 3 or shape[:2] != [T, rows] or shape[2] < 1:
+                bad(f"{k} has shape {tuple(shape)}, expected ({T}, {rows}, size >= 1)")
+            continue
         if k not in ARRAYS + OPTIONAL:
             bad(f"unknown array {k!r}")
         if k in ("qdd", "tau"):

@@ -1,0 +1,213 @@
+"""Exact gradients of whole closed-loop runs and gain tuning with them.
+
+:func:`gradient` simulates a checked run once with CVODES forward sensitivities for the parameters `wrt` and returns
+the cost of the run and its gradient. The cost is a weighted sum of the terms in :data:`COSTS`, each the sampled
+integral (trapezoidal rule on the run's output times) or end value of a quantity the run records; its gradient
+follows from the recorded sensitivities d[q, qd]/dp, d tau/dp and d(x_ref - x)/dp by the same rule, so that it is
+the exact derivative of the sampled cost (to CVODE's tolerances), from one differentiated run whatever the number
+of parameters. :func:`tune` minimises such a cost over controller or task parameters with scipy's L-BFGS-B.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+
+import numpy as np
+
+from . import build, catalog, runfile
+from .result import Result
+from .schema import Run
+from .simulation import simulate
+
+# The cost terms by name: what each one integrates and its unit.
+COSTS = {
+    "tracking": ("the integral of |x_ref - x|^2 over the run", "m^2 s"),
+    "effort": ("the integral of |tau|^2 over the run (the commanded torques)", "N^2 m^2 s"),
+    "terminal": ("|x_ref - x|^2 at the run's end", "m^2"),
+}
+
+
+@dataclasses.dataclass
+class Gradient:
+    """A run's cost and its gradient: `value` the weighted sum, `terms` each term's unweighted value, `gradient`
+    d value / d p by parameter name (each of shape (size,)), and the differentiated run's Result."""
+
+    value: float
+    terms: dict
+    gradient: dict
+    result: Result
+
+    def __repr__(self) -> str:
+        grads = ", ".join(f"{k}: {np.array2string(v, precision=4)}" for k, v in self.gradient.items())
+        return f"nrplanar.Gradient(value={self.value:.6g}, {grads})"
+
+
+def weights(cost) -> dict:
+    """The cost's weights by term: a term's name stands for weight 1; a mapping gives each term its weight."""
+    given = {cost: 1.0} if isinstance(cost, str) else dict(cost)
+    if not given:
+        raise ValueError("cost: no terms given; the terms are " + ", ".join(COSTS))
+    for name, w in given.items():
+        if name not in COSTS:
+            raise ValueError(f"cost: unknown term {name!r}; the terms are " + ", ".join(COSTS))
+        if not (isinstance(w, (int, float)) and math.isfinite(w)):
+            raise ValueError(f"cost: the weight of {name!r} must be a finite number, got {w!r}")
+    return {k: float(v) for k, v in given.items()}
+
+
+def _trapezoid(t: np.ndarray) -> np.ndarray:
+    """The trapezoidal rule's weights on the sample times t (T,)."""
+    w = np.zeros(len(t))
+    if len(t) > 1:
+        dt = np.diff(t)
+        w[:-1] += dt / 2
+        w[1:] += dt / 2
+    return w
+
+
+def cost_of(result: Result, cost="tracking") -> Gradient:
+    """The cost of a differentiated run (simulate(..., sensitivities=[...])) and its gradient by the parameters it
+    was differentiated by; ValueError where the run lacks what a term needs or the cost is not finite."""
+    ws = weights(cost)
+    if not result.sensitivity:
+        raise ValueError("result: the run carries no sensitivities; simulate it with sensitivities=[...]")
+    w = _trapezoid(result.t)
+    terms, grad = {}, {name: np.zeros(s.shape[2]) for name, s in result.sensitivity.items()}
+    for term, weight in ws.items():
+        if term in ("tracking", "terminal"):
+            if not result.error_sensitivity:
+                raise ValueError(f"cost: {term!r} needs a task (the run has no task error)")
+            e, de = result.error, result.error_sensitivity
+            if term == "tracking":
+                terms[term] = float(w @ np.sum(e ** 2, axis=1))
+                parts = {k: 2 * np.einsum("t,ti,tis->s", w, e, d) for k, d in de.items()}
+            else:
+                terms[term] = float(np.sum(e[-1] ** 2))
+                parts = {k: 2 * e[-1] @ d[-1] for k, d in de.items()}
+        else:  # effort
+            if not result.tau_sensitivity:
+                raise ValueError("cost: 'effort' needs the torques' sensitivities (record_torques=True)")
+            terms[term] = float(w @ np.sum(result.tau ** 2, axis=1))
+            parts = {k: 2 * np.einsum("t,ti,tis->s", w, result.tau, d) for k, d in result.tau_sensitivity.items()}
+        for k, g in parts.items():
+            grad[k] += weight * g
+    value = sum(ws[k] * v for k, v in terms.items())
+    if not math.isfinite(value) or not all(np.isfinite(g).all() for g in grad.values()):
+        raise ValueError(f"cost: not finite ({value!r}; terms {terms}): the run left the range where its cost is "
+                         "defined")
+    return Gradient(value, terms, grad, result)
+
+
+def as_run(run) -> Run:
+    """A checked run from a Run, a run file's path, or the name of an embedded example."""
+    if isinstance(run, Run):
+        return run
+    if isinstance(run, (str, os.PathLike)):
+        if os.path.exists(run) or os.fspath(run).endswith(".toml"):
+            return runfile.load(run)
+        if run in runfile.examples():
+            return runfile.example(run)
+        raise ValueError(f"run: {run!r} is neither a run file nor an embedded example ({', '.join(runfile.examples())})")
+    raise TypeError(f"run: expected a Run, a run file or an example name, got {type(run).__name__}")
+
+
+def gradient(run, cost="tracking", wrt=("Kp", "Kv")) -> Gradient:
+    """The cost of a run and its exact gradient with respect to the parameters `wrt`, from one run with forward
+    sensitivities.
+
+    run   a checked run (:class:`nrplanar.schema.Run`), a run file's path or an embedded example's name
+    cost  a term of :data:`COSTS` ("tracking", "effort", "terminal") or a mapping of terms to weights
+    wrt   parameter names as :func:`nrplanar.simulate` takes them for sensitivities: the controller's and the
+          task's fields (Kp, Kv, null_damping, x1, T, ...), the arm's L, Lc, m, I, B, m_load, g0 (per-link names
+          mean all the links), q0, qd0
+    """
+    checked = as_run(run)
+    o = build.objects(checked)
+    if o.kinematic:
+        raise ValueError("run: a kinematic controller has no sensitivities; gradients need a dynamic run")
+    result = simulate(o.model, o.controller, o.task, None, o.q0, o.qd0, options=o.options,
+                      obstacles=o.obstacles or None, sensitivities=list(wrt), progress=False)
+    result.meta["run"] = checked.as_dict()
+    return cost_of(result, cost)
+
+
+def _tunable(run: Run, name: str) -> tuple:
+    """The section (controller or task) holding the scalar parameter `name`, and its catalog field."""
+    for section in ("controller", "task"):
+        params = getattr(run, section)
+        if name in params:
+            if not isinstance(params[name], (int, float)) or isinstance(params[name], bool):
+                raise ValueError(f"wrt: {name!r} of the [{section}] section is not a number; tune takes scalar "
+                                 "parameters")
+            return section, catalog.entry(section, params["kind"]).field(name)
+    raise ValueError(f"wrt: the run has no controller or task parameter {name!r} (controller: "
+                     f"{', '.join(k for k in run.controller if k != 'kind')})")
+
+
+@dataclasses.dataclass
+class Tuning:
+    """The outcome of :func:`tune`: the tuned run, the parameters before and after, the costs, scipy's result,
+    and the number of differentiated runs it took."""
+
+    run: Run
+    start: dict
+    tuned: dict
+    cost_start: float
+    cost_tuned: float
+    runs: int
+    optimizer: object
+
+
+def tune(run, cost="tracking", wrt=("Kp", "Kv"), *, max_iterations: int = 50, penalty=None) -> Tuning:
+    """Minimise the cost of a run over scalar controller or task parameters `wrt` with scipy's L-BFGS-B and the
+    exact gradient of :func:`gradient` (one differentiated run per evaluation). Each parameter keeps within its
+    catalog range; the optimiser sees it relative to its start value. `penalty` (a mapping name -> weight) adds
+    weight (p / p_start)^2 per parameter, so that the tuned gains stay moderate where the cost alone would drive them
+    up. Needs scipy."""
+    try:
+        from scipy.optimize import minimize
+    except ImportError as e:  # an optional dependency: only tuning needs it
+        raise RuntimeError("tune needs scipy (pip install scipy)") from e
+    checked = as_run(run)
+    places = {name: _tunable(checked, name) for name in wrt}
+    p0 = np.array([float(getattr(checked, places[k][0])[k]) for k in wrt])
+    if np.any(p0 == 0):
+        raise ValueError(f"wrt: tune scales each parameter by its start value; {wrt[int(np.argmin(np.abs(p0)))]!r} "
+                         "starts at 0")
+    penalty = {k: float(v) for k, v in (penalty or {}).items()}
+    for k in penalty:
+        if k not in wrt:
+            raise ValueError(f"penalty: {k!r} is not among wrt ({', '.join(wrt)})")
+    bounds = []
+    for k, p in zip(wrt, p0):
+        lo, hi, lo_open, hi_open = places[k][1].range
+        eps = 1e-9 * abs(p)
+        lo = None if not math.isfinite(lo) else (lo + eps if lo_open else lo) / p
+        hi = None if not math.isfinite(hi) else (hi - eps if hi_open else hi) / p
+        bounds.append((lo, hi) if p > 0 else (None if hi is None else hi, None if lo is None else lo))
+    counter = {"runs": 0}
+
+    def with_values(z) -> Run:
+        values = dict(zip(wrt, z * p0))
+        sections = {s: dict(getattr(checked, s)) for s in ("controller", "task")}
+        for k, v in values.items():
+            sections[places[k][0]][k] = float(v)
+        return dataclasses.replace(checked, **sections)
+
+    def objective(z):
+        counter["runs"] += 1
+        g = gradient(with_values(z), cost, wrt)
+        value = g.value + sum(penalty.get(k, 0.0) * zk ** 2 for k, zk in zip(wrt, z))
+        grad = np.array([g.gradient[k][0] * p + 2 * penalty.get(k, 0.0) * zk for k, p, zk in zip(wrt, p0, z)])
+        return value, grad
+
+    start_value = objective(np.ones(len(wrt)))[0]
+    opt = minimize(objective, np.ones(len(wrt)), jac=True, method="L-BFGS-B", bounds=bounds,
+                   options={"maxiter": max_iterations})
+    if not np.all(np.isfinite(opt.x)):
+        raise RuntimeError(f"tune: the optimiser ended at non-finite parameters ({opt.message})")
+    tuned = with_values(opt.x)
+    return Tuning(tuned, dict(zip(wrt, p0.tolist())), dict(zip(wrt, (opt.x * p0).tolist())), float(start_value),
+                  float(opt.fun), counter["runs"], opt)

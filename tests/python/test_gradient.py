@@ -1,0 +1,134 @@
+"""Exact gradients of whole runs: the torques' and the task error's sensitivities against central differences of
+whole runs, nrplanar.gradient against differences of the cost, the sensitivities in result files, nrplanar.tune
+and the command line's tune; the refusals."""
+import dataclasses
+
+import numpy as np
+import pytest
+
+import nrplanar as nr
+from nrplanar import cli, runfile
+
+Q0 = np.array([1.4, -0.5, -0.6, -0.5, -0.4])
+OPTS = dict(rtol=1e-12, atol=1e-14, dt=0.05)
+
+
+def example1(Kp=400.0, Kv=40.0, T=2.0, t_end=2.5, **kw):
+    """The paper's example 1, shortened, on a controller built 10 % off the plant's masses."""
+    plant = nr.Model.uniform(5, length=0.4, mass=2.0, friction=0.1, m_load=0.5)
+    nominal = nr.Model.uniform(5, length=0.4, mass=2.2, friction=0.1, m_load=0.5)
+    ctrl = nr.PseudoinverseControl(nominal, Kp=Kp, Kv=Kv, null_damping=2.0)
+    x0 = nr.kinmodel(plant, Q0, np.zeros(5))[0]
+    line = nr.LineTask(x0, [0.75, 0.55], T=T, t0=0.25)
+    return nr.simulate(plant, ctrl, line, t_end, Q0, np.zeros(5), progress=False, **OPTS, **kw)
+
+
+def central(f, p, h):
+    """The fourth-order central difference of f at p with step h."""
+    return (8 * (f(p + h) - f(p - h)) - (f(p + 2 * h) - f(p - 2 * h))) / (12 * h)
+
+
+def close(S, D, rel=1e-6):
+    return np.abs(S - D).max() <= rel * np.abs(S).max()
+
+
+def test_torque_and_error_sensitivities_equal_central_differences_of_whole_runs():
+    r = example1(sensitivities=["Kp", "T"])
+    T = len(r.t)
+    assert r.tau_sensitivity["Kp"].shape == (T, 5, 1) and r.error_sensitivity["T"].shape == (T, 2, 1)
+    assert list(r.tau_sensitivity) == list(r.error_sensitivity) == ["Kp", "T"]
+    D_tau = central(lambda kp: example1(Kp=kp).tau, 400.0, 4.0)
+    D_err = central(lambda kp: example1(Kp=kp).error, 400.0, 4.0)
+    assert close(r.tau_sensitivity["Kp"][:, :, 0], D_tau)
+    assert close(r.error_sensitivity["Kp"][:, :, 0], D_err)
+    # the line's duration moves the reference itself: d x_ref/dT is in the error's sensitivity
+    D_err = central(lambda d: example1(T=d).error, 2.0, 1e-3)
+    assert close(r.error_sensitivity["T"][:, :, 0], D_err)
+    D_tau = central(lambda d: example1(T=d).tau, 2.0, 1e-3)
+    assert close(r.tau_sensitivity["T"][:, :, 0], D_tau)
+
+
+def test_without_torques_or_task_the_extra_sensitivities_are_empty():
+    r = example1(sensitivities=["Kp"], record_torques=False)
+    assert r.tau_sensitivity == {} and r.error_sensitivity["Kp"].shape == (len(r.t), 2, 1)
+    m = nr.Model.uniform(3, length=0.5, mass=1.0)
+    q = np.array([0.4, 0.6, 0.5])
+    r = nr.simulate(m, nr.PdGravityControl(m, q_ref=q + 0.1, Kp=50.0, Kd=10.0), None, 0.5, q,
+                    sensitivities=["Kp"], progress=False)
+    assert r.error_sensitivity == {} and r.tau_sensitivity["Kp"].shape == (len(r.t), 3, 1)
+
+
+def short_run(t_end=1.5, **controller):
+    run = runfile.example("line5r")
+    return dataclasses.replace(run, controller={**run.controller, **controller},
+                               solver={**run.solver, "t_end": t_end, "rtol": 1e-11, "atol": 1e-13, "dt": 0.01})
+
+
+def test_gradient_equals_central_differences_of_the_cost():
+    cost = {"tracking": 1e6, "effort": 1e-4, "terminal": 1e3}
+    g = nr.gradient(short_run(), cost, wrt=["Kp", "Kv", "null_damping"])
+    assert set(g.terms) == set(cost)
+    assert g.value == pytest.approx(sum(cost[k] * v for k, v in g.terms.items()), rel=1e-14)
+    for name, p, h in (("Kp", 400.0, 4.0), ("Kv", 40.0, 0.4), ("null_damping", 2.0, 0.02)):
+        D = central(lambda v: nr.gradient(short_run(**{name: v}), cost, wrt=["Kp"]).value, p, h)
+        assert g.gradient[name].shape == (1,)
+        assert g.gradient[name][0] == pytest.approx(D, rel=1e-6), name
+    # the tracking term by hand: the trapezoidal rule on the samples
+    r = g.result
+    e2 = np.sum(r.error ** 2, axis=1)
+    assert g.terms["tracking"] == pytest.approx(np.sum((e2[1:] + e2[:-1]) / 2 * np.diff(r.t)), rel=1e-12)
+
+
+def test_sensitivities_survive_the_result_files(tmp_path):
+    r = example1(sensitivities=["Kp", "m"])
+    for name in ("r.npz", "r.csv"):
+        back = nr.Result.load(r.save(tmp_path / name))
+        for d in ("sensitivity", "tau_sensitivity", "error_sensitivity"):
+            assert list(getattr(back, d)) == ["Kp", "m"]
+            for k, a in getattr(r, d).items():
+                np.testing.assert_array_equal(getattr(back, d)[k], a)
+    bad = tmp_path / "bad.npz"
+    arrays = {k: np.asarray(v) for k, v in np.load(tmp_path / "r.npz").items()}
+    arrays["tau_sensitivity.Kp"] = arrays["tau_sensitivity.Kp"][:, :3]
+    import json
+    header = json.loads(str(arrays.pop("header")))
+    header["shapes"]["tau_sensitivity.Kp"] = list(arrays["tau_sensitivity.Kp"].shape)
+    np.savez(bad, header=np.array(json.dumps(header)), **arrays)
+    with pytest.raises(ValueError, match=r"tau_sensitivity.Kp has shape .*expected \(\d+, 5, size >= 1\)"):
+        nr.Result.load(bad)
+
+
+def test_tune_lowers_the_cost_within_the_ranges_and_the_command_line_writes_the_tuned_run(tmp_path, capsys):
+    run = short_run(Kp=100.0, Kv=10.0)
+    cost = {"tracking": 1e6, "effort": 1e-5}
+    t = nr.tune(run, cost, ["Kp", "Kv"], max_iterations=15)
+    assert t.cost_tuned < 0.9 * t.cost_start
+    assert t.tuned["Kp"] > 0 and t.tuned["Kv"] > 0
+    assert t.run.controller["Kp"] == pytest.approx(t.tuned["Kp"])
+    assert nr.gradient(t.run, cost).value == pytest.approx(t.cost_tuned, rel=1e-9)
+    path = tmp_path / "run.toml"
+    path.write_text(runfile.dumps(run))
+    assert cli.main(["tune", str(path), "--cost", "tracking=1e6", "--cost", "effort=1e-5", "--max-iterations", "15",
+                     "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "Kp: 100 ->" in out and "differentiated runs" in out
+    tuned = runfile.load(tmp_path / "line5r.tuned.toml")
+    assert tuned.controller["Kp"] == pytest.approx(t.tuned["Kp"], rel=1e-6)
+
+
+def test_bad_gradient_requests_get_clear_errors():
+    with pytest.raises(ValueError, match="unknown term 'speed'.*tracking, effort, terminal"):
+        nr.gradient(short_run(), "speed")
+    with pytest.raises(ValueError, match="weight of 'tracking' must be a finite number"):
+        nr.gradient(short_run(), {"tracking": float("nan")})
+    with pytest.raises(ValueError, match="unknown parameter 'mass'"):
+        nr.gradient(short_run(), wrt=["mass"])
+    from nrplanar.gradient import cost_of
+    with pytest.raises(ValueError, match="no sensitivities"):
+        cost_of(example1())
+    with pytest.raises(ValueError, match="'effort' needs the torques' sensitivities"):
+        cost_of(example1(sensitivities=["Kp"], record_torques=False), "effort")
+    with pytest.raises(ValueError, match="no controller or task parameter 'L'"):
+        nr.tune(short_run(), wrt=["L"])
+    with pytest.raises(ValueError, match="neither a run file nor an embedded example"):
+        nr.gradient("no_such_run")
