@@ -7,7 +7,16 @@ file(GLOB NRPLANAR_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 pybind11_add_module(_nrplanar MODULE ${NRPLANAR_BINDING_SOURCES})
 target_link_libraries(_nrplanar PRIVATE nrplanar::nrplanar)
 target_compile_definitions(_nrplanar PRIVATE NRPLANAR_VERSION="${PROJECT_VERSION}")
-if(TARGET nrplanar_sim)
+# One module for the wheel and for the dev build alike, so that the tests run the linking users get.
+option(NRPLANAR_STATIC_SUNDIALS
+       "Link the Python module against SUNDIALS's static CVODES, so that it needs no SUNDIALS shared library" ON)
+if(TARGET nrplanar_sim AND NRPLANAR_STATIC_SUNDIALS)
+  if(NOT TARGET nrplanar_sim_static)
+    message(FATAL_ERROR "NRPLANAR_STATIC_SUNDIALS: this SUNDIALS has no static CVODES (SUNDIALS::cvodes_static); "
+                        "install it or configure with -DNRPLANAR_STATIC_SUNDIALS=OFF")
+  endif()
+  target_link_libraries(_nrplanar PRIVATE nrplanar_sim_static)
+elseif(TARGET nrplanar_sim)
   target_link_libraries(_nrplanar PRIVATE nrplanar::sim)
 endif()
 install(TARGETS _nrplanar DESTINATION nrplanar)
