@@ -13,7 +13,7 @@ PY_PACKAGES := numpy pytest hypothesis matplotlib scikit-build-core pybind11 "da
   playwright nbclient nbformat ipykernel
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps python stubs docs main bench bench-python build-dev test test-cpp test-docs test-asan test-python clean
+.PHONY: all deps python wheel stubs docs main bench bench-python build-dev test test-cpp test-docs test-asan test-python clean
 all: main
 
 deps:  ## Debian packages, installed only when one is missing
@@ -30,6 +30,11 @@ $(VENV)/.ready: Makefile
 
 python: deps $(VENV)/.ready  ## the Python package, built by scikit-build-core from the same CMakeLists.txt
 	$(PY) -m pip install -q --no-build-isolation .
+
+wheel: deps $(VENV)/.ready  ## the wheel in dist/ (the same build as make python), checked to need no SUNDIALS library
+	rm -f dist/nrplanar-*.whl
+	$(PY) -m pip wheel -q --no-build-isolation --no-deps -w dist .
+	tests/wheel/check_wheel.sh dist/nrplanar-*.whl $(PY)
 
 main: deps python  ## the paper's model, its two examples and the timing table (Table 1), into $(OUT)/
 	cmake --preset dev >/dev/null
