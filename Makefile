@@ -36,7 +36,8 @@ wheel: deps $(VENV)/.ready  ## the wheel in dist/ (the same build as make python
 	$(PY) -m pip wheel -q --no-build-isolation --no-deps -w dist .
 	tests/wheel/check_wheel.sh dist/nrplanar-*.whl $(PY)
 
-main: deps python  ## the paper's model, its two examples and the timing table (Table 1), into $(OUT)/
+main: deps wheel  ## the paper's model, its two examples and the timing table (Table 1), into $(OUT)/
+	$(PY) -m pip install -q --force-reinstall --no-deps dist/nrplanar-*.whl
 	cmake --preset dev >/dev/null
 	cmake --build --preset dev --target demo_5r controller_loop sim_line5r user_controller observer_stop sampled_zoh
 	build/dev/examples/demo_5r
