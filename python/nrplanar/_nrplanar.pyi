@@ -558,6 +558,11 @@ class SimulationResult:
         task error x_ref - x [m] (T, 2), NaN without a task
         """
     @property
+    def error_sensitivity(self) -> dict:
+        """
+        the task error's sensitivities d(x_ref - x)(t)/dp by parameter name, each (T, 2, size) (a copy); empty without sensitivities or without a task
+        """
+    @property
     def events(self) -> list:
         """
         what happened on the way, in time order: dicts with time [s], kind, index (joint or link), other (the obstacle of a collision or contact), value (the energy an impact lost [J], a contact's d delta/dt at onset and release [m/s], F_n at stick and slip [N])
@@ -601,6 +606,11 @@ class SimulationResult:
     def tau_applied(self) -> numpy.ndarray:
         """
         torques after saturation [N m] (T, n); (T, 0) without torque limits
+        """
+    @property
+    def tau_sensitivity(self) -> dict:
+        """
+        the commanded torques' sensitivities d tau(t)/dp by parameter name, each (T, n, size) (a copy); empty without sensitivities or with record_torques=False
         """
     @property
     def x(self) -> numpy.ndarray:

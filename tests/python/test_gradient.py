@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import nrplanar as nr
-from nrplanar import cli, runfile
+from nrplanar import build, cli, runfile
 
 Q0 = np.array([1.4, -0.5, -0.6, -0.5, -0.4])
 OPTS = dict(rtol=1e-12, atol=1e-14, dt=0.05)
@@ -33,18 +33,18 @@ def close(S, D, rel=1e-6):
 
 
 def test_torque_and_error_sensitivities_equal_central_differences_of_whole_runs():
-    r = example1(sensitivities=["Kp", "T"])
+    r = example1(T=2.02, sensitivities=["Kp", "T"])  # t0 + T off the samples: tau is not differentiable there
     T = len(r.t)
     assert r.tau_sensitivity["Kp"].shape == (T, 5, 1) and r.error_sensitivity["T"].shape == (T, 2, 1)
     assert list(r.tau_sensitivity) == list(r.error_sensitivity) == ["Kp", "T"]
-    D_tau = central(lambda kp: example1(Kp=kp).tau, 400.0, 4.0)
-    D_err = central(lambda kp: example1(Kp=kp).error, 400.0, 4.0)
+    D_tau = central(lambda kp: example1(Kp=kp, T=2.02).tau, 400.0, 4.0)
+    D_err = central(lambda kp: example1(Kp=kp, T=2.02).error, 400.0, 4.0)
     assert close(r.tau_sensitivity["Kp"][:, :, 0], D_tau)
     assert close(r.error_sensitivity["Kp"][:, :, 0], D_err)
     # the line's duration moves the reference itself: d x_ref/dT is in the error's sensitivity
-    D_err = central(lambda d: example1(T=d).error, 2.0, 1e-3)
+    D_err = central(lambda d: example1(T=d).error, 2.02, 3e-3)
     assert close(r.error_sensitivity["T"][:, :, 0], D_err)
-    D_tau = central(lambda d: example1(T=d).tau, 2.0, 1e-3)
+    D_tau = central(lambda d: example1(T=d).tau, 2.02, 3e-3)
     assert close(r.tau_sensitivity["T"][:, :, 0], D_tau)
 
 
@@ -59,18 +59,28 @@ def test_without_torques_or_task_the_extra_sensitivities_are_empty():
 
 
 def short_run(t_end=1.5, **controller):
+    """line5r for t_end, its line starting 2.2 cm off the tip, so that the gains shape the error's decay."""
     run = runfile.example("line5r")
+    tip = nr.kinmodel(build.model(run.arm), np.array(run.initial["q"]), np.zeros(run.n))[0]
     return dataclasses.replace(run, controller={**run.controller, **controller},
+                               task={**run.task, "x0": (tip + [0.02, -0.01]).tolist()},
                                solver={**run.solver, "t_end": t_end, "rtol": 1e-11, "atol": 1e-13, "dt": 0.01})
 
 
 def test_gradient_equals_central_differences_of_the_cost():
     cost = {"tracking": 1e6, "effort": 1e-4, "terminal": 1e3}
-    g = nr.gradient(short_run(), cost, wrt=["Kp", "Kv", "null_damping"])
+    g = nr.gradient(short_run(), cost, wrt=["Kp", "Kv", "T"])
     assert set(g.terms) == set(cost)
     assert g.value == pytest.approx(sum(cost[k] * v for k, v in g.terms.items()), rel=1e-14)
-    for name, p, h in (("Kp", 400.0, 4.0), ("Kv", 40.0, 0.4), ("null_damping", 2.0, 0.02)):
-        D = central(lambda v: nr.gradient(short_run(**{name: v}), cost, wrt=["Kp"]).value, p, h)
+    for name, p, h in (("Kp", 400.0, 4.0), ("Kv", 40.0, 0.4), ("T", 2.0, 3e-3)):  # T: the line's, a task's
+        section = "task" if name == "T" else "controller"
+
+        def value(v):
+            run = short_run()
+            return nr.gradient(dataclasses.replace(run, **{section: {**getattr(run, section), name: v}}), cost,
+                               wrt=["Kp"]).value
+
+        D = central(value, p, h)
         assert g.gradient[name].shape == (1,)
         assert g.gradient[name][0] == pytest.approx(D, rel=1e-6), name
     # the tracking term by hand: the trapezoidal rule on the samples
