@@ -119,12 +119,12 @@ class GrowthReporter : public benchmark::ConsoleReporter {
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
-    std::printf("\nn      CPU per simulated second   growth exponent from the previous n\n");
+    std::printf("\nn      CPU per simulated second [ms]   growth exponent from the previous n\n");
     const std::pair<const long, double>* prev = nullptr;
     for (const auto& entry : seconds_) {
-      std::printf("%-6ld %10.4f s", entry.first, entry.second / 10.0);
+      std::printf("%-6ld %31.3g", entry.first, 1e3 * entry.second / 10.0);
       if (prev)
-        std::printf("   %26.2f", std::log(entry.second / prev->second) / std::log(double(entry.first) / prev->first));
+        std::printf("   %35.2f", std::log(entry.second / prev->second) / std::log(double(entry.first) / prev->first));
       std::printf("\n");
       prev = &entry;
     }

@@ -17,6 +17,7 @@ EPILOG = """examples:
   nrplanar run my.toml --html              simulate it; results, figure, animation and viewer go to [output] dir
   nrplanar tune --example line5r --cost tracking=1e6 --cost effort=1e-6
                                            tune Kp, Kv of line5r by the run's exact gradient
+  nrplanar identify out/run.npz --noise 0.5 the base parameters from a saved run's motion and torques
   nrplanar catalog                         every controller, task and criterion with its parameters
   nrplanar gui                             the simulation window
 """
@@ -100,6 +101,28 @@ def _tune(args) -> int:
     return 0
 
 
+def _identify(args) -> int:
+    import nrplanar
+
+    result = nrplanar.Result.load(args.result)
+    model = result.model()
+    tau = result.tau if args.torques == "commanded" else result.tau_applied
+    if tau is None or tau.shape[1] == 0 or result.qdd.shape[1] == 0:
+        raise ValueError(f"{args.result}: no {args.torques} torques or accelerations in this result (a kinematic "
+                         "run, or one saved with record_torques=False)")
+    if args.noise < 0:
+        raise ValueError(f"--noise: the torque noise's standard deviation must be >= 0, got {args.noise}")
+    measured = tau + np.random.default_rng(args.seed).normal(0.0, args.noise, tau.shape) if args.noise else tau
+    est = nrplanar.identify(model, result.q, result.qd, result.qdd, measured, friction=args.friction)
+    truth = nrplanar.base_parameters(model, friction=args.friction)
+    print(f"{args.result}: {est.samples} samples, condition {est.condition:.3g}, residual sigma {est.sigma:.3g} N m")
+    print(f"{'parameter':12} {'estimate':>14} {'std error':>11} {'model':>14} {'(est-model)/se':>15}")
+    for name, th, se, tr in zip(est.names, est.theta, est.std_error, truth):
+        z = f"{(th - tr) / se:15.2f}" if se > 0 else f"{'-':>15}"
+        print(f"{name:12} {th:14.8g} {se:11.3g} {tr:14.8g} {z}")
+    return 0
+
+
 def _example(args) -> int:
     from . import runfile
 
@@ -157,6 +180,15 @@ def main(argv=None) -> int:
     p.add_argument("--max-iterations", type=int, default=50, help="L-BFGS-B's iteration limit (default: 50)")
     p.add_argument("--out", help="folder for NAME.tuned.toml (default: the run file's [output] dir)")
     p.set_defaults(func=_tune)
+    p = sub.add_parser("identify", help="least-squares base parameters from a saved run (npz/csv) beside its model's")
+    p.add_argument("result", help="a result file written by nrplanar run or Result.save")
+    p.add_argument("--noise", type=float, default=0.0, help="Gaussian torque noise to add first [N m] (default: 0)")
+    p.add_argument("--seed", type=int, default=1, help="the noise's seed (default: 1)")
+    p.add_argument("--friction", choices=["none", "diagonal", "full"],
+                   help="the friction parameters to identify (default: those of the run's model)")
+    p.add_argument("--torques", choices=["commanded", "applied"], default="commanded",
+                   help="which recorded torques are the measurement (default: commanded)")
+    p.set_defaults(func=_identify)
     p = sub.add_parser("catalog", help="list the controllers, tasks, criteria and options with their parameters")
     group = p.add_mutually_exclusive_group()
     group.add_argument("--markdown", action="store_true", help="as the README's table")

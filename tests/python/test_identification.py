@@ -182,3 +182,33 @@ def test_the_example_identifies_the_4r_arm_and_writes_its_figure(tmp_path, capsy
     worst = float(out.split("max |error|/se")[1].split()[0])
     assert worst < 4.5
     assert len([line for line in out.splitlines() if line.startswith(("ZZR[", "MXR[", "B["))]) == 12
+
+
+def test_the_command_line_identifies_a_saved_run(arm4, trajectory, tmp_path, capsys):
+    """nrplanar identify FILE: the saved run's motion and torques give its model's base parameters."""
+    from nrplanar import cli
+
+    def controller(t, q, qd):
+        qr, qdr, qddr = trajectory(t)
+        return nrplanar.rnea(arm4, q, qd, qddr + 40.0 * (qdr - qd) + 400.0 * (qr - q))
+
+    q0, qd0, _ = trajectory(0.0)
+    run = nrplanar.simulate(arm4, controller, None, t_end=trajectory.period, q0=q0, qd0=qd0, dt=0.02)
+    path = run.save(tmp_path / "excited.npz")
+    truth = nrplanar.base_parameters(arm4)
+
+    def table(argv):
+        assert cli.main(["identify", path, *argv]) == 0
+        lines = capsys.readouterr().out.splitlines()
+        rows = [line.split() for line in lines[2:]]
+        assert [r[0] for r in rows] == nrplanar.parameter_names(arm4)
+        return np.array([[float(v) for v in r[1:4]] for r in rows])  # estimate, std error, model
+
+    t = table([])
+    np.testing.assert_allclose(t[:, 2], truth, rtol=1e-7)  # printed with 8 digits
+    assert np.abs(t[:, 0] - truth).max() < 1e-7 * np.abs(truth).max()
+    t = table(["--noise", "0.05", "--seed", "3"])
+    assert np.all(np.abs(t[:, 0] - truth) < 4.5 * t[:, 1])
+    states = nrplanar.simulate(arm4, controller, None, t_end=0.5, q0=q0, qd0=qd0, dt=0.02, record_torques=False)
+    assert cli.main(["identify", states.save(tmp_path / "states.npz")]) == 2
+    assert "no commanded torques or accelerations" in capsys.readouterr().err
