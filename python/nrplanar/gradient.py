@@ -67,13 +67,49 @@ def _trapezoid(t: np.ndarray) -> np.ndarray:
     return w
 
 
+def _user_cost(result: Result, cost, w: np.ndarray) -> tuple:
+    """A callable cost l(t, q, qd, tau, error) -> (l (T,), {"q": dl/dq (T, n), "qd": ..., "tau": ..., "error":
+    (T, 2)}), integrated by the trapezoidal rule; its gradient by the chain rule through the recorded sensitivities."""
+    r = result
+    out = cost(r.t, r.q, r.qd, r.tau, r.error)
+    if not (isinstance(out, tuple) and len(out) == 2 and isinstance(out[1], dict)):
+        raise ValueError("cost: a callable cost must return (l, partials): l of shape (T,) and a dict of its partial "
+                         "derivatives by 'q', 'qd', 'tau', 'error'")
+    l, partials = np.asarray(out[0], dtype=float), out[1]
+    T, n = r.q.shape
+    if l.shape != (T,):
+        raise ValueError(f"cost: l has shape {l.shape}, expected ({T},), one value per sample")
+    state = {"q": lambda d: d[:, :n], "qd": lambda d: d[:, n:]}
+    sens = {"q": r.sensitivity, "qd": r.sensitivity, "tau": r.tau_sensitivity, "error": r.error_sensitivity}
+    shapes = {"q": (T, n), "qd": (T, n), "tau": (T, n), "error": (T, 2)}
+    grad = {name: np.zeros(s.shape[2]) for name, s in r.sensitivity.items()}
+    for key, dl in partials.items():
+        if key not in sens:
+            raise ValueError(f"cost: unknown partial {key!r}; the partials are q, qd, tau, error")
+        dl = np.asarray(dl, dtype=float)
+        if dl.shape != shapes[key]:
+            raise ValueError(f"cost: the partial by {key!r} has shape {dl.shape}, expected {shapes[key]}")
+        if not sens[key]:
+            raise ValueError(f"cost: the run has no sensitivities of {key!r} (record_torques=False, or no task)")
+        for name, s in sens[key].items():
+            grad[name] += np.einsum("t,ti,tis->s", w, dl, state.get(key, lambda d: d)(s))
+    return float(w @ l), grad
+
+
 def cost_of(result: Result, cost="tracking") -> Gradient:
     """The cost of a differentiated run (simulate(..., sensitivities=[...])) and its gradient by the parameters it
-    was differentiated by; ValueError where the run lacks what a term needs or the cost is not finite."""
-    ws = weights(cost)
+    was differentiated by; ValueError where the run lacks what a term needs or the cost is not finite. `cost` is a
+    term of COSTS, a mapping of terms to weights, or a callable l(t, q, qd, tau, error) -> (l, partials) of the
+    arrays of all samples (see _user_cost), whose integral is the cost."""
     if not result.sensitivity:
         raise ValueError("result: the run carries no sensitivities; simulate it with sensitivities=[...]")
     w = _trapezoid(result.t)
+    if callable(cost):
+        value, grad = _user_cost(result, cost, w)
+        if not math.isfinite(value) or not all(np.isfinite(g).all() for g in grad.values()):
+            raise ValueError(f"cost: the callable's integral or gradient is not finite ({value!r})")
+        return Gradient(value, {"user": value}, grad, result)
+    ws = weights(cost)
     terms, grad = {}, {name: np.zeros(s.shape[2]) for name, s in result.sensitivity.items()}
     for term, weight in ws.items():
         if term in ("tracking", "terminal"):
@@ -118,7 +154,9 @@ def gradient(run, cost="tracking", wrt=("Kp", "Kv")) -> Gradient:
     sensitivities.
 
     run   a checked run (:class:`nrplanar.schema.Run`), a run file's path or an embedded example's name
-    cost  a term of :data:`COSTS` ("tracking", "effort", "terminal") or a mapping of terms to weights
+    cost  a term of :data:`COSTS` ("tracking", "effort", "terminal"), a mapping of terms to weights, or a callable
+          l(t, q, qd, tau, error) -> (l, {"q": dl/dq, "qd": ..., "tau": ..., "error": ...}) over all the samples
+          (arrays (T,), (T, n), (T, 2)): the cost is the integral of l, its gradient exact through the chain rule
     wrt   parameter names as :func:`nrplanar.simulate` takes them for sensitivities: the controller's and the
           task's fields (Kp, Kv, null_damping, x1, T, ...), the arm's L, Lc, m, I, B, m_load, g0 (per-link names
           mean all the links), q0, qd0

@@ -142,3 +142,21 @@ def test_bad_gradient_requests_get_clear_errors():
         nr.tune(short_run(), wrt=["L"])
     with pytest.raises(ValueError, match="neither a run file nor an embedded example"):
         nr.gradient("no_such_run")
+
+
+def test_a_callable_cost_is_differentiated_exactly_through_its_partials():
+    """l = |e|^4 + 1e-6 |tau|^2 + |qd|^2, given with its partials: against central differences of its integral."""
+    def cost(t, q, qd, tau, e):
+        e2 = np.sum(e ** 2, axis=1)
+        l = e2 ** 2 + 1e-6 * np.sum(tau ** 2, axis=1) + np.sum(qd ** 2, axis=1)
+        return l, {"error": 4 * e2[:, None] * e, "tau": 2e-6 * tau, "qd": 2 * qd}
+
+    g = nr.gradient(short_run(), cost, wrt=["Kp"])
+    D = central(lambda v: nr.gradient(short_run(Kp=v), cost, wrt=["Kp"]).value, 400.0, 4.0)
+    assert g.gradient["Kp"][0] == pytest.approx(D, rel=1e-6)
+    with pytest.raises(ValueError, match="unknown partial 'x'"):
+        nr.gradient(short_run(), lambda t, q, qd, tau, e: (np.zeros(len(t)), {"x": q}))
+    with pytest.raises(ValueError, match="l has shape"):
+        nr.gradient(short_run(), lambda t, q, qd, tau, e: (np.zeros(3), {}))
+    with pytest.raises(ValueError, match="not finite"):
+        nr.gradient(short_run(), lambda t, q, qd, tau, e: (np.full(len(t), np.nan), {}))
