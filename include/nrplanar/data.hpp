@@ -57,7 +57,7 @@ struct Data {
         JL(Matrix2N::Zero(2, n)),
         JLd(Matrix2N::Zero(2, n)) {}
 
-  int n;   ///< number of joints
+  int n;         ///< number of joints
   int n_matrix;  ///< the size of the n x n matrices: n, or 0 in a linear Data (Storage::linear)
 
   /// True when the n x n matrices are there (not a linear Data): what crba and the derivatives need.
@@ -108,8 +108,10 @@ struct Data {
   Vector tau = Vector::Zero(n);         ///< rnea: joint torques H qdd + h + B qd + g [N m] (dim n)
   Vector nle = Vector::Zero(n);         ///< nonlinear_effects: h + B qd + g [N m] (dim n)
   Vector qdd = Vector::Zero(n);         ///< aba, forward_dynamics: joint accelerations [rad/s^2] (dim n)
-  Matrix Hchol = Matrix::Zero(n_matrix, n_matrix);    ///< forward_dynamics: Cholesky factor L of H = L L^T, lower triangle (dim n x n)
-  Matrix C = Matrix::Zero(n_matrix, n_matrix);        ///< coriolis_matrix: C qd = h, Hdot - 2 C skew [kg m^2/s] (dim n x n)
+  /// forward_dynamics: Cholesky factor L of H = L L^T, lower triangle (dim n x n)
+  Matrix Hchol = Matrix::Zero(n_matrix, n_matrix);
+  /// coriolis_matrix: C qd = h, Hdot - 2 C skew [kg m^2/s] (dim n x n)
+  Matrix C = Matrix::Zero(n_matrix, n_matrix);
   Vector2 Jdqd = Vector2::Zero();       ///< fast_kinematics: Jd qd, the tip acceleration at qdd = 0 [m/s^2]
   Vector2 com_total = Vector2::Zero();  ///< center_of_mass: centre of mass of links and load [m]
   Matrix2N Jcom = Matrix2N::Zero(2, n); ///< jacobian_com: d com_total / dq [m/rad] (dim 2 x n)
@@ -117,16 +119,16 @@ struct Data {
   Scalar potential_energy = Scalar(0);  ///< g0 times the heights of the masses above the base [J]
   Scalar mechanical_energy = Scalar(0); ///< kinetic + potential [J]
   Matrix dtau_dq = Matrix::Zero(n_matrix, n_matrix);  ///< rnea_derivatives: d tau / dq [N m/rad] (dim n x n)
-  Matrix dtau_dqd = Matrix::Zero(n_matrix, n_matrix); ///< rnea_derivatives: d tau / dqd [N m s/rad] (dim n x n)
+  Matrix dtau_dqd = Matrix::Zero(n_matrix, n_matrix);  ///< rnea_derivatives: d tau / dqd [N m s/rad] (dim n x n)
   Matrix dqdd_dq = Matrix::Zero(n_matrix, n_matrix);  ///< aba_derivatives: d qdd / dq [1/s^2] (dim n x n)
-  Matrix dqdd_dqd = Matrix::Zero(n_matrix, n_matrix); ///< aba_derivatives: d qdd / dqd [1/s] (dim n x n)
-  Matrix Minv = Matrix::Zero(n_matrix, n_matrix);     ///< aba_derivatives: d qdd / dtau = H^-1 [1/(kg m^2)] (dim n x n)
+  Matrix dqdd_dqd = Matrix::Zero(n_matrix, n_matrix);  ///< aba_derivatives: d qdd / dqd [1/s] (dim n x n)
+  Matrix Minv = Matrix::Zero(n_matrix, n_matrix);  ///< aba_derivatives: d qdd / dtau = H^-1 [1/(kg m^2)] (dim n x n)
   Eigen::Matrix<Scalar, N, detail::derivative_terms> Dw =
       Eigen::Matrix<Scalar, N, detail::derivative_terms>::Zero(n, detail::derivative_terms);  ///< rnea_derivatives:
                                         ///< per-joint terms in the base frame, detail::DerivativeTerm (dim n x 24)
+  /// aba_derivatives: the right-hand sides [-dtau/dq, -dtau/dqd, I] and their solutions, row-major (dim n x 3n)
   Eigen::Matrix<Scalar, N, N3, Eigen::RowMajor> Wsolve =
-      Eigen::Matrix<Scalar, N, N3, Eigen::RowMajor>::Zero(n_matrix, 3 * n_matrix);  ///< aba_derivatives: the right-hand sides
-                                        ///< [-dtau/dq, -dtau/dqd, I] and their solutions, row-major (dim n x 3n)
+      Eigen::Matrix<Scalar, N, N3, Eigen::RowMajor>::Zero(n_matrix, 3 * n_matrix);
   Eigen::Matrix<Scalar, N3, 3> Psolve = Eigen::Matrix<Scalar, N3, 3>::Zero(3 * n, 3);  ///< aba_derivatives: the
                                         ///< bias forces, then accelerations, of every right-hand side (dim 3n x 3)
 };

@@ -42,7 +42,8 @@ class ComputedTorqueControl {
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
   ComputedTorqueControl(const Model<Scalar, N>& model, const Params& params)
-      : model_(model), data_(model_, Storage::linear), p_((catalog::check(params, model.n()), params)), q_ref_(params.q_ref),
+      : model_(model), data_(model_, Storage::linear),
+        p_((catalog::check(params, model.n()), params)), q_ref_(params.q_ref),
         qd_ref_(Vector::Zero(model.n())), qdd_ref_(Vector::Zero(model.n())), a_(Vector::Zero(model.n())) {}
 
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s]; the task reference is not used.

@@ -48,7 +48,8 @@ class ImpedanceControl {
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
   explicit ImpedanceControl(const Model<Scalar, N>& model, const Params& params = {})
-      : model_(model), data_(model_, Storage::linear), p_((catalog::check(params, model.n()), params)), inertia_(model.n()) {}
+      : model_(model), data_(model_, Storage::linear), p_((catalog::check(params, model.n()), params)),
+        inertia_(model.n()) {}
 
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s] and the task reference at time t [s].
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {

@@ -57,7 +57,8 @@ class MinimumTorqueControl {
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
     fast_kinematics(model_, data_, q, qd);  // x, J, Jd
     nonlinear_effects(model_, data_, q, qd);
-    detail::with_task(model_, data_, qd, ref, p_, point_, [&](const auto& J, const auto& a) { resolve(J, a, q, qd, tau); });
+    detail::with_task(model_, data_, qd, ref, p_, point_,
+                      [&](const auto& J, const auto& a) { resolve(J, a, q, qd, tau); });
   }
 
   /// The parameters it was built with, as the constructor checked them.

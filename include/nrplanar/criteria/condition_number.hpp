@@ -37,7 +37,8 @@ class ConditionNumber {
   using Vector = Eigen::Matrix<Scalar, N, 1>;
   /// Copies `model` and sizes the workspace for it, the only allocation (the parameters hold nothing).
   explicit ConditionNumber(const Model<Scalar, N>& model, const Params& = {})
-      : model_(model), data_(model_, Storage::linear), zero_(Vector::Zero(model.n())), G_(Eigen::Matrix<Scalar, 2, N>::Zero(2, model.n())) {}
+      : model_(model), data_(model_, Storage::linear),
+        zero_(Vector::Zero(model.n())), G_(Eigen::Matrix<Scalar, 2, N>::Zero(2, model.n())) {}
 
   /// kappa(q) >= 1, +inf at a singularity.
   Scalar value(const Vector& q) {

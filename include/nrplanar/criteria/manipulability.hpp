@@ -34,7 +34,8 @@ class Manipulability {
   using Vector = Eigen::Matrix<Scalar, N, 1>;
   /// Copies `model` and sizes the workspace for it, the only allocation (the parameters hold nothing).
   explicit Manipulability(const Model<Scalar, N>& model, const Params& = {})
-      : model_(model), data_(model_, Storage::linear), zero_(Vector::Zero(model.n())), G_(Eigen::Matrix<Scalar, 2, N>::Zero(2, model.n())) {}
+      : model_(model), data_(model_, Storage::linear),
+        zero_(Vector::Zero(model.n())), G_(Eigen::Matrix<Scalar, 2, N>::Zero(2, model.n())) {}
 
   /// w(q) [m^2/rad^2].
   Scalar value(const Vector& q) {

@@ -51,7 +51,8 @@ class ObstacleClearance {
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
   ObstacleClearance(const Model<Scalar, N>& model, const Params& params)
-      : model_(model), data_(model_, Storage::linear), p_((catalog::check(params, model.n()), params)), clearance_(model_),
+      : model_(model), data_(model_, Storage::linear),
+        p_((catalog::check(params, model.n()), params)), clearance_(model_),
         zero_(Vector::Zero(model.n())) {}
 
   /// w(q) [m] (activation 0) or [m^2].
