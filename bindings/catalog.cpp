@@ -275,8 +275,9 @@ void add_controller() {
           };
         };
       } else {
-        c.make = [prototype = C(arm, params)]() -> sim::ControllerFunction {
+        c.make = [prototype = C(arm, params)](sim::Signals* signals) -> sim::ControllerFunction {
           auto k = std::make_shared<C>(prototype);
+          if (signals) *signals = sim::signals_of(std::shared_ptr<const C>(k));
           return [k](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const sim::Reference& r,
                      Eigen::VectorXd& tau) { k->compute(t, q, qd, r, tau); };
         };
@@ -286,6 +287,16 @@ void add_controller() {
     }
     return py::cast(std::move(c));
   };
+  if constexpr (catalog::has_signals<C>::value) {
+    const auto add = [&](const auto& g) {
+      py::dict d;
+      d["name"] = g.name;
+      d["unit"] = g.unit;
+      d["doc"] = g.doc;
+      e.signals.append(d);
+    };
+    std::apply([&](const auto&... g) { (add(g), ...); }, C::signals());
+  }
   registry().push_back(std::move(e));
 }
 
@@ -571,7 +582,7 @@ void bind_catalog(py::module_& m) {
               c.make_velocity()(real_number(t, "t"), qv, ref, out);
             } else {
               if (qd.is_none()) throw py::value_error("qd: a dynamic controller needs the joint velocities");
-              c.make()(real_number(t, "t"), qv, vector_of(qd, "qd", c.n), ref, out);
+              c.make(nullptr)(real_number(t, "t"), qv, vector_of(qd, "qd", c.n), ref, out);
             }
             return out;
           },
@@ -608,11 +619,12 @@ with the reference of `task` at t (None: zero reference). A fresh copy of the co
           d["follows_task"] = e.follows_task;
           d["kinematic"] = e.kinematic;
           d["fields"] = e.fields;
+          d["signals"] = e.signals;
           out.append(d);
         }
         return out;
       },
-      "Every kind's table: a list of dicts (group, name, title, summary, fields).");
+      "Every kind's table: a list of dicts (group, name, title, summary, fields, signals).");
   m.def(
       "_build",
       [](const std::string& group, const std::string& name, const py::object& model, const py::dict& params) {

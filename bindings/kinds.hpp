@@ -33,6 +33,7 @@ struct Entry {
   std::string name, title, summary;
   bool follows_task = false, kinematic = false;  ///< catalog::KindFlags
   py::list fields;  ///< dicts: name, type, unit, doc, range, choices, flags, required, default
+  py::list signals;  ///< a controller's signals() table (catalog.hpp): dicts name, unit, doc
   std::function<py::object(const py::object& model, const py::dict& kw)> build;
   std::function<py::dict(long n, const py::dict& kw)> check;
 };

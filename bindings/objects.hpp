@@ -35,7 +35,8 @@ struct PyCriterion : Built {
 struct PyController : Built {
   long n = 0;
   bool kinematic = false;
-  std::function<sim::ControllerFunction()> make;
+  /// A fresh controller; with `signals`, also the reader of its signals() table (sim::signals_of).
+  std::function<sim::ControllerFunction(sim::Signals* signals)> make;
   std::function<sim::VelocityFunction()> make_velocity;
 };
 

@@ -225,8 +225,9 @@ sim::Result run_dynamic(PyModel& p, const py::object& controller, const py::obje
   }
   const sim::TaskFunction task_fn = task_from(task, p.model, q, python_involved);
   sim::ControllerFunction ctrl;
+  sim::Signals signals;  // what a built-in controller reports, recorded at the samples
   if (py::isinstance<PyController>(controller)) {
-    ctrl = builtin(controller, n, false).make();
+    ctrl = builtin(controller, n, false).make(&signals);
   } else if (PyCallable_Check(controller.ptr())) {
     python_involved = true;
     py::function f = py::reinterpret_borrow<py::function>(controller);
@@ -237,7 +238,8 @@ sim::Result run_dynamic(PyModel& p, const py::object& controller, const py::obje
     throw py::type_error("controller: expected a built-in controller or a callable (t, q, qd) -> tau, got " +
                          describe(controller));
   }
-  return run_released(python_involved, o, cancel, [&] { return sim::simulate(p.model, ctrl, task_fn, q, qd, o, plant); });
+  return run_released(python_involved, o, cancel,
+                      [&] { return sim::simulate(p.model, ctrl, task_fn, q, qd, o, plant, signals); });
 }
 
 sim::Result run_kinematic(PyModel& p, const py::object& controller, const py::object& task, const py::object& q0,
@@ -382,6 +384,16 @@ void bind_sim(py::module_& m) {
       .def_property_readonly(
           "sensitivity", [](const sim::Result& r) { return named_sensitivities(r, r.sensitivity, 2 * r.q.cols()); },
           "forward sensitivities d[q, qd](t)/dp by parameter name, each (T, 2n, size) (a copy); empty without")
+      .def_property_readonly(
+          "signals",
+          [](const sim::Result& r) {
+            py::dict out;
+            for (std::size_t j = 0; j < r.signal_names.size(); ++j)
+              out[py::str(r.signal_names[j])] = Eigen::VectorXd(r.signals.col(static_cast<long>(j)));
+            return out;
+          },
+          "what the built-in controller reports after each call (its signals), by name, each (T,) (a copy); empty "
+          "for a controller without any, a Python controller, or record_torques=False")
       .def_property_readonly(
           "tau_sensitivity",
           [](const sim::Result& r) { return named_sensitivities(r, r.tau_sensitivity, r.q.cols()); },

@@ -172,9 +172,37 @@ constexpr Field<Get> field(const char* name, Get get, const char* unit, const ch
   return {name, unit, doc, range, flags, choices, get};
 }
 
+/// One quantity a controller reports after each compute(), a row of its `signals()` table (what NRPLANAR_SIGNAL
+/// writes): a run records it at every output sample (sim::Result::signals, Python Result.signals).
+template <typename Get>
+struct Signal {
+  const char* name;  ///< the accessor's name, also the Result's column name
+  const char* unit;  ///< SI unit, "" when dimensionless
+  const char* doc;   ///< meaning, one sentence
+  Get get;           ///< get(controller) is the value of the last compute(), as a double
+};
+
+/// A row of a signals() table, in the order of Signal's members.
+template <typename Get>
+constexpr Signal<Get> signal_entry(const char* name, Get get, const char* unit, const char* doc) {
+  return {name, unit, doc, get};
+}
+
+/// has_signals<C>::value: the controller C declares a signals() table.
+template <typename C, typename = void>
+struct has_signals : std::false_type {};
+template <typename C>
+struct has_signals<C, std::void_t<decltype(C::signals())>> : std::true_type {};
+
 }  // namespace catalog
 }  // namespace NRPLANAR_ABI
 }  // namespace nrplanar
+
+/// A row of a controller's signals() table: the value of its accessor `name()` after each compute(), with its
+/// unit and meaning.
+#define NRPLANAR_SIGNAL(name, unit, doc)                                                                         \
+  ::nrplanar::catalog::signal_entry(                                                                             \
+      #name, [](const auto& c) { return ::nrplanar::value_of(c.name()); }, unit, doc)
 
 /// A table row for member `member`: its name in the table is the C++ name, so that a run-file key, a Python
 /// keyword and the C++ field can never differ. Arguments after the member: unit, doc[, range[, flags[, choices]]].

@@ -588,6 +588,11 @@ class SimulationResult:
         forward sensitivities d[q, qd](t)/dp by parameter name, each (T, 2n, size) (a copy); empty without
         """
     @property
+    def signals(self) -> dict:
+        """
+        what the built-in controller reports after each call (its signals), by name, each (T,) (a copy); empty for a controller without any, a Python controller, or record_torques=False
+        """
+    @property
     def stats(self) -> dict:
         """
         the solver's counters (dict)
@@ -853,7 +858,7 @@ def _build(group: str, name: str, model: typing.Any, params: dict) -> typing.Any
     """
 def _catalog() -> list:
     """
-    Every kind's table: a list of dicts (group, name, title, summary, fields).
+    Every kind's table: a list of dicts (group, name, title, summary, fields, signals).
     """
 def _check(group: str, name: str, n: typing.SupportsInt | typing.SupportsIndex, params: dict) -> dict:
     """

@@ -19,6 +19,7 @@ from __future__ import annotations
 import dataclasses
 import inspect
 import math
+import typing
 
 from . import _nrplanar
 
@@ -60,6 +61,14 @@ class Field:
             value < hi if hi_open else value <= hi)
 
 
+class Signal(typing.NamedTuple):
+    """What a controller reports after each call (its C++ signals() table), recorded in Result.signals."""
+
+    name: str
+    unit: str
+    doc: str
+
+
 @dataclasses.dataclass(frozen=True)
 class Entry:
     """A kind: its group ("controller", ...), run-file name, class name, summary and fields; a controller also
@@ -72,6 +81,7 @@ class Entry:
     fields: tuple
     follows_task: bool = False
     kinematic: bool = False
+    signals: tuple = ()  # a controller's reports after each call (Result.signals): Signal rows
 
     def field(self, name: str) -> Field:
         for f in self.fields:
@@ -93,7 +103,8 @@ def _load() -> tuple:
                              range_text=f["range_text"], choices=tuple(f["choices"]), required=f["required"],
                              from_tip=f["from_tip"], default=f["default"], from_world=f["from_world"])
                        for f in e["fields"])
-        out.append(Entry(e["group"], e["name"], e["title"], e["summary"], fields, e["follows_task"], e["kinematic"]))
+        out.append(Entry(e["group"], e["name"], e["title"], e["summary"], fields, e["follows_task"], e["kinematic"],
+                         tuple(Signal(g["name"], g["unit"], g["doc"]) for g in e["signals"])))
     return tuple(out)
 
 
@@ -170,6 +181,9 @@ def docstring(e: Entry) -> str:
             head += f", one of {', '.join(f.choices)}"
         head += ", required" if f.required else f", default {f.default!r}"
         lines.append(head + "\n    " + f.doc)
+    if e.signals:
+        lines += ["", "Reports after each call (Result.signals):"]
+        lines += [g.name + (f" [{g.unit}]" if g.unit else "") + f"\n    {g.doc}" for g in e.signals]
     return "\n".join(lines)
 
 
@@ -200,6 +214,8 @@ def markdown() -> str:
             params = ", ".join(
                 f"`{f.name}`" + (f" [{f.unit}]" if f.unit else "") + ("" if f.required else f" = {_short(f.default)}")
                 for f in e.fields) or "none"
+            if e.signals:
+                params += "; reports " + ", ".join(f"`{g.name}`" for g in e.signals)
             rows.append(f"| {group}: `{e.title}` | `{e.name}` | {params} |")
     return "\n".join(rows) + "\n"
 

@@ -22,6 +22,8 @@ OPTIONAL = ("tau_applied", "clearance", "contact_force", "contact_point", "conta
 # the sensitivities' dicts, saved as one array per parameter under "<dict>.<name>": (T, 2n, size), (T, n, size)
 # and (T, 2, size)
 SENSITIVITIES = ("sensitivity", "tau_sensitivity", "error_sensitivity")
+# the dicts saved as one array per entry under "<dict>.<name>": the sensitivities and the controller's signals (T,)
+DICTS = SENSITIVITIES + ("signals",)
 FORMAT = 1  # of the files: the header records every array's shape, so that a load can check what it reads
 
 
@@ -60,6 +62,9 @@ class Result:
     sensitivity: dict = dataclasses.field(default_factory=dict)
     tau_sensitivity: dict = dataclasses.field(default_factory=dict)
     error_sensitivity: dict = dataclasses.field(default_factory=dict)
+    # what a built-in controller reports after each call, by name, each (T,): SnsControl's task scale "scale" and
+    # its "saturated" rows (empty for controllers without signals, Python controllers, record_torques=False)
+    signals: dict = dataclasses.field(default_factory=dict)
 
     @classmethod
     def from_native(cls, native, meta: dict | None = None) -> "Result":
@@ -75,7 +80,8 @@ class Result:
         return cls(**arrays, stats=dict(stats), meta=dict(meta or {}), events=list(getattr(native, "events", [])),
                    sensitivity=dict(getattr(native, "sensitivity", {})),
                    tau_sensitivity=dict(getattr(native, "tau_sensitivity", {})),
-                   error_sensitivity=dict(getattr(native, "error_sensitivity", {})))
+                   error_sensitivity=dict(getattr(native, "error_sensitivity", {})),
+                   signals=dict(getattr(native, "signals", {})))
 
     @property
     def n(self) -> int:
@@ -111,7 +117,7 @@ class Result:
         header records the shape of every array, which :meth:`load` checks."""
         path = os.fspath(path)
         arrays = self.arrays()
-        arrays.update({f"{d}.{name}": np.asarray(a) for d in SENSITIVITIES for name, a in getattr(self, d).items()})
+        arrays.update({f"{d}.{name}": np.asarray(a) for d in DICTS for name, a in getattr(self, d).items()})
         header = {"format": FORMAT, "stats": self.stats, "meta": self.meta, "events": self.events,
                   "shapes": {k: list(a.shape) for k, a in arrays.items()}}
         if path.endswith(".npz"):
@@ -177,10 +183,8 @@ class Result:
                 width = int(np.prod(shape[1:])) if len(shape) > 1 else 1
                 arrays[k] = table[:, col:col + width].reshape(shape)
                 col += width
-        sensitivities = {d: {k.split(".", 1)[1]: arrays.pop(k) for k in list(arrays) if k.startswith(d + ".")}
-                         for d in SENSITIVITIES}
-        return cls(**arrays, stats=header["stats"], meta=header["meta"], events=header.get("events", []),
-                   **sensitivities)
+        dicts = {d: {k.split(".", 1)[1]: arrays.pop(k) for k in list(arrays) if k.startswith(d + ".")} for d in DICTS}
+        return cls(**arrays, stats=header["stats"], meta=header["meta"], events=header.get("events", []), **dicts)
 
     # pictures ----------------------------------------------------------------------------------------------
     def _layout(self, model, snapshots: int):
@@ -363,6 +367,10 @@ def _checked_header(header, bad) -> dict:
             bad(f"{d} has the parameters {names[d]}, sensitivity {names['sensitivity']}")
     rows_of = {"sensitivity": 2 * n, "tau_sensitivity": n, "error_sensitivity": 2}
     for k, shape in shapes.items():
+        if k.startswith("signals."):
+            if shape != [T]:
+                bad(f"{k} has shape {tuple(shape)}, expected ({T},)")
+            continue
         if k.split(".", 1)[0] in SENSITIVITIES and "." in k:
             rows = rows_of[k.split(".", 1)[0]]
             if len(shape) != 3 or shape[:2] != [T, rows] or shape[2] < 1:

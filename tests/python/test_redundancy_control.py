@@ -80,3 +80,24 @@ def test_bad_parameters_name_the_field():
         nr.SnsControl(model, q_min=np.zeros(N), q_max=-np.ones(N))
     with pytest.raises(ValueError, match="projection"):
         nr.TaskPriorityControl(model, projection="sideways")
+
+
+def test_sns_reports_its_task_scale_at_every_sample_and_the_files_keep_it(tmp_path):
+    """Result.signals: SNS's task scale s (1 while the task fits, < 1 when scaled down to the acceleration limits)
+    and its saturated rows, through the result files."""
+    model = arm()
+    sns = nr.SnsControl(model, Kp=400, Kv=40, null_damping=2.0, qdd_max=np.full(N, 0.5))
+    r = run(model, sns)
+    from nrplanar import catalog
+    assert list(r.signals) == [g.name for g in catalog.entry("controller", "sns").signals] == ["scale", "saturated"]
+    assert "Reports after each call" in nr.SnsControl.__doc__ and "scale" in catalog.markdown()
+    s = r.signals["scale"]
+    assert s.shape == (len(r.t),) and s.max() == 1.0 and 0.0 <= s.min() < 0.9
+    assert np.all(np.abs(r.qdd) <= 0.5 + 1e-9)
+    assert np.all(r.signals["saturated"][s < 1] >= 1)
+    for name in ("r.npz", "r.csv"):
+        back = nr.Result.load(r.save(tmp_path / name))
+        for k, a in r.signals.items():
+            np.testing.assert_array_equal(back.signals[k], a)
+    assert run(model, nr.PseudoinverseControl(model, Kp=400, Kv=40)).signals == {}
+    assert run(model, sns, record_torques=False).signals == {}

@@ -122,6 +122,13 @@ class SnsControl {
     tau += data_.nle;
   }
 
+  /// What a run records after each call (catalog.hpp, sim::Result::signals): the task scale and the saturations.
+  static auto signals() {
+    return std::make_tuple(
+        NRPLANAR_SIGNAL(scale, "", "task scale s: 1 when the task was met, < 1 when it was scaled down to fit the limits"),
+        NRPLANAR_SIGNAL(saturated, "", "number of joint and torque rows saturated"));
+  }
+
   /// The task scale s of the last call: 1 when the task was met, < 1 when it was scaled down to fit the limits.
   const Scalar& scale() const { return scale_; }
   /// The number of joint and torque rows saturated in the last call.

@@ -8,7 +8,9 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <nrplanar/catalog.hpp>
@@ -29,6 +31,28 @@ struct Result;
 /// stats up to date); returning false stops the run there with a SimulationError (flag 0) that carries the partial
 /// result. For live displays, progress bars and Stop buttons; it may block (a Pause button) or throw.
 using Observer = std::function<bool(const Result& partial, long rows)>;
+
+/// What a controller reports after each call (its signals() table, catalog.hpp) for a dynamic run to record at
+/// every output sample (Result::signals): the names, and read(out) writing the values of the controller's last
+/// call into out[0 .. names.size() - 1]. signals_of builds it for a controller instance; empty: none.
+struct Signals {
+  std::vector<std::string> names;     ///< the table's names, in its order
+  std::function<void(double*)> read;  ///< writes the values of the last call
+};
+
+/// The Signals of the controller `c` that a run calls (kept alive by the reader): its signals() table, or none.
+template <typename C>
+Signals signals_of(const std::shared_ptr<const C>& c) {
+  Signals s;
+  if constexpr (catalog::has_signals<C>::value) {
+    std::apply([&](const auto&... e) { (s.names.emplace_back(e.name), ...); }, C::signals());
+    s.read = [c](double* out) {
+      int i = 0;
+      std::apply([&](const auto&... e) { ((out[i++] = e.get(*c)), ...); }, C::signals());
+    };
+  }
+  return s;
+}
 
 /// Asked every `interrupt_interval` seconds of wall time, also in the middle of long stretches without output
 /// samples; returning true stops the run with a SimulationError whose interrupted() is true (Python: Ctrl-C).

@@ -89,6 +89,10 @@ struct Result {
   Eigen::MatrixXd error_sensitivity;
   /// The parameters of `sensitivity` in order: name and number of entries (p is the sum of the sizes).
   std::vector<std::pair<std::string, long>> sensitivity_parameters;
+  /// The controller's signals (Signals, its signals() table) at every sample, one column each (T x k); zero
+  /// columns for a controller without a table, a Python controller, or record_torques = false.
+  Eigen::MatrixXd signals;
+  std::vector<std::string> signal_names;  ///< the columns of `signals`
   std::vector<Event> events;  ///< in time order
   Stats stats;  ///< the solver's counters for the whole run
   /// The number of output samples T (rows of every matrix).

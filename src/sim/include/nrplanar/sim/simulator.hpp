@@ -414,12 +414,16 @@ class DynamicLoop : public ClosedLoop {
         r.tau.row(row) = tau_cmd_.transpose();
         if (r.tau_applied.cols()) r.tau_applied.row(row) = tau_act_.transpose();
         r.qdd.row(row) = qdd_.transpose();
+        if (r.signals.cols()) {  // the controller's, of the call just made (or of the last tick, if sampled)
+          signals_->read(signal_values_.data());
+          r.signals.row(row) = signal_values_;
+        }
       }
       if (contact_) record_contact(y, r, row);
     } catch (...) {
       if (!tolerant) throw;
-      for (auto* m : {&r.tau, &r.tau_applied, &r.qdd, &r.contact_force, &r.contact_point, &r.contact_pair_force,
-                      &r.contact_state, &r.contact_energy})
+      for (auto* m : {&r.tau, &r.tau_applied, &r.qdd, &r.signals, &r.contact_force, &r.contact_point,
+                      &r.contact_pair_force, &r.contact_state, &r.contact_energy})
         if (m->cols()) m->row(row).setConstant(std::numeric_limits<double>::quiet_NaN());
     }
     record_common(t, q_, qd_, r, row);  // after the controller: it has set the reference of time t
@@ -431,6 +435,8 @@ class DynamicLoop : public ClosedLoop {
     r.qdd.resize(rows, inputs);
     r.tau.resize(rows, inputs);
     r.tau_applied.resize(rows, plant_.limits.saturates() ? inputs : 0);
+    r.signals.resize(rows, options_.record_torques ? signal_values_.size() : 0);
+    r.signal_names = options_.record_torques && signals_ ? signals_->names : std::vector<std::string>{};
     const long c = contact_ ? rows : 0;
     r.contact_force.resize(c, contact_ ? 2 : 0);
     r.contact_point.resize(c, 2 * m_);
@@ -596,7 +602,18 @@ class DynamicLoop : public ClosedLoop {
     }
   }
 
+ public:
+  /// Records the controller's `signals` (from signals_of the instance `controller` calls) at the output samples;
+  /// they must outlive the run.
+  void record_signals(const Signals& signals) {
+    signals_ = signals.read ? &signals : nullptr;
+    signal_values_ = Eigen::RowVectorXd::Zero(signals_ ? static_cast<long>(signals.names.size()) : 0);
+  }
+
+ private:
   const ControllerFunction& controller_;
+  const Signals* signals_ = nullptr;
+  Eigen::RowVectorXd signal_values_;  // the signals of one sample
   ForwardDynamics fd_;
   // Joint stops as impacts, the only part of the loop that needs n x n matrices (a linear Data otherwise).
   static bool impacts(const Plant& plant) { return plant.limits.stops() && plant.limits.stop == Stop::impact; }
@@ -694,7 +711,7 @@ inline void resize_rows(Result& r, long rows) {
   r.t.conservativeResize(rows);
   if (r.clearance.size()) r.clearance.conservativeResize(rows);
   for (auto* m : {&r.q, &r.qd, &r.qdd, &r.tau, &r.tau_applied, &r.x, &r.xd, &r.x_ref, &r.xd_ref, &r.error,
-                  &r.sensitivity, &r.tau_sensitivity, &r.error_sensitivity})
+                  &r.sensitivity, &r.tau_sensitivity, &r.error_sensitivity, &r.signals})
     m->conservativeResize(rows, m->cols());
   if (r.contact_force.cols())
     for (auto* m : {&r.contact_force, &r.contact_point, &r.contact_pair_force, &r.contact_state, &r.contact_energy})
@@ -881,12 +898,13 @@ inline Result run(ClosedLoop& sys, VectorXd y, const Options& o) {
 ///         result.
 inline Result simulate(const Modeld& model, const ControllerFunction& controller, const TaskFunction& task,
                        const VectorXd& q0, const VectorXd& qd0, const Options& options = {},
-                       const Plant& plant = {}) {
+                       const Plant& plant = {}, const Signals& signals = {}) {
   const long n = model.n();
   detail::check_vector("q0", q0, n);
   detail::check_vector("qd0", qd0, n);
   if (!controller) detail::fail("controller", "is empty");
   detail::DynamicLoop sys(model, controller, task, plant, options);
+  sys.record_signals(signals);
   VectorXd y = VectorXd::Zero(sys.dim());  // the contact's states and integrals start at 0
   y.head(n) = q0;
   y.segment(n, n) = qd0;
