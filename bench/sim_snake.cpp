@@ -37,12 +37,10 @@ using Eigen::VectorXd;
 struct Snake {
   explicit Snake(int n, double rtol = 1e-6, double atol = 1e-8)
       : model(nrplanar::Modeld::uniform(n, 2.0 / n, 10.0 / n, 0.01, 0.0, 0.0)),
-        q0(VectorXd::Constant(n, 3.0 / n)),
+        q0(arc(n)),
         qd0(VectorXd::Zero(n)),
         task(circle(model, q0)),
         control(model, gains()) {
-    q0(0) = 0.0;
-    task = nrplanar::CircleTask<double>(circle(model, q0));
     options.t_end = 10.0;
     options.dt = 0.01;
     options.rtol = rtol;
@@ -50,6 +48,12 @@ struct Snake {
     options.record_torques = false;  // the state, the tip and the reference at 1001 samples
   }
 
+  /// The start: the first link along x, each further joint turned by 3/n rad, an arc of 3 rad in all.
+  static VectorXd arc(int n) {
+    VectorXd q = VectorXd::Constant(n, 3.0 / n);
+    q(0) = 0.0;
+    return q;
+  }
   static nrplanar::CircleParams<double> circle(const nrplanar::Modeld& model, const VectorXd& q0) {
     nrplanar::Data<double> data(model, nrplanar::Storage::linear);
     nrplanar::CircleParams<double> c;
