@@ -1,11 +1,14 @@
 // Issue 12's cost of the world from C++: the 7-R arm of examples/obstacles7r.py along its 1 m line past two circles,
 // 10 s simulated (1001 samples), under each controller that keeps it clear, beside the plain run of the same arm
 // and task in empty space (control (16) with self-motion damping, no obstacles in the plant). Each benchmark also
-// reports the run's steps, right-hand sides and minimum clearance; compare the CPU times with the plain run's.
+// reports the runs' mean steps and right-hand sides and the minimum clearance; compare the CPU times with the plain
+// run's. Each measurement is kStarts runs from starts 1e-13 rad apart (see kStarts).
 //
 //   sim_obstacles [Google Benchmark flags]
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <limits>
 #include <memory>
 
 #include <nrplanar/control/pseudoinverse.hpp>
@@ -74,30 +77,49 @@ struct Scene {
         },
         [this](double t, Reference& ref) { task(t, ref); }, q0, VectorXd::Zero(n), o, plant);
   }
+  /// The obstacles, and with `limits` the plant's joint stops 0.05 rad beyond the controller's limits, as an arm's
+  /// mechanical stops lie beyond its software limits. SNS brings a joint to its limit and holds it there: stops
+  /// placed exactly at the limits are grazed at the level of rounding during the 7.75 s at rest (up to 2815
+  /// contact and release events in one run, each a restart of the solver), which examples/obstacles7r.py, 3 s
+  /// long, never reaches.
   nrplanar::sim::Plant with_world(bool limits) const {
     nrplanar::sim::Plant p;
     p.world = world;
     if (limits) {
-      p.limits.q_min = q_min;
-      p.limits.q_max = q_max;
+      p.limits.q_min = q_min.array() - 0.05;
+      p.limits.q_max = q_max.array() + 0.05;
     }
     return p;
   }
 };
 
+/// The starts of one measurement: q0, and q0 with q_1 moved by k 1e-13 rad. Adams' step sequence on this loop is
+/// chaotic in the last bits (the plain run takes 378 to 577 steps over these starts, the controllers' switching
+/// adds more), so one start's time is a draw; the sum over the starts compares like with like.
+constexpr int kStarts = 8;
+
 template <typename Make>
 void timed(benchmark::State& state, Make make, bool obstacles, bool limits) {
   Scene s;
-  auto control = make(s);
   const nrplanar::sim::Plant plant = obstacles ? s.with_world(limits) : nrplanar::sim::Plant{};
-  nrplanar::sim::Result r;
+  const VectorXd q0 = s.q0;
+  double steps = 0, rhs = 0, clearance = std::numeric_limits<double>::infinity();
   for (auto _ : state) {
-    r = s.run(control, plant);
-    benchmark::DoNotOptimize(r.q.data());
+    steps = rhs = 0;
+    for (int k = 0; k < kStarts; ++k) {
+      s.q0 = q0;
+      s.q0(0) += k * 1e-13;
+      auto control = make(s);  // a fresh controller per run, as a run from Python gets
+      const nrplanar::sim::Result r = s.run(control, plant);
+      benchmark::DoNotOptimize(r.q.data());
+      steps += static_cast<double>(r.stats.steps);
+      rhs += static_cast<double>(r.stats.rhs_evals);
+      if (r.clearance.size()) clearance = std::min(clearance, r.clearance.minCoeff());
+    }
   }
-  state.counters["steps"] = static_cast<double>(r.stats.steps);
-  state.counters["rhs"] = static_cast<double>(r.stats.rhs_evals);
-  if (r.clearance.size()) state.counters["min_clearance_mm"] = 1e3 * r.clearance.minCoeff();
+  state.counters["steps"] = steps / kStarts;  // per run
+  state.counters["rhs"] = rhs / kStarts;
+  if (std::isfinite(clearance)) state.counters["min_clearance_mm"] = 1e3 * clearance;
 }
 
 /// Params of any of the controllers with the example's gains: Kp = 400 1/s^2, Kv = 40 1/s, self-motion damping 2 1/s.

@@ -12,6 +12,7 @@
 #include <nrplanar/criteria.hpp>
 #include <nrplanar/task.hpp>
 #include <nrplanar/world/contact_law.hpp>
+#include <nrplanar/world/force_sensor.hpp>
 
 namespace nrplanar::python {
 
@@ -275,9 +276,11 @@ void add_controller() {
           };
         };
       } else {
-        c.make = [prototype = C(arm, params)](sim::Signals* signals) -> sim::ControllerFunction {
+        c.make = [prototype = C(arm, params)](sim::Signals* signals,
+                                              sim::ControllerStates* states) -> sim::ControllerFunction {
           auto k = std::make_shared<C>(prototype);
           if (signals) *signals = sim::signals_of(std::shared_ptr<const C>(k));
+          if (states) *states = sim::states_of(k);
           return [k](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const sim::Reference& r,
                      Eigen::VectorXd& tau) { k->compute(t, q, qd, r, tau); };
         };
@@ -582,12 +585,13 @@ void bind_catalog(py::module_& m) {
               c.make_velocity()(real_number(t, "t"), qv, ref, out);
             } else {
               if (qd.is_none()) throw py::value_error("qd: a dynamic controller needs the joint velocities");
-              c.make(nullptr)(real_number(t, "t"), qv, vector_of(qd, "qd", c.n), ref, out);
+              c.make(nullptr, nullptr)(real_number(t, "t"), qv, vector_of(qd, "qd", c.n), ref, out);
             }
             return out;
           },
           R"doc(The controller's output for one state: tau [N m] (dynamic) or qd [rad/s] (kinematic; qd unused),
-with the reference of `task` at t (None: zero reference). A fresh copy of the controller is used.)doc",
+with the reference of `task` at t (None: zero reference). A fresh copy of the controller is used (its internal
+states, if it has any, at their initial values).)doc",
           py::arg("t"), py::arg("q"), py::arg("qd") = py::none(), py::arg("task") = py::none());
 
   // The registry holds Python objects (the tables): empty it while the interpreter still runs.
@@ -605,6 +609,13 @@ with the reference of `task` at t (None: zero reference). A fresh copy of the co
                                        "order (Contact(stiffness, damping, friction)) or as keywords; "
                                        "simulate(..., obstacles=[...], contact=Contact(...)).",
                                        true);
+  bind_settings<sim::Collision>(m, "collision", "\n\nKeywords: the fields of nrplanar.catalog.entry('collision', "
+                                                "'collision'); simulate(..., obstacles=[...], link_radius=...) "
+                                                "makes one.");
+  bind_settings<ForceSensorParams<double>>(m, "force_sensor",
+                                           "\n\nKeywords: the fields of nrplanar.catalog.entry('force_sensor', "
+                                           "'force_sensor'); simulate(..., contact=Contact(...), "
+                                           "force_sensor=ForceSensor(...)).");
 
   m.def(
       "_catalog",

@@ -35,8 +35,9 @@ struct PyCriterion : Built {
 struct PyController : Built {
   long n = 0;
   bool kinematic = false;
-  /// A fresh controller; with `signals`, also the reader of its signals() table (sim::signals_of).
-  std::function<sim::ControllerFunction(sim::Signals* signals)> make;
+  /// A fresh controller; with `signals`, also the reader of its signals() table (sim::signals_of), with `states`
+  /// the accessors of its internal states (sim::states_of; none for most).
+  std::function<sim::ControllerFunction(sim::Signals* signals, sim::ControllerStates* states)> make;
   std::function<sim::VelocityFunction()> make_velocity;
 };
 

@@ -36,10 +36,13 @@ bool finalizing() {
 #endif
 }
 
-/// observer(t, q, x, steps) -> False to stop, called after every output sample. The simulation may run without
-/// the GIL, so the call takes it, and so does the release of the Python object, wherever the last copy dies.
+/// observer(t, q, x, steps, contact) -> False to stop, called after every output sample; contact is None without a
+/// contact model, else (points, forces), each (P, 2): the pairs' contact points [m] (NaN while apart) and the
+/// environment's forces on the arm there [N]. The simulation may run without the GIL, so the call takes it, and so
+/// does the release of the Python object, wherever the last copy dies.
 sim::Observer observer_from(const py::object& f) {
-  if (!PyCallable_Check(f.ptr())) throw py::type_error("observer: expected a callable (t, q, x, steps) -> bool, got " + describe(f));
+  if (!PyCallable_Check(f.ptr()))
+    throw py::type_error("observer: expected a callable (t, q, x, steps, contact) -> bool, got " + describe(f));
   const std::shared_ptr<py::object> fn(new py::object(f), [](py::object* p) {
     if (finalizing()) return;  // left to the interpreter's end: taking the GIL now would end this thread
     py::gil_scoped_acquire gil;
@@ -49,8 +52,14 @@ sim::Observer observer_from(const py::object& f) {
     if (finalizing()) return false;  // no GIL to take: the interpreter is going away, and the run with it
     py::gil_scoped_acquire gil;
     const long k = rows - 1;
+    py::object contact = py::none();
+    if (r.contact_state.cols()) {  // the pairs' columns 2i, 2i+1 as rows of (P, 2)
+      const long P = r.contact_state.cols();
+      contact = py::make_tuple(Eigen::MatrixXd(r.contact_point.row(k).reshaped<Eigen::RowMajor>(P, 2)),
+                               Eigen::MatrixXd(r.contact_pair_force.row(k).reshaped<Eigen::RowMajor>(P, 2)));
+    }
     const py::object go = (*fn)(r.t(k), VectorXd(r.q.row(k).transpose()), Vector2d(r.x.row(k).transpose()),
-                                r.stats.steps);
+                                r.stats.steps, contact);
     if (go.is_none()) return true;
     if (!PyBool_Check(go.ptr()))
       throw py::type_error("observer: must return True, False or None, got " + describe(go));
@@ -153,8 +162,8 @@ sim::Options options_of(const py::object& options, const py::object& observer) {
 
 /// The plant of a run: its limits (a Limits, or None), obstacles (a list, or None) with the links' radius, and
 /// the contact with them (a Contact, or None).
-sim::Plant plant_of(const py::object& limits, const py::object& obstacles, double link_radius,
-                    const py::object& contact) {
+sim::Plant plant_of(const py::object& limits, const py::object& obstacles, const py::object& collision,
+                    const py::object& contact, const py::object& force_sensor) {
   sim::Plant plant;
   if (!limits.is_none()) {
     if (!py::isinstance<sim::Limits>(limits))
@@ -166,11 +175,20 @@ sim::Plant plant_of(const py::object& limits, const py::object& obstacles, doubl
       throw py::type_error("obstacles: expected a list of obstacles, got " + describe(obstacles));
     plant.world = world_from(py::reinterpret_borrow<py::sequence>(obstacles));
   }
-  plant.link_radius = link_radius;
+  if (!collision.is_none()) {
+    if (!py::isinstance<sim::Collision>(collision))
+      throw py::type_error("collision: expected None or an nrplanar.Collision, got " + describe(collision));
+    plant.collision = collision.cast<sim::Collision>();
+  }
   if (!contact.is_none()) {
     if (!py::isinstance<ContactParams<double>>(contact))
       throw py::type_error("contact: expected None or an nrplanar.Contact, got " + describe(contact));
     plant.contact = contact.cast<ContactParams<double>>();
+  }
+  if (!force_sensor.is_none()) {
+    if (!py::isinstance<ForceSensorParams<double>>(force_sensor))
+      throw py::type_error("force_sensor: expected None or an nrplanar.ForceSensor, got " + describe(force_sensor));
+    plant.force_sensor = force_sensor.cast<ForceSensorParams<double>>();
   }
   return plant;
 }
@@ -207,13 +225,14 @@ sim::Result run_released(bool python_involved, sim::Options& o, const py::object
 
 sim::Result run_dynamic(PyModel& p, const py::object& controller, const py::object& task, const py::object& q0,
                         const py::object& qd0, const py::object& options, const py::object& observer,
-                        const py::object& limits, const py::object& obstacles, double link_radius,
+                        const py::object& limits, const py::object& obstacles, const py::object& collision,
                         const py::object& cancel, const py::object& contact,
-                        const std::vector<std::string>& sensitivities, bool exact_jacobian) {
+                        const std::vector<std::string>& sensitivities, bool exact_jacobian,
+                        const py::object& force_sensor) {
   const long n = p.model.n();
   const VectorXd q = vector_of(q0, "q0", n), qd = vector_of(qd0, "qd0", n);
   sim::Options o = options_of(options, observer);
-  const sim::Plant plant = plant_of(limits, obstacles, link_radius, contact);
+  const sim::Plant plant = plant_of(limits, obstacles, collision, contact, force_sensor);
   bool python_involved = !observer.is_none();
   if (!sensitivities.empty() || exact_jacobian) {  // the derivatives need the built-ins' C++ code
     if (py::isinstance<PyController>(controller)) builtin(controller, n, false);
@@ -225,9 +244,10 @@ sim::Result run_dynamic(PyModel& p, const py::object& controller, const py::obje
   }
   const sim::TaskFunction task_fn = task_from(task, p.model, q, python_involved);
   sim::ControllerFunction ctrl;
-  sim::Signals signals;  // what a built-in controller reports, recorded at the samples
+  sim::Signals signals;         // what a built-in controller reports, recorded at the samples
+  sim::ControllerStates states;  // and its internal states, integrated with the arm
   if (py::isinstance<PyController>(controller)) {
-    ctrl = builtin(controller, n, false).make(&signals);
+    ctrl = builtin(controller, n, false).make(&signals, &states);
   } else if (PyCallable_Check(controller.ptr())) {
     python_involved = true;
     py::function f = py::reinterpret_borrow<py::function>(controller);
@@ -239,17 +259,17 @@ sim::Result run_dynamic(PyModel& p, const py::object& controller, const py::obje
                          describe(controller));
   }
   return run_released(python_involved, o, cancel,
-                      [&] { return sim::simulate(p.model, ctrl, task_fn, q, qd, o, plant, signals); });
+                      [&] { return sim::simulate(p.model, ctrl, task_fn, q, qd, o, plant, signals, states); });
 }
 
 sim::Result run_kinematic(PyModel& p, const py::object& controller, const py::object& task, const py::object& q0,
                           const py::object& options, const py::object& observer, const py::object& limits,
-                          const py::object& obstacles, double link_radius, const py::object& cancel,
-                          const py::object& contact) {
+                          const py::object& obstacles, const py::object& collision, const py::object& cancel,
+                          const py::object& contact, const py::object& force_sensor) {
   const long n = p.model.n();
   const VectorXd q = vector_of(q0, "q0", n);
   sim::Options o = options_of(options, observer);
-  const sim::Plant plant = plant_of(limits, obstacles, link_radius, contact);
+  const sim::Plant plant = plant_of(limits, obstacles, collision, contact, force_sensor);
   bool python_involved = !observer.is_none();
   const sim::TaskFunction task_fn = task_from(task, p.model, q, python_involved);
   sim::VelocityFunction ctrl;
@@ -337,6 +357,9 @@ void bind_sim(py::module_& m) {
                              "from t0 [J] (T, 4): work on the arm of the normal forces, of the friction forces, "
                              "energy dissipated by the contact, and the energy it stores now; the first two sum "
                              "to -(stored - stored at t0) - dissipated")
+      .def_property_readonly("measured_force", [](py::handle self) { return view(self.cast<const sim::Result&>().measured_force, self); },
+                             "the tip force the controller was given [N] (T, 2): the contact's, or the force "
+                             "sensor's reading; (0, 0) without a contact")
       .def_property_readonly(
           "events",
           [](const sim::Result& r) {
@@ -417,22 +440,26 @@ void bind_sim(py::module_& m) {
 nrplanar.simulate() is the function to call: it fills in defaults, accepts the options as keywords and returns an
 nrplanar.Result. Here: model, controller (a built-in controller or a callable (t, q, qd) -> tau), task (None, a
 built-in task or a callable t -> (x, xd, xdd)), q0 [rad] (n,), qd0 [rad/s] (n,), options (SolverOptions),
-observer (None or a callable (t, q, x, steps) -> bool called after every output sample; False stops the run),
-limits (None or a Limits), obstacles (None or a list), link_radius [m] (the links' capsule radius), cancel
+observer (None or a callable (t, q, x, steps, contact) -> bool called after every output sample, contact None or
+the pairs' (points, forces), each (P, 2); False stops the run),
+limits (None or a Limits), obstacles (None or a list), collision (None or a Collision: the links' capsules), cancel
 (None or a threading.Event: set, it stops the run within milliseconds, as Ctrl-C does), contact (None or a
 Contact: the obstacles become surfaces the arm presses and slides on), sensitivities (names of parameters: the
 record's .sensitivity then holds d[q, qd]/dp for each), exact_jacobian (Newton's Jacobian from AutoDiff); both need
-a built-in controller and task.)doc",
+a built-in controller and task; force_sensor (None or a ForceSensor: what the controller measures of the contact
+force at the tip).)doc",
         py::arg("model"), py::arg("controller"), py::arg("task"), py::arg("q0"), py::arg("qd0"), py::arg("options"),
         py::arg("observer") = py::none(), py::arg("limits") = py::none(), py::arg("obstacles") = py::none(),
-        py::arg("link_radius") = 0.0, py::arg("cancel") = py::none(), py::arg("contact") = py::none(),
-        py::arg("sensitivities") = std::vector<std::string>{}, py::arg("exact_jacobian") = false);
+        py::arg("collision") = py::none(), py::arg("cancel") = py::none(), py::arg("contact") = py::none(),
+        py::arg("sensitivities") = std::vector<std::string>{}, py::arg("exact_jacobian") = false,
+        py::arg("force_sensor") = py::none());
   m.def("simulate_kinematic", &run_kinematic, R"doc(Kinematic closed-loop simulation (state q, input qd); returns the native record.
 
 controller: a kinematic built-in controller (ClikControl) or a callable (t, q) -> qd; the rest as for simulate.)doc",
         py::arg("model"), py::arg("controller"), py::arg("task"), py::arg("q0"), py::arg("options"),
         py::arg("observer") = py::none(), py::arg("limits") = py::none(), py::arg("obstacles") = py::none(),
-        py::arg("link_radius") = 0.0, py::arg("cancel") = py::none(), py::arg("contact") = py::none());
+        py::arg("collision") = py::none(), py::arg("cancel") = py::none(), py::arg("contact") = py::none(),
+        py::arg("force_sensor") = py::none());
 }
 
 }  // namespace nrplanar::python

@@ -194,6 +194,13 @@ struct has_signals : std::false_type {};
 template <typename C>
 struct has_signals<C, std::void_t<decltype(C::signals())>> : std::true_type {};
 
+/// has_states<C>::value: the controller C has internal states (C::states of them, set_states() before each call,
+/// state_rates() after it) that a dynamic run integrates with the arm.
+template <typename C, typename = void>
+struct has_states : std::false_type {};
+template <typename C>
+struct has_states<C, std::void_t<decltype(C::states)>> : std::true_type {};
+
 }  // namespace catalog
 }  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

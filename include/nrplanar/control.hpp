@@ -1,7 +1,7 @@
 /// @file control.hpp
 /// All controllers: joint PD + gravity, computed torque, the paper's (16) and its variants, closed-loop IK,
 /// task-priority control, saturation in the null space, and the force controllers (impedance, hybrid
-/// position/force).
+/// position/force, admittance).
 #pragma once
 
 #include <nrplanar/abi.hpp>
@@ -22,6 +22,7 @@
 #include "control/sns.hpp"
 #include "control/impedance.hpp"
 #include "control/hybrid_force.hpp"
+#include "control/admittance.hpp"
 
 namespace nrplanar {
 inline namespace NRPLANAR_ABI {
@@ -34,7 +35,8 @@ using Controllers = std::tuple<PdGravityControl<Scalar, N>, ComputedTorqueContro
                                PseudoinverseControl<Scalar, N>, DampedLeastSquaresControl<Scalar, N>,
                                OperationalSpaceControl<Scalar, N>, MinimumTorqueControl<Scalar, N>,
                                ClikControl<Scalar, N>, TaskPriorityControl<Scalar, N>, SnsControl<Scalar, N>,
-                               ImpedanceControl<Scalar, N>, HybridForceControl<Scalar, N>>;
+                               ImpedanceControl<Scalar, N>, HybridForceControl<Scalar, N>,
+                               AdmittanceControl<Scalar, N>>;
 
 }  // namespace NRPLANAR_ABI
 }  // namespace nrplanar

@@ -7,11 +7,11 @@
 array([3., 0.])
 """
 
-from ._nrplanar import (CollisionError, Contact, Controller, Criterion, Limits, Model, Obstacle, ParameterError,
-                        SimulationError, SimulationResult, SolverOptions, Task, __version__)
+from ._nrplanar import (Collision, CollisionError, Contact, Controller, Criterion, ForceSensor, Limits, Model,
+                        Obstacle, ParameterError, SimulationError, SimulationResult, SolverOptions, Task, __version__)
 from ._nrplanar import (aba, aba_derivatives, center_of_mass, clearance, coriolis_matrix, crba, dynmodel, energy,
-                        forward_dynamics, gravity, jacobian_com, joint_positions, kinematics, kinetic_energy,
-                        kinmodel, nonlinear_effects, potential_energy, rnea, rnea_derivatives)
+                        forward_dynamics, gravity, jacobian_com, joint_positions, joint_torques, kinematics,
+                        kinetic_energy, kinmodel, nonlinear_effects, potential_energy, rnea, rnea_derivatives)
 from ._nrplanar import (ExcitationError, Identification, base_map, base_parameters, identify, parameter_names,
                         regressor, standard_parameters)
 from . import kinds, viewer
@@ -46,11 +46,11 @@ _refuse_bare_new(Model)
 __all__ = ["Model", "kinmodel", "dynmodel", "joint_positions",
            "rnea", "nonlinear_effects", "gravity", "crba", "aba", "forward_dynamics", "coriolis_matrix", "kinematics",
            "kinetic_energy", "potential_energy", "energy", "center_of_mass", "jacobian_com", "rnea_derivatives",
-           "aba_derivatives", "clearance",
+           "aba_derivatives", "clearance", "joint_torques",
            "regressor", "base_parameters", "standard_parameters", "parameter_names", "base_map", "identify",
            "Identification", "ExcitationError", "FourierTrajectory", "excitation_trajectory", "stacked_condition",
            "simulate", "simulate_kinematic", "simulate_many", "Result", "gradient", "tune", "Gradient", "Tuning", "example_arm", "SolverOptions", "Limits",
-           "Contact", "SimulationResult", "SimulationError", "CollisionError", "ParameterError", "Controller", "Task",
+           "Collision", "Contact", "ForceSensor", "SimulationResult", "SimulationError", "CollisionError", "ParameterError", "Controller", "Task",
            "Criterion", "Obstacle",
            "viewer", "show", "gallery", "report",
            "time_optimal", "time_optimal_redundant", "JointPath", "TimeOptimalResult", "RedundantTiming", "TimedPath",

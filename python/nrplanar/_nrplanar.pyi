@@ -7,7 +7,7 @@ from nrplanar import ExcitationError
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['CollisionError', 'Contact', 'Controller', 'Criterion', 'ExcitationError', 'Identification', 'InfeasiblePathError', 'JointPath', 'Limits', 'Model', 'Obstacle', 'ParameterError', 'RedundantTiming', 'SimulationError', 'SimulationResult', 'SolverOptions', 'Task', 'TimeOptimalResult', 'TimedPath', 'aba', 'aba_derivatives', 'base_map', 'base_parameters', 'center_of_mass', 'clearance', 'coriolis_matrix', 'crba', 'dynmodel', 'energy', 'forward_dynamics', 'gravity', 'identify', 'jacobian_com', 'joint_positions', 'kinematics', 'kinetic_energy', 'kinmodel', 'nonlinear_effects', 'parameter_names', 'potential_energy', 'regressor', 'rnea', 'rnea_derivatives', 'simulate', 'simulate_kinematic', 'standard_parameters', 'time_optimal', 'time_optimal_redundant']
+__all__: list[str] = ['Collision', 'CollisionError', 'Contact', 'Controller', 'Criterion', 'ExcitationError', 'ForceSensor', 'Identification', 'InfeasiblePathError', 'JointPath', 'Limits', 'Model', 'Obstacle', 'ParameterError', 'RedundantTiming', 'SimulationError', 'SimulationResult', 'SolverOptions', 'Task', 'TimeOptimalResult', 'TimedPath', 'aba', 'aba_derivatives', 'base_map', 'base_parameters', 'center_of_mass', 'clearance', 'coriolis_matrix', 'crba', 'dynmodel', 'energy', 'forward_dynamics', 'gravity', 'identify', 'jacobian_com', 'joint_positions', 'joint_torques', 'kinematics', 'kinetic_energy', 'kinmodel', 'nonlinear_effects', 'parameter_names', 'potential_energy', 'regressor', 'rnea', 'rnea_derivatives', 'simulate', 'simulate_kinematic', 'standard_parameters', 'time_optimal', 'time_optimal_redundant']
 class Model:
     """
     An n-R arm given link by link: link i has length L[i], its centre of mass at Lc[i] from joint i, mass m[i] and moment of inertia I[i] about its centre of mass; B is the viscous friction, m_load a point mass at the tip, g0 the gravity along -y.
@@ -188,7 +188,8 @@ class Controller:
     def __call__(self, t: typing.Any, q: typing.Any, qd: typing.Any = None, task: typing.Any = None) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
         The controller's output for one state: tau [N m] (dynamic) or qd [rad/s] (kinematic; qd unused),
-        with the reference of `task` at t (None: zero reference). A fresh copy of the controller is used.
+        with the reference of `task` at t (None: zero reference). A fresh copy of the controller is used (its internal
+        states, if it has any, at their initial values).
         """
     def __reduce__(self) -> tuple:
         ...
@@ -506,6 +507,76 @@ class Contact:
     @tangential_stiffness.setter
     def tangential_stiffness(self, arg1: typing.Any) -> None:
         ...
+class Collision:
+    """
+    How the links meet the obstacles: every link is a capsule of radius link_radius about its centre line, for the clearance the Result records and the collisions that end a run.
+    
+    Keywords: the fields of nrplanar.catalog.entry('collision', 'collision'); simulate(..., obstacles=[...], link_radius=...) makes one.
+    """
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, arg0: Collision) -> bool:
+        ...
+    def __init__(self, *, link_radius: float = 0.0) -> None:
+        ...
+    def __reduce__(self) -> tuple[typing.Any, tuple[str, str, None, dict]]:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def to_dict(self) -> dict:
+        """
+        the settings as a dict of plain values (the keywords that rebuild them)
+        """
+    @property
+    def link_radius(self) -> typing.Any:
+        """
+        every link is a capsule of this radius about its centre line
+        """
+    @link_radius.setter
+    def link_radius(self, arg1: typing.Any) -> None:
+        ...
+class ForceSensor:
+    """
+    The contact force at the tip as a sensor reads it: a first-order low-pass s' = (F - s) / time_constant (a state of the simulation) and, at each sample, Gaussian noise of standard deviation noise per axis, the same for the same seed and sample.
+    
+    Keywords: the fields of nrplanar.catalog.entry('force_sensor', 'force_sensor'); simulate(..., contact=Contact(...), force_sensor=ForceSensor(...)).
+    """
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, arg0: ForceSensor) -> bool:
+        ...
+    def __init__(self, *, time_constant: float = 0.0, noise: float = 0.0, seed: int = 0) -> None:
+        ...
+    def __reduce__(self) -> tuple[typing.Any, tuple[str, str, None, dict]]:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def to_dict(self) -> dict:
+        """
+        the settings as a dict of plain values (the keywords that rebuild them)
+        """
+    @property
+    def noise(self) -> typing.Any:
+        """
+        standard deviation of the noise on each axis of a sample (0: none)
+        """
+    @noise.setter
+    def noise(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def seed(self) -> typing.Any:
+        """
+        seed of the noise: the same seed gives the same readings
+        """
+    @seed.setter
+    def seed(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def time_constant(self) -> typing.Any:
+        """
+        time constant of the low-pass (0: none); cut-off 1 / (2 pi T) Hz
+        """
+    @time_constant.setter
+    def time_constant(self, arg1: typing.Any) -> None:
+        ...
 class SimulationError(RuntimeError):
     """
     A simulation that could not reach t_end: .time, .flag (CVODE's, 0 if the failure came from outside the solver), .solver_message and .partial_result (everything recorded up to the failure).
@@ -566,6 +637,11 @@ class SimulationResult:
     def events(self) -> list:
         """
         what happened on the way, in time order: dicts with time [s], kind, index (joint or link), other (the obstacle of a collision or contact), value (the energy an impact lost [J], a contact's d delta/dt at onset and release [m/s], F_n at stick and slip [N])
+        """
+    @property
+    def measured_force(self) -> numpy.ndarray:
+        """
+        the tip force the controller was given [N] (T, 2): the contact's, or the force sensor's reading; (0, 0) without a contact
         """
     @property
     def q(self) -> numpy.ndarray:
@@ -977,6 +1053,13 @@ def joint_positions(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, nu
     """
     Base, joints 2..n and tip in the base frame [m]: shape (2, n+1), or (k, 2, n+1) for q of shape (k, n).
     """
+def joint_torques(model: Model, q: typing.Any, force: typing.Any, link: typing.SupportsInt | typing.SupportsIndex = -1, along: typing.Any = None) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    """
+    The joint torques tau = J_p(q)^T F [N m] (n,) that the force F [N] (2,) applied at a point of the arm
+    produces: the point on link `link` (0..n-1; -1 the last) at `along` [m] from its joint (None: the link's end, so
+    the default is the tip). With F the force the environment applies to the arm, an arm at rest balances
+    g(q) = tau_motors + joint_torques(model, q, F).
+    """
 def kinematics(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
     """
     Direct kinematics in O(n): returns (x, J, Jd, Jdqd, joints, com).
@@ -1047,21 +1130,23 @@ def rnea_derivatives(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, n
     q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s]; qdd (n,) joint accelerations [rad/s^2].
     Batch: any argument of shape (k, n) gives a leading axis of k on every output, computed in C++ without the GIL.
     """
-def simulate(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, qd0: typing.Any, options: typing.Any, observer: typing.Any = None, limits: typing.Any = None, obstacles: typing.Any = None, link_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0, cancel: typing.Any = None, contact: typing.Any = None, sensitivities: collections.abc.Sequence[str] = [], exact_jacobian: bool = False) -> SimulationResult:
+def simulate(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, qd0: typing.Any, options: typing.Any, observer: typing.Any = None, limits: typing.Any = None, obstacles: typing.Any = None, collision: typing.Any = None, cancel: typing.Any = None, contact: typing.Any = None, sensitivities: collections.abc.Sequence[str] = [], exact_jacobian: bool = False, force_sensor: typing.Any = None) -> SimulationResult:
     """
     Dynamic closed-loop simulation with CVODE; returns the native record.
     
     nrplanar.simulate() is the function to call: it fills in defaults, accepts the options as keywords and returns an
     nrplanar.Result. Here: model, controller (a built-in controller or a callable (t, q, qd) -> tau), task (None, a
     built-in task or a callable t -> (x, xd, xdd)), q0 [rad] (n,), qd0 [rad/s] (n,), options (SolverOptions),
-    observer (None or a callable (t, q, x, steps) -> bool called after every output sample; False stops the run),
-    limits (None or a Limits), obstacles (None or a list), link_radius [m] (the links' capsule radius), cancel
+    observer (None or a callable (t, q, x, steps, contact) -> bool called after every output sample, contact None or
+    the pairs' (points, forces), each (P, 2); False stops the run),
+    limits (None or a Limits), obstacles (None or a list), collision (None or a Collision: the links' capsules), cancel
     (None or a threading.Event: set, it stops the run within milliseconds, as Ctrl-C does), contact (None or a
     Contact: the obstacles become surfaces the arm presses and slides on), sensitivities (names of parameters: the
     record's .sensitivity then holds d[q, qd]/dp for each), exact_jacobian (Newton's Jacobian from AutoDiff); both need
-    a built-in controller and task.
+    a built-in controller and task; force_sensor (None or a ForceSensor: what the controller measures of the contact
+    force at the tip).
     """
-def simulate_kinematic(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, options: typing.Any, observer: typing.Any = None, limits: typing.Any = None, obstacles: typing.Any = None, link_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0, cancel: typing.Any = None, contact: typing.Any = None) -> SimulationResult:
+def simulate_kinematic(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, options: typing.Any, observer: typing.Any = None, limits: typing.Any = None, obstacles: typing.Any = None, collision: typing.Any = None, cancel: typing.Any = None, contact: typing.Any = None, force_sensor: typing.Any = None) -> SimulationResult:
     """
     Kinematic closed-loop simulation (state q, input qd); returns the native record.
     

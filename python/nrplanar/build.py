@@ -30,6 +30,8 @@ class Objects:
     limits: object = None  # Limits, or None: no limits
     obstacles: list = dataclasses.field(default_factory=list)  # native obstacles (Circle, Segment, Polygon)
     contact: object = None  # Contact, or None: an obstacle touched ends the run
+    force_sensor: object = None  # ForceSensor, or None: the controller measures the true tip force
+    collision: object = None  # Collision, or None: line-thin links
 
     @property
     def kinematic(self) -> bool:
@@ -114,5 +116,8 @@ def objects(run: Run) -> Objects:
     qd0 = None if the_controller.kinematic else np.array(run.initial["qd"], dtype=float)
     limits = None if run.limits is None else catalog.build("limits", "limits", None, run.limits)
     contact = None if run.contact is None else catalog.build("contact", "contact", None, run.contact)
+    sensor = None if run.force_sensor is None else catalog.build("force_sensor", "force_sensor", None,
+                                                                 run.force_sensor)
+    collision = None if run.collision is None else catalog.build("collision", "collision", None, run.collision)
     return Objects(arm_model, q0, qd0, the_task, the_controller, options, limits,
-                   [obstacle(o) for o in run.obstacle], contact)
+                   [obstacle(o) for o in run.obstacle], contact, sensor, collision)

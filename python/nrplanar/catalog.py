@@ -23,7 +23,8 @@ import typing
 
 from . import _nrplanar
 
-GROUPS = ("arm", "controller", "task", "criterion", "obstacle", "solver", "limits", "contact")
+# The groups of kinds in the order the module registers them (arm, controller, task, ..., contact, force_sensor).
+GROUPS = tuple(dict.fromkeys(d["group"] for d in _nrplanar._catalog()))
 # What the kinds of a group are built for: the arm is the first argument of a controller or a criterion.
 NEEDS_MODEL = ("controller", "criterion")
 # Python types of the catalog's value types, for signatures and stubs.
@@ -252,12 +253,12 @@ def stub() -> str:
            "from numpy.typing import ArrayLike", "",
            "from ._nrplanar import Controller, Criterion, Model, Obstacle, SolverOptions, Task", ""]
     titles = []
+    factories = {"controller": "Controller", "task": "Task", "criterion": "Criterion", "obstacle": "Obstacle"}
     for e in ENTRIES:
-        if e.group in ("arm", "solver", "limits", "contact"):
-            continue  # Model, SolverOptions, Limits and Contact are classes of the compiled module: typed_module_stub
+        if e.group not in factories:
+            continue  # the settings (Model, SolverOptions, Limits, ...) are classes of the compiled module
         titles.append(e.title)
-        returns = {"controller": "Controller", "task": "Task", "criterion": "Criterion",
-                   "obstacle": "Obstacle"}[e.group]
+        returns = factories[e.group]
         first = ["model: Model"] if e.group in NEEDS_MODEL else []
         out.append(f"def {e.title}({_arguments(e, first)}) -> {returns}: ...")
     out += ["", f"__all__ = {titles!r}", ""]
@@ -266,7 +267,8 @@ def stub() -> str:
 
 def typed_module_stub(text: str) -> str:
     """The compiled module's stub (as pybind11-stubgen writes it) with the catalog's typed keywords in place of
-    the generic ``*args, **kwargs`` of Model, Model.uniform and SolverOptions."""
+    the generic ``*args, **kwargs`` of Model, Model.uniform and the settings' classes (SolverOptions, Limits,
+    Collision, Contact, ForceSensor)."""
     arm, uniform = entry("arm", "links"), entry("arm", "uniform")
     array = "numpy.typing.ArrayLike"
     text = text.replace("def __init__(self, *args, **kwargs) -> None:",
@@ -276,7 +278,9 @@ def typed_module_stub(text: str) -> str:
     # their classes' constructors: keywords only, or (Contact) the fields in order too
     for e, generic, first in ((entry("solver", "solver"), "**kwargs", ["self", "*"]),
                               (entry("limits", "limits"), "**kwargs", ["self", "*"]),
-                              (entry("contact", "contact"), "*args, **kwargs", ["self"])):
+                              (entry("collision", "collision"), "**kwargs", ["self", "*"]),
+                              (entry("contact", "contact"), "*args, **kwargs", ["self"]),
+                              (entry("force_sensor", "force_sensor"), "**kwargs", ["self", "*"])):
         head = f"class {e.title}:"
         start = text.index(head)
         old = f"def __init__(self, {generic}) -> None:"

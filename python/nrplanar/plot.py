@@ -192,7 +192,8 @@ def contact_components(result):
 
 def contact_forces(result, ax=None):
     """The contact's normal force F_n and friction force F_t over time [N], summed over the pairs in contact, with
-    +-mu F_n (dotted: the friction cone) and the samples where a pair slips shaded. Returns the Axes."""
+    +-mu F_n (dotted: the friction cone), the force sensor's reading |F_m| where the run has one, and the samples
+    where a pair slips shaded. Returns the Axes."""
     ax = _over_time(ax, "contact force [N]")
     Fn, Ft = (np.nansum(v, axis=1) for v in contact_components(result))
     ax.plot(result.t, Fn, color="C0", linewidth=1.2, label="normal $F_n$")
@@ -201,6 +202,9 @@ def contact_forces(result, ax=None):
     if mu is not None:
         ax.plot(result.t, mu * Fn, ":", color="k", linewidth=0.8, label=r"$\pm\mu F_n$")
         ax.plot(result.t, -mu * Fn, ":", color="k", linewidth=0.8)
+    if result.meta.get("force_sensor") and result.measured_force is not None:  # what the controller read
+        ax.plot(result.t, np.linalg.norm(result.measured_force, axis=1), color="0.5", linewidth=0.7,
+                label="sensor $|F_m|$")
     slip = (result.contact_state == 2).any(axis=1)
     if slip.any():
         ax.fill_between(result.t, 0, 1, where=slip, transform=ax.get_xaxis_transform(), color="C1", alpha=0.12,

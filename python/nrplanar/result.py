@@ -18,7 +18,7 @@ from .files import atomic_write, temporary_beside
 ARRAYS = ("t", "q", "qd", "qdd", "tau", "x", "xd", "x_ref", "xd_ref", "error")
 # present only in runs that have them; P = the contact's pairs (elements x obstacles)
 OPTIONAL = ("tau_applied", "clearance", "contact_force", "contact_point", "contact_pair_force", "contact_state",
-            "contact_energy")
+            "contact_energy", "measured_force")
 # the sensitivities' dicts, saved as one array per parameter under "<dict>.<name>": (T, 2n, size), (T, n, size)
 # and (T, 2, size)
 SENSITIVITIES = ("sensitivity", "tau_sensitivity", "error_sensitivity")
@@ -46,7 +46,8 @@ class Result:
     # optional, from the limits and contact issues: torques after saturation (T, n) [N m], the smallest obstacle
     # distance (T,) [m], the contact force (T, 2) [N]; each pair's point (T, 2P) [m] (NaN while apart), force
     # (T, 2P) [N] and state (T, P: 0 apart, 1 stick, 2 slip); the contact's work on the arm, normal and friction,
-    # the energy it dissipated (integrals from t0) and the energy it stores (T, 4) [J]; None when the run has none
+    # the energy it dissipated (integrals from t0) and the energy it stores (T, 4) [J]; the tip force the controller
+    # was given, the true one or the force sensor's reading (T, 2) [N]; None when the run has none
     tau_applied: np.ndarray | None = None
     clearance: np.ndarray | None = None
     contact_force: np.ndarray | None = None
@@ -54,6 +55,7 @@ class Result:
     contact_pair_force: np.ndarray | None = None
     contact_state: np.ndarray | None = None
     contact_energy: np.ndarray | None = None
+    measured_force: np.ndarray | None = None
     # what happened on the way, in time order: dicts with time [s], kind, index, other, value (see SimulationResult)
     events: list = dataclasses.field(default_factory=list)
     # forward sensitivities by parameter name (simulate(sensitivities=...)), each (T, 2n, size): d[q, qd](t)/dp;
@@ -336,7 +338,7 @@ def _column_names(shapes: dict) -> list:
     for k, shape in shapes.items():
         if len(shape) == 1:
             names.append(k)
-        elif k in ("x", "xd", "x_ref", "xd_ref", "error", "contact_force"):
+        elif k in ("x", "xd", "x_ref", "xd_ref", "error", "contact_force", "measured_force"):
             names += [f"{k}_x", f"{k}_y"]
         elif len(shape) == 3:  # a sensitivity: component i, parameter entry j
             names += [f"{k}_{i + 1}_{j + 1}" for i in range(shape[1]) for j in range(shape[2])]
@@ -359,7 +361,7 @@ def _checked_header(header, bad) -> dict:
     P = shapes.get("contact_state", [T, 0])[1] if len(shapes.get("contact_state", [T, 0])) == 2 else -1
     expected = {"q": [T, n], "qd": [T, n], "tau_applied": [T, n], "clearance": [T], "contact_force": [T, 2],
                 "contact_point": [T, 2 * P], "contact_pair_force": [T, 2 * P], "contact_state": [T, P],
-                "contact_energy": [T, 4],
+                "contact_energy": [T, 4], "measured_force": [T, 2],
                 **{k: [T, 2] for k in ("x", "xd", "x_ref", "xd_ref", "error")}}
     names = {d: [k.split(".", 1)[1] for k in shapes if k.startswith(d + ".")] for d in SENSITIVITIES}
     for d in SENSITIVITIES[1:]:

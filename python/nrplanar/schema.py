@@ -7,13 +7,16 @@
     [initial]    q, qd, x
     [limits]     the fields of Limits: torque saturation, joint stops, velocity limits (no limits when left out)
     [[obstacle]] one table per obstacle: kind = an obstacle of the catalog, and its parameters
+    [collision]  the fields of Collision: the links' capsule radius for the obstacles (0 when left out)
     [contact]    the fields of Contact: the obstacles become surfaces to press on (collisions end the run when left
                  out)
+    [force_sensor] the fields of ForceSensor: what the controller measures of the tip's contact force (the true
+                 force when left out)
     [solver]     the fields of SolverOptions (t_end: the task's end when left out; method: BDF for a run with
                  contact, as nrplanar.simulate chooses)
     [output]     dir, name, formats, figure, animation, fps
 
-The keys of the arm, task, controller, limits, obstacle, contact and solver sections are the fields of the C++
+The keys of the arm, task, controller, limits, obstacle, collision, contact, force_sensor and solver sections are the fields of the C++
 tables (nrplanar.catalog), checked by the same C++ code as the Python keywords; [initial] and [output] are declared
 here. A field that takes obstacles (``from_world`` in its table, e.g. ObstacleClearance's) and is left out gets the
 run's obstacles when the run is built. A key or value that does not fit raises :class:`RunFileError` naming the
@@ -30,9 +33,11 @@ import re
 from . import arms, catalog
 from .catalog import Field
 
-SECTIONS = ("arm", "task", "controller", "initial", "limits", "obstacle", "contact", "solver", "output")
-# Sections a run may leave out altogether (None: no limits, no contact); [[obstacle]] is an array of tables.
-OPTIONAL = ("limits", "contact")
+SECTIONS = ("arm", "task", "controller", "initial", "limits", "obstacle", "collision", "contact", "force_sensor",
+            "solver", "output")
+# Sections a run may leave out altogether (None: no limits, line-thin links, no contact, no sensor); [[obstacle]]
+# is an array of tables.
+OPTIONAL = ("limits", "collision", "contact", "force_sensor")
 ARRAYS = ("obstacle",)
 INF = math.inf
 
@@ -78,7 +83,7 @@ class RunFileError(ValueError):
 @dataclasses.dataclass
 class Run:
     """A checked run: every section a plain dict with the defaults filled in (see the module doc); ``limits`` and
-    ``contact`` None when the run has none, ``obstacle`` a list of dicts (each with its kind). ``n`` is the arm's
+    ``collision``, ``contact`` and ``force_sensor`` None when the run has none, ``obstacle`` a list of dicts (each with its kind). ``n`` is the arm's
     number of joints; ``text`` the run file's text (for line numbers), when it came from one."""
 
     arm: dict
@@ -93,6 +98,8 @@ class Run:
     limits: dict | None = None
     obstacle: list = dataclasses.field(default_factory=list)
     contact: dict | None = None
+    force_sensor: dict | None = None
+    collision: dict | None = None
 
     def as_dict(self) -> dict:
         return {s: getattr(self, s) for s in SECTIONS}
@@ -345,6 +352,11 @@ def check_run(raw: dict, source: str = "<run>", text: str = "") -> Run:
     limits = None if "limits" not in raw else check.kind("limits", "limits", raw["limits"], "limits", n)
     obstacle = check_obstacles(check, raw.get("obstacle", []), n)
     contact = None if "contact" not in raw else check.kind("contact", "contact", raw["contact"], "contact", n)
+    sensor = None if "force_sensor" not in raw else check.kind("force_sensor", "force_sensor", raw["force_sensor"],
+                                                                "force_sensor", n)
     solver = check_solver(check, raw.get("solver", {}), n, contact is not None)
     output = check.section("output", raw.get("output", {}), OUTPUT, n)
-    return Run(arm, task, controller, initial, solver, output, n, source, text, limits, obstacle, contact)
+    collision = None if "collision" not in raw else check.kind("collision", "collision", raw["collision"],
+                                                                "collision", n)
+    return Run(arm, task, controller, initial, solver, output, n, source, text, limits, obstacle, contact, sensor,
+               collision)

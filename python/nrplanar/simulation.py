@@ -7,6 +7,7 @@ end as t_end), takes the solver options as a :class:`nrplanar.SolverOptions` and
 
 from __future__ import annotations
 
+import inspect
 import sys
 
 import numpy as np
@@ -52,15 +53,28 @@ def _progress_observer(t0: float, t_end: float, progress, user):
     if bar is None:
         return user, None
 
-    def observer(t, q, x, steps):
+    def observer(t, q, x, steps, contact):
         bar.update(round(t - t0, 6) - bar.n)
-        return True if user is None else user(t, q, x, steps)
+        return True if user is None else user(t, q, x, steps, contact)
 
     return observer, bar
 
 
+def _with_contact(observer):
+    """`observer` as the native run calls it, (t, q, x, steps, contact): itself when it takes a fifth argument,
+    else a wrapper that leaves the contact out."""
+    if observer is None:
+        return None
+    try:
+        inspect.signature(observer).bind(0.0, None, None, 0, None)
+        return observer
+    except (TypeError, ValueError):  # four parameters, or no signature to inspect (a builtin): the four-argument form
+        return lambda t, q, x, steps, contact: observer(t, q, x, steps)
+
+
 def _settings(cls, given, keywords, t_end=None, task=None):
-    """A settings object (SolverOptions, Limits) from an object or dict `given`, updated by `keywords`."""
+    """A settings object's fields (SolverOptions, Limits, Collision) from an object or dict `given`, updated by
+    `keywords`."""
     merged = {} if given is None else dict(given.to_dict() if isinstance(given, cls) else given)
     merged.update(keywords)
     return merged
@@ -81,15 +95,21 @@ def solver_options(options=None, t_end=None, task=None, **keywords) -> _nrplanar
     return _nrplanar.SolverOptions(**merged)
 
 
-def split_keywords(keywords: dict) -> tuple[dict, dict]:
-    """simulate()'s keywords as (SolverOptions fields, Limits fields), by the two tables; TypeError for the rest."""
-    solver = {f.name for f in catalog.entry("solver", "solver").fields}
-    limits = {f.name for f in catalog.entry("limits", "limits").fields}
+# The settings whose fields simulate() also takes as keywords, by group.
+KEYWORD_GROUPS = ("solver", "limits", "collision")
+
+
+def split_keywords(keywords: dict) -> tuple[dict, dict, dict]:
+    """simulate()'s keywords as (SolverOptions fields, Limits fields, Collision fields), by their tables; TypeError
+    for the rest."""
+    names = [{f.name for f in catalog.entry(g, g).fields} for g in KEYWORD_GROUPS]
     for key in keywords:
-        if key not in solver and key not in limits:
+        if not any(key in group for group in names):
+            listed = "; ".join(f"{catalog.entry(g, g).title} ({', '.join(sorted(group))})"
+                               for g, group in zip(KEYWORD_GROUPS, names))
             raise TypeError(f"simulate() got an unexpected keyword argument {key!r}; its options are the fields of "
-                            f"SolverOptions ({', '.join(sorted(solver))}) and of Limits ({', '.join(sorted(limits))})")
-    return ({k: v for k, v in keywords.items() if k in solver}, {k: v for k, v in keywords.items() if k in limits})
+                            f"{listed}")
+    return tuple({k: v for k, v in keywords.items() if k in group} for group in names)
 
 
 def obstacle_meta(obstacles) -> list:
@@ -101,7 +121,7 @@ def obstacle_meta(obstacles) -> list:
 
 
 def simulate(model, controller, task=None, t_end: float | None = None, q0=None, qd0=None, *, options=None,
-             limits=None, obstacles=None, link_radius: float = 0.0, contact=None, observer=None,
+             limits=None, obstacles=None, collision=None, contact=None, force_sensor=None, observer=None,
              progress: bool | None = None, kinematic: bool | None = None, cancel=None, sensitivities=None,
              exact_jacobian: bool = False, **keywords) -> Result:
     """Simulate the closed loop from t0 (default 0) to `t_end` [s] and return a :class:`Result`.
@@ -117,14 +137,21 @@ def simulate(model, controller, task=None, t_end: float | None = None, q0=None, 
     options     an ``nrplanar.SolverOptions`` (or a dict of its fields)
     limits      an ``nrplanar.Limits`` (or a dict): torque saturation, joint stops, velocity limits
     obstacles   a list of obstacles: a link touching one ends the run with :class:`CollisionError`
-    link_radius every link is a capsule of this radius [m] for the obstacles
+    collision   an ``nrplanar.Collision(link_radius=...)`` (or a dict): every link is a capsule of radius
+                link_radius [m] for the obstacles (the keyword ``link_radius=`` makes one)
     contact     an ``nrplanar.Contact(stiffness, damping, friction, ...)`` (or a dict): the obstacles become
                 surfaces the tip (or every link) presses and slides on instead of ending the run; the Result then
                 has contact_force (T, 2) [N], contact_point, contact_pair_force, contact_state, contact_energy;
                 without options or a method keyword the run uses BDF (stiff contacts)
-    keywords    any field of SolverOptions (method, rtol, atol, dt, output_times, control_period, ...) or of
-                Limits (tau_max, q_min, q_max, qd_max, stop, ...): the same as giving it in `options` or `limits`
-    observer    ``(t, q, x, steps) -> bool``, called after every output sample; False stops the run
+    force_sensor  an ``nrplanar.ForceSensor(time_constant, noise, seed)`` (or a dict): what the controller measures
+                of the contact force at the tip, a low-pass and (with ``control_period``) noise; the Result's
+                measured_force (T, 2) [N] is that reading (without a sensor, the true tip force)
+    keywords    any field of SolverOptions (method, rtol, atol, dt, output_times, control_period, ...), of
+                Limits (tau_max, q_min, q_max, qd_max, stop, ...) or of Collision (link_radius): the same as giving
+                it in `options`, `limits` or `collision`
+    observer    ``(t, q, x, steps) -> bool``, called after every output sample; False stops the run. With a fifth
+                parameter it also gets ``contact``: None without a contact, else ``(points, forces)``, each (P, 2),
+                the pairs' contact points [m] (NaN while apart) and the environment's forces on the arm [N]
     progress    a tqdm bar of simulated time for runs longer than a second; default: on when stderr is a terminal
     cancel      a ``threading.Event``: once set, the run stops within milliseconds (SimulationError, interrupted)
     sensitivities  names of parameters (``["Kp", "m", "q0"]``): the controller's and the task's fields, the arm's
@@ -140,7 +167,7 @@ def simulate(model, controller, task=None, t_end: float | None = None, q0=None, 
     q0 = np.zeros(n) if q0 is None else q0
     if kinematic is None:
         kinematic = bool(getattr(controller, "kinematic", False))
-    solver_keys, limit_keys = split_keywords(keywords)
+    solver_keys, limit_keys, collision_keys = split_keywords(keywords)
     if contact is not None and options is None and "method" not in solver_keys:
         # a contact is a stiff spring: BDF takes about half the steps of Adams at k = 1e4 .. 1e6 N/m (the wiping
         # arm), so a run that leaves the method to us gets BDF; one that names it keeps it
@@ -153,16 +180,28 @@ def simulate(model, controller, task=None, t_end: float | None = None, q0=None, 
             "kinematic": kinematic, "options": opts.to_dict()}
     if plant is not None:
         meta["limits"] = plant.to_dict()
+    if collision is not None and not isinstance(collision, (_nrplanar.Collision, dict)):
+        raise TypeError(f"collision: expected None, an nrplanar.Collision or a dict of its fields, got "
+                        f"{describe(collision)}")
+    if collision is not None or collision_keys:
+        collision = _nrplanar.Collision(**_settings(_nrplanar.Collision, collision, collision_keys))
     if obstacles:
         meta["obstacles"] = obstacle_meta(obstacles)
-        meta["link_radius"] = float(link_radius)
+        meta["collision"] = (collision or _nrplanar.Collision()).to_dict()
     if isinstance(contact, dict):
         contact = _nrplanar.Contact(**contact)
     if contact is not None and not isinstance(contact, _nrplanar.Contact):
         raise TypeError(f"contact: expected None, an nrplanar.Contact or a dict of its fields, got {describe(contact)}")
     if contact is not None:
         meta["contact"] = contact.to_dict()
-    chained, bar = _progress_observer(opts.t0, opts.t_end, progress, observer)
+    if isinstance(force_sensor, dict):
+        force_sensor = _nrplanar.ForceSensor(**force_sensor)
+    if force_sensor is not None and not isinstance(force_sensor, _nrplanar.ForceSensor):
+        raise TypeError(f"force_sensor: expected None, an nrplanar.ForceSensor or a dict of its fields, "
+                        f"got {describe(force_sensor)}")
+    if force_sensor is not None:
+        meta["force_sensor"] = force_sensor.to_dict()
+    chained, bar = _progress_observer(opts.t0, opts.t_end, progress, _with_contact(observer))
     world = None if not obstacles else list(obstacles)
     try:
         if kinematic:
@@ -170,12 +209,13 @@ def simulate(model, controller, task=None, t_end: float | None = None, q0=None, 
                 raise TypeError("qd0: the controller is kinematic (its state is q alone); leave qd0 out")
             if sensitivities or exact_jacobian:
                 raise TypeError("sensitivities, exact_jacobian: only for dynamic runs")
-            native = _nrplanar.simulate_kinematic(model, controller, task, q0, opts, chained, plant, world, link_radius,
-                                                  cancel, contact)
+            native = _nrplanar.simulate_kinematic(model, controller, task, q0, opts, chained, plant, world, collision,
+                                                  cancel, contact, force_sensor)
         else:
             native = _nrplanar.simulate(model, controller, task, q0, np.zeros(n) if qd0 is None else qd0, opts,
-                                        chained, plant, world, link_radius, cancel, contact,
-                                        sensitivities=list(sensitivities or ()), exact_jacobian=exact_jacobian)
+                                        chained, plant, world, collision, cancel, contact,
+                                        sensitivities=list(sensitivities or ()), exact_jacobian=exact_jacobian,
+                                        force_sensor=force_sensor)
     except BaseException as exc:  # KeyboardInterrupt too: whatever stopped the run carries the Result so far
         _convert_partial(exc, meta)
         raise

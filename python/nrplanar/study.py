@@ -26,7 +26,9 @@ def simulate_objects(objects: build.Objects, run: Run | None = None, observer=No
     try:
         result = simulate(objects.model, objects.controller, objects.task, None, objects.q0, objects.qd0,
                           options=objects.options, limits=objects.limits, obstacles=objects.obstacles or None,
-                          contact=objects.contact, observer=observer, progress=progress,
+                          collision=objects.collision, contact=objects.contact, force_sensor=objects.force_sensor,
+                          observer=observer,
+                          progress=progress,
                           kinematic=objects.kinematic, cancel=cancel)
     except BaseException as exc:
         partial = getattr(exc, "partial_result", None)

@@ -63,6 +63,29 @@ void check_all(int n) {
   ClikControl<double, N> clik(model, kp);
   ImpedanceControl<double, N> imp(model, with_null(ImpedanceParams<double, N>()));
   HybridForceControl<double, N> hyb(model, with_null(HybridForceParams<double, N>()));
+  AdmittanceControl<double, N> adm(model, with_null(AdmittanceParams<double, N>()));
+  World<double> world;
+  Circle<double> disk;
+  disk.center << 0.4, 1.0;
+  disk.radius = 0.1;
+  world.add(disk);
+  TaskPriorityParams<double, N> tpp = with_null(TaskPriorityParams<double, N>());
+  tpp.obstacles = world;
+  tpp.activation = 10.0;  // the clearance level always active
+  tpp.posture = q;
+  tpp.posture_Kp = 1.0;
+  TaskPriorityControl<double, N> tp(model, tpp);
+  tpp.projection = TaskPriorityParams<double, N>::Projection::dynamically_consistent;
+  TaskPriorityControl<double, N> tp_dyn(model, tpp);
+  SnsParams<double, N> snp = with_null(SnsParams<double, N>());
+  snp.q_min = Vector::Constant(n, 0.3);  // tight: rows saturate
+  snp.q_max = Vector::Constant(n, 0.6);
+  snp.qd_max = Vector::Constant(n, 0.5);
+  SnsControl<double, N> sns(model, snp);
+  snp.tau_max = Vector::Constant(n, 5.0);
+  SnsControl<double, N> sns_tau(model, snp);
+  const double z[4] = {0.01, -0.02, 0.1, 0.05};
+  double zdot[4];
   Manipulability<double, N> man(model);
   ConditionNumber<double, N> cond(model);
   DynamicManipulability<double, N> dyn(model);
@@ -109,6 +132,17 @@ void check_all(int n) {
   }
   REQUIRE_NOTHROW(imp.compute(0.0, q, qd, ref, tau));
   REQUIRE_NOTHROW(hyb.compute(0.0, q, qd, ref, tau));
+  REQUIRE_NOTHROW(adm.set_states(z));
+  REQUIRE_NOTHROW(adm.compute(0.0, q, qd, ref, tau));
+  REQUIRE_NOTHROW(adm.state_rates(zdot));
+  for (int r = 0; r < 2; ++r) {  // the tip and a point on link 1 (m = 2)
+    REQUIRE_NOTHROW(tp.compute(0.0, q, qd, refs[r], tau));
+    REQUIRE_NOTHROW(tp_dyn.compute(0.0, q, qd, refs[r], tau));
+    REQUIRE_NOTHROW(sns.compute(0.0, q, qd, refs[r], tau));
+    REQUIRE_NOTHROW(sns_tau.compute(0.0, q, qd, refs[r], tau));
+  }
+  CHECK(tp.levels() >= 2);
+  CHECK(sns.saturated() > 0);
   REQUIRE_NOTHROW(man.gradient(q, grad));
   REQUIRE_NOTHROW(cond.gradient(q, grad));
   REQUIRE_NOTHROW(dyn.gradient(q, grad));

@@ -15,6 +15,7 @@
 #include <nrplanar/task.hpp>
 
 #include "reference.hpp"
+#include "tight_options.hpp"
 
 using namespace nrplanar;
 using Eigen::Vector2d;
@@ -63,16 +64,6 @@ struct WallScene {
   }
 };
 
-sim::Options tight(double t_end) {
-  sim::Options o;
-  o.method = sim::Method::bdf;
-  o.rtol = 1e-10;
-  o.atol = 1e-12;
-  o.t_end = t_end;
-  o.dt = 0.01;
-  o.max_steps = 1000000;
-  return o;
-}
 
 }  // namespace
 

@@ -189,7 +189,7 @@ TEST_CASE("a collision ends the run where the clearance reaches zero, with the p
   c.center << 0.3, -1.1;
   c.radius = 0.2;
   plant.world.add(c);
-  plant.link_radius = 0.02;
+  plant.collision.link_radius = 0.02;
   sim::Options o;
   o.t_end = 3.0;
   o.dt = 0.01;
@@ -250,7 +250,7 @@ TEST_CASE("bad limits are refused by name") {
   p.limits.stop = sim::Stop::impact;
   refused(p, "q0[0]: starts beyond its stop");
   p = {};
-  p.link_radius = -0.1;
+  p.collision.link_radius = -0.1;
   refused(p, "link_radius");
   p = {};
   p.limits.restitution = 1.5;

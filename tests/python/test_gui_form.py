@@ -237,6 +237,20 @@ def test_the_runner_streams_every_sample_and_gives_the_same_result():
     samples = items[:-1]
     assert [s[1] for s in samples] == list(result.t)
     np.testing.assert_array_equal(np.array([s[3] for s in samples]), result.x)
+    assert all(s[6] is None for s in samples)  # no contact in this run
+
+
+def test_the_runner_streams_the_contact_of_a_contact_run():
+    runner = Runner()
+    run = runfile.example("wipe4r")
+    run.solver["t_end"] = 0.3
+    runner.start(run, build.objects(run), speed=100.0)
+    items = drain(runner)
+    result = items[-1][1]
+    for k, item in enumerate(items[:-1]):
+        points, forces = item[6]
+        np.testing.assert_array_equal(points.reshape(-1), result.contact_point[k])
+        np.testing.assert_array_equal(forces.reshape(-1), result.contact_pair_force[k])
 
 
 def test_the_runner_paces_to_real_time_times_the_speed():

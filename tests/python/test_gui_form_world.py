@@ -2,13 +2,13 @@
 removed, their fields checked and mapped back to the field; the run built from the form has them."""
 import numpy as np
 
-from nrplanar import build, catalog, runfile
+from nrplanar import build, catalog, runfile, schema
 from nrplanar.gui import form as F
 
 
 def test_every_world_field_is_a_form_field_with_the_tables_default():
     form = F.Form()
-    for section in ("limits", "contact"):
+    for section in schema.OPTIONAL:
         assert form.values[f"{section}.on"] == "false"
         for f in catalog.entry(section, section).fields:
             assert form.values[f"{section}.{f.name}"] == ("" if f.default is None else F.value_text(f.default))

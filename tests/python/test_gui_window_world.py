@@ -1,6 +1,8 @@
 """The window with a world on a real display (Xvfb in CI): obstacles drawn, added, dragged with the mouse and
 removed; limits and contact switched on; the limits, the contact force and the clearance in the plots; the contact
 points and forces in the task plane. Skipped when there is no display or Tk cannot start."""
+import time
+
 import numpy as np
 
 from nrplanar import catalog, plot, runfile, study
@@ -98,6 +100,21 @@ def test_a_run_with_limits_and_obstacles_shows_them_in_the_plots(app):
     flat = {float(line.get_ydata()[0]) for line in axes[1].get_lines() if np.ptp(line.get_ydata()) == 0}
     assert flat == {1.0, 1.7, -1.2, 1.2}  # the joint stops q_min, q_max
     assert np.array_equal(axes[3].get_lines()[0].get_ydata(), expected.clearance)
+
+
+def test_live_samples_move_the_contact_arrows_with_the_arm(app):
+    expected = run_example(app, "wipe4r", "100")  # the plane set up for a contact run
+    P, F = np.array([[0.69, 0.05]]), np.array([[-10.0, 2.0]])
+    app.runner.samples.put(("sample", 0.5, expected.q[0], expected.x[0], 10, time.perf_counter(), (P, F)))
+    app._drain()
+    dots, arrows = app.contact_artists
+    assert np.array_equal(np.column_stack(dots.get_data()), P)
+    U = np.column_stack([arrows.U, arrows.V])[0]
+    assert np.allclose(U / np.linalg.norm(U), F[0] / np.linalg.norm(F[0]), atol=1e-12, rtol=0)
+    apart = np.full((1, 2), np.nan)  # the ball lifted off: no arrow
+    app.runner.samples.put(("sample", 0.6, expected.q[0], expected.x[0], 11, time.perf_counter(), (apart, F)))
+    app._drain()
+    assert app.contact_artists == []
 
 
 def test_a_contact_run_shows_the_force_and_the_contact_point(app):

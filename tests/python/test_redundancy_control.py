@@ -44,6 +44,33 @@ def test_plain_control_collides_and_the_avoiding_controllers_pass():
         assert np.abs(r.error).max() < 1e-6  # the tip task is the primary one: untouched by the avoidance
 
 
+def test_the_links_capsule_radius_reaches_the_recorded_clearance_and_the_collision():
+    model = arm()
+    criterion = nr.ObstacleClearance(model, obstacles=OBSTACLES, activation=0.15, link_radius=0.03)
+    control = nr.PseudoinverseControl(model, Kp=400, Kv=40, null_damping=2.0, criterion=criterion, criterion_gain=400.0)
+    r = run(model, control, obstacles=OBSTACLES, link_radius=0.03)  # a keyword of the Collision table
+    same = run(model, control, obstacles=OBSTACLES, collision=nr.Collision(link_radius=0.03))
+    np.testing.assert_array_equal(r.clearance, same.clearance)
+    assert r.meta["collision"] == {"link_radius": 0.03}
+    d, _ = nr.clearance(model, r.q, OBSTACLES, link_radius=0.03)
+    np.testing.assert_allclose(r.clearance, d, rtol=0, atol=1e-12)
+    thin, _ = nr.clearance(model, r.q, OBSTACLES)
+    np.testing.assert_allclose(thin - r.clearance, 0.03, rtol=0, atol=1e-12)  # a capsule is the segment, grown
+    # (16) without avoidance: fat links touch earlier than thin ones
+    plain = nr.PseudoinverseControl(model, Kp=400, Kv=40, null_damping=2.0)
+    times = []
+    for radius in (0.0, 0.03):
+        with pytest.raises(nr.CollisionError) as hit:
+            run(model, plain, obstacles=OBSTACLES, link_radius=radius)
+        times.append(hit.value.time)
+    assert times[1] < times[0]
+    with pytest.raises(nr.ParameterError) as bad:
+        run(model, plain, obstacles=OBSTACLES, link_radius=-0.01)
+    assert bad.value.field == "link_radius"
+    with pytest.raises(TypeError, match="collision"):
+        run(model, plain, obstacles=OBSTACLES, collision=3)
+
+
 def test_the_clearance_criterion_is_the_clearance_query():
     model = arm()
     q = Q0 + 0.1

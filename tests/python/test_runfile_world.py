@@ -1,4 +1,4 @@
-"""Run files with a world: [limits], [[obstacle]] and [contact] read, checked (errors naming the file, line, table
+"""Run files with a world: [limits], [[obstacle]], [contact] and [force_sensor] read, checked (errors naming the file, line, table
 and key), written back to an equal run, built into the objects of nrplanar.simulate, obstacle fields of controllers
 and criteria filled with the run's obstacles; the embedded obstacle and wiping runs against their examples."""
 import importlib.util
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import nrplanar as nr
-from nrplanar import build, catalog, runfile, study
+from nrplanar import build, catalog, runfile, schema, study
 from nrplanar.schema import RunFileError
 
 EXAMPLES = pathlib.Path(__file__).resolve().parents[2] / "examples"
@@ -233,11 +233,13 @@ def _other_value(f, k, n):
         return not f.default
     if f.type == "number":
         return f.default + 0.25
+    if f.type == "integer":
+        return f.default + 3
     return [1.0 + 0.5 * k] * n
 
 
-@pytest.mark.parametrize("section", ["limits", "contact"])
-def test_every_field_of_limits_and_contact_round_trips_and_builds(section):
+@pytest.mark.parametrize("section", schema.OPTIONAL)
+def test_every_field_of_an_optional_section_round_trips_and_builds(section):
     e = catalog.entry(section, section)
     given = {f.name: _other_value(f, k, 3) for k, f in enumerate(e.fields)}
     assert all(given[f.name] != f.default for f in e.fields)
@@ -245,3 +247,16 @@ def test_every_field_of_limits_and_contact_round_trips_and_builds(section):
     assert getattr(run, section) == given
     assert runfile.loads(runfile.dumps(run)).as_dict() == run.as_dict()
     assert getattr(build.objects(run), section).to_dict() == given
+
+
+def test_a_force_sensor_section_reaches_the_run():
+    run = runfile.loads(runfile.dumps({**runfile.example("wipe4r").as_dict(),
+                                       "force_sensor": {"time_constant": 0.02}}))
+    assert run.force_sensor == {**catalog.entry("force_sensor", "force_sensor").defaults, "time_constant": 0.02}
+    run.solver["t_end"] = 1.5
+    r = study.simulate_run(run, progress=False)
+    assert r.meta["force_sensor"] == run.force_sensor
+    landed = np.flatnonzero(np.linalg.norm(r.contact_force, axis=1) > 1.0)[0]  # the reading lags the force there
+    assert np.linalg.norm(r.measured_force[landed]) < 0.9 * np.linalg.norm(r.contact_force[landed])
+    with pytest.raises(RunFileError, match="time_constant"):
+        runfile.loads(runfile.dumps({**runfile.example("wipe4r").as_dict(), "force_sensor": {"time_constant": -1.0}}))

@@ -113,13 +113,19 @@ class SnsControl {
 
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s] and the task reference at time t [s].
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
-    detail::controller_terms(model_, data_, q, qd);
+    const bool torque_rows = !catalog::is_unset(p_.tau_max);  // only they need H (and nle for their bounds)
+    if (torque_rows) detail::controller_terms(model_, data_, q, qd);
+    else fast_kinematics(model_, data_, q, qd);
     bounds(q, qd);
     if (p_.active()) p_.evaluate(q, qd, xi_, grad_);
     else xi_.setZero();
     detail::with_task(model_, data_, qd, ref, p_, point_, [&](const auto& J, const auto& a) { resolve(J, a); });
-    tau.noalias() = data_.H * qdd_;
-    tau += data_.nle;
+    if (torque_rows) {
+      tau.noalias() = data_.H * qdd_;
+      tau += data_.nle;
+    } else {
+      tau = rnea(model_, data_, q, qd, qdd_);  // O(n), without H
+    }
   }
 
   /// What a run records after each call (catalog.hpp, sim::Result::signals): the task scale and the saturations.
@@ -140,7 +146,7 @@ class SnsControl {
   const Vector& qdd() const { return qdd_; }  ///< the commanded joint acceleration of the last call [rad/s^2]
   /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
-  /// The workspace of the last compute(): kinematics, data().H and data().nle at its q, qd.
+  /// The workspace of the last compute(): kinematics at its q, qd, and data().H and data().nle with torque limits.
   const Data<Scalar, N>& data() const { return data_; }
 
  private:

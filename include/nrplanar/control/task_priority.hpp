@@ -125,8 +125,9 @@ class TaskPriorityControl {
 
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s] and the task reference at time t [s].
   void compute(const Scalar& t, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
-    detail::controller_terms(model_, data_, q, qd);
     const bool inertia = p_.projection == Params::Projection::dynamically_consistent;
+    if (inertia) detail::controller_terms(model_, data_, q, qd);
+    else fast_kinematics(model_, data_, q, qd);  // no H: the torque comes from rnea below, in O(n)
     if (inertia) {  // P_0 = H^{-1}
       llt_.compute(data_.H);
       P_.setIdentity();
@@ -151,8 +152,12 @@ class TaskPriorityControl {
     }
     null_space_term(q, qd, inertia);
     refine();
-    tau.noalias() = data_.H * qdd_;
-    tau += data_.nle;
+    if (inertia) {
+      tau.noalias() = data_.H * qdd_;
+      tau += data_.nle;
+    } else {
+      tau = rnea(model_, data_, q, qd, qdd_);
+    }
   }
 
   /// The null-space projector N after every task level of the last call (n x n): P (orthogonal) or P H.
@@ -167,7 +172,8 @@ class TaskPriorityControl {
   const Vector& qdd() const { return qdd_; }  ///< the commanded joint acceleration of the last call [rad/s^2]
   /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
-  /// The workspace of the last compute(): kinematics, data().H and data().nle at its q, qd.
+  /// The workspace of the last compute(): kinematics at its q, qd, and data().H and data().nle with the
+  /// dynamically consistent projection.
   const Data<Scalar, N>& data() const { return data_; }
 
  private:

@@ -149,7 +149,7 @@ class App:
             self._field(rest, f"initial.{f.name}", 2 + i, 0, width=32, span=3)
 
         # Task and world, a tab each: the task; the obstacles (add one of a kind, its fields in a row, drag it on
-        # the task plane); the limits and the contact (a switch, and the fields while on)
+        # the task plane); the limits, the contact and the force sensor (a switch, and the fields while on)
         world = ttk.Notebook(left, padding=2)
         world.pack(fill="both", expand=True, pady=(4, 0))
         task = ttk.Frame(world, padding=4)
@@ -307,7 +307,8 @@ class App:
         self._dirty = not self.runner.running
         self._quiet = True
         try:
-            rebuilt = r"(arm\.(L|Lc|m|I)\.|task\.\w+\.|controller\.\w+\.|obstacle\.|limits\.|contact\.)"
+            rebuilt = (r"(arm\.(L|Lc|m|I)\.|task\.\w+\.|controller\.\w+\.|obstacle\.|"
+                       + "|".join(rf"{section}\." for section in SWITCHED) + ")")
             for field in [f for f in {*self.widgets, *self.vars} if re.match(rebuilt, f)]:
                 self.widgets.pop(field, None)
                 self.vars.pop(field, None)
@@ -418,7 +419,8 @@ class App:
             ttk.Button(row, text="✕", width=2, command=lambda i=i: self.remove_obstacle(i)).grid(row=0, column=9)
 
     def _build_plant(self):
-        """[limits] and [contact], a tab each: a switch (the run has the section or not), its fields while on."""
+        """[limits], [contact] and [force_sensor], a tab each: a switch (the run has the section or not), its fields
+        while on."""
         for section, e in SWITCHED.items():
             frame = self.switched[section]
             var = self.vars[f"{section}.on"] = tk.StringVar(value=self.form.values[f"{section}.on"])
@@ -435,7 +437,7 @@ class App:
 
     # reacting to the user ----------------------------------------------------------------------------------------
     def switch(self, section: str, on: str):
-        """Give the run a [limits] or [contact] section ("true") or none ("false")."""
+        """Give the run a [limits], [contact] or [force_sensor] section ("true") or none ("false")."""
         self.form.values[f"{section}.on"] = on
         self._rebuild()
 
@@ -644,7 +646,7 @@ class App:
         self.time_text.set_text("")
         self._draw_reference(task)
         self._draw_obstacles()
-        self._draw_contacts(None)
+        self._draw_contacts()
         if model is not None:
             reference = np.column_stack([self.ref_line.get_data(), self.points_line.get_data()]).T
             self._set_limits(model, q0, reference)
@@ -694,17 +696,15 @@ class App:
                 continue
             self.obstacle_artists.append(artist)
 
-    def _draw_contacts(self, result):
-        """The contact points and the environment's force on the arm at the last sample of `result` (arrows, the
-        largest a quarter of the arm's reach); nothing for None or a run without contact. The live samples carry no
-        contact, so the arrows show when the run ends."""
+    def _draw_contacts(self, P=None, F=None):
+        """The contact points P (pairs, 2) [m] (NaN while apart) and the environment's forces F (pairs, 2) [N] on
+        the arm there, as dots and arrows (the largest a quarter of the arm's reach); nothing for None. Drawn with
+        the moving parts: live from the observer's contact during a run, from the result's last sample after it."""
         for artist in self.contact_artists:
             artist.remove()
         self.contact_artists = []
-        if result is None or result.contact_point is None or not len(result.t):
+        if P is None:
             return
-        P = result.contact_point[-1].reshape(-1, 2)
-        F = result.contact_pair_force[-1].reshape(-1, 2)
         touching = np.isfinite(P).all(axis=1)
         if not touching.any():
             return
@@ -715,6 +715,8 @@ class App:
         arrows = self.ax.quiver(P[touching, 0], P[touching, 1], scale * F[touching, 0], scale * F[touching, 1],
                                 angles="xy", scale_units="xy", scale=1, color="C1", zorder=4, width=0.006)
         self.contact_artists = [dots, arrows]
+        for artist in self.contact_artists:
+            artist.set_animated(True)
 
     def _drawn(self, event):
         """After a full redraw: keep the figure without its moving parts, then draw them on top."""
@@ -722,7 +724,7 @@ class App:
         self._draw_moving()
 
     def _draw_moving(self):
-        for artist in self._moving:
+        for artist in (*self._moving, *self.contact_artists):
             self.plane_fig.draw_artist(artist)
 
     def _set_limits(self, model, q0, task_points):
@@ -847,9 +849,9 @@ class App:
             except queue.Empty:
                 break
             if item[0] == "sample":
-                _, t, q, x, steps, wall = item
+                _, t, q, x, steps, wall, contact = item
                 self._trace.append(x)
-                self._last_sample = (t, q, steps)
+                self._last_sample = (t, q, steps, contact)
                 self._rtf.append((wall, t))
                 while self._rtf and wall - self._rtf[0][0] > RTF_WINDOW:
                     self._rtf.popleft()
@@ -857,7 +859,8 @@ class App:
             else:
                 final = item  # shown after the samples before it
         if moved:
-            t, q, steps = self._last_sample
+            t, q, steps, contact = self._last_sample
+            self._draw_contacts(*(contact or (None, None)))
             P = joint_positions(self._model, q)
             self.arm_line.set_data(P[0], P[1])
             T = np.array(self._trace)
@@ -882,7 +885,7 @@ class App:
         """Simulated time, real-time factor (over the last RTF_WINDOW of wall time) and solver steps."""
         if self._last_sample is None:
             return ""
-        t, _, steps = self._last_sample
+        t, _, steps, _ = self._last_sample
         rtf = ""
         if len(self._rtf) > 1:
             (wall0, t0), (wall1, t1) = self._rtf[0], self._rtf[-1]
@@ -902,7 +905,10 @@ class App:
             self.arm_line.set_data(P[0], P[1])
             self.trace_line.set_data(result.x[:, 0], result.x[:, 1])
             self.time_text.set_text(f"t = {result.t[-1]:.3f} s")
-            self._draw_contacts(result)
+            if result.contact_point is not None:
+                self._draw_contacts(result.contact_point[-1].reshape(-1, 2), result.contact_pair_force[-1].reshape(-1, 2))
+            else:
+                self._draw_contacts()
             self.plane.draw_idle()
         self.run_button.configure(state="normal")
         self.pause_button.configure(state="disabled", text="Pause")

@@ -11,7 +11,9 @@ Every field holds the string a user types, under a field id made from the catalo
     limits.on, limits.<key>                 whether the run has [limits], and the fields of Limits
     obstacle.<i>.kind, obstacle.<i>.<key>   the [[obstacle]] tables (i = 1..), each its kind's fields; a polygon's
                                             vertices as "x, y; x, y; ..."
+    collision.on, collision.<key>           whether the run has [collision], and the fields of Collision
     contact.on, contact.<key>               whether the run has [contact], and the fields of Contact
+    force_sensor.on, force_sensor.<key>     whether the run has [force_sensor], and the fields of ForceSensor
     solver.<key>                            the fields of SolverOptions
     playback.speed
 

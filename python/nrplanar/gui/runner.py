@@ -21,7 +21,8 @@ TICK = 0.05
 
 class Runner:
     """One run at a time. The window calls :meth:`start`, :meth:`pause`, :meth:`resume`, :meth:`stop` and
-    drains :attr:`samples`: ``("sample", t, q, x, steps, wall)`` items, then one ``("done", result)`` or
+    drains :attr:`samples`: ``("sample", t, q, x, steps, wall, contact)`` items (contact: None, or the pairs'
+    points and forces), then one ``("done", result)`` or
     ``("failed", exception, partial_result_or_None)``."""
 
     def __init__(self):
@@ -84,8 +85,8 @@ class Runner:
         if self._thread is not None:
             self._thread.join(timeout)
 
-    def _observe(self, samples: queue.Queue, t, q, x, steps):
-        samples.put(("sample", float(t), q.copy(), x.copy(), int(steps), time.perf_counter()))
+    def _observe(self, samples: queue.Queue, t, q, x, steps, contact):
+        samples.put(("sample", float(t), q.copy(), x.copy(), int(steps), time.perf_counter(), contact))
         if not self._go.is_set():
             self._go.wait()
             self._anchor = None

@@ -55,10 +55,13 @@ struct TaskBlueprint {
 
 /// The blueprint of the catalog controller C (C = PseudoinverseControl<double>, ...) with parameters `params`
 /// (checked here: ParameterError names the field). Kinematic controllers have no blueprint (no torque to
-/// differentiate a dynamic run through).
+/// differentiate a dynamic run through), nor have controllers with internal states (ParameterError).
 template <typename C>
 ControllerBlueprint controller_blueprint(const Modeld& model, const typename C::Params& params) {
   using CD = rebind_t<C, Dual>;
+  if constexpr (catalog::has_states<C>::value)
+    detail::fail("controller", std::string(C::Params::kind.title) + " has internal states, which sensitivities and "
+                               "the exact Jacobian do not differentiate yet");
   ControllerBlueprint b;
   b.title = C::Params::kind.title;
   b.fields = differentiable_fields(params);

@@ -13,6 +13,8 @@
 #include <tuple>
 #include <vector>
 
+#include <Eigen/Dense>
+
 #include <nrplanar/catalog.hpp>
 
 namespace nrplanar {
@@ -50,6 +52,31 @@ Signals signals_of(const std::shared_ptr<const C>& c) {
       int i = 0;
       std::apply([&](const auto&... e) { ((out[i++] = e.get(*c)), ...); }, C::signals());
     };
+  }
+  return s;
+}
+
+/// A controller's internal states (catalog::has_states: AdmittanceControl's compliant frame) for a dynamic run to
+/// integrate with the arm, after the state (q, qd) and the plant's own states: `set` loads them before each call,
+/// `rates` writes their derivatives of the call just made. states_of builds it for a controller instance; empty
+/// (size 0): a controller without states. With a sampled controller (Options::control_period) the rates of a tick
+/// are held until the next one, so the states advance by explicit Euler steps of the control period, as in a
+/// discrete controller.
+struct ControllerStates {
+  Eigen::VectorXd initial;                   ///< z(t0): zero
+  std::function<void(const double*)> set;   ///< loads z before a call
+  std::function<void(double*)> rates;       ///< writes dz/dt of the last call
+  long size() const { return initial.size(); }  ///< the number of states
+};
+
+/// The ControllerStates of the controller `c` that a run calls (kept alive by the accessors), or none.
+template <typename C>
+ControllerStates states_of(const std::shared_ptr<C>& c) {
+  ControllerStates s;
+  if constexpr (catalog::has_states<C>::value) {
+    s.initial = Eigen::VectorXd::Zero(C::states);
+    s.set = [c](const double* z) { c->set_states(z); };
+    s.rates = [c](double* zdot) { c->state_rates(zdot); };
   }
   return s;
 }

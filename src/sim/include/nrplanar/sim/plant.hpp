@@ -1,7 +1,7 @@
 /// @file sim/plant.hpp
 /// What the simulated arm meets besides its controller: actuator and joint limits (a catalog kind, the [limits]
-/// section of a run file), obstacles, and a compliant contact with them (world/contact.hpp). All optional: without
-/// them a run is the plain one, bit for bit.
+/// section of a run file), obstacles, a compliant contact with them (world/contact.hpp) and the force sensor that
+/// measures it (world/force_sensor.hpp). All optional: without them a run is the plain one, bit for bit.
 #pragma once
 
 #include <nrplanar/abi.hpp>
@@ -15,6 +15,7 @@
 
 #include <nrplanar/catalog.hpp>
 #include <nrplanar/world/contact_law.hpp>
+#include <nrplanar/world/force_sensor.hpp>
 #include <nrplanar/world/obstacles.hpp>
 
 namespace nrplanar {
@@ -87,16 +88,39 @@ struct Limits {
   bool any() const { return saturates() || stops() || qd_max.size() > 0; }
 };
 
+/// How the links meet the obstacles (a catalog kind: Collision in Python, simulate's link_radius keyword, the
+/// [collision] section of a run file).
+struct Collision {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
+  static constexpr catalog::Kind kind{
+      "collision", "Collision",
+      "How the links meet the obstacles: every link is a capsule of radius link_radius about its centre line, for "
+      "the clearance the Result records and the collisions that end a run."};
+  double link_radius = 0.0;  ///< [m]
+
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
+  static auto fields() {
+    return std::make_tuple(NRPLANAR_FIELD(link_radius, "m",
+                                          "every link is a capsule of this radius about its centre line",
+                                          catalog::nonnegative()));
+  }
+};
+
 /// Everything the arm meets: its limits, and obstacles. Without `contact` an obstacle ends the run when a link (a
-/// capsule of radius link_radius) touches it; with `contact` the obstacles are surfaces the arm presses and slides
-/// on (the tip ball, or every link with ContactParams::links), and nothing ends the run but a wall given way.
+/// capsule of radius collision.link_radius) touches it; with `contact` the obstacles are surfaces the arm presses
+/// and slides on (the tip ball, or every link with ContactParams::links), and nothing ends the run but a wall given
+/// way.
 struct Plant {
   /// The arm's torque, joint and velocity limits.
   Limits limits;
   /// The obstacles [m]: they end the run at a collision, or are touched with `contact`.
   World<double> world;
-  double link_radius = 0.0;  ///< [m]
+  /// How the links meet the obstacles: their capsule radius.
+  Collision collision;
   std::optional<ContactParams<double>> contact;  ///< compliant contact with the obstacles; none: collisions
+  /// The tip force as the controller measures it (a low-pass and noise, world/force_sensor.hpp); none: the true
+  /// contact force at the tip. Needs `contact`.
+  std::optional<ForceSensorParams<double>> force_sensor;
 
   /// True when the arm meets nothing: no limits, no obstacles, no contact.
   bool empty() const { return !limits.any() && world.size() == 0 && !contact; }

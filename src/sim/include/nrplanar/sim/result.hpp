@@ -77,6 +77,9 @@ struct Result {
   /// energy the contact dissipated, and the energy it stores now (V_n + V_t). Passivity, and a check of the run:
   /// work_normal + work_friction = -(stored(t) - stored(t0)) - dissipated.
   Eigen::MatrixXd contact_energy;
+  /// The force at the tip the controller was given (ref.measured_force) [N] (T x 2): the contact's tip force, or
+  /// with Plant::force_sensor its low-passed reading (with the noise of the last tick, when sampled).
+  Eigen::MatrixXd measured_force;
   /// Forward sensitivities (sim/sensitivity.hpp), T x (2n p): column 2n j + i of row k is d y_i / d p_j at t(k),
   /// y = [q, qd], p the run's flat parameter list; zero columns without sensitivities.
   Eigen::MatrixXd sensitivity;

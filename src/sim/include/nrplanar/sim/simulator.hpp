@@ -13,10 +13,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <exception>
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -123,8 +125,7 @@ class ClosedLoop : public Integrable {
       : model_(model), kin_(model_, Storage::linear), n_(model.n()), task_(task), plant_(plant), options_(o),
         clear_(model_), started_(std::chrono::steady_clock::now()) {
     catalog::check(plant.limits, n_);
-    if (!(plant.link_radius >= 0) || !std::isfinite(plant.link_radius))
-      fail("link_radius", "must be >= 0 and finite, got " + num(plant.link_radius));
+    catalog::check(plant.collision);
   }
 
   /// Sampled mode: run the controller once on the state at the tick and hold its output.
@@ -187,7 +188,8 @@ class ClosedLoop : public Integrable {
     } else {
       for (auto* m : {&r.x_ref, &r.xd_ref, &r.error}) m->row(row).setConstant(std::numeric_limits<double>::quiet_NaN());
     }
-    if (plant_.world.size() > 0) r.clearance(row) = clearance(model_, kin_, plant_.world, plant_.link_radius, clear_).distance;
+    if (plant_.world.size() > 0)
+      r.clearance(row) = clearance(model_, kin_, plant_.world, plant_.collision.link_radius, clear_).distance;
   }
 
   void allocate_common(Result& r, long rows) const {
@@ -218,7 +220,7 @@ class ClosedLoop : public Integrable {
       case Watch::velocity: return l.qd_max(w.joint) - std::abs(qd(w.joint));
       case Watch::clearance: {
         fast_kinematics(model_, kin_, q, qd);
-        return clearance(model_, kin_, plant_.world, plant_.link_radius, clear_).distance;
+        return clearance(model_, kin_, plant_.world, plant_.collision.link_radius, clear_).distance;
       }
       default: return 1.0;
     }
@@ -249,7 +251,7 @@ class ClosedLoop : public Integrable {
 
   void collide(double t, const VectorXd& q, Result& r) {
     fast_kinematics(model_, kin_, q, VectorXd::Zero(n_));
-    const auto& c = clearance(model_, kin_, plant_.world, plant_.link_radius, clear_);
+    const auto& c = clearance(model_, kin_, plant_.world, plant_.collision.link_radius, clear_);
     collision = {c.link, c.obstacle, c.link_point};
     r.events.push_back({t, Event::Kind::collision, c.link, c.obstacle, c.distance});
   }
@@ -264,7 +266,7 @@ class ClosedLoop : public Integrable {
       if (std::abs(qd(i)) > l.qd_max(i)) r.events.push_back({t, Event::Kind::velocity_limit, i});
     if (plant_.world.size() > 0 && !plant_.contact) {
       fast_kinematics(model_, kin_, q, qd);
-      if (clearance(model_, kin_, plant_.world, plant_.link_radius, clear_).distance <= 0) collide(t, q, r);
+      if (clearance(model_, kin_, plant_.world, plant_.collision.link_radius, clear_).distance <= 0) collide(t, q, r);
     }
   }
 
@@ -312,11 +314,43 @@ class DynamicLoop : public ClosedLoop {
       g_ = VectorXd::Zero(contact_->roots());
       for (int k = 0; k < contact_->roots(); ++k) watch_.push_back({Watch::contact, k});
     }
+    for (const Watch& w : watch_) roots_need_dynamics_ |= w.kind == Watch::saturation || w.kind == Watch::lock;
+    if (plant.force_sensor) {
+      if (!contact_) fail("force_sensor", "needs a contact: the sensor measures the contact force at the tip");
+      sensor_.emplace(*plant.force_sensor);
+      if (plant.force_sensor->noise > 0 && !(o.control_period > 0))
+        fail("noise", "force_sensor: noise needs a sampled controller (control_period > 0): white noise inside a "
+                      "continuous right-hand side would defeat the solver's error control");
+      ns_ = sensor_->states();
+    }
+  }
+
+  /// Integrates the controller's internal states `states` (states_of the instance `controller` calls) with the
+  /// arm; they must outlive the run.
+  void controller_states(const ControllerStates& states) {
+    states_ = states.size() ? &states : nullptr;
+    kc_ = states.size();
+    zc_rate_ = VectorXd::Zero(kc_);
+  }
+
+  /// The state at t0 from (q0, qd0): the contact's states and integrals at 0, the sensor's low-pass settled on the
+  /// tip force at q0, qd0 (as if the arm had been there before), the controller's states at their initial values.
+  VectorXd initial_state(const VectorXd& q0, const VectorXd& qd0) {
+    VectorXd y = VectorXd::Zero(dim());
+    y.head(n_) = q0;
+    y.segment(n_, n_) = qd0;
+    if (ns_) {
+      load(y.data());
+      y.segment<2>(sensor_offset()) = contact_->tip_force();
+    }
+    if (kc_) y.segment(sensor_offset() + ns_, kc_) = states_->initial;
+    return y;
   }
 
   /// The contact's integrals after its tangential states: W_n, W_t, E_d.
   static constexpr int kContactIntegrals = 3;
-  long dim() const override { return 2 * n_ + (contact_ ? m_ + kContactIntegrals : 0); }
+  /// (q, qd), the contact's states and integrals, the sensor's low-pass, the controller's states.
+  long dim() const override { return sensor_offset() + ns_ + kc_; }
 
   void rhs(double t, const double* y, double* ydot) override {
     poll();
@@ -324,11 +358,14 @@ class DynamicLoop : public ClosedLoop {
     Eigen::Map<VectorXd>(ydot, n_) = qd_;
     Eigen::Map<VectorXd>(ydot + n_, n_) = qdd_;
     if (contact_) contact_rates(ydot + 2 * n_);
+    if (ns_) Eigen::Map<Eigen::Vector2d>(ydot + sensor_offset()) = sensor_->derivative(contact_->tip_force(), s_);
+    if (kc_) Eigen::Map<VectorXd>(ydot + sensor_offset() + ns_, kc_) = zc_rate_;  // held between ticks if sampled
   }
 
   void tick(double t, const double* y) override {
     load(y);
     control(t);
+    ++ticks_;
   }
 
   void root_directions(int* dir) const override {
@@ -340,7 +377,10 @@ class DynamicLoop : public ClosedLoop {
   }
 
   void roots(double t, const double* y, double* g) override {
-    evaluate(t, y);
+    // CVODE asks at every step: the controller and the dynamics only where a watch needs them (a torque limit's
+    // command, a resting joint's constraint torque); the rest needs the state and the contact alone
+    if (roots_need_dynamics_) evaluate(t, y);
+    else load(y);
     if (contact_) contact_->switching(g_);
     for (std::size_t k = 0; k < watch_.size(); ++k) {
       const Watch& w = watch_[k];
@@ -419,11 +459,14 @@ class DynamicLoop : public ClosedLoop {
           r.signals.row(row) = signal_values_;
         }
       }
-      if (contact_) record_contact(y, r, row);
+      if (contact_) {
+        record_contact(y, r, row);
+        r.measured_force.row(row) = (sampled ? measured_ : reading()).transpose();  // sampled: held since the tick
+      }
     } catch (...) {
       if (!tolerant) throw;
       for (auto* m : {&r.tau, &r.tau_applied, &r.qdd, &r.signals, &r.contact_force, &r.contact_point,
-                      &r.contact_pair_force, &r.contact_state, &r.contact_energy})
+                      &r.contact_pair_force, &r.contact_state, &r.contact_energy, &r.measured_force})
         if (m->cols()) m->row(row).setConstant(std::numeric_limits<double>::quiet_NaN());
     }
     record_common(t, q_, qd_, r, row);  // after the controller: it has set the reference of time t
@@ -443,9 +486,13 @@ class DynamicLoop : public ClosedLoop {
     r.contact_pair_force.resize(c, 2 * m_);
     r.contact_state.resize(c, m_);
     r.contact_energy.resize(c, contact_ ? 4 : 0);
+    r.measured_force.resize(c, contact_ ? 2 : 0);
   }
 
  private:
+  /// Where the sensor's low-pass starts in y (and, after it, the controller's states).
+  long sensor_offset() const { return 2 * n_ + (contact_ ? m_ + kContactIntegrals : 0); }
+
   void load(const double* y) {
     q_ = Eigen::Map<const VectorXd>(y, n_);
     qd_ = Eigen::Map<const VectorXd>(y + n_, n_);
@@ -453,6 +500,15 @@ class DynamicLoop : public ClosedLoop {
       z_ = Eigen::Map<const VectorXd>(y + 2 * n_, m_);
       contact_->compute(q_, qd_, z_);
     }
+    if (ns_) s_ = Eigen::Map<const Eigen::Vector2d>(y + sensor_offset());
+    zc_ = y + sensor_offset() + ns_;
+  }
+
+  /// The tip force the controller measures now (load() computed the contact): the true one, or the sensor's
+  /// reading, with the noise of the current tick (noise needs a sampled run).
+  Eigen::Vector2d reading() const {
+    const Eigen::Vector2d F = contact_->tip_force();
+    return sensor_ ? sensor_->read(F, s_, static_cast<std::uint64_t>(ticks_)) : F;
   }
 
   /// dz/dt, then the rates of W_n (the normal forces' power on the arm, -F_n d delta/dt summed), W_t (the friction
@@ -507,8 +563,10 @@ class DynamicLoop : public ClosedLoop {
   }
   void control(double t) {
     reference_at(t);
-    if (contact_) ref_.measured_force = contact_->tip_force();  // the wrist sensor of the force controllers
+    if (contact_) ref_.measured_force = measured_ = reading();  // the wrist sensor of the force controllers
+    if (kc_) states_->set(zc_);
     controller_(t, q_, qd_, ref_, tau_cmd_);
+    if (kc_) states_->rates(zc_rate_.data());
     ++controller_calls;
     check_output(tau_cmd_, "torque tau", t);
   }
@@ -627,6 +685,15 @@ class DynamicLoop : public ClosedLoop {
   std::unique_ptr<Contact<double>> contact_;  // with Plant::contact
   int m_ = 0;                                 // its pairs
   VectorXd z_, g_;                            // their bristle deflections; the switching functions
+  std::optional<ForceSensor<double>> sensor_;  // with Plant::force_sensor
+  int ns_ = 0;                                 // its states: 2 with a low-pass
+  Eigen::Vector2d s_ = Eigen::Vector2d::Zero(), measured_ = Eigen::Vector2d::Zero();  // low-pass; last reading
+  long ticks_ = 0;                             // ticks so far (the sensor's sample index)
+  bool roots_need_dynamics_ = false;           // a watch reads the command or the constraint torques
+  const ControllerStates* states_ = nullptr;   // the controller's internal states, if any
+  long kc_ = 0;                                // their number
+  const double* zc_ = nullptr;                 // their values in the state last loaded
+  VectorXd zc_rate_;                           // their rates of the last controller call
 };
 
 /// The kinematic closed loop: the state is q, qd = the controller's (e.g. ClikControl).
@@ -637,6 +704,7 @@ class KinematicLoop final : public ClosedLoop {
       : ClosedLoop(model, task, plant, o), controller_(c), q_(n_), qd_(VectorXd::Zero(n_)) {
     if (plant.limits.saturates()) fail("tau_max", "a kinematic run has no torques to limit");
     if (plant.contact) fail("contact", "a kinematic run has no forces: simulate the contact dynamically");
+    if (plant.force_sensor) fail("force_sensor", "a kinematic run has no forces to measure");
     watch_common(true);
   }
 
@@ -714,7 +782,8 @@ inline void resize_rows(Result& r, long rows) {
                   &r.sensitivity, &r.tau_sensitivity, &r.error_sensitivity, &r.signals})
     m->conservativeResize(rows, m->cols());
   if (r.contact_force.cols())
-    for (auto* m : {&r.contact_force, &r.contact_point, &r.contact_pair_force, &r.contact_state, &r.contact_energy})
+    for (auto* m : {&r.contact_force, &r.contact_point, &r.contact_pair_force, &r.contact_state, &r.contact_energy,
+                    &r.measured_force})
       m->conservativeResize(rows, m->cols());
 }
 
@@ -892,23 +961,24 @@ inline Result run(ClosedLoop& sys, VectorXd y, const Options& o) {
 /// with the stops' torques added when `plant` has limits, and the contact's J_p^T F when it has a contact).
 /// \param task may be empty: the controller then gets a zero reference and the result's references are NaN.
 /// \param q0 [rad], qd0 [rad/s] initial state (dim n)
-/// \param plant limits, obstacles and contact (none by default: the plain run)
+/// \param plant limits, obstacles, contact and force sensor (none by default: the plain run)
+/// \param signals what the controller reports, recorded at the samples (sim::signals_of; none by default)
+/// \param states the controller's internal states, integrated with the arm (sim::states_of): a controller with
+///        states (catalog::has_states, e.g. AdmittanceControl) needs them, or it runs with its states frozen at 0
 /// \throws ParameterError for bad options, limits or sizes (naming them); SimulationError when the solver, the
 ///         controller or the task fails, CollisionError when a link touches an obstacle, each with the partial
 ///         result.
 inline Result simulate(const Modeld& model, const ControllerFunction& controller, const TaskFunction& task,
                        const VectorXd& q0, const VectorXd& qd0, const Options& options = {},
-                       const Plant& plant = {}, const Signals& signals = {}) {
+                       const Plant& plant = {}, const Signals& signals = {}, const ControllerStates& states = {}) {
   const long n = model.n();
   detail::check_vector("q0", q0, n);
   detail::check_vector("qd0", qd0, n);
   if (!controller) detail::fail("controller", "is empty");
   detail::DynamicLoop sys(model, controller, task, plant, options);
   sys.record_signals(signals);
-  VectorXd y = VectorXd::Zero(sys.dim());  // the contact's states and integrals start at 0
-  y.head(n) = q0;
-  y.segment(n, n) = qd0;
-  return detail::run(sys, y, options);
+  sys.controller_states(states);
+  return detail::run(sys, sys.initial_state(q0, qd0), options);
 }
 
 /// \brief Kinematic closed-loop simulation: the state is q, qd = `controller`(t, q, ref) (e.g. ClikControl).
