@@ -300,7 +300,8 @@ def test_progress_bar_leaves_the_numbers_alone_and_chains_the_observer(capsys):
 
 # runs that can always be stopped -----------------------------------------------------------------------------
 LONG_RUN = textwrap.dedent("""
-    import sys, numpy as np, nrplanar
+    import signal, sys, numpy as np, nrplanar
+    signal.signal(signal.SIGINT, signal.default_int_handler)  # also under a parent that ignores it (nohup, a job)
     arm = nrplanar.Model.uniform(4, friction=0.1)
     c = nrplanar.PdGravityControl(arm, np.full(4, 0.5), Kp=50.0, Kd=10.0)
     print("started", flush=True)
@@ -316,7 +317,12 @@ def interrupt_after_start(proc, wait=1.0):
     assert proc.stdout.readline().strip() == "started"
     time.sleep(wait)
     proc.send_signal(signal.SIGINT)
-    return proc.communicate(timeout=120)  # unstopped, the run would go on for hours: a timeout here fails the test
+    try:
+        return proc.communicate(timeout=120)  # unstopped, the run would go on for hours: a timeout fails the test
+    finally:
+        if proc.poll() is None:  # and does not leave it running (its samples would fill the memory)
+            proc.kill()
+            proc.communicate()
 
 
 def test_ctrl_c_stops_a_run_without_python_callbacks_promptly_with_its_partial_result():
