@@ -160,36 +160,31 @@ sim::Options options_of(const py::object& options, const py::object& observer) {
   return o;
 }
 
-/// The plant of a run: its limits (a Limits, or None), obstacles (a list, or None) with the links' radius, and
-/// the contact with them (a Contact, or None).
+/// `value` as the settings T into `out` (T, or std::optional<T>); None leaves `out` as it is, anything else but a
+/// T is a TypeError naming the argument (T's kind).
+template <typename T, typename Out>
+void settings_into(const py::object& value, Out& out) {
+  if (value.is_none()) return;
+  if (!py::isinstance<T>(value))
+    throw py::type_error(std::string(T::kind.name) + ": expected None or an nrplanar." + T::kind.title + ", got " +
+                         describe(value));
+  out = value.cast<T>();
+}
+
+/// The plant of a run: its limits (a Limits, or None), obstacles (a list, or None) with the links' capsules (a
+/// Collision, or None), the contact with them and the force sensor (a Contact, a ForceSensor, or None).
 sim::Plant plant_of(const py::object& limits, const py::object& obstacles, const py::object& collision,
                     const py::object& contact, const py::object& force_sensor) {
   sim::Plant plant;
-  if (!limits.is_none()) {
-    if (!py::isinstance<sim::Limits>(limits))
-      throw py::type_error("limits: expected None or an nrplanar.Limits, got " + describe(limits));
-    plant.limits = limits.cast<sim::Limits>();
-  }
+  settings_into<sim::Limits>(limits, plant.limits);
   if (!obstacles.is_none()) {
     if (!py::isinstance<py::sequence>(obstacles))
       throw py::type_error("obstacles: expected a list of obstacles, got " + describe(obstacles));
     plant.world = world_from(py::reinterpret_borrow<py::sequence>(obstacles));
   }
-  if (!collision.is_none()) {
-    if (!py::isinstance<sim::Collision>(collision))
-      throw py::type_error("collision: expected None or an nrplanar.Collision, got " + describe(collision));
-    plant.collision = collision.cast<sim::Collision>();
-  }
-  if (!contact.is_none()) {
-    if (!py::isinstance<ContactParams<double>>(contact))
-      throw py::type_error("contact: expected None or an nrplanar.Contact, got " + describe(contact));
-    plant.contact = contact.cast<ContactParams<double>>();
-  }
-  if (!force_sensor.is_none()) {
-    if (!py::isinstance<ForceSensorParams<double>>(force_sensor))
-      throw py::type_error("force_sensor: expected None or an nrplanar.ForceSensor, got " + describe(force_sensor));
-    plant.force_sensor = force_sensor.cast<ForceSensorParams<double>>();
-  }
+  settings_into<sim::Collision>(collision, plant.collision);
+  settings_into<ContactParams<double>>(contact, plant.contact);
+  settings_into<ForceSensorParams<double>>(force_sensor, plant.force_sensor);
   return plant;
 }
 

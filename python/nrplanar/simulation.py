@@ -80,6 +80,17 @@ def _settings(cls, given, keywords, t_end=None, task=None):
     return merged
 
 
+def _plant_setting(cls, name: str, given, keywords: dict | None = None):
+    """The settings object `cls` (Limits, Collision, Contact, ForceSensor) of simulate()'s argument `name` from an
+    object or a dict of its fields, updated by `keywords`; None when neither is given. TypeError names `name`."""
+    if given is not None and not isinstance(given, (cls, dict)):
+        raise TypeError(f"{name}: expected None, an nrplanar.{cls.__name__} or a dict of its fields, got "
+                        f"{describe(given)}")
+    if given is None and not keywords:
+        return None
+    return cls(**_settings(cls, given, keywords or {}))
+
+
 def solver_options(options=None, t_end=None, task=None, **keywords) -> _nrplanar.SolverOptions:
     """The SolverOptions of a run: `options` (a SolverOptions or a dict) updated by the keywords; t_end from the
     argument, else from `options`, else the end of the task's motion."""
@@ -173,32 +184,19 @@ def simulate(model, controller, task=None, t_end: float | None = None, q0=None, 
         # arm), so a run that leaves the method to us gets BDF; one that names it keeps it
         solver_keys["method"] = "bdf"
     opts = solver_options(options, t_end, task, **solver_keys)
-    plant = None
-    if limits is not None or limit_keys:
-        plant = _nrplanar.Limits(**_settings(_nrplanar.Limits, limits, limit_keys))
+    plant = _plant_setting(_nrplanar.Limits, "limits", limits, limit_keys)
+    collision = _plant_setting(_nrplanar.Collision, "collision", collision, collision_keys)
+    contact = _plant_setting(_nrplanar.Contact, "contact", contact)
+    force_sensor = _plant_setting(_nrplanar.ForceSensor, "force_sensor", force_sensor)
     meta = {"model": model.params(), "controller": describe(controller), "task": describe(task),
             "kinematic": kinematic, "options": opts.to_dict()}
     if plant is not None:
         meta["limits"] = plant.to_dict()
-    if collision is not None and not isinstance(collision, (_nrplanar.Collision, dict)):
-        raise TypeError(f"collision: expected None, an nrplanar.Collision or a dict of its fields, got "
-                        f"{describe(collision)}")
-    if collision is not None or collision_keys:
-        collision = _nrplanar.Collision(**_settings(_nrplanar.Collision, collision, collision_keys))
     if obstacles:
         meta["obstacles"] = obstacle_meta(obstacles)
         meta["collision"] = (collision or _nrplanar.Collision()).to_dict()
-    if isinstance(contact, dict):
-        contact = _nrplanar.Contact(**contact)
-    if contact is not None and not isinstance(contact, _nrplanar.Contact):
-        raise TypeError(f"contact: expected None, an nrplanar.Contact or a dict of its fields, got {describe(contact)}")
     if contact is not None:
         meta["contact"] = contact.to_dict()
-    if isinstance(force_sensor, dict):
-        force_sensor = _nrplanar.ForceSensor(**force_sensor)
-    if force_sensor is not None and not isinstance(force_sensor, _nrplanar.ForceSensor):
-        raise TypeError(f"force_sensor: expected None, an nrplanar.ForceSensor or a dict of its fields, "
-                        f"got {describe(force_sensor)}")
     if force_sensor is not None:
         meta["force_sensor"] = force_sensor.to_dict()
     chained, bar = _progress_observer(opts.t0, opts.t_end, progress, _with_contact(observer))

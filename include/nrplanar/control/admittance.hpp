@@ -81,7 +81,6 @@ class AdmittanceControl {
   /// and the states set last; the states' rates for state_rates().
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
     fast_kinematics(model_, data_, q, qd);
-    nonlinear_effects(model_, data_, q, qd);
     const Vector2 Fm = ref.measured_force;
     edd_ = (Fm - p_.force - p_.damping * ed_ - p_.stiffness * e_) / p_.mass;
     TaskReference<Scalar> c = ref;  // the compliant frame
@@ -91,7 +90,7 @@ class AdmittanceControl {
     const detail::Matrix2<Scalar>& Lambda =
         inertia_.template factor<2>(model_, data_, q, data_.J, p_.singular_tolerance, Params::kind.title);
     const Vector2 F = Lambda * detail::task_acceleration(data_, qd, c, p_) - Fm;
-    inertia_.torque(p_, model_, data_, q, qd, qd, data_.nle, data_.J, F, tau);  // nle + J^T F + N^T H xi, O(n)
+    inertia_.torque(p_, model_, data_, q, qd, qd, data_.J, F, tau);  // h + B qd + g + J^T F + N^T H xi, O(n)
   }
 
   /// e_x = x_c - x_r along x of the last compute() [m] (a signal); offset_y() along y.
@@ -106,7 +105,7 @@ class AdmittanceControl {
 
   /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
-  /// The workspace of the last compute(): kinematics and data().nle at its q, qd (a linear Data).
+  /// The workspace of the last compute(): kinematics at its q, qd (a linear Data).
   const Data<Scalar, N>& data() const { return data_; }
 
  private:

@@ -78,7 +78,6 @@ class HybridForceControl {
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s], the task reference and the measured force.
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
     fast_kinematics(model_, data_, q, qd);
-    nonlinear_effects(model_, data_, q, qd);
     const detail::Matrix2<Scalar>& Lambda =
         inertia_.template factor<2>(model_, data_, q, data_.J, p_.singular_tolerance, Params::kind.title);
     const Vector2 Jdqd = data_.Jd * qd, xd = data_.J * qd, Fm = ref.measured_force;
@@ -86,12 +85,12 @@ class HybridForceControl {
     const Scalar f = p_.force + p_.force_gain * (p_.force - n_.dot(Fm));
     const Vector2 acc = a - n_ * n_.dot(a) - Jdqd - p_.normal_damping * n_.dot(xd) * n_;
     const Vector2 F = Lambda * acc - f * n_ - (Fm - n_ * n_.dot(Fm));
-    inertia_.torque(p_, model_, data_, q, qd, qd, data_.nle, data_.J, F, tau);  // nle + J^T F + N^T H xi, O(n)
+    inertia_.torque(p_, model_, data_, q, qd, qd, data_.J, F, tau);  // h + B qd + g + J^T F + N^T H xi, O(n)
   }
 
   /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
-  /// The workspace of the last compute(): kinematics and data().nle at its q, qd (a linear Data).
+  /// The workspace of the last compute(): kinematics at its q, qd (a linear Data).
   const Data<Scalar, N>& data() const { return data_; }
 
  private:

@@ -55,19 +55,14 @@ class ImpedanceControl {
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
     fast_kinematics(model_, data_, q, qd);
     const Eigen::Matrix<Scalar, 2, 1> F = p_.stiffness * (ref.x - data_.x) + p_.damping * (ref.xd - data_.J * qd);
-    if (p_.active()) {  // g + J^T F + N^T H xi, O(n)
+    if (p_.active())  // Lambda, for the null-space term only
       inertia_.template factor<2>(model_, data_, q, data_.J, p_.singular_tolerance, Params::kind.title);
-      inertia_.torque(p_, model_, data_, q, qd, inertia_.zero(), data_.g, data_.J, F, tau);
-    } else {
-      tau = gravity(model_, data_, q);
-      tau.noalias() += data_.J.transpose() * F;
-    }
+    inertia_.torque(p_, model_, data_, q, qd, inertia_.zero(), data_.J, F, tau);  // g + J^T F + N^T H xi, O(n)
   }
 
   /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
-  /// The workspace of the last compute(): tip kinematics at its q, and data().g when there is no null-space term
-  /// (a linear Data).
+  /// The workspace of the last compute(): tip kinematics at its q, qd (a linear Data).
   const Data<Scalar, N>& data() const { return data_; }
 
  private:

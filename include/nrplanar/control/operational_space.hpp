@@ -54,7 +54,6 @@ class OperationalSpaceControl {
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s] and the task reference at time t [s].
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
     fast_kinematics(model_, data_, q, qd);  // x, J, Jd
-    nonlinear_effects(model_, data_, q, qd);
     detail::with_task(model_, data_, qd, ref, p_, point_, [&](const auto& J, const auto& a) { resolve(J, a, q, qd, tau); });
   }
 
@@ -62,7 +61,7 @@ class OperationalSpaceControl {
   const MatrixLambda& Lambda() const { return Lambda_; }
   /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
-  /// The workspace of the last compute(): kinematics and data().nle at its q, qd (a linear Data).
+  /// The workspace of the last compute(): kinematics at its q, qd (a linear Data).
   const Data<Scalar, N>& data() const { return data_; }
 
  private:
@@ -71,7 +70,7 @@ class OperationalSpaceControl {
   void resolve(const Eigen::MatrixBase<DJ>& J, const Eigen::Matrix<Scalar, M, 1>& a, const Vector& q, const Vector& qd,
                Vector& tau) {
     const auto& Lambda = inertia_.template factor<M>(model_, data_, q, J, p_.singular_tolerance, Params::kind.title);
-    inertia_.torque(p_, model_, data_, q, qd, qd, data_.nle, J, Eigen::Matrix<Scalar, M, 1>(Lambda * a), tau);
+    inertia_.torque(p_, model_, data_, q, qd, qd, J, Eigen::Matrix<Scalar, M, 1>(Lambda * a), tau);
     Lambda_ = Lambda;
   }
 

@@ -49,20 +49,20 @@ class TaskInertia {
     return lambda<M>();
   }
 
-  /// tau = base + J^T F + N^T H xi after factor(), with base = rnea(q, v, 0) (h + B qd + g for v = qd, g for
-  /// v = zero()) and xi the null-space term of `ns` at (q, qd). Since N^T H xi = H xi - J^T Lambda J xi, this is
-  /// J^T (F - Lambda J xi) + rnea(q, v, xi): O(n), with neither H nor N formed. Without a null-space term it is
-  /// base + J^T F, with `base` as given.
+  /// tau = rnea(q, v, 0) + J^T F + N^T H xi, with rnea(q, v, 0) = h + B qd + g for v = qd and g for v = zero(),
+  /// and xi the null-space term of `ns` at (q, qd) (after factor(); without a null-space term xi = 0 and factor()
+  /// is not needed). Since N^T H xi = H xi - J^T Lambda J xi, this is J^T (F - Lambda J xi) + rnea(q, v, xi): one
+  /// rnea pass, O(n), with neither H nor N formed.
   template <int M, typename DJ, typename Dv>
   void torque(const NullSpace<Scalar, N>& ns, const Model<Scalar, N>& model, Data<Scalar, N>& data, const Vector& q,
-              const Vector& qd, const Eigen::MatrixBase<Dv>& v, const Vector& base, const Eigen::MatrixBase<DJ>& J,
+              const Vector& qd, const Eigen::MatrixBase<Dv>& v, const Eigen::MatrixBase<DJ>& J,
               Eigen::Matrix<Scalar, M, 1> F, Vector& tau) {
     if (ns.active()) {
       ns.evaluate(q, qd, xi_, grad_);
       F.noalias() -= lambda<M>() * (J * xi_);
       tau = rnea(model, data, q, v, xi_);
     } else {
-      tau = base;
+      tau = rnea(model, data, q, v, zero_);
     }
     tau.noalias() += J.transpose() * F;
   }
