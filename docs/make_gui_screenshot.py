@@ -1,8 +1,9 @@
-"""Make docs/gui.png, the README's picture of the simulation window: the line5r example run to its end.
+"""Make docs/gui.png, the README's picture of the simulation window: an example run to its end (by default
+obstacles7r, which shows the obstacles, the joint limits in the joint plot and the clearance plot).
 
 Run it on a display, for instance a virtual one:
 
-    xvfb-run -a -s "-screen 0 1280x800x24" python docs/make_gui_screenshot.py [OUT.png]
+    xvfb-run -a -s "-screen 0 1280x800x24" python docs/make_gui_screenshot.py [OUT.png [EXAMPLE]]
 
 The window is captured with ImageMagick's ``import`` (by its full path: a ``convert`` stand-in may come first on
 PATH, so the ImageMagick tools are not looked up there).
@@ -16,15 +17,16 @@ import tkinter as tk
 from nrplanar.gui.app import App
 
 IMPORT = "/usr/bin/import"
-SPEED = "2"  # simulated seconds per second: the 3 s run takes 1.5 s
+SPEED = "4"  # simulated seconds per second: a 3 s run takes 0.75 s
 
 
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     out = argv[0] if argv else os.path.join(os.path.dirname(os.path.abspath(__file__)), "gui.png")
+    example = argv[1] if len(argv) > 1 else "obstacles7r"
     root = tk.Tk()
     app = App(root)
-    app.load_example("line5r")
+    app.load_example(example)
     app.vars["playback.speed"].set(SPEED)
     root.update()
     app.run_button.invoke()

@@ -160,6 +160,10 @@ class App:
         for section, e in SWITCHED.items():
             self.switched[section] = ttk.Frame(world, padding=4)
             world.add(self.switched[section], text=e.title)
+        solver = ttk.Frame(world, padding=4)  # the solver's options: a tab, since the control panel is full
+        world.add(solver, text="Solver")
+        for i, f in enumerate(SOLVER_FIELDS):
+            self._field(solver, f"solver.{f.name}", i, 0, width=10)
         self.world = world
         kinds = ttk.Frame(task)
         kinds.pack(fill="x")
@@ -188,7 +192,7 @@ class App:
         figures.columnconfigure(1, weight=4)
         figures.rowconfigure(0, weight=1)
         self.plane_fig = Figure(figsize=(3, 3), dpi=100)
-        self.plane_fig.subplots_adjust(left=0.14, right=0.97, bottom=0.1, top=0.95)
+        self.plane_fig.subplots_adjust(left=0.17, right=0.97, bottom=0.1, top=0.95)
         self.ax = self.plane_fig.add_subplot()
         self.ax.set_aspect("equal", adjustable="datalim")  # the plane fills its part of the window
         self.ax.set_xlabel("x [m]")
@@ -215,7 +219,6 @@ class App:
         self.plane.mpl_connect("motion_notify_event", self._dragged)
         self.plane.mpl_connect("button_release_event", self._released)
         self.plots_fig = Figure(figsize=(2.5, 3), dpi=100)
-        self.plots_fig.subplots_adjust(left=0.17, right=0.97, bottom=0.09, top=0.87, hspace=0.45)
         self.plots = FigureCanvasTkAgg(self.plots_fig, master=figures)
         self.plots.get_tk_widget().grid(row=0, column=1, sticky="nsew")
         self._plot_result()
@@ -234,12 +237,6 @@ class App:
         self.widgets["controller.kind"] = box
         self.gains = ttk.Frame(scheme)
         self.gains.grid(row=1, column=0, columnspan=4, sticky="nw")
-        ttk.Separator(control, orient="vertical").grid(row=0, column=1, sticky="ns", padx=8)
-        solver = ttk.Frame(control)
-        solver.grid(row=0, column=2, sticky="nw")
-        ttk.Label(solver, text="solver", style="Head.TLabel").grid(row=0, column=0, sticky="w")
-        for i, f in enumerate(SOLVER_FIELDS):
-            self._field(solver, f"solver.{f.name}", 1 + i // 2, 2 * (i % 2), width=7)
 
         # buttons and status
         bar = ttk.Frame(right)
@@ -751,7 +748,9 @@ class App:
             titles.append("contact force [N]")
         elif have and r.clearance is not None:
             titles.append("clearance [m]")
-        axes = fig.subplots(len(titles), 1, sharex=True)
+        # room between the plots for each one's title (clear() forgets a figure's margins, so they are set here)
+        axes = fig.subplots(len(titles), 1, sharex=True,
+                            gridspec_kw=dict(left=0.17, right=0.97, bottom=0.09, top=0.88, hspace=0.6))
         if have:
             if r.tau.shape[1]:
                 draw.saturation(r, axes[0])
