@@ -6,14 +6,14 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 OUT ?= out
 APT_PACKAGES := cmake ninja-build g++ make libeigen3-dev libsundials-dev catch2 libbenchmark-dev \
-  xvfb xauth imagemagick chromium
+  xvfb xauth imagemagick chromium doxygen
 # The tests' references and optional routes: scipy (identification, timing), toppra (the time-optimal reference),
 # playwright driving the system chromium (the viewer), nbclient and ipykernel (the notebook), dask (studies).
 PY_PACKAGES := numpy pytest hypothesis matplotlib scikit-build-core pybind11 "dask[distributed]" tqdm scipy toppra \
   playwright nbclient nbformat ipykernel
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps python stubs docs main bench bench-python build-dev test test-cpp test-asan test-python clean
+.PHONY: all deps python wheel stubs docs main bench bench-python build-dev test test-cpp test-docs test-asan test-python clean
 all: main
 
 deps:  ## Debian packages, installed only when one is missing
@@ -31,7 +31,13 @@ $(VENV)/.ready: Makefile
 python: deps $(VENV)/.ready  ## the Python package, built by scikit-build-core from the same CMakeLists.txt
 	$(PY) -m pip install -q --no-build-isolation .
 
-main: deps python  ## the paper's model, its two examples and the timing table (Table 1), into $(OUT)/
+wheel: deps $(VENV)/.ready  ## the wheel in dist/ (the same build as make python), checked to need no SUNDIALS library
+	rm -f dist/nrplanar-*.whl
+	$(PY) -m pip wheel -q --no-build-isolation --no-deps -w dist .
+	tests/wheel/check_wheel.sh dist/nrplanar-*.whl $(PY)
+
+main: deps wheel  ## the paper's model, its two examples and the timing table (Table 1), into $(OUT)/
+	$(PY) -m pip install -q --force-reinstall --no-deps dist/nrplanar-*.whl
 	cmake --preset dev >/dev/null
 	cmake --build --preset dev --target demo_5r controller_loop sim_line5r user_controller observer_stop sampled_zoh
 	build/dev/examples/demo_5r
@@ -54,8 +60,11 @@ bench: deps $(VENV)/.ready  ## the full bench: Table 1, Pinocchio and MuJoCo sid
 	$(PY) bench/run.py
 	$(MAKE) python
 	$(PY) -m pip install -q scipy
-	cmake --preset bench >/dev/null && cmake --build --preset bench --target sim_loop
+	cmake --preset bench >/dev/null && cmake --build --preset bench --target sim_loop sim_obstacles sim_snake
 	$(PY) bench/sim_compare.py --sim-loop build/bench/bench/sim_loop
+	$(PY) bench/sim_obstacles.py --sim-obstacles build/bench/bench/sim_obstacles
+	build/bench/bench/sim_snake
+	build/bench/bench/sim_snake --accuracy
 
 bench-python: deps  ## per-call cost from Python beside Pinocchio's bindings and the Robotics Toolbox
 	python3 -m venv build/pybench-venv
@@ -77,7 +86,11 @@ test-python: build-dev  ## the module of that build, under a virtual display so 
 	cd tests/python && NRPLANAR_REQUIRE_BROWSER=1 PYTHONPATH=$(abspath build/dev/python) \
 	  xvfb-run -a -s "-screen 0 1280x800x24" ../../$(PY) -m pytest
 
-test: test-cpp test-python  ## everything CI runs
+test-docs: deps  ## the C++ reference (build/docs/cpp/html); an undocumented public symbol or a doc error fails it
+	mkdir -p build/docs/cpp
+	doxygen docs/Doxyfile || { cat build/docs/cpp/warnings.log; echo "docs: undocumented symbols or doc errors above"; exit 1; }
+
+test: test-docs test-cpp test-python  ## everything CI runs
 
 stubs: python  ## regenerate the type stubs and the README's catalog table from the compiled module
 	$(PY) -m pip install -q pybind11-stubgen
@@ -90,10 +103,7 @@ stubs: python  ## regenerate the type stubs and the README's catalog table from 
 	  p.read_text(), flags=re.S))"
 
 docs: deps python  ## the C++ (build/docs/cpp/html) and Python (build/docs/python) API references
-	dpkg -s doxygen >/dev/null 2>&1 || { $(SUDO) apt-get update -qq; $(SUDO) apt-get install -y -qq --no-install-recommends doxygen; }
-	mkdir -p build/docs/cpp
-	doxygen docs/Doxyfile
-	@echo "docs: $$(grep -c 'warning:' build/docs/cpp/warnings.log || true) warnings (build/docs/cpp/warnings.log)"
+	$(MAKE) test-docs
 	$(PY) -m pip install -q pdoc
 	$(PY) -m pdoc nrplanar -o build/docs/python
 

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <string>
+#include <type_traits>
 
 #include <nrplanar/sim/simulator.hpp>
 
@@ -34,7 +35,9 @@ struct PyCriterion : Built {
 struct PyController : Built {
   long n = 0;
   bool kinematic = false;
-  std::function<sim::ControllerFunction()> make;
+  /// A fresh controller; with `signals`, also the reader of its signals() table (sim::signals_of), with `states`
+  /// the accessors of its internal states (sim::states_of; none for most).
+  std::function<sim::ControllerFunction(sim::Signals* signals, sim::ControllerStates* states)> make;
   std::function<sim::VelocityFunction()> make_velocity;
 };
 
@@ -47,6 +50,15 @@ struct PyObstacle : Built {
 struct PyTask : Built {
   sim::TaskFunction fn;
   double duration = 0;  ///< where the motion ends [s], 0 for tasks that never end
+  /// A task whose reference needs the arm (a kind with `needs_model`) built before the arm was known: the task for a
+  /// run's arm and initial configuration q0 [rad], its end time into `duration` [s]; empty when `fn` is the task.
+  std::function<sim::TaskFunction(const Model<double>& model, const Eigen::VectorXd& q0, double& duration)> bind;
 };
+
+/// needs_model<T>::value: the task kind T is built from the arm as well as from its parameters (T::needs_model).
+template <typename T, typename = void>
+struct needs_model : std::false_type {};
+template <typename T>
+struct needs_model<T, std::void_t<decltype(T::needs_model)>> : std::bool_constant<T::needs_model> {};
 
 }  // namespace nrplanar::python

@@ -36,10 +36,13 @@ bool finalizing() {
 #endif
 }
 
-/// observer(t, q, x, steps) -> False to stop, called after every output sample. The simulation may run without
-/// the GIL, so the call takes it, and so does the release of the Python object, wherever the last copy dies.
+/// observer(t, q, x, steps, contact) -> False to stop, called after every output sample; contact is None without a
+/// contact model, else (points, forces), each (P, 2): the pairs' contact points [m] (NaN while apart) and the
+/// environment's forces on the arm there [N]. The simulation may run without the GIL, so the call takes it, and so
+/// does the release of the Python object, wherever the last copy dies.
 sim::Observer observer_from(const py::object& f) {
-  if (!PyCallable_Check(f.ptr())) throw py::type_error("observer: expected a callable (t, q, x, steps) -> bool, got " + describe(f));
+  if (!PyCallable_Check(f.ptr()))
+    throw py::type_error("observer: expected a callable (t, q, x, steps, contact) -> bool, got " + describe(f));
   const std::shared_ptr<py::object> fn(new py::object(f), [](py::object* p) {
     if (finalizing()) return;  // left to the interpreter's end: taking the GIL now would end this thread
     py::gil_scoped_acquire gil;
@@ -49,8 +52,14 @@ sim::Observer observer_from(const py::object& f) {
     if (finalizing()) return false;  // no GIL to take: the interpreter is going away, and the run with it
     py::gil_scoped_acquire gil;
     const long k = rows - 1;
+    py::object contact = py::none();
+    if (r.contact_state.cols()) {  // the pairs' columns 2i, 2i+1 as rows of (P, 2)
+      const long P = r.contact_state.cols();
+      contact = py::make_tuple(Eigen::MatrixXd(r.contact_point.row(k).reshaped<Eigen::RowMajor>(P, 2)),
+                               Eigen::MatrixXd(r.contact_pair_force.row(k).reshaped<Eigen::RowMajor>(P, 2)));
+    }
     const py::object go = (*fn)(r.t(k), VectorXd(r.q.row(k).transpose()), Vector2d(r.x.row(k).transpose()),
-                                r.stats.steps);
+                                r.stats.steps, contact);
     if (go.is_none()) return true;
     if (!PyBool_Check(go.ptr()))
       throw py::type_error("observer: must return True, False or None, got " + describe(go));
@@ -121,9 +130,13 @@ sim::Interrupt interrupt_into(const std::shared_ptr<PendingSignal>& pending, con
   throw py::error_already_set();
 }
 
-sim::TaskFunction task_from(const py::object& task, bool& python_involved) {
+sim::TaskFunction task_from(const py::object& task, const Modeld& model, const VectorXd& q0, bool& python_involved) {
   if (task.is_none()) return {};
-  if (py::isinstance<PyTask>(task)) return task.cast<const PyTask&>().fn;
+  if (py::isinstance<PyTask>(task)) {
+    const PyTask& t = task.cast<const PyTask&>();
+    double duration = 0;
+    return t.bind ? t.bind(model, q0, duration) : t.fn;  // a task that needs the arm: this run's
+  }
   if (!PyCallable_Check(task.ptr()))
     throw py::type_error("task: expected None, a built-in task or a callable t -> (x, xd, xdd), got " + describe(task));
   python_involved = true;
@@ -147,27 +160,31 @@ sim::Options options_of(const py::object& options, const py::object& observer) {
   return o;
 }
 
-/// The plant of a run: its limits (a Limits, or None), obstacles (a list, or None) with the links' radius, and
-/// the contact with them (a Contact, or None).
-sim::Plant plant_of(const py::object& limits, const py::object& obstacles, double link_radius,
-                    const py::object& contact) {
+/// `value` as the settings T into `out` (T, or std::optional<T>); None leaves `out` as it is, anything else but a
+/// T is a TypeError naming the argument (T's kind).
+template <typename T, typename Out>
+void settings_into(const py::object& value, Out& out) {
+  if (value.is_none()) return;
+  if (!py::isinstance<T>(value))
+    throw py::type_error(std::string(T::kind.name) + ": expected None or an nrplanar." + T::kind.title + ", got " +
+                         describe(value));
+  out = value.cast<T>();
+}
+
+/// The plant of a run: its limits (a Limits, or None), obstacles (a list, or None) with the links' capsules (a
+/// Collision, or None), the contact with them and the force sensor (a Contact, a ForceSensor, or None).
+sim::Plant plant_of(const py::object& limits, const py::object& obstacles, const py::object& collision,
+                    const py::object& contact, const py::object& force_sensor) {
   sim::Plant plant;
-  if (!limits.is_none()) {
-    if (!py::isinstance<sim::Limits>(limits))
-      throw py::type_error("limits: expected None or an nrplanar.Limits, got " + describe(limits));
-    plant.limits = limits.cast<sim::Limits>();
-  }
+  settings_into<sim::Limits>(limits, plant.limits);
   if (!obstacles.is_none()) {
     if (!py::isinstance<py::sequence>(obstacles))
       throw py::type_error("obstacles: expected a list of obstacles, got " + describe(obstacles));
     plant.world = world_from(py::reinterpret_borrow<py::sequence>(obstacles));
   }
-  plant.link_radius = link_radius;
-  if (!contact.is_none()) {
-    if (!py::isinstance<ContactParams<double>>(contact))
-      throw py::type_error("contact: expected None or an nrplanar.Contact, got " + describe(contact));
-    plant.contact = contact.cast<ContactParams<double>>();
-  }
+  settings_into<sim::Collision>(collision, plant.collision);
+  settings_into<ContactParams<double>>(contact, plant.contact);
+  settings_into<ForceSensorParams<double>>(force_sensor, plant.force_sensor);
   return plant;
 }
 
@@ -203,13 +220,14 @@ sim::Result run_released(bool python_involved, sim::Options& o, const py::object
 
 sim::Result run_dynamic(PyModel& p, const py::object& controller, const py::object& task, const py::object& q0,
                         const py::object& qd0, const py::object& options, const py::object& observer,
-                        const py::object& limits, const py::object& obstacles, double link_radius,
+                        const py::object& limits, const py::object& obstacles, const py::object& collision,
                         const py::object& cancel, const py::object& contact,
-                        const std::vector<std::string>& sensitivities, bool exact_jacobian) {
+                        const std::vector<std::string>& sensitivities, bool exact_jacobian,
+                        const py::object& force_sensor) {
   const long n = p.model.n();
   const VectorXd q = vector_of(q0, "q0", n), qd = vector_of(qd0, "qd0", n);
   sim::Options o = options_of(options, observer);
-  const sim::Plant plant = plant_of(limits, obstacles, link_radius, contact);
+  const sim::Plant plant = plant_of(limits, obstacles, collision, contact, force_sensor);
   bool python_involved = !observer.is_none();
   if (!sensitivities.empty() || exact_jacobian) {  // the derivatives need the built-ins' C++ code
     if (py::isinstance<PyController>(controller)) builtin(controller, n, false);
@@ -219,10 +237,12 @@ sim::Result run_dynamic(PyModel& p, const py::object& controller, const py::obje
     return run_released(python_involved, o, cancel,
                         [&] { return sim::simulate_differentiated(p.model, cb, tb, q, qd, d, o, plant); });
   }
-  const sim::TaskFunction task_fn = task_from(task, python_involved);
+  const sim::TaskFunction task_fn = task_from(task, p.model, q, python_involved);
   sim::ControllerFunction ctrl;
+  sim::Signals signals;         // what a built-in controller reports, recorded at the samples
+  sim::ControllerStates states;  // and its internal states, integrated with the arm
   if (py::isinstance<PyController>(controller)) {
-    ctrl = builtin(controller, n, false).make();
+    ctrl = builtin(controller, n, false).make(&signals, &states);
   } else if (PyCallable_Check(controller.ptr())) {
     python_involved = true;
     py::function f = py::reinterpret_borrow<py::function>(controller);
@@ -233,19 +253,20 @@ sim::Result run_dynamic(PyModel& p, const py::object& controller, const py::obje
     throw py::type_error("controller: expected a built-in controller or a callable (t, q, qd) -> tau, got " +
                          describe(controller));
   }
-  return run_released(python_involved, o, cancel, [&] { return sim::simulate(p.model, ctrl, task_fn, q, qd, o, plant); });
+  return run_released(python_involved, o, cancel,
+                      [&] { return sim::simulate(p.model, ctrl, task_fn, q, qd, o, plant, signals, states); });
 }
 
 sim::Result run_kinematic(PyModel& p, const py::object& controller, const py::object& task, const py::object& q0,
                           const py::object& options, const py::object& observer, const py::object& limits,
-                          const py::object& obstacles, double link_radius, const py::object& cancel,
-                          const py::object& contact) {
+                          const py::object& obstacles, const py::object& collision, const py::object& cancel,
+                          const py::object& contact, const py::object& force_sensor) {
   const long n = p.model.n();
   const VectorXd q = vector_of(q0, "q0", n);
   sim::Options o = options_of(options, observer);
-  const sim::Plant plant = plant_of(limits, obstacles, link_radius, contact);
+  const sim::Plant plant = plant_of(limits, obstacles, collision, contact, force_sensor);
   bool python_involved = !observer.is_none();
-  const sim::TaskFunction task_fn = task_from(task, python_involved);
+  const sim::TaskFunction task_fn = task_from(task, p.model, q, python_involved);
   sim::VelocityFunction ctrl;
   if (py::isinstance<PyController>(controller)) {
     ctrl = builtin(controller, n, true).make_velocity();
@@ -268,6 +289,25 @@ py::array view(const M& m, py::handle owner) {
   return py::array(py::dtype::of<double>(), {m.rows(), m.cols()},
                    {static_cast<py::ssize_t>(sizeof(double)), static_cast<py::ssize_t>(sizeof(double) * m.rows())},
                    m.data(), owner);
+}
+
+/// The blocks of a sensitivity matrix (Result::sensitivity, tau_sensitivity: column d j + i is component i's
+/// derivative by the flat parameter j) by parameter name, each (T, d, size) (a copy).
+py::dict named_sensitivities(const sim::Result& r, const Eigen::MatrixXd& m, long d) {
+  py::dict out;
+  const long T = r.size();
+  if (m.cols() == 0) return out;
+  long j0 = 0;
+  for (const auto& [name, size] : r.sensitivity_parameters) {
+    py::array_t<double> a({T, d, size});
+    auto v = a.mutable_unchecked<3>();
+    for (long k = 0; k < T; ++k)
+      for (long i = 0; i < d; ++i)
+        for (long j = 0; j < size; ++j) v(k, i, j) = m(k, d * (j0 + j) + i);
+    out[py::str(name)] = a;
+    j0 += size;
+  }
+  return out;
 }
 
 }  // namespace
@@ -312,6 +352,9 @@ void bind_sim(py::module_& m) {
                              "from t0 [J] (T, 4): work on the arm of the normal forces, of the friction forces, "
                              "energy dissipated by the contact, and the energy it stores now; the first two sum "
                              "to -(stored - stored at t0) - dissipated")
+      .def_property_readonly("measured_force", [](py::handle self) { return view(self.cast<const sim::Result&>().measured_force, self); },
+                             "the tip force the controller was given [N] (T, 2): the contact's, or the force "
+                             "sensor's reading; (0, 0) without a contact")
       .def_property_readonly(
           "events",
           [](const sim::Result& r) {
@@ -357,23 +400,27 @@ void bind_sim(py::module_& m) {
           },
           "the solver's counters (dict)")
       .def_property_readonly(
-          "sensitivity",
+          "sensitivity", [](const sim::Result& r) { return named_sensitivities(r, r.sensitivity, 2 * r.q.cols()); },
+          "forward sensitivities d[q, qd](t)/dp by parameter name, each (T, 2n, size) (a copy); empty without")
+      .def_property_readonly(
+          "signals",
           [](const sim::Result& r) {
             py::dict out;
-            const long T = r.size(), d = r.q.cols() + r.qd.cols();
-            long j0 = 0;
-            for (const auto& [name, size] : r.sensitivity_parameters) {
-              py::array_t<double> a({T, d, size});
-              auto v = a.mutable_unchecked<3>();
-              for (long k = 0; k < T; ++k)
-                for (long i = 0; i < d; ++i)
-                  for (long j = 0; j < size; ++j) v(k, i, j) = r.sensitivity(k, d * (j0 + j) + i);
-              out[py::str(name)] = a;
-              j0 += size;
-            }
+            for (std::size_t j = 0; j < r.signal_names.size(); ++j)
+              out[py::str(r.signal_names[j])] = Eigen::VectorXd(r.signals.col(static_cast<long>(j)));
             return out;
           },
-          "forward sensitivities d[q, qd](t)/dp by parameter name, each (T, 2n, size) (a copy); empty without")
+          "what the built-in controller reports after each call (its signals), by name, each (T,) (a copy); empty "
+          "for a controller without any, a Python controller, or record_torques=False")
+      .def_property_readonly(
+          "tau_sensitivity",
+          [](const sim::Result& r) { return named_sensitivities(r, r.tau_sensitivity, r.q.cols()); },
+          "the commanded torques' sensitivities d tau(t)/dp by parameter name, each (T, n, size) (a copy); empty "
+          "without sensitivities or with record_torques=False")
+      .def_property_readonly(
+          "error_sensitivity", [](const sim::Result& r) { return named_sensitivities(r, r.error_sensitivity, 2); },
+          "the task error's sensitivities d(x_ref - x)(t)/dp by parameter name, each (T, 2, size) (a copy); empty "
+          "without sensitivities or without a task")
       .def("__len__", [](const sim::Result& r) { return r.size(); })
       .def("__repr__", [](const sim::Result& r) {
         std::ostringstream os;
@@ -388,22 +435,26 @@ void bind_sim(py::module_& m) {
 nrplanar.simulate() is the function to call: it fills in defaults, accepts the options as keywords and returns an
 nrplanar.Result. Here: model, controller (a built-in controller or a callable (t, q, qd) -> tau), task (None, a
 built-in task or a callable t -> (x, xd, xdd)), q0 [rad] (n,), qd0 [rad/s] (n,), options (SolverOptions),
-observer (None or a callable (t, q, x, steps) -> bool called after every output sample; False stops the run),
-limits (None or a Limits), obstacles (None or a list), link_radius [m] (the links' capsule radius), cancel
+observer (None or a callable (t, q, x, steps, contact) -> bool called after every output sample, contact None or
+the pairs' (points, forces), each (P, 2); False stops the run),
+limits (None or a Limits), obstacles (None or a list), collision (None or a Collision: the links' capsules), cancel
 (None or a threading.Event: set, it stops the run within milliseconds, as Ctrl-C does), contact (None or a
 Contact: the obstacles become surfaces the arm presses and slides on), sensitivities (names of parameters: the
 record's .sensitivity then holds d[q, qd]/dp for each), exact_jacobian (Newton's Jacobian from AutoDiff); both need
-a built-in controller and task.)doc",
+a built-in controller and task; force_sensor (None or a ForceSensor: what the controller measures of the contact
+force at the tip).)doc",
         py::arg("model"), py::arg("controller"), py::arg("task"), py::arg("q0"), py::arg("qd0"), py::arg("options"),
         py::arg("observer") = py::none(), py::arg("limits") = py::none(), py::arg("obstacles") = py::none(),
-        py::arg("link_radius") = 0.0, py::arg("cancel") = py::none(), py::arg("contact") = py::none(),
-        py::arg("sensitivities") = std::vector<std::string>{}, py::arg("exact_jacobian") = false);
+        py::arg("collision") = py::none(), py::arg("cancel") = py::none(), py::arg("contact") = py::none(),
+        py::arg("sensitivities") = std::vector<std::string>{}, py::arg("exact_jacobian") = false,
+        py::arg("force_sensor") = py::none());
   m.def("simulate_kinematic", &run_kinematic, R"doc(Kinematic closed-loop simulation (state q, input qd); returns the native record.
 
 controller: a kinematic built-in controller (ClikControl) or a callable (t, q) -> qd; the rest as for simulate.)doc",
         py::arg("model"), py::arg("controller"), py::arg("task"), py::arg("q0"), py::arg("options"),
         py::arg("observer") = py::none(), py::arg("limits") = py::none(), py::arg("obstacles") = py::none(),
-        py::arg("link_radius") = 0.0, py::arg("cancel") = py::none(), py::arg("contact") = py::none());
+        py::arg("collision") = py::none(), py::arg("cancel") = py::none(), py::arg("contact") = py::none(),
+        py::arg("force_sensor") = py::none());
 }
 
 }  // namespace nrplanar::python

@@ -7,19 +7,20 @@
 array([3., 0.])
 """
 
-from ._nrplanar import (CollisionError, Contact, Controller, Criterion, Limits, Model, Obstacle, ParameterError,
-                        SimulationError, SimulationResult, SolverOptions, Task, __version__)
+from ._nrplanar import (Collision, CollisionError, Contact, Controller, Criterion, ForceSensor, Limits, Model,
+                        Obstacle, ParameterError, SimulationError, SimulationResult, SolverOptions, Task, __version__)
 from ._nrplanar import (aba, aba_derivatives, center_of_mass, clearance, coriolis_matrix, crba, dynmodel, energy,
-                        forward_dynamics, gravity, jacobian_com, joint_positions, kinematics, kinetic_energy,
-                        kinmodel, nonlinear_effects, potential_energy, rnea, rnea_derivatives)
+                        forward_dynamics, gravity, jacobian_com, joint_positions, joint_torques, kinematics,
+                        kinetic_energy, kinmodel, nonlinear_effects, potential_energy, rnea, rnea_derivatives)
 from ._nrplanar import (ExcitationError, Identification, base_map, base_parameters, identify, parameter_names,
                         regressor, standard_parameters)
 from . import kinds, viewer
 from .kinds import *  # noqa: F401,F403  the controllers, tasks, criteria and obstacles of the catalog
 from .arms import example_arm
-from ._nrplanar import (InfeasiblePathError, JointPath, RedundantTiming, TimeOptimalResult, time_optimal,
+from ._nrplanar import (InfeasiblePathError, JointPath, RedundantTiming, TimedPath, TimeOptimalResult, time_optimal,
                         time_optimal_redundant)
 from .excitation import FourierTrajectory, excitation_trajectory, stacked_condition
+from .gradient import Gradient, Tuning, gradient, tune
 from .result import Result
 from .simulation import simulate, simulate_kinematic
 from .study import simulate_many
@@ -45,13 +46,13 @@ _refuse_bare_new(Model)
 __all__ = ["Model", "kinmodel", "dynmodel", "joint_positions",
            "rnea", "nonlinear_effects", "gravity", "crba", "aba", "forward_dynamics", "coriolis_matrix", "kinematics",
            "kinetic_energy", "potential_energy", "energy", "center_of_mass", "jacobian_com", "rnea_derivatives",
-           "aba_derivatives", "clearance",
+           "aba_derivatives", "clearance", "joint_torques",
            "regressor", "base_parameters", "standard_parameters", "parameter_names", "base_map", "identify",
            "Identification", "ExcitationError", "FourierTrajectory", "excitation_trajectory", "stacked_condition",
-           "simulate", "simulate_kinematic", "simulate_many", "Result", "example_arm", "SolverOptions", "Limits",
-           "Contact", "SimulationResult", "SimulationError", "CollisionError", "ParameterError", "Controller", "Task",
+           "simulate", "simulate_kinematic", "simulate_many", "Result", "gradient", "tune", "Gradient", "Tuning", "example_arm", "SolverOptions", "Limits",
+           "Collision", "Contact", "ForceSensor", "SimulationResult", "SimulationError", "CollisionError", "ParameterError", "Controller", "Task",
            "Criterion", "Obstacle",
            "viewer", "show", "gallery", "report",
-           "time_optimal", "time_optimal_redundant", "JointPath", "TimeOptimalResult", "RedundantTiming",
+           "time_optimal", "time_optimal_redundant", "JointPath", "TimeOptimalResult", "RedundantTiming", "TimedPath",
            "InfeasiblePathError",
            *kinds.__all__]

@@ -19,10 +19,12 @@ from __future__ import annotations
 import dataclasses
 import inspect
 import math
+import typing
 
 from . import _nrplanar
 
-GROUPS = ("arm", "controller", "task", "criterion", "obstacle", "solver", "limits", "contact")
+# The groups of kinds in the order the module registers them (arm, controller, task, ..., contact, force_sensor).
+GROUPS = tuple(dict.fromkeys(d["group"] for d in _nrplanar._catalog()))
 # What the kinds of a group are built for: the arm is the first argument of a controller or a criterion.
 NEEDS_MODEL = ("controller", "criterion")
 # Python types of the catalog's value types, for signatures and stubs.
@@ -60,6 +62,14 @@ class Field:
             value < hi if hi_open else value <= hi)
 
 
+class Signal(typing.NamedTuple):
+    """What a controller reports after each call (its C++ signals() table), recorded in Result.signals."""
+
+    name: str
+    unit: str
+    doc: str
+
+
 @dataclasses.dataclass(frozen=True)
 class Entry:
     """A kind: its group ("controller", ...), run-file name, class name, summary and fields; a controller also
@@ -72,6 +82,7 @@ class Entry:
     fields: tuple
     follows_task: bool = False
     kinematic: bool = False
+    signals: tuple = ()  # a controller's reports after each call (Result.signals): Signal rows
 
     def field(self, name: str) -> Field:
         for f in self.fields:
@@ -93,7 +104,8 @@ def _load() -> tuple:
                              range_text=f["range_text"], choices=tuple(f["choices"]), required=f["required"],
                              from_tip=f["from_tip"], default=f["default"], from_world=f["from_world"])
                        for f in e["fields"])
-        out.append(Entry(e["group"], e["name"], e["title"], e["summary"], fields, e["follows_task"], e["kinematic"]))
+        out.append(Entry(e["group"], e["name"], e["title"], e["summary"], fields, e["follows_task"], e["kinematic"],
+                         tuple(Signal(g["name"], g["unit"], g["doc"]) for g in e["signals"])))
     return tuple(out)
 
 
@@ -170,6 +182,9 @@ def docstring(e: Entry) -> str:
             head += f", one of {', '.join(f.choices)}"
         head += ", required" if f.required else f", default {f.default!r}"
         lines.append(head + "\n    " + f.doc)
+    if e.signals:
+        lines += ["", "Reports after each call (Result.signals):"]
+        lines += [g.name + (f" [{g.unit}]" if g.unit else "") + f"\n    {g.doc}" for g in e.signals]
     return "\n".join(lines)
 
 
@@ -200,6 +215,8 @@ def markdown() -> str:
             params = ", ".join(
                 f"`{f.name}`" + (f" [{f.unit}]" if f.unit else "") + ("" if f.required else f" = {_short(f.default)}")
                 for f in e.fields) or "none"
+            if e.signals:
+                params += "; reports " + ", ".join(f"`{g.name}`" for g in e.signals)
             rows.append(f"| {group}: `{e.title}` | `{e.name}` | {params} |")
     return "\n".join(rows) + "\n"
 
@@ -236,12 +253,12 @@ def stub() -> str:
            "from numpy.typing import ArrayLike", "",
            "from ._nrplanar import Controller, Criterion, Model, Obstacle, SolverOptions, Task", ""]
     titles = []
+    factories = {"controller": "Controller", "task": "Task", "criterion": "Criterion", "obstacle": "Obstacle"}
     for e in ENTRIES:
-        if e.group in ("arm", "solver", "limits", "contact"):
-            continue  # Model, SolverOptions, Limits and Contact are classes of the compiled module: typed_module_stub
+        if e.group not in factories:
+            continue  # the settings (Model, SolverOptions, Limits, ...) are classes of the compiled module
         titles.append(e.title)
-        returns = {"controller": "Controller", "task": "Task", "criterion": "Criterion",
-                   "obstacle": "Obstacle"}[e.group]
+        returns = factories[e.group]
         first = ["model: Model"] if e.group in NEEDS_MODEL else []
         out.append(f"def {e.title}({_arguments(e, first)}) -> {returns}: ...")
     out += ["", f"__all__ = {titles!r}", ""]
@@ -250,7 +267,8 @@ def stub() -> str:
 
 def typed_module_stub(text: str) -> str:
     """The compiled module's stub (as pybind11-stubgen writes it) with the catalog's typed keywords in place of
-    the generic ``*args, **kwargs`` of Model, Model.uniform and SolverOptions."""
+    the generic ``*args, **kwargs`` of Model, Model.uniform and the settings' classes (SolverOptions, Limits,
+    Collision, Contact, ForceSensor)."""
     arm, uniform = entry("arm", "links"), entry("arm", "uniform")
     array = "numpy.typing.ArrayLike"
     text = text.replace("def __init__(self, *args, **kwargs) -> None:",
@@ -260,7 +278,9 @@ def typed_module_stub(text: str) -> str:
     # their classes' constructors: keywords only, or (Contact) the fields in order too
     for e, generic, first in ((entry("solver", "solver"), "**kwargs", ["self", "*"]),
                               (entry("limits", "limits"), "**kwargs", ["self", "*"]),
-                              (entry("contact", "contact"), "*args, **kwargs", ["self"])):
+                              (entry("collision", "collision"), "**kwargs", ["self", "*"]),
+                              (entry("contact", "contact"), "*args, **kwargs", ["self"]),
+                              (entry("force_sensor", "force_sensor"), "**kwargs", ["self", "*"])):
         head = f"class {e.title}:"
         start = text.index(head)
         old = f"def __init__(self, {generic}) -> None:"

@@ -11,8 +11,13 @@ import numpy as np
 EPILOG = """examples:
   nrplanar run --example line5r            the paper's Fig. 2: 5-R arm, straight line, control (16)
   nrplanar run --example path4r --out res  the paper's Fig. 3: 4-R arm, splined path, constant path velocity
+  nrplanar run --example obstacles7r       a 7-R arm past two circles within joint limits (SNS, clearance)
+  nrplanar run --example wipe4r            a 4-R arm wiping a wall at 10 N (hybrid force control, contact)
   nrplanar example line5r > my.toml        start a run file of your own from an embedded one
   nrplanar run my.toml --html              simulate it; results, figure, animation and viewer go to [output] dir
+  nrplanar tune --example line5r --cost tracking=1e6 --cost effort=1e-6
+                                           tune Kp, Kv of line5r by the run's exact gradient
+  nrplanar identify out/run.npz --noise 0.5 the base parameters from a saved run's motion and torques
   nrplanar catalog                         every controller, task and criterion with its parameters
   nrplanar gui                             the simulation window
 """
@@ -46,10 +51,75 @@ def _run(args) -> int:
     s = result.stats
     error = np.linalg.norm(result.error, axis=1)
     accuracy = f"max task error {np.max(error):.3g} m" if np.isfinite(error).all() else "no task"
+    if result.clearance is not None:
+        accuracy += f"; min clearance {np.min(result.clearance):.4g} m"
+    if result.contact_force is not None:
+        accuracy += f"; contact force up to {np.max(np.linalg.norm(result.contact_force, axis=1)):.4g} N"
     print(f"{run.source}: {result.t[-1]:g} s simulated in {wall * 1e3:.1f} ms ({s['steps']} steps, "
           f"{s['rhs_evals']} right-hand sides); {accuracy}")
     for path in written:
         print(f"wrote {path}")
+    return 0
+
+
+def _terms(items) -> dict:
+    """--cost TERM[=WEIGHT] arguments as the weights of nrplanar.gradient's cost."""
+    out = {}
+    for item in items or ["tracking"]:
+        name, _, weight = item.partition("=")
+        try:
+            out[name] = float(weight) if weight else 1.0
+        except ValueError:
+            raise ValueError(f"--cost: {item!r} is not TERM or TERM=WEIGHT with a number") from None
+    return out
+
+
+def _tune(args) -> int:
+    import os
+
+    from . import runfile
+    from .gradient import tune
+    from .schema import RunFileError
+
+    if (args.file is None) == (args.example is None):
+        raise RunFileError("tune: give a run file or --example NAME (one of the two)")
+    run = runfile.example(args.example) if args.example else runfile.load(args.file)
+    wall = time.perf_counter()
+    t = tune(run, _terms(args.cost), args.wrt, max_iterations=args.max_iterations,
+             penalty={k: 1.0 for k in args.wrt} if args.penalty else None)
+    wall = time.perf_counter() - wall
+    print(f"{run.source}: cost {t.cost_start:.6g} -> {t.cost_tuned:.6g} in {t.optimizer.nit} iterations, "
+          f"{t.runs} differentiated runs, {wall:.2f} s ({t.optimizer.message})")
+    for k in args.wrt:
+        print(f"  {k}: {t.start[k]:.6g} -> {t.tuned[k]:.6g}")
+    out = args.out or t.run.output.get("dir") or "."
+    os.makedirs(out, exist_ok=True)
+    path = os.path.join(out, f"{t.run.output.get('name', 'run')}.tuned.toml")
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(runfile.dumps(t.run))
+    print(f"wrote {path}")
+    return 0
+
+
+def _identify(args) -> int:
+    import nrplanar
+
+    result = nrplanar.Result.load(args.result)
+    model = result.model()
+    tau = result.tau if args.torques == "commanded" else result.tau_applied
+    if tau is None or tau.shape[1] == 0 or result.qdd.shape[1] == 0:
+        raise ValueError(f"{args.result}: no {args.torques} torques or accelerations in this result (a kinematic "
+                         "run, or one saved with record_torques=False)")
+    if args.noise < 0:
+        raise ValueError(f"--noise: the torque noise's standard deviation must be >= 0, got {args.noise}")
+    measured = tau + np.random.default_rng(args.seed).normal(0.0, args.noise, tau.shape) if args.noise else tau
+    est = nrplanar.identify(model, result.q, result.qd, result.qdd, measured, friction=args.friction)
+    truth = nrplanar.base_parameters(model, friction=args.friction)
+    print(f"{args.result}: {est.samples} samples, condition {est.condition:.3g}, residual sigma {est.sigma:.3g} N m")
+    print(f"{'parameter':12} {'estimate':>14} {'std error':>11} {'model':>14} {'(est-model)/se':>15}")
+    for name, th, se, tr in zip(est.names, est.theta, est.std_error, truth):
+        z = f"{(th - tr) / se:15.2f}" if se > 0 else f"{'-':>15}"
+        print(f"{name:12} {th:14.8g} {se:11.3g} {tr:14.8g} {z}")
     return 0
 
 
@@ -99,6 +169,26 @@ def main(argv=None) -> int:
     p = sub.add_parser("example", help="print an embedded run file")
     p.add_argument("name", choices=examples())
     p.set_defaults(func=_example)
+    p = sub.add_parser("tune", help="tune controller or task parameters of a run by its exact gradient (L-BFGS-B)")
+    p.add_argument("file", nargs="?", help="the run file")
+    p.add_argument("--example", choices=examples(), help="an embedded run instead of a file")
+    p.add_argument("--wrt", nargs="+", default=["Kp", "Kv"], help="the scalar parameters to tune (default: Kp Kv)")
+    p.add_argument("--cost", action="append", metavar="TERM[=WEIGHT]",
+                   help="a cost term and its weight, repeatable: tracking, effort, terminal (default: tracking)")
+    p.add_argument("--penalty", action="store_true",
+                   help="add (p / p_start)^2 for each parameter, so that the gains stay moderate")
+    p.add_argument("--max-iterations", type=int, default=50, help="L-BFGS-B's iteration limit (default: 50)")
+    p.add_argument("--out", help="folder for NAME.tuned.toml (default: the run file's [output] dir)")
+    p.set_defaults(func=_tune)
+    p = sub.add_parser("identify", help="least-squares base parameters from a saved run (npz/csv) beside its model's")
+    p.add_argument("result", help="a result file written by nrplanar run or Result.save")
+    p.add_argument("--noise", type=float, default=0.0, help="Gaussian torque noise to add first [N m] (default: 0)")
+    p.add_argument("--seed", type=int, default=1, help="the noise's seed (default: 1)")
+    p.add_argument("--friction", choices=["none", "diagonal", "full"],
+                   help="the friction parameters to identify (default: those of the run's model)")
+    p.add_argument("--torques", choices=["commanded", "applied"], default="commanded",
+                   help="which recorded torques are the measurement (default: commanded)")
+    p.set_defaults(func=_identify)
     p = sub.add_parser("catalog", help="list the controllers, tasks, criteria and options with their parameters")
     group = p.add_mutually_exclusive_group()
     group.add_argument("--markdown", action="store_true", help="as the README's table")

@@ -18,7 +18,12 @@ from .files import atomic_write, temporary_beside
 ARRAYS = ("t", "q", "qd", "qdd", "tau", "x", "xd", "x_ref", "xd_ref", "error")
 # present only in runs that have them; P = the contact's pairs (elements x obstacles)
 OPTIONAL = ("tau_applied", "clearance", "contact_force", "contact_point", "contact_pair_force", "contact_state",
-            "contact_energy")
+            "contact_energy", "measured_force")
+# the sensitivities' dicts, saved as one array per parameter under "<dict>.<name>": (T, 2n, size), (T, n, size)
+# and (T, 2, size)
+SENSITIVITIES = ("sensitivity", "tau_sensitivity", "error_sensitivity")
+# the dicts saved as one array per entry under "<dict>.<name>": the sensitivities and the controller's signals (T,)
+DICTS = SENSITIVITIES + ("signals",)
 FORMAT = 1  # of the files: the header records every array's shape, so that a load can check what it reads
 
 
@@ -41,7 +46,8 @@ class Result:
     # optional, from the limits and contact issues: torques after saturation (T, n) [N m], the smallest obstacle
     # distance (T,) [m], the contact force (T, 2) [N]; each pair's point (T, 2P) [m] (NaN while apart), force
     # (T, 2P) [N] and state (T, P: 0 apart, 1 stick, 2 slip); the contact's work on the arm, normal and friction,
-    # the energy it dissipated (integrals from t0) and the energy it stores (T, 4) [J]; None when the run has none
+    # the energy it dissipated (integrals from t0) and the energy it stores (T, 4) [J]; the tip force the controller
+    # was given, the true one or the force sensor's reading (T, 2) [N]; None when the run has none
     tau_applied: np.ndarray | None = None
     clearance: np.ndarray | None = None
     contact_force: np.ndarray | None = None
@@ -49,11 +55,18 @@ class Result:
     contact_pair_force: np.ndarray | None = None
     contact_state: np.ndarray | None = None
     contact_energy: np.ndarray | None = None
+    measured_force: np.ndarray | None = None
     # what happened on the way, in time order: dicts with time [s], kind, index, other, value (see SimulationResult)
     events: list = dataclasses.field(default_factory=list)
-    # forward sensitivities by parameter name, each (T, 2n, size): d[q, qd](t)/dp (simulate(sensitivities=...));
-    # kept in memory only, not in the files
+    # forward sensitivities by parameter name (simulate(sensitivities=...)), each (T, 2n, size): d[q, qd](t)/dp;
+    # beside them the commanded torques', each (T, n, size): d tau(t)/dp (empty with record_torques=False), and
+    # the task error's, each (T, 2, size): d(x_ref - x)(t)/dp (empty without a task)
     sensitivity: dict = dataclasses.field(default_factory=dict)
+    tau_sensitivity: dict = dataclasses.field(default_factory=dict)
+    error_sensitivity: dict = dataclasses.field(default_factory=dict)
+    # what a built-in controller reports after each call, by name, each (T,): SnsControl's task scale "scale" and
+    # its "saturated" rows (empty for controllers without signals, Python controllers, record_torques=False)
+    signals: dict = dataclasses.field(default_factory=dict)
 
     @classmethod
     def from_native(cls, native, meta: dict | None = None) -> "Result":
@@ -67,7 +80,10 @@ class Result:
         stats = native.stats if isinstance(native.stats, dict) else {
             k: getattr(native.stats, k) for k in dir(native.stats) if not k.startswith("_")}
         return cls(**arrays, stats=dict(stats), meta=dict(meta or {}), events=list(getattr(native, "events", [])),
-                   sensitivity=dict(getattr(native, "sensitivity", {})))
+                   sensitivity=dict(getattr(native, "sensitivity", {})),
+                   tau_sensitivity=dict(getattr(native, "tau_sensitivity", {})),
+                   error_sensitivity=dict(getattr(native, "error_sensitivity", {})),
+                   signals=dict(getattr(native, "signals", {})))
 
     @property
     def n(self) -> int:
@@ -103,6 +119,7 @@ class Result:
         header records the shape of every array, which :meth:`load` checks."""
         path = os.fspath(path)
         arrays = self.arrays()
+        arrays.update({f"{d}.{name}": np.asarray(a) for d in DICTS for name, a in getattr(self, d).items()})
         header = {"format": FORMAT, "stats": self.stats, "meta": self.meta, "events": self.events,
                   "shapes": {k: list(a.shape) for k, a in arrays.items()}}
         if path.endswith(".npz"):
@@ -168,7 +185,8 @@ class Result:
                 width = int(np.prod(shape[1:])) if len(shape) > 1 else 1
                 arrays[k] = table[:, col:col + width].reshape(shape)
                 col += width
-        return cls(**arrays, stats=header["stats"], meta=header["meta"], events=header.get("events", []))
+        dicts = {d: {k.split(".", 1)[1]: arrays.pop(k) for k in list(arrays) if k.startswith(d + ".")} for d in DICTS}
+        return cls(**arrays, stats=header["stats"], meta=header["meta"], events=header.get("events", []), **dicts)
 
     # pictures ----------------------------------------------------------------------------------------------
     def _layout(self, model, snapshots: int):
@@ -181,6 +199,7 @@ class Result:
         fig = Figure(figsize=(11, 5), layout="constrained")
         grid = fig.add_gridspec(2, 2, width_ratios=[1.1, 1])
         plane = fig.add_subplot(grid[:, 0])
+        draw.obstacles(self.meta.get("obstacles"), plane)
         draw.snapshots(model or self.model(), self.q, plane, count=snapshots)
         upper = fig.add_subplot(grid[0, 1])
         lower = fig.add_subplot(grid[1, 1], sharex=upper)
@@ -201,10 +220,13 @@ class Result:
             ax.plot(self.x_ref[:, 0], self.x_ref[:, 1], "--", color="k", linewidth=1, label="reference")
         ax.legend(loc="best", fontsize="small")
         ax.set_title("motion in the x-y plane")
-        ax_tau.plot(self.t, self.tau)
         ax_tau.set_ylabel("tau [N m]")
-        ax_tau.legend([f"tau{i + 1}" for i in range(self.n)], fontsize="x-small", ncol=min(self.n, 5))
-        ax_tau.set_title("control signals")
+        if self.tau.shape[1]:
+            ax_tau.plot(self.t, self.tau)
+            ax_tau.legend([f"tau{i + 1}" for i in range(self.n)], fontsize="x-small", ncol=min(self.n, 5))
+            ax_tau.set_title("control signals")
+        else:  # a kinematic run, or a dynamic one with record_torques=False
+            ax_tau.set_title("control signals (not recorded)")
         ax_err.plot(self.t, self.error * 1e3)
         ax_err.set_ylabel("task error [mm]")
         ax_err.legend(["e_x", "e_y"], fontsize="x-small")
@@ -225,6 +247,31 @@ class Result:
         ax_q.set_title("joint trajectories")
         ax_v.plot(self.t, np.linalg.norm(self.xd, axis=1))
         ax_v.set_ylabel("path velocity [m/s]")
+        return self._written(fig, path)
+
+    def plot_world(self, path=None, *, activation: float | None = None):
+        """The run's world over time, one panel for each part the run has: the clearance (with obstacles), torque
+        saturation (commanded and applied tau with +-tau_max) and the joint stops (with limits), the contact's normal
+        and friction forces (with contact); see :mod:`nrplanar.plot`. Returns the Figure; writes it to `path`."""
+        from matplotlib.figure import Figure
+
+        from . import plot as draw
+
+        panels = []
+        if self.clearance is not None:
+            panels.append(lambda ax: draw.clearance(self, ax, activation=activation))
+        if self.meta.get("limits") is not None:
+            panels += [lambda ax: draw.saturation(self, ax), lambda ax: draw.joint_limits(self, ax)]
+        if self.contact_force is not None:
+            panels.append(lambda ax: draw.contact_forces(self, ax))
+        if not panels:
+            raise ValueError("the run has no obstacles, limits or contact to plot")
+        fig = Figure(figsize=(6, 2.4 * len(panels)), layout="constrained")
+        axes = fig.subplots(len(panels), 1, sharex=True, squeeze=False)[:, 0]
+        for ax, panel in zip(axes, panels):
+            panel(ax)
+        for ax in axes[:-1]:
+            ax.set_xlabel("")
         return self._written(fig, path)
 
     def to_html(self, path, **options) -> str:
@@ -291,8 +338,10 @@ def _column_names(shapes: dict) -> list:
     for k, shape in shapes.items():
         if len(shape) == 1:
             names.append(k)
-        elif k in ("x", "xd", "x_ref", "xd_ref", "error", "contact_force"):
+        elif k in ("x", "xd", "x_ref", "xd_ref", "error", "contact_force", "measured_force"):
             names += [f"{k}_x", f"{k}_y"]
+        elif len(shape) == 3:  # a sensitivity: component i, parameter entry j
+            names += [f"{k}_{i + 1}_{j + 1}" for i in range(shape[1]) for j in range(shape[2])]
         else:
             names += [f"{k}{i + 1}" for i in range(shape[1])]
     return names
@@ -312,9 +361,23 @@ def _checked_header(header, bad) -> dict:
     P = shapes.get("contact_state", [T, 0])[1] if len(shapes.get("contact_state", [T, 0])) == 2 else -1
     expected = {"q": [T, n], "qd": [T, n], "tau_applied": [T, n], "clearance": [T], "contact_force": [T, 2],
                 "contact_point": [T, 2 * P], "contact_pair_force": [T, 2 * P], "contact_state": [T, P],
-                "contact_energy": [T, 4],
+                "contact_energy": [T, 4], "measured_force": [T, 2],
                 **{k: [T, 2] for k in ("x", "xd", "x_ref", "xd_ref", "error")}}
+    names = {d: [k.split(".", 1)[1] for k in shapes if k.startswith(d + ".")] for d in SENSITIVITIES}
+    for d in SENSITIVITIES[1:]:
+        if names[d] and names[d] != names["sensitivity"]:
+            bad(f"{d} has the parameters {names[d]}, sensitivity {names['sensitivity']}")
+    rows_of = {"sensitivity": 2 * n, "tau_sensitivity": n, "error_sensitivity": 2}
     for k, shape in shapes.items():
+        if k.startswith("signals."):
+            if shape != [T]:
+                bad(f"{k} has shape {tuple(shape)}, expected ({T},)")
+            continue
+        if k.split(".", 1)[0] in SENSITIVITIES and "." in k:
+            rows = rows_of[k.split(".", 1)[0]]
+            if len(shape) != 3 or shape[:2] != [T, rows] or shape[2] < 1:
+                bad(f"{k} has shape {tuple(shape)}, expected ({T}, {rows}, size >= 1)")
+            continue
         if k not in ARRAYS + OPTIONAL:
             bad(f"unknown array {k!r}")
         if k in ("qdd", "tau"):

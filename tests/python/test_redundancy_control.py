@@ -44,6 +44,33 @@ def test_plain_control_collides_and_the_avoiding_controllers_pass():
         assert np.abs(r.error).max() < 1e-6  # the tip task is the primary one: untouched by the avoidance
 
 
+def test_the_links_capsule_radius_reaches_the_recorded_clearance_and_the_collision():
+    model = arm()
+    criterion = nr.ObstacleClearance(model, obstacles=OBSTACLES, activation=0.15, link_radius=0.03)
+    control = nr.PseudoinverseControl(model, Kp=400, Kv=40, null_damping=2.0, criterion=criterion, criterion_gain=400.0)
+    r = run(model, control, obstacles=OBSTACLES, link_radius=0.03)  # a keyword of the Collision table
+    same = run(model, control, obstacles=OBSTACLES, collision=nr.Collision(link_radius=0.03))
+    np.testing.assert_array_equal(r.clearance, same.clearance)
+    assert r.meta["collision"] == {"link_radius": 0.03}
+    d, _ = nr.clearance(model, r.q, OBSTACLES, link_radius=0.03)
+    np.testing.assert_allclose(r.clearance, d, rtol=0, atol=1e-12)
+    thin, _ = nr.clearance(model, r.q, OBSTACLES)
+    np.testing.assert_allclose(thin - r.clearance, 0.03, rtol=0, atol=1e-12)  # a capsule is the segment, grown
+    # (16) without avoidance: fat links touch earlier than thin ones
+    plain = nr.PseudoinverseControl(model, Kp=400, Kv=40, null_damping=2.0)
+    times = []
+    for radius in (0.0, 0.03):
+        with pytest.raises(nr.CollisionError) as hit:
+            run(model, plain, obstacles=OBSTACLES, link_radius=radius)
+        times.append(hit.value.time)
+    assert times[1] < times[0]
+    with pytest.raises(nr.ParameterError) as bad:
+        run(model, plain, obstacles=OBSTACLES, link_radius=-0.01)
+    assert bad.value.field == "link_radius"
+    with pytest.raises(TypeError, match="collision"):
+        run(model, plain, obstacles=OBSTACLES, collision=3)
+
+
 def test_the_clearance_criterion_is_the_clearance_query():
     model = arm()
     q = Q0 + 0.1
@@ -80,3 +107,24 @@ def test_bad_parameters_name_the_field():
         nr.SnsControl(model, q_min=np.zeros(N), q_max=-np.ones(N))
     with pytest.raises(ValueError, match="projection"):
         nr.TaskPriorityControl(model, projection="sideways")
+
+
+def test_sns_reports_its_task_scale_at_every_sample_and_the_files_keep_it(tmp_path):
+    """Result.signals: SNS's task scale s (1 while the task fits, < 1 when scaled down to the acceleration limits)
+    and its saturated rows, through the result files."""
+    model = arm()
+    sns = nr.SnsControl(model, Kp=400, Kv=40, null_damping=2.0, qdd_max=np.full(N, 0.5))
+    r = run(model, sns)
+    from nrplanar import catalog
+    assert list(r.signals) == [g.name for g in catalog.entry("controller", "sns").signals] == ["scale", "saturated"]
+    assert "Reports after each call" in nr.SnsControl.__doc__ and "scale" in catalog.markdown()
+    s = r.signals["scale"]
+    assert s.shape == (len(r.t),) and s.max() == 1.0 and 0.0 <= s.min() < 0.9
+    assert np.all(np.abs(r.qdd) <= 0.5 + 1e-9)
+    assert np.all(r.signals["saturated"][s < 1] >= 1)
+    for name in ("r.npz", "r.csv"):
+        back = nr.Result.load(r.save(tmp_path / name))
+        for k, a in r.signals.items():
+            np.testing.assert_array_equal(back.signals[k], a)
+    assert run(model, nr.PseudoinverseControl(model, Kp=400, Kv=40)).signals == {}
+    assert run(model, sns, record_torques=False).signals == {}

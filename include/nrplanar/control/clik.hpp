@@ -45,13 +45,15 @@ struct ClikParams : NullSpace<Scalar, N>, SingularTolerance {
 template <typename Scalar, int N = Eigen::Dynamic>
 class ClikControl {
  public:
+  /// Its parameters: gain K, null-space term, damped least-squares factor, singular tolerance.
   using Params = ClikParams<Scalar, N>;
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
   static constexpr bool kinematic = Params::kind.flags & catalog::velocity_level;  ///< its output is qd
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
   explicit ClikControl(const Model<Scalar, N>& model, const Params& params = {})
-      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)), point_(model_),
+      : model_(model), data_(model_, Storage::linear), p_((catalog::check(params, model.n()), params)), point_(model_),
         Jp_(model.n()), zero_(Vector::Zero(model.n())), z_(Vector::Zero(model.n())), grad_(Vector::Zero(model.n())) {}
 
   /// Writes the joint velocity qd [rad/s] (dim n) for the joint angles q [rad] at time t [s].
@@ -61,7 +63,9 @@ class ClikControl {
                                [&](const auto& J, const auto& v) { resolve(J, v, q, qd); });
   }
 
+  /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
+  /// The workspace of the last compute(): the tip kinematics at its q (data().x, J).
   const Data<Scalar, N>& data() const { return data_; }
 
  private:

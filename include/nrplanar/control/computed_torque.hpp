@@ -35,21 +35,23 @@ struct ComputedTorqueParams {
 template <typename Scalar, int N = Eigen::Dynamic>
 class ComputedTorqueControl {
  public:
+  /// Its parameters: the joint set point and the joint gains.
   using Params = ComputedTorqueParams<Scalar, N>;
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
   ComputedTorqueControl(const Model<Scalar, N>& model, const Params& params)
-      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)), q_ref_(params.q_ref),
+      : model_(model), data_(model_, Storage::linear),
+        p_((catalog::check(params, model.n()), params)), q_ref_(params.q_ref),
         qd_ref_(Vector::Zero(model.n())), qdd_ref_(Vector::Zero(model.n())), a_(Vector::Zero(model.n())) {}
 
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s]; the task reference is not used.
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& /*ref*/,
                Vector& tau) {
-    detail::controller_terms(model_, data_, q, qd);
+    fast_kinematics(model_, data_, q, qd);  // x, J, Jd: all the law needs besides H qdd
     a_ = qdd_ref_ + p_.Kv * (qd_ref_ - qd) + p_.Kp * (q_ref_ - q);
-    tau.noalias() = data_.H * a_;
-    tau += data_.nle;
+    tau = rnea(model_, data_, q, qd, a_);  // H qdd + h + B qd + g in O(n), without forming H
   }
 
   /// Joint reference [rad], [rad/s], [rad/s^2] (dim n each).
@@ -58,7 +60,9 @@ class ComputedTorqueControl {
     qd_ref_ = qd_ref;
     qdd_ref_ = qdd_ref;
   }
+  /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
+  /// The workspace of the last compute(): the kinematics and rnea's quantities at its q, qd (a linear Data).
   const Data<Scalar, N>& data() const { return data_; }
 
  private:

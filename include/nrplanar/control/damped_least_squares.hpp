@@ -44,23 +44,27 @@ struct DampedLeastSquaresParams : TaskGains<Scalar>, NullSpace<Scalar, N> {
 template <typename Scalar, int N = Eigen::Dynamic>
 class DampedLeastSquaresControl {
  public:
+  /// Its parameters: task gains, null-space term and the damping schedule (epsilon, lambda_max).
   using Params = DampedLeastSquaresParams<Scalar, N>;
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
   explicit DampedLeastSquaresControl(const Model<Scalar, N>& model, const Params& params = {})
-      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)), point_(model_),
+      : model_(model), data_(model_, Storage::linear), p_((catalog::check(params, model.n()), params)), point_(model_),
         Jp_(model.n()), qdd_(Vector::Zero(model.n())), xi_(Vector::Zero(model.n())), grad_(Vector::Zero(model.n())) {}
 
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s] and the task reference at time t [s].
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
-    detail::controller_terms(model_, data_, q, qd);
+    fast_kinematics(model_, data_, q, qd);  // x, J, Jd: all the law needs besides H qdd
     detail::with_task(model_, data_, qd, ref, p_, point_, [&](const auto& J, const auto& a) { resolve(J, a, q, qd, tau); });
   }
 
   const Scalar& lambda2() const { return lambda2_; }  ///< damping lambda^2 of the last call [m^2/rad^2]
   const Vector& qdd() const { return qdd_; }          ///< the commanded joint acceleration [rad/s^2]
+  /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
+  /// The workspace of the last compute(): the kinematics and rnea's quantities at its q, qd (a linear Data).
   const Data<Scalar, N>& data() const { return data_; }
 
  private:
@@ -84,8 +88,7 @@ class DampedLeastSquaresControl {
       p_.evaluate(q, qd, xi_, grad_);
       detail::add_null_space(qdd_, Jp, J, xi_);
     }
-    tau.noalias() = data_.H * qdd_;
-    tau += data_.nle;
+    tau = rnea(model_, data_, q, qd, qdd_);  // H qdd + h + B qd + g in O(n), without forming H
   }
 
   Model<Scalar, N> model_;

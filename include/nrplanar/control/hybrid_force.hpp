@@ -15,7 +15,9 @@ inline namespace NRPLANAR_ABI {
 /// Parameters of HybridForceControl.
 template <typename Scalar, int N = Eigen::Dynamic>
 struct HybridForceParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTolerance {
+  /// A planar vector: a point, velocity or force in the base frame (dim 2).
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "hybrid_force", "HybridForceControl",
       "Hybrid position/force control along a surface of normal n (Raibert and Craig, in operational space): the "
@@ -27,6 +29,7 @@ struct HybridForceParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTole
   Scalar force = Scalar(10);                        ///< F_d [N]
   Scalar force_gain = Scalar(1);                    ///< Kf
   Scalar normal_damping = Scalar(50);               ///< Dn [1/s]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::tuple_cat(
         std::make_tuple(
@@ -59,30 +62,35 @@ struct HybridForceParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTole
 template <typename Scalar, int N = Eigen::Dynamic>
 class HybridForceControl {
  public:
+  /// Its parameters: surface normal, force set point and gain, normal damping, task gains, null-space term,
+  /// singular tolerance.
   using Params = HybridForceParams<Scalar, N>;
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
+  /// A planar vector: a point, velocity or force in the base frame (dim 2).
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
   explicit HybridForceControl(const Model<Scalar, N>& model, const Params& params = {})
-      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)),
+      : model_(model), data_(model_, Storage::linear), p_((catalog::check(params, model.n()), params)),
         n_(params.normal / params.normal.norm()), inertia_(model.n()) {}
 
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s], the task reference and the measured force.
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
-    detail::controller_terms(model_, data_, q, qd);
-    const detail::Matrix2<Scalar>& Lambda = inertia_.factor(data_, p_.singular_tolerance, Params::kind.title);
+    fast_kinematics(model_, data_, q, qd);
+    const detail::Matrix2<Scalar>& Lambda =
+        inertia_.template factor<2>(model_, data_, q, data_.J, p_.singular_tolerance, Params::kind.title);
     const Vector2 Jdqd = data_.Jd * qd, xd = data_.J * qd, Fm = ref.measured_force;
     const Vector2 a = detail::task_acceleration(data_, qd, ref, p_) + Jdqd;  // the bracket of (16)
     const Scalar f = p_.force + p_.force_gain * (p_.force - n_.dot(Fm));
     const Vector2 acc = a - n_ * n_.dot(a) - Jdqd - p_.normal_damping * n_.dot(xd) * n_;
     const Vector2 F = Lambda * acc - f * n_ - (Fm - n_ * n_.dot(Fm));
-    tau = data_.nle;
-    tau.noalias() += data_.J.transpose() * F;
-    inertia_.add_null_space(p_, data_, q, qd, tau);
+    inertia_.torque(p_, model_, data_, q, qd, qd, data_.J, F, tau);  // h + B qd + g + J^T F + N^T H xi, O(n)
   }
 
+  /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
+  /// The workspace of the last compute(): kinematics at its q, qd (a linear Data).
   const Data<Scalar, N>& data() const { return data_; }
 
  private:

@@ -12,6 +12,7 @@ inline namespace NRPLANAR_ABI {
 /// Parameters of ImpedanceControl.
 template <typename Scalar, int N = Eigen::Dynamic>
 struct ImpedanceParams : NullSpace<Scalar, N>, SingularTolerance {
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "impedance", "ImpedanceControl",
       "Task-space impedance control (Hogan): tau = J^T (K (x_r - x) + D (xd_r - xd)) + g(q) + N^T H xi, the tip a "
@@ -20,6 +21,7 @@ struct ImpedanceParams : NullSpace<Scalar, N>, SingularTolerance {
       catalog::follows_task};
   Scalar stiffness = Scalar(1000);  ///< K [N/m]
   Scalar damping = Scalar(60);      ///< D [N s/m]
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::tuple_cat(
         std::make_tuple(NRPLANAR_FIELD(stiffness, "N/m", "target stiffness K of the tip, the same along x and y",
@@ -39,27 +41,28 @@ struct ImpedanceParams : NullSpace<Scalar, N>, SingularTolerance {
 template <typename Scalar, int N = Eigen::Dynamic>
 class ImpedanceControl {
  public:
+  /// Its parameters: tip stiffness and damping, null-space term, singular tolerance.
   using Params = ImpedanceParams<Scalar, N>;
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
   explicit ImpedanceControl(const Model<Scalar, N>& model, const Params& params = {})
-      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)), inertia_(model.n()) {}
+      : model_(model), data_(model_, Storage::linear), p_((catalog::check(params, model.n()), params)),
+        inertia_(model.n()) {}
 
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s] and the task reference at time t [s].
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
     fast_kinematics(model_, data_, q, qd);
     const Eigen::Matrix<Scalar, 2, 1> F = p_.stiffness * (ref.x - data_.x) + p_.damping * (ref.xd - data_.J * qd);
-    tau = gravity(model_, data_, q);
-    tau.noalias() += data_.J.transpose() * F;
-    if (p_.active()) {
-      crba(model_, data_, q);
-      inertia_.factor(data_, p_.singular_tolerance, Params::kind.title);
-      inertia_.add_null_space(p_, data_, q, qd, tau);
-    }
+    if (p_.active())  // Lambda, for the null-space term only
+      inertia_.template factor<2>(model_, data_, q, data_.J, p_.singular_tolerance, Params::kind.title);
+    inertia_.torque(p_, model_, data_, q, qd, inertia_.zero(), data_.J, F, tau);  // g + J^T F + N^T H xi, O(n)
   }
 
+  /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
+  /// The workspace of the last compute(): tip kinematics at its q, qd (a linear Data).
   const Data<Scalar, N>& data() const { return data_; }
 
  private:

@@ -32,27 +32,33 @@ struct PseudoinverseParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTo
 /// The commanded joint acceleration is qdd = J^+ a + (I - J^+ J) xi with a the bracket of (16) and xi the optional
 /// null-space term; tau = H qdd + h + B qd + g. With the exact model J qdd = a, so the task error obeys
 /// e_dd + Kv e_d + Kp e = 0 whatever xi is. Without a null-space term nothing controls the self-motion.
+/// One call is O(n) for a 2- or 3-row task: fast_kinematics, the m x m inverse, and rnea(q, qd, qdd) for
+/// H qdd + h + B qd + g without forming H.
 /// The task may name any point of the arm and the last link's orientation (TaskReference): J and a then have m = 2
 /// or 3 rows, and J J^T is m x m. Throws SingularityError when sigma_min(J)/sigma_max(J) <= singular_tolerance.
 template <typename Scalar, int N = Eigen::Dynamic>
 class PseudoinverseControl {
  public:
+  /// Its parameters: task gains, null-space term, singular tolerance.
   using Params = PseudoinverseParams<Scalar, N>;
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
   explicit PseudoinverseControl(const Model<Scalar, N>& model, const Params& params = {})
-      : model_(model), data_(model_), p_((catalog::check(params, model.n()), params)), point_(model_),
+      : model_(model), data_(model_, Storage::linear), p_((catalog::check(params, model.n()), params)), point_(model_),
         Jp_(model.n()), qdd_(Vector::Zero(model.n())), xi_(Vector::Zero(model.n())), grad_(Vector::Zero(model.n())) {}
 
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s] and the task reference at time t [s].
   void compute(const Scalar& /*t*/, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
-    detail::controller_terms(model_, data_, q, qd);
+    fast_kinematics(model_, data_, q, qd);  // x, J, Jd: all the law needs besides H qdd
     detail::with_task(model_, data_, qd, ref, p_, point_, [&](const auto& J, const auto& a) { resolve(J, a, q, qd, tau); });
   }
 
   const Vector& qdd() const { return qdd_; }  ///< the commanded joint acceleration of the last call [rad/s^2]
+  /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
+  /// The workspace of the last compute(): the kinematics and rnea's quantities at its q, qd (a linear Data).
   const Data<Scalar, N>& data() const { return data_; }
 
  private:
@@ -68,8 +74,7 @@ class PseudoinverseControl {
       p_.evaluate(q, qd, xi_, grad_);
       detail::add_null_space(qdd_, Jp, J, xi_);
     }
-    tau.noalias() = data_.H * qdd_;
-    tau += data_.nle;
+    tau = rnea(model_, data_, q, qd, qdd_);  // H qdd + h + B qd + g in O(n), without forming H
   }
 
   Model<Scalar, N> model_;

@@ -20,7 +20,9 @@ inline namespace NRPLANAR_ABI {
 /// Parameters of TaskPriorityControl.
 template <typename Scalar, int N = Eigen::Dynamic>
 struct TaskPriorityParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTolerance {
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
+  /// This kind's catalog entry (catalog.hpp): its names and one-line summary.
   static constexpr catalog::Kind kind{
       "task_priority", "TaskPriorityControl",
       "A stack of tasks at the acceleration level, each resolved in the null space of those above it (Siciliano and "
@@ -31,6 +33,7 @@ struct TaskPriorityParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTol
   /// How each level is inverted and the null spaces are weighted.
   enum class Projection { orthogonal, dynamically_consistent };
 
+  /// How the levels are inverted and weighted: orthogonal (P_0 = I) or dynamically_consistent (P_0 = H^-1).
   Projection projection = Projection::orthogonal;
   TaskParameter<Scalar> secondary;            ///< empty: none
   Scalar secondary_Kp = Scalar(100);          ///< [1/s^2]
@@ -44,6 +47,7 @@ struct TaskPriorityParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTol
   Scalar posture_Kp = Scalar(0);              ///< [1/s^2]
   Scalar damping = Scalar(0.01);              ///< [m/rad]
 
+  /// The field table (catalog.hpp): every field's name, unit, doc and check.
   static auto fields() {
     return std::tuple_cat(
         TaskGains<Scalar>::fields(),
@@ -104,8 +108,11 @@ struct TaskPriorityParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTol
 template <typename Scalar, int N = Eigen::Dynamic>
 class TaskPriorityControl {
  public:
+  /// Its parameters: the task stack's gains and levels, null-space term, singular tolerance.
   using Params = TaskPriorityParams<Scalar, N>;
+  /// A joint-space vector (dim n).
   using Vector = Eigen::Matrix<Scalar, N, 1>;
+  /// A joint-space matrix (dim n x n).
   using Matrix = Eigen::Matrix<Scalar, N, N>;
 
   /// \throws ParameterError naming the parameter that fails its catalog check.
@@ -118,8 +125,9 @@ class TaskPriorityControl {
 
   /// Writes tau [N m] (dim n) for the state q [rad], qd [rad/s] and the task reference at time t [s].
   void compute(const Scalar& t, const Vector& q, const Vector& qd, const TaskReference<Scalar>& ref, Vector& tau) {
-    detail::controller_terms(model_, data_, q, qd);
     const bool inertia = p_.projection == Params::Projection::dynamically_consistent;
+    if (inertia) detail::controller_terms(model_, data_, q, qd);
+    else fast_kinematics(model_, data_, q, qd);  // no H: the torque comes from rnea below, in O(n)
     if (inertia) {  // P_0 = H^{-1}
       llt_.compute(data_.H);
       P_.setIdentity();
@@ -144,8 +152,12 @@ class TaskPriorityControl {
     }
     null_space_term(q, qd, inertia);
     refine();
-    tau.noalias() = data_.H * qdd_;
-    tau += data_.nle;
+    if (inertia) {
+      tau.noalias() = data_.H * qdd_;
+      tau += data_.nle;
+    } else {
+      tau = rnea(model_, data_, q, qd, qdd_);
+    }
   }
 
   /// The null-space projector N after every task level of the last call (n x n): P (orthogonal) or P H.
@@ -158,7 +170,10 @@ class TaskPriorityControl {
   /// The clearance of the last call (distance [m] +inf without obstacles; set only when activation > 0).
   const Clearance<Scalar, N>& clearance() const { return clearance_; }
   const Vector& qdd() const { return qdd_; }  ///< the commanded joint acceleration of the last call [rad/s^2]
+  /// The parameters it was built with, as the constructor checked them.
   const Params& params() const { return p_; }
+  /// The workspace of the last compute(): kinematics at its q, qd, and data().H and data().nle with the
+  /// dynamically consistent projection.
   const Data<Scalar, N>& data() const { return data_; }
 
  private:

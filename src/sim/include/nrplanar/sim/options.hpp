@@ -8,8 +8,12 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
+
+#include <Eigen/Dense>
 
 #include <nrplanar/catalog.hpp>
 
@@ -29,6 +33,53 @@ struct Result;
 /// stats up to date); returning false stops the run there with a SimulationError (flag 0) that carries the partial
 /// result. For live displays, progress bars and Stop buttons; it may block (a Pause button) or throw.
 using Observer = std::function<bool(const Result& partial, long rows)>;
+
+/// What a controller reports after each call (its signals() table, catalog.hpp) for a dynamic run to record at
+/// every output sample (Result::signals): the names, and read(out) writing the values of the controller's last
+/// call into out[0 .. names.size() - 1]. signals_of builds it for a controller instance; empty: none.
+struct Signals {
+  std::vector<std::string> names;     ///< the table's names, in its order
+  std::function<void(double*)> read;  ///< writes the values of the last call
+};
+
+/// The Signals of the controller `c` that a run calls (kept alive by the reader): its signals() table, or none.
+template <typename C>
+Signals signals_of(const std::shared_ptr<const C>& c) {
+  Signals s;
+  if constexpr (catalog::has_signals<C>::value) {
+    std::apply([&](const auto&... e) { (s.names.emplace_back(e.name), ...); }, C::signals());
+    s.read = [c](double* out) {
+      int i = 0;
+      std::apply([&](const auto&... e) { ((out[i++] = e.get(*c)), ...); }, C::signals());
+    };
+  }
+  return s;
+}
+
+/// A controller's internal states (catalog::has_states: AdmittanceControl's compliant frame) for a dynamic run to
+/// integrate with the arm, after the state (q, qd) and the plant's own states: `set` loads them before each call,
+/// `rates` writes their derivatives of the call just made. states_of builds it for a controller instance; empty
+/// (size 0): a controller without states. With a sampled controller (Options::control_period) the rates of a tick
+/// are held until the next one, so the states advance by explicit Euler steps of the control period, as in a
+/// discrete controller.
+struct ControllerStates {
+  Eigen::VectorXd initial;                   ///< z(t0): zero
+  std::function<void(const double*)> set;   ///< loads z before a call
+  std::function<void(double*)> rates;       ///< writes dz/dt of the last call
+  long size() const { return initial.size(); }  ///< the number of states
+};
+
+/// The ControllerStates of the controller `c` that a run calls (kept alive by the accessors), or none.
+template <typename C>
+ControllerStates states_of(const std::shared_ptr<C>& c) {
+  ControllerStates s;
+  if constexpr (catalog::has_states<C>::value) {
+    s.initial = Eigen::VectorXd::Zero(C::states);
+    s.set = [c](const double* z) { c->set_states(z); };
+    s.rates = [c](double* zdot) { c->state_rates(zdot); };
+  }
+  return s;
+}
 
 /// Asked every `interrupt_interval` seconds of wall time, also in the middle of long stretches without output
 /// samples; returning true stops the run with a SimulationError whose interrupted() is true (Python: Ctrl-C).
@@ -50,6 +101,14 @@ struct Options {
   double dt = 0.01;         ///< output interval [s] when output_times is empty: t0, t0 + dt, ..., t_end
   std::vector<double> output_times;  ///< explicit output times, increasing, within [t0, t_end]
   long max_steps = 100000;  ///< largest number of internal steps between two outputs, ticks or events
+  /// Most fixed-point iterations per step before CVODE counts a convergence failure and shrinks the step. CVODE's
+  /// default, 3, fails on the rounding noise of an arm near rest (the iteration's rate estimate is noise there) and
+  /// makes the steps, and their number, depend on that noise; 5 takes fewer steps and is more accurate.
+  long fixed_point_iterations = 5;
+  /// Dynamic runs: record tau, tau_applied and qdd at every output sample, which runs the controller and the forward
+  /// dynamics once more per sample. false leaves those columns empty (0 columns) and records the state, the tip,
+  /// the reference and the contact alone: a densely sampled run then costs about half as much.
+  bool record_torques = true;
   /// 0: the controller is evaluated wherever CVODE needs the right-hand side (continuous control). > 0: a digital
   /// controller at this period [s] with zero-order hold: the integration stops at every tick t0 + k period, the
   /// controller runs once on the state there, and CVODE is re-initialised with the new, constant input.
@@ -84,6 +143,12 @@ struct Options {
         NRPLANAR_FIELD(output_times, "s", "explicit output times, increasing, within [t0, t_end] (empty: every dt)"),
         NRPLANAR_FIELD(max_steps, "", "largest number of internal steps between two outputs, ticks or events",
                        catalog::at_least(1)),
+        NRPLANAR_FIELD(fixed_point_iterations, "",
+                       "most fixed-point iterations per step before the step is shrunk (CVODE's default is 3)",
+                       catalog::at_least(1)),
+        NRPLANAR_FIELD(record_torques, "",
+                       "record tau, tau_applied and qdd at every output sample (dynamic runs; false: the state, tip, "
+                       "reference and contact alone, about half the cost of a densely sampled run)"),
         NRPLANAR_FIELD(control_period, "s",
                        "period of a sampled controller with zero-order hold (0: continuous control)",
                        catalog::nonnegative()));

@@ -77,11 +77,25 @@ struct Result {
   /// energy the contact dissipated, and the energy it stores now (V_n + V_t). Passivity, and a check of the run:
   /// work_normal + work_friction = -(stored(t) - stored(t0)) - dissipated.
   Eigen::MatrixXd contact_energy;
+  /// The force at the tip the controller was given (ref.measured_force) [N] (T x 2): the contact's tip force, or
+  /// with Plant::force_sensor its low-passed reading (with the noise of the last tick, when sampled).
+  Eigen::MatrixXd measured_force;
   /// Forward sensitivities (sim/sensitivity.hpp), T x (2n p): column 2n j + i of row k is d y_i / d p_j at t(k),
   /// y = [q, qd], p the run's flat parameter list; zero columns without sensitivities.
   Eigen::MatrixXd sensitivity;
+  /// The commanded torques' sensitivities beside them, T x (n p): column n j + i of row k is d tau_i / d p_j at
+  /// t(k) (the torque of Result::tau, through the controller, the task and the state's sensitivities); zero columns
+  /// without sensitivities or with Options::record_torques = false.
+  Eigen::MatrixXd tau_sensitivity;
+  /// The task error's sensitivities, T x (2 p): column 2 j + i of row k is d error_i / d p_j at t(k), that is
+  /// d x_ref / dp_j - J(q) dq / dp_j; zero columns without sensitivities or without a task.
+  Eigen::MatrixXd error_sensitivity;
   /// The parameters of `sensitivity` in order: name and number of entries (p is the sum of the sizes).
   std::vector<std::pair<std::string, long>> sensitivity_parameters;
+  /// The controller's signals (Signals, its signals() table) at every sample, one column each (T x k); zero
+  /// columns for a controller without a table, a Python controller, or record_torques = false.
+  Eigen::MatrixXd signals;
+  std::vector<std::string> signal_names;  ///< the columns of `signals`
   std::vector<Event> events;  ///< in time order
   Stats stats;  ///< the solver's counters for the whole run
   /// The number of output samples T (rows of every matrix).
