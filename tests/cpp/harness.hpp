@@ -138,8 +138,10 @@ nrplanar::Model<double, K> fixed(const nrplanar::Modeld& m) {
 }
 
 /// The condition number |H| |H^-1| (2-norm) of a symmetric positive definite H: the growth of rounding in a solve.
-inline double cond(const MatX& H) {
-  const VecX lambda = Eigen::SelfAdjointEigenSolver<MatX>(H, Eigen::EigenvaluesOnly).eigenvalues();
+/// (A template, as the task builders below: only a test that calls it compiles the eigensolver.)
+template <typename D>
+double cond(const Eigen::MatrixBase<D>& H) {
+  const VecX lambda = Eigen::SelfAdjointEigenSolver<MatX>(MatX(H), Eigen::EigenvaluesOnly).eigenvalues();
   return lambda.maxCoeff() / lambda.minCoeff();
 }
 
@@ -372,39 +374,44 @@ P joint_gains(const VecX& q_ref, double kp, double kd) {
   return p;
 }
 
-inline nrplanar::LineTask<double> line(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double T,
-                                       double t0 = 0.0) {
-  nrplanar::LineParams<double> p;
+// The tasks, briefly. Templates on the scalar (double by default), so that a test program compiles only the tasks
+// it builds: as inline functions every program including this header would compile all four.
+
+template <typename S = double>
+nrplanar::LineTask<S> line(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double T, double t0 = 0.0) {
+  nrplanar::LineParams<S> p;
   p.x0 = a;
   p.x1 = b;
   p.T = T;
   p.t0 = t0;
-  return nrplanar::LineTask<double>(p);
+  return nrplanar::LineTask<S>(p);
 }
 
-inline nrplanar::CircleTask<double> circle(const Eigen::Vector2d& c, double radius, double omega,
-                                           double theta0 = 0.0) {
-  nrplanar::CircleParams<double> p;
+template <typename S = double>
+nrplanar::CircleTask<S> circle(const Eigen::Vector2d& c, double radius, double omega, double theta0 = 0.0) {
+  nrplanar::CircleParams<S> p;
   p.center = c;
   p.radius = radius;
   p.omega = omega;
   p.theta0 = theta0;
-  return nrplanar::CircleTask<double>(p);
+  return nrplanar::CircleTask<S>(p);
 }
 
-inline nrplanar::SplinePathTask<double> path(const Points& P, double v, double ramp, double t0 = 0.0) {
-  nrplanar::SplinePathParams<double> p;
+template <typename S = double>
+nrplanar::SplinePathTask<S> path(const Points& P, double v, double ramp, double t0 = 0.0) {
+  nrplanar::SplinePathParams<S> p;
   p.points = P;
   p.v = v;
   p.t_ramp = ramp;
   p.t0 = t0;
-  return nrplanar::SplinePathTask<double>(p);
+  return nrplanar::SplinePathTask<S>(p);
 }
 
-inline nrplanar::PointTask<double> point(const Eigen::Vector2d& x) {
-  nrplanar::PointParams<double> p;
+template <typename S = double>
+nrplanar::PointTask<S> point(const Eigen::Vector2d& x) {
+  nrplanar::PointParams<S> p;
   p.x = x;
-  return nrplanar::PointTask<double>(p);
+  return nrplanar::PointTask<S>(p);
 }
 
 }  // namespace harness

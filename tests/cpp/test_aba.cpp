@@ -71,7 +71,8 @@ TEMPLATE_LIST_TEST_CASE("aba in every Scalar and N: rnea of its result gives tau
     Data<double> data(model), ref(model);
     const VecX q = rounded<S>(uniform(n, -3, 3, rng)), qd = rounded<S>(uniform(n, -2, 2, rng)),
                tau = rounded<S>(uniform(n, -5, 5, rng));
-    const VecX qdd = nrplanar::aba(smodel, s, V(q.cast<S>()), V(qd.cast<S>()), V(tau.cast<S>())).template cast<double>();
+    const VecX qdd = nrplanar::aba(smodel, s, V(q.cast<S>()), V(qd.cast<S>()),
+        V(tau.cast<S>())).template cast<double>();
     const VecX dyn = nrplanar::aba(model, data, q, qd, tau);
     // the backward error, on the scale of the terms of tau = H qdd + h + B qd + g (dynmodel's)
     nrplanar::dynmodel(model, ref, q, qd);

@@ -15,7 +15,7 @@
 #include <nrplanar/sim/simulator.hpp>
 #include <nrplanar/task.hpp>
 
-#include "reference.hpp"
+#include "harness.hpp"
 #include "tight_options.hpp"
 
 using namespace nrplanar;
@@ -24,7 +24,7 @@ using Eigen::VectorXd;
 
 namespace {
 
-Vector2d tip(const Modeld& model, const VectorXd& q) { return ref::joint<double>(model, q, model.n()); }
+Vector2d tip(const Modeld& model, const VectorXd& q) { return harness::joint<double>(model, q, model.n()); }
 
 /// J qdd + Jd qd for tau and the environment's tip force F: qdd by aba from tau + J^T F, the second derivative
 /// of the reference tip along q + s qd + s^2/2 qdd by central differences.

@@ -343,7 +343,8 @@ TEST_CASE("contact pairs of the tip and of links: geometry, velocities, forces a
     for (int i = 0; i < contact.size(); ++i) {
       const ContactPair<double>& c = contact.pair(i);
       const RefShape& shape = cs.scene.ref[c.obstacle];
-      const V2 j0 = harness::joint<double>(cs.model, cs.q, c.link), j1 = harness::joint<double>(cs.model, cs.q, c.link + 1);
+      const V2 j0 = harness::joint<double>(cs.model, cs.q, c.link), j1 = harness::joint<double>(cs.model, cs.q,
+          c.link + 1);
       const double d = links ? ref_distance(j0, j1, shape) : ref_distance(j1, shape);
       CHECK(c.link == (links ? c.element : n - 1));
       if (std::abs(c.depth - (P.radius - d)) > 1e-9) {
@@ -385,7 +386,8 @@ TEST_CASE("contact pairs of the tip and of links: geometry, velocities, forces a
       CHECK(within("F = F_n n - f t", (c.force - (c.normal_force * c.normal - c.friction.force * c.tangent)).norm(), 1e-15 * (1 + Fn)));
       CHECK(within("power = F . v_p", std::abs(c.power - c.force.dot(vp)) / (1 + std::abs(c.force.dot(vp))), 1e-12));
       // J_p^T F with the columns of J_p by AutoDiff of the material point
-      for (int j = 0; j < n; ++j) tau(j) += c.force.dot(harness::material_rate(cs.model, cs.q, VecX::Unit(n, j), c.link, c.point));
+      for (int j = 0; j < n; ++j) tau(j) += c.force.dot(harness::material_rate(cs.model, cs.q, VecX::Unit(n, j),
+          c.link, c.point));
       total += c.force;
       if (c.link == n - 1) tip += c.force;
     }
@@ -416,7 +418,8 @@ TEST_CASE("the depth's gradient against AutoDiff through the same code and centr
     std::vector<Contact<AD1>> directional;
     for (int j = 0; j < n; ++j) {
       directional.emplace_back(amodel, aworld, cast_params<AD1>(cs.params));
-      directional.back().compute(harness::along(cs.q, VecX::Unit(n, j)), harness::constant(cs.qd), harness::constant(cs.z));
+      directional.back().compute(harness::along(cs.q, VecX::Unit(n, j)), harness::constant(cs.qd),
+          harness::constant(cs.z));
     }
     VecX grad(n);
     for (int i = 0; i < contact.size(); ++i) {

@@ -177,7 +177,8 @@ TEST_CASE("computed torque and PD + gravity in joint space") {
   std::mt19937 rng(5);
   const Modeld model = harness::random_model(4, rng);
   const State s = random_state(4, rng);
-  const VectorXd q_r = harness::random_vector(4, rng), qd_r = harness::random_vector(4, rng), qdd_r = harness::random_vector(4, rng);
+  const VectorXd q_r = harness::random_vector(4, rng), qd_r = harness::random_vector(4, rng),
+      qdd_r = harness::random_vector(4, rng);
   ComputedTorqueParams<double> cp;
   cp.q_ref = q_r;
   cp.Kp = 25.0;
@@ -274,9 +275,9 @@ TEST_CASE("the O(n) operational-space laws equal their dense formulas with H fro
   std::mt19937 rng(17);
   for (int n : {2, 3, 10, 30, 100}) {
     INFO("n = " << n);
-    const Modeld model = ref::random_model(n, rng);
+    const Modeld model = harness::random_model(n, rng);
     State s = random_state(n, rng);
-    s.ref.measured_force = ref::random_vector(2, rng, 5.0);
+    s.ref.measured_force = harness::random_vector(2, rng, 5.0);
     Data<double> d(model);
     dynmodel(model, d, s.q, s.qd);  // H, h, g by eqs. (8)-(15)
     const MatrixXd& H = d.H;
@@ -294,7 +295,7 @@ TEST_CASE("the O(n) operational-space laws equal their dense formulas with H fro
       CHECK((tau - expected).norm() <= std::max(tol, 1e-12) * (1 + expected.norm()));
     };
 
-    auto osc = with_gains<OperationalSpaceParams<double>>(50, 14);
+    auto osc = harness::gains<OperationalSpaceParams<double>>(50, 14);
     VectorXd tau(n), tau_null(n);
     OperationalSpaceControl<double>(model, osc).compute(0.0, s.q, s.qd, s.ref, tau);
     const VectorXd osc_tau = J.transpose() * (Lambda * task_accel(model, s, 50, 14)) + nle;

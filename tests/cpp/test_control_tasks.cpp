@@ -50,11 +50,13 @@ Rows rows(const Modeld& model, const Case& c) {
   const int k = c.ref.link < 0 ? n - 1 : c.ref.link;
   const double a = c.ref.link < 0 ? model.L()(n - 1) : c.ref.along;
   Rows r{MatrixXd::Ones(m, n), VectorXd(m), VectorXd(m), VectorXd::Zero(m)};
-  for (int j = 0; j < n; ++j) r.J.block(0, j, 2, 1) = harness::point_velocity<double>(model, c.q, VectorXd::Unit(n, j), k, a);
+  for (int j = 0; j < n; ++j) r.J.block(0, j, 2, 1) = harness::point_velocity<double>(model, c.q,
+      VectorXd::Unit(n, j), k, a);
   const double phi = harness::angle<double>(c.q, k);
   r.x.head(2) = harness::joint<double>(model, c.q, k) + a * Eigen::Vector2d(std::cos(phi), std::sin(phi));
   r.xd = r.J * c.qd;
-  r.Jdqd.head(2) = harness::derivatives(harness::point_velocity<harness::AD1>(model, harness::along(c.q, c.qd), c.qd, k, a));
+  r.Jdqd.head(2) = harness::derivatives(harness::point_velocity<harness::AD1>(model, harness::along(c.q, c.qd), c.qd,
+      k, a));
   if (m == 3) r.x(2) = c.q.sum();
   return r;
 }
@@ -123,7 +125,8 @@ TEST_CASE("control (16), DLS, operational-space and minimum-torque control on an
       INFO("n = " << n << ", link " << tg.link << ", along " << along << ", orientation " << tg.orientation);
       VectorXd tau(n);
 
-      PseudoinverseControl<double>(model, harness::gains<PseudoinverseParams<double>>(49, 14)).compute(0, c.q, c.qd, c.ref, tau);
+      PseudoinverseControl<double>(model, harness::gains<PseudoinverseParams<double>>(49, 14)).compute(0, c.q, c.qd,
+          c.ref, tau);
       const VectorXd qdd = arm_qdd(model, c, tau);
       CHECK((r.J * qdd - a).norm() <= 1e-9 * (1 + a.norm()));
       CHECK((qdd - r.J.completeOrthogonalDecomposition().pseudoInverse() * a).norm() <= 1e-8 * (1 + qdd.norm()));
@@ -155,7 +158,8 @@ TEST_CASE("control (16), DLS, operational-space and minimum-torque control on an
       const MatrixXd Lambda = (r.J * H.inverse() * r.J.transpose()).inverse();
       CHECK((MatrixXd(osc.Lambda()) - Lambda).norm() <= 1e-9 * Lambda.norm());
 
-      MinimumTorqueControl<double>(model, harness::gains<MinimumTorqueParams<double>>(49, 14)).compute(0, c.q, c.qd, c.ref, tau);
+      MinimumTorqueControl<double>(model, harness::gains<MinimumTorqueParams<double>>(49, 14)).compute(0, c.q, c.qd,
+          c.ref, tau);
       Data<double> d(model);
       dynmodel(model, d, c.q, c.qd);
       const MatrixXd W = r.J * H.inverse();

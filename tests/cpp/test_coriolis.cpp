@@ -1,5 +1,6 @@
 // coriolis_matrix: C qd = h of dynmodel, Hdot = C + C^T with Hdot by AutoDiff (and central differences) of
-// dynmodel's H, the Christoffel symbols of dynmodel's H, linearity in qd, every Scalar and N (float and double, N = 1, 2, 3, 5, 10, 30, Dynamic).
+// dynmodel's H, the Christoffel symbols of dynmodel's H, linearity in qd, every Scalar and N (float and double,
+// N = 1, 2, 3, 5, 10, 30, Dynamic).
 #include <catch2/catch.hpp>
 #include <nrplanar/coriolis.hpp>
 #include <nrplanar/dynmodel.hpp>

@@ -3,9 +3,9 @@
 #include <catch2/catch.hpp>
 #include <nrplanar/nrplanar.hpp>
 
-#include "recursive_common.hpp"
+#include "harness.hpp"
 
-using namespace rectest;
+using namespace harness;
 using nrplanar::Data;
 using nrplanar::Modeld;
 using nrplanar::Storage;

@@ -127,7 +127,8 @@ TEMPLATE_LIST_TEST_CASE("rnea_derivatives and aba_derivatives in every Scalar an
     }
     INFO("n = " << n);
     const MatX dq = nrplanar::rnea_derivatives(model, data, q, qd, a);
-    check_case<S, N>("dtau_dq vs AutoDiff", MatX(nrplanar::rnea_derivatives(smodel, s, sq, sqd, sa).template cast<double>()),
+    check_case<S, N>("dtau_dq vs AutoDiff", MatX(nrplanar::rnea_derivatives(smodel, s, sq, sqd,
+        sa).template cast<double>()),
                      dq, tq, n);
     check_case<S, N>("dtau_dqd vs AutoDiff", MatX(s.dtau_dqd.template cast<double>()), data.dtau_dqd, tqd, n);
     // the derivatives of qdd pass through H^-1: in float, compared forward, their rounding grows with cond(H)

@@ -118,7 +118,8 @@ TEST_CASE("impedance control: tau = J^T (K e + D e_d) + g(q) without a null-spac
     const double h = 1e-6;
     const VectorXd e = VectorXd::Unit(3, j) * h;
     J.col(j) = (tip(model, VectorXd(q + e)) - tip(model, VectorXd(q - e))) / (2 * h);
-    g(j) = (harness::potential_energy<double>(model, VectorXd(q + e)) - harness::potential_energy<double>(model, VectorXd(q - e))) /
+    g(j) = (harness::potential_energy<double>(model, VectorXd(q + e)) - harness::potential_energy<double>(model,
+        VectorXd(q - e))) /
            (2 * h);
   }
   const VectorXd expected = J.transpose() * (p.stiffness * (r.x - tip(model, q)) + p.damping * (r.xd - J * qd)) + g;

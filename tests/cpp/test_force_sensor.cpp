@@ -120,7 +120,8 @@ TEST_CASE("joint_torques: J_p^T F against kinmodel's Jacobian, AutoDiff of the r
     for (int j = 0; j < n; ++j) {
       const auto qa = harness::along(q, VecX::Unit(n, j));
       const Eigen::Matrix<AD1, 2, 1> p = harness::joint<AD1>(model, qa, k) +
-                                         along * Eigen::Matrix<AD1, 2, 1>(cos(harness::angle<AD1>(qa, k)), sin(harness::angle<AD1>(qa, k)));
+                                         along * Eigen::Matrix<AD1, 2, 1>(cos(harness::angle<AD1>(qa, k)),
+                                             sin(harness::angle<AD1>(qa, k)));
       expected(j) = p(0).derivatives()(0) * F.x() + p(1).derivatives()(0) * F.y();
     }
     CHECK(harness::close(tau, expected, 1e-13, "joint_torques on a link vs AutoDiff J_p^T F", 1.0));

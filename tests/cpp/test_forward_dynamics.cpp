@@ -1,5 +1,6 @@
 // forward_dynamics (Cholesky of H) against aba, against rnea (its inverse), against Eigen's LLT of dynmodel's H,
-// every Scalar and N (float and double, N = 1, 2, 3, 5, 10, 30, Dynamic), AutoDiff, and the error on an inertia matrix that is not positive definite.
+// every Scalar and N (float and double, N = 1, 2, 3, 5, 10, 30, Dynamic), AutoDiff, and the error on an inertia
+// matrix that is not positive definite.
 #include <catch2/catch.hpp>
 #include <nrplanar/aba.hpp>
 #include <nrplanar/dynmodel.hpp>
@@ -47,7 +48,8 @@ TEMPLATE_LIST_TEST_CASE("forward_dynamics in every Scalar and N: dynmodel's tau 
     const VecX q = rounded<S>(uniform(n, -3, 3, rng)), qd = rounded<S>(uniform(n, -2, 2, rng)),
                tau = rounded<S>(uniform(n, -5, 5, rng));
     const VecX qdd =
-        nrplanar::forward_dynamics(smodel, s, V(q.cast<S>()), V(qd.cast<S>()), V(tau.cast<S>())).template cast<double>();
+        nrplanar::forward_dynamics(smodel, s, V(q.cast<S>()), V(qd.cast<S>()),
+            V(tau.cast<S>())).template cast<double>();
     const VecX dyn = nrplanar::forward_dynamics(model, data, q, qd, tau);
     // the backward error, on the scale of the terms of tau = H qdd + h + B qd + g (dynmodel's)
     nrplanar::dynmodel(model, ref, q, qd);

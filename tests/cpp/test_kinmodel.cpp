@@ -45,7 +45,8 @@ TEST_CASE("kinmodel: x and joint positions equal the sum of link vectors") {
     nrplanar::kinmodel(model, data, q, qd);
     INFO("n = " << n);
     CHECK(harness::close_each(data.x, harness::joint<double>(model, q, n), 1e-12));
-    for (int i = 0; i <= n; ++i) CHECK(harness::close_each(data.joints.col(i), harness::joint<double>(model, q, i), 1e-12));
+    for (int i = 0; i <= n; ++i) CHECK(harness::close_each(data.joints.col(i), harness::joint<double>(model, q, i),
+        1e-12));
   }
 }
 
@@ -117,5 +118,6 @@ TEST_CASE("kinmodel: fixed N and dynamic N give identical results; float and Aut
     qda(i) = AD(qd(i), Eigen::VectorXd::Zero(5));
   }
   nrplanar::kinmodel(ma, da, qa, qda);
-  CHECK(harness::close_each(Eigen::RowVectorXd(da.x(0).derivatives().transpose()), Eigen::RowVectorXd(dd.J.row(0)), 1e-14));
+  CHECK(harness::close_each(Eigen::RowVectorXd(da.x(0).derivatives().transpose()), Eigen::RowVectorXd(dd.J.row(0)),
+      1e-14));
 }

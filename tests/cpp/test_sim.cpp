@@ -156,7 +156,8 @@ TEST_CASE("CVODE agrees with an independent fixed-step RK4, continuous and sampl
   q0 << 0.1, 0.5, -0.2;
   qd0 << 0.3, -0.2, 0.4;
   q_ref << 0.8, -0.4, 0.6;
-  const auto ctrl = wrap(PdGravityControl<double>(model, harness::joint_gains<PdGravityParams<double>>(q_ref, 40.0, 8.0)));
+  const auto ctrl = wrap(PdGravityControl<double>(model, harness::joint_gains<PdGravityParams<double>>(q_ref, 40.0,
+      8.0)));
   Options o;
   o.t_end = 2.0;
   o.dt = 0.5;
@@ -180,7 +181,8 @@ TEST_CASE("sampled control holds the torque between ticks") {
   const Modeld model = Modeld::uniform(2);
   VectorXd q_ref(2);
   q_ref << 0.5, 0.5;
-  const auto ctrl = wrap(PdGravityControl<double>(model, harness::joint_gains<PdGravityParams<double>>(q_ref, 30.0, 5.0)));
+  const auto ctrl = wrap(PdGravityControl<double>(model, harness::joint_gains<PdGravityParams<double>>(q_ref, 30.0,
+      5.0)));
   Options o;
   o.t_end = 0.1;
   o.output_times = {0.0, 0.01, 0.015, 0.019, 0.02};
@@ -203,7 +205,8 @@ TEST_CASE("control (16) with the exact model keeps a 5-R arm on the line") {
   o.dt = 0.01;
   o.rtol = 1e-12;
   o.atol = 1e-12;
-  const Result r = sim::simulate(model, wrap(PseudoinverseControl<double>(model, harness::gains<PseudoinverseParams<double>>(100.0, 20.0))),
+  const Result r = sim::simulate(model, wrap(PseudoinverseControl<double>(model,
+      harness::gains<PseudoinverseParams<double>>(100.0, 20.0))),
                                  wrap_task(line), q0, VectorXd::Zero(5), o);
   const double worst = r.error.rowwise().norm().maxCoeff();
   std::cout << "control (16) on the line: max task error " << worst << " m, reference moved "
@@ -236,7 +239,8 @@ TEST_CASE("started off the path, the task error decays as the closed-loop gains 
     const double kp = wn * wn, kv = 2 * zeta * wn;
     sim::ControllerFunction c =
         variant == 0   ? wrap(PseudoinverseControl<double>(model, harness::gains<PseudoinverseParams<double>>(kp, kv)))
-        : variant == 1 ? wrap(OperationalSpaceControl<double>(model, harness::gains<OperationalSpaceParams<double>>(kp, kv)))
+        : variant == 1 ? wrap(OperationalSpaceControl<double>(model,
+            harness::gains<OperationalSpaceParams<double>>(kp, kv)))
                        : wrap(MinimumTorqueControl<double>(model, harness::gains<MinimumTorqueParams<double>>(kp, kv)));
     const Result r = sim::simulate(model, c, wrap_task(line), q0, VectorXd::Zero(5), o);
     const double wd = wn * std::sqrt(1 - zeta * zeta);
@@ -419,7 +423,8 @@ TEST_CASE("a singular start: the plain pseudoinverse fails clearly, damped least
     CHECK_THAT(e.what(), Catch::Contains("singular configuration"));
     CHECK_THROWS_AS(std::rethrow_exception(e.cause()), SingularityError);
   }
-  const Result r = sim::simulate(model, wrap(DampedLeastSquaresControl<double>(model, harness::gains<DampedLeastSquaresParams<double>>(25, 10))),
+  const Result r = sim::simulate(model, wrap(DampedLeastSquaresControl<double>(model,
+      harness::gains<DampedLeastSquaresParams<double>>(25, 10))),
                                  wrap_task(target), q0, q0, o);
   const double final_error = r.error.bottomRows(1).norm();
   std::cout << "damped least squares from the singularity: final error " << final_error << " m\n";
@@ -432,7 +437,8 @@ TEST_CASE("forward dynamics satisfies the equation of motion") {
   sim::ForwardDynamics fd(model);
   Data<double> data(model);
   for (int trial = 0; trial < 5; ++trial) {
-    const VectorXd q = harness::random_vector(4, rng), qd = harness::random_vector(4, rng), tau = harness::random_vector(4, rng, 20);
+    const VectorXd q = harness::random_vector(4, rng), qd = harness::random_vector(4, rng),
+        tau = harness::random_vector(4, rng, 20);
     VectorXd qdd(4);
     fd(q, qd, tau, qdd);
     dynmodel(model, data, q, qd);
@@ -442,7 +448,8 @@ TEST_CASE("forward dynamics satisfies the equation of motion") {
 
 TEST_CASE("output times and controller ticks an ulp apart count as one") {
   const Modeld model = Modeld::uniform(3);
-  const auto ctrl = wrap(PdGravityControl<double>(model, harness::joint_gains<PdGravityParams<double>>(VectorXd::Constant(3, 0.3), 30.0, 6.0)));
+  const auto ctrl = wrap(PdGravityControl<double>(model,
+      harness::joint_gains<PdGravityParams<double>>(VectorXd::Constant(3, 0.3), 30.0, 6.0)));
   for (double dt : {0.1, 0.05, 0.07}) {
     Options o;
     o.t_end = 3.0;

@@ -37,14 +37,16 @@ World<double> wall(const Vector2d& a, const Vector2d& b) {
 VectorXd gravity_ref(const Modeld& model, const VectorXd& q) {
   VectorXd g(q.size());
   for (int j = 0; j < q.size(); ++j)
-    g(j) = harness::potential_energy<harness::AD1>(model, harness::along(q, VectorXd::Unit(q.size(), j))).derivatives()(0);
+    g(j) = harness::potential_energy<harness::AD1>(model, harness::along(q, VectorXd::Unit(q.size(),
+        j))).derivatives()(0);
   return g;
 }
 
 /// J_p^T F for the material point p of link k, J_p by AutoDiff of the reference kinematics.
 VectorXd jacobian_transpose_times(const Modeld& model, const VectorXd& q, int k, const Vector2d& p, const Vector2d& F) {
   VectorXd out(model.n());
-  for (int j = 0; j < model.n(); ++j) out(j) = F.dot(harness::material_rate(model, q, VectorXd::Unit(model.n(), j), k, p));
+  for (int j = 0; j < model.n(); ++j) out(j) = F.dot(harness::material_rate(model, q, VectorXd::Unit(model.n(), j), k,
+      p));
   return out;
 }
 

@@ -11,7 +11,7 @@
 #include <nrplanar/sim/simulator.hpp>
 #include <nrplanar/task.hpp>
 
-#include "reference.hpp"
+#include "harness.hpp"
 #include "tight_options.hpp"
 
 using namespace nrplanar;
@@ -36,7 +36,7 @@ struct Press {
   sim::TaskFunction task;
   Press() : point(target(model, q0)) {
     ContactParams<double> contact;
-    const double x_wall = ref::joint<double>(model, q0, 3).x() + contact.radius + 0.005;
+    const double x_wall = harness::joint<double>(model, q0, 3).x() + contact.radius + 0.005;
     Segment<double> s;
     s.a << x_wall, -1;
     s.b << x_wall, 1;
@@ -46,7 +46,7 @@ struct Press {
   }
   static PointParams<double> target(const Modeld& model, const VectorXd& q0) {
     PointParams<double> p;
-    p.x = ref::joint<double>(model, q0, 3) + Vector2d(0.015, 0);
+    p.x = harness::joint<double>(model, q0, 3) + Vector2d(0.015, 0);
     return p;
   }
   sim::Result run(const sim::Options& o, const sim::Plant& with) const {

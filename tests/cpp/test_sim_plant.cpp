@@ -75,7 +75,8 @@ TEST_CASE("torque saturation: the applied torque never exceeds its limit, events
   VectorXd q0(4), q_ref(4);
   q0 << 0.3, -0.2, 0.4, 0.1;
   q_ref << 1.2, 0.6, -0.5, 0.8;
-  const auto ctrl = wrap(PdGravityControl<double>(arm, harness::joint_gains<PdGravityParams<double>>(q_ref, 120.0, 15.0)));
+  const auto ctrl = wrap(PdGravityControl<double>(arm, harness::joint_gains<PdGravityParams<double>>(q_ref, 120.0,
+      15.0)));
   sim::Plant plant;
   plant.limits.tau_max = VectorXd::Constant(4, 12.0);
   sim::Options o;

@@ -34,7 +34,8 @@ struct State {
 };
 
 State random_state(int n, std::mt19937& rng) {
-  State s{harness::random_model(n, rng), harness::random_vector(n, rng, 1.5), harness::random_vector(n, rng, 1.0), {}, {}, {},
+  State s{harness::random_model(n, rng), harness::random_vector(n, rng, 1.5), harness::random_vector(n, rng, 1.0), {},
+      {}, {},
           {}, {}};
   s.ref.x = harness::random_vector(2, rng, 1.0);
   s.ref.xd = harness::random_vector(2, rng, 1.0);

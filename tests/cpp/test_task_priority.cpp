@@ -49,7 +49,8 @@ struct Arm {
   VectorXd nle;
 };
 Arm random_arm(int n, std::mt19937& rng) {
-  Arm a{harness::random_model(n, rng), harness::random_vector(n, rng, 1.5), harness::random_vector(n, rng, 1.0), {}, {}};
+  Arm a{harness::random_model(n, rng), harness::random_vector(n, rng, 1.5), harness::random_vector(n, rng, 1.0), {},
+      {}};
   Data<double> d(a.model);
   dynmodel(a.model, d, a.q, a.qd);
   a.H = d.H;

@@ -11,9 +11,9 @@
 
 #include <random>
 
-#include "recursive_common.hpp"
+#include "harness.hpp"
 
-using namespace rectest;
+using namespace harness;
 using Task = nrplanar::TimeOptimalPathTask<double>;
 
 namespace {

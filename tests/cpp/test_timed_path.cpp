@@ -13,14 +13,14 @@
 using namespace harness;
 
 namespace {
-struct Case {
+struct Scene {
   nrplanar::Modeld model = nrplanar::Modeld::uniform(3, 0.5, 1.5, 0.05);
   nrplanar::JointPath<double> path{VecX::LinSpaced(5, 0, 1),
                                    (MatX(5, 3) << 0.0, 0.3, -0.2, 0.4, 0.1, 0.2, 0.9, -0.3, 0.5, 1.2, -0.4, 0.3,
                                     1.4, -0.2, -0.1).finished()};
   nrplanar::PathLimits<double> lim;
   nrplanar::TimeOptimalResult<double> r;
-  Case() {
+  Scene() {
     lim.qd_max = VecX::Constant(3, 2.0);
     lim.qdd_max = VecX::Constant(3, 6.0);
     lim.tau_max = VecX::Constant(3, 40.0);
@@ -32,7 +32,7 @@ struct Case {
 }  // namespace
 
 TEST_CASE("at the grid times the timed path is the result's samples") {
-  const Case c;
+  const Scene c;
   CHECK(nrplanar::TimedPath<double>(c.model, c.path, c.r, 0.5).duration() == Approx(0.5 + c.r.duration).epsilon(1e-15));
   const nrplanar::TimedPath<double> timed(c.model, c.path, c.r);
   VecX q(3), qd(3), qdd(3);
@@ -48,7 +48,7 @@ TEST_CASE("at the grid times the timed path is the result's samples") {
 }
 
 TEST_CASE("between grid times its derivatives are those of q(s(t)), and the tip follows the kinematics") {
-  const Case c;
+  const Scene c;
   const nrplanar::TimedPath<double> timed(c.model, c.path, c.r);
   nrplanar::Data<double> data(c.model);
   std::mt19937 rng(3);
@@ -78,7 +78,7 @@ TEST_CASE("between grid times its derivatives are those of q(s(t)), and the tip 
 }
 
 TEST_CASE("a computed-torque simulation tracks the time-optimal motion within the torque limits") {
-  const Case c;
+  const Scene c;
   const nrplanar::TimedPath<double> timed(c.model, c.path, c.r);
   nrplanar::ComputedTorqueControl<double>::Params gains;
   gains.q_ref = timed.q_r(0.0);
