@@ -7,18 +7,13 @@
 array([3., 0.])
 """
 
-from ._nrplanar import (Collision, CollisionError, Contact, Controller, Criterion, ForceSensor, Limits, Model,
-                        Obstacle, ParameterError, SimulationError, SimulationResult, SolverOptions, Task, __version__)
-from ._nrplanar import (aba, aba_derivatives, center_of_mass, clearance, coriolis_matrix, crba, dynmodel, energy,
-                        forward_dynamics, gravity, jacobian_com, joint_positions, joint_torques, kinematics,
-                        kinetic_energy, kinmodel, nonlinear_effects, potential_energy, rnea, rnea_derivatives)
-from ._nrplanar import (ExcitationError, Identification, base_map, base_parameters, identify, parameter_names,
-                        regressor, standard_parameters)
+from types import ModuleType as _ModuleType
+
+from ._nrplanar import *  # noqa: F401,F403  the compiled module's classes and functions, by their bound names
+from ._nrplanar import Model, __version__
 from . import kinds, viewer
 from .kinds import *  # noqa: F401,F403  the controllers, tasks, criteria and obstacles of the catalog
 from .arms import example_arm
-from ._nrplanar import (InfeasiblePathError, JointPath, RedundantTiming, TimedPath, TimeOptimalResult, time_optimal,
-                        time_optimal_redundant)
 from .excitation import FourierTrajectory, excitation_trajectory, stacked_condition
 from .gradient import Gradient, Tuning, gradient, tune
 from .result import Result
@@ -43,16 +38,7 @@ def _refuse_bare_new(cls):
 
 _refuse_bare_new(Model)
 
-__all__ = ["Model", "kinmodel", "dynmodel", "joint_positions",
-           "rnea", "nonlinear_effects", "gravity", "crba", "aba", "forward_dynamics", "coriolis_matrix", "kinematics",
-           "kinetic_energy", "potential_energy", "energy", "center_of_mass", "jacobian_com", "rnea_derivatives",
-           "aba_derivatives", "clearance", "joint_torques",
-           "regressor", "base_parameters", "standard_parameters", "parameter_names", "base_map", "identify",
-           "Identification", "ExcitationError", "FourierTrajectory", "excitation_trajectory", "stacked_condition",
-           "simulate", "simulate_kinematic", "simulate_many", "Result", "gradient", "tune", "Gradient", "Tuning", "example_arm", "SolverOptions", "Limits",
-           "Collision", "Contact", "ForceSensor", "SimulationResult", "SimulationError", "CollisionError", "ParameterError", "Controller", "Task",
-           "Criterion", "Obstacle",
-           "viewer", "show", "gallery", "report",
-           "time_optimal", "time_optimal_redundant", "JointPath", "TimeOptimalResult", "RedundantTiming", "TimedPath",
-           "InfeasiblePathError",
-           *kinds.__all__]
+# every public name above (the compiled module's, the catalog's kinds, the Python layer's), and the viewer module: a
+# binding or a Python function added to the package is exported without a second list of names here
+__all__ = [name for name, value in globals().items() if not name.startswith("_") and not isinstance(value, _ModuleType)]
+__all__.append("viewer")

@@ -88,7 +88,8 @@ struct SnsParams : TaskGains<Scalar>, NullSpace<Scalar, N>, SingularTolerance {
 /// best such solution kept), and the most critical violated row (the one that limits s most) is saturated at the
 /// bound it violates; once nothing is violated the task is met in full (s = 1). When the task rows lose rank on the joints
 /// left free, the best scaled solution found is used: the task acceleration is scaled by scale() < 1. Solved by
-/// an orthonormal basis of [C_S; J]'s rows (modified Gram-Schmidt, twice), O(n (k + m)) per saturation.
+/// an orthonormal basis of [J; C_S]'s rows (modified Gram-Schmidt, twice), the task's rows first: each saturation
+/// appends one row, O(n (k + m)).
 /// Allocation-free after construction. Throws SingularityError when the task itself loses rank.
 template <typename Scalar, int N = Eigen::Dynamic>
 class SnsControl {
@@ -238,7 +239,7 @@ class SnsControl {
       for (int j = 0; j < i; ++j) s -= R_(j, i) * y_(j);
       y_(i) = s / R_(i, i);
     }
-    x.noalias() = Q_.leftCols(r) * y_.head(r);
+    x.noalias() = Q_.leftCols(r).lazyProduct(y_.head(r));  // lazy: r, n <= a few dozen, the blocked kernel costs more
   }
 
   template <typename DJ, int M>
@@ -247,27 +248,23 @@ class SnsControl {
     std::fill(saturated_.begin(), saturated_.end(), 0);
     nsat_ = 0;
     Scalar best = Scalar(-1);
+    // the task rows first, so that a saturation appends one row and leaves the task's columns as they are
+    for (int i = 0; i < M; ++i) {
+      v_ = J.row(i).transpose();
+      if (!append(i)) singular(J);
+    }
     while (true) {
-      bool full = true;  // the task rows after the saturated ones
-      for (int i = 0; i < M && full; ++i) {
-        v_ = J.row(i).transpose();
-        full = append(nsat_ + i);
-      }
-      if (!full) {
-        if (nsat_ == 0) singular(J);
-        break;  // no room left for the task on the free joints: the best scaled solution
-      }
-      const int r = nsat_ + M;
-      // alpha: the task part (b = [0; a]); beta: xi minus its part in the rows' span, plus the saturated values
-      d_.segment(nsat_, M) = a;
-      d_.head(nsat_).setZero();
+      const int r = M + nsat_;
+      // alpha: the task part (b = [a; 0]); beta: xi minus its part in the rows' span, plus the saturated values
+      d_.head(M) = a;
+      d_.segment(M, nsat_).setZero();
       solve(r, d_.head(r), alpha_);
-      d_.head(nsat_) = sat_.head(nsat_);
-      d_.segment(nsat_, M).setZero();
+      d_.head(M).setZero();
+      d_.segment(M, nsat_) = sat_.head(nsat_);
       solve(r, d_.head(r), beta_);
-      y_.head(r).noalias() = Q_.leftCols(r).transpose() * xi_;
+      y_.head(r).noalias() = Q_.leftCols(r).transpose().lazyProduct(xi_);
       beta_ += xi_;
-      beta_.noalias() -= Q_.leftCols(r) * y_.head(r);
+      beta_.noalias() -= Q_.leftCols(r).lazyProduct(y_.head(r));
       if (nrows > n) {
         Ha_.noalias() = data_.H * alpha_;
         Hb_.noalias() = data_.H * beta_;
@@ -321,7 +318,8 @@ class SnsControl {
       const Scalar hi = critical < n ? hi_(critical) : thi_(critical - n);
       const Scalar lo = critical < n ? lo_(critical) : tlo_(critical - n);
       row(critical);
-      if (nsat_ + M >= n || !append(nsat_)) break;
+      // no room left for the task on the free joints: the best scaled solution
+      if (nsat_ + M >= n || !append(M + nsat_)) break;
       saturated_[critical] = 1;
       sat_(nsat_) = value_of(ra + rb) > value_of(hi) ? hi : lo;
       ++nsat_;
