@@ -1,13 +1,18 @@
 find_package(Catch2 2 CONFIG REQUIRED)
 include(Catch)
 
-# One executable per test file (test_<header>.cpp), each linked with the prebuilt Catch2 main.
+# The harness's plain functions (harness.cpp), compiled once for every test program.
+add_library(nrplanar_test_harness STATIC harness.cpp)
+target_link_libraries(nrplanar_test_harness PUBLIC nrplanar::nrplanar Catch2::Catch2)
+target_compile_options(nrplanar_test_harness PRIVATE -Wall -Wextra $<$<CONFIG:Release>:-O1>)
+
+# One executable per test file (test_<header>.cpp), each linked with the prebuilt Catch2 main and the harness.
 file(GLOB NRPLANAR_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src IN LISTS NRPLANAR_TEST_SOURCES)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE nrplanar::nrplanar Catch2::Catch2WithMain)
+  target_link_libraries(${name} PRIVATE nrplanar::nrplanar nrplanar_test_harness Catch2::Catch2WithMain)
   # -O1 in Release: these Eigen-heavy files then compile in about 0.7 of the time (CI builds all of them), and the
   # arithmetic they check is the same (no fast-math, and no FMA contraction without -march). The bench and the
   # consumer test (tests/cpp/consumer, built again with -O3 -march=native) cover the optimised code.

@@ -78,28 +78,14 @@ double tol(double growth) {
 
 // ---- random arms and states ------------------------------------------------------------------------------------
 
-inline VecX uniform(int n, double lo, double hi, std::mt19937& rng) {
-  std::uniform_real_distribution<double> d(lo, hi);
-  VecX v(n);
-  for (int i = 0; i < n; ++i) v(i) = d(rng);
-  return v;
-}
+VecX uniform(int n, double lo, double hi, std::mt19937& rng);
 
-inline VecX random_vector(int n, std::mt19937& rng, double scale = 3.0) { return uniform(n, -scale, scale, rng); }
+VecX random_vector(int n, std::mt19937& rng, double scale = 3.0);
 
 /// A random arm with every parameter exercised: links with centres of mass also behind the joint, a tip load
 /// m_load > 0, a random g0 (also upwards) and a random symmetric positive definite friction B. Without extras: no
 /// friction, no load, standard gravity.
-inline nrplanar::Modeld random_model(int n, std::mt19937& rng, bool with_extras = true) {
-  const VecX L = uniform(n, 0.2, 1.5, rng);
-  const VecX Lc = L.cwiseProduct(uniform(n, -0.2, 1.1, rng));
-  const VecX m = uniform(n, 0.3, 3.0, rng);
-  const VecX I = uniform(n, 0.01, 0.4, rng);
-  if (!with_extras) return nrplanar::Modeld(L, Lc, m, I, MatX::Zero(n, n), 0.0, 9.81);
-  const MatX A = MatX(uniform(n * n, -0.5, 0.5, rng).reshaped(n, n));
-  const MatX B = A * A.transpose() / n + 0.05 * MatX::Identity(n, n);
-  return nrplanar::Modeld(L, Lc, m, I, B, uniform(1, 0.1, 2.0, rng)(0), uniform(1, -3.0, 15.0, rng)(0));
-}
+nrplanar::Modeld random_model(int n, std::mt19937& rng, bool with_extras = true);
 
 /// v rounded to Scalar S and back: a double reference route fed with these inputs sees exactly what the route in S
 /// sees, so their difference is the rounding of S's arithmetic alone.
@@ -138,30 +124,17 @@ nrplanar::Model<double, K> fixed(const nrplanar::Modeld& m) {
 }
 
 /// The condition number |H| |H^-1| (2-norm) of a symmetric positive definite H: the growth of rounding in a solve.
-/// (A template, as the task builders below: only a test that calls it compiles the eigensolver.)
-template <typename D>
-double cond(const Eigen::MatrixBase<D>& H) {
-  const VecX lambda = Eigen::SelfAdjointEigenSolver<MatX>(MatX(H), Eigen::EigenvaluesOnly).eigenvalues();
-  return lambda.maxCoeff() / lambda.minCoeff();
-}
+double cond(const MatX& H);
 
 /// max |H qdd| + max |h| + max |B qd| + max |g| of dynmodel's terms in `ref` (dynmodel at q, qd): the scale of the
 /// rounding in tau = H qdd + h + B qd + g, which the cancellation in tau can make much larger than |tau| itself.
-inline double terms(const nrplanar::Modeld& model, const nrplanar::Data<double>& ref, const VecX& qd,
-                    const VecX& qdd) {
-  return VecX(ref.H * qdd).cwiseAbs().maxCoeff() + ref.h.cwiseAbs().maxCoeff() +
-         VecX(model.B() * qd).cwiseAbs().maxCoeff() + ref.g.cwiseAbs().maxCoeff();
-}
+double terms(const nrplanar::Modeld& model, const nrplanar::Data<double>& ref, const VecX& qd, const VecX& qdd);
 
 // ---- AutoDiff --------------------------------------------------------------------------------------------------
 
 /// q + t dir as AutoDiff: the derivative of any result is its directional derivative along dir.
-inline Eigen::Matrix<AD1, Eigen::Dynamic, 1> along(const VecX& q, const VecX& dir) {
-  Eigen::Matrix<AD1, Eigen::Dynamic, 1> a(q.size());
-  for (int i = 0; i < q.size(); ++i) a(i) = AD1(q(i), Eigen::Matrix<double, 1, 1>(dir(i)));
-  return a;
-}
-inline Eigen::Matrix<AD1, Eigen::Dynamic, 1> constant(const VecX& q) { return along(q, VecX::Zero(q.size())); }
+Eigen::Matrix<AD1, Eigen::Dynamic, 1> along(const VecX& q, const VecX& dir);
+Eigen::Matrix<AD1, Eigen::Dynamic, 1> constant(const VecX& q);
 
 template <typename D>
 MatX values(const Eigen::MatrixBase<D>& a) {
@@ -199,17 +172,10 @@ struct Worst {
     for (const auto& [label, e] : err) std::printf("worst relative error %-55s %.2e\n", label.c_str(), e);
   }
 };
-inline Worst& worst() {
-  static Worst w;
-  return w;
-}
+Worst& worst();
 
 /// Records the error err under label (printed at exit) and returns err <= tol.
-inline bool within(const std::string& label, double err, double tol) {
-  double& w = worst().err[label];
-  w = std::max(w, err);
-  return err <= tol;
-}
+bool within(const std::string& label, double err, double tol);
 
 /// max |a - b| / max(|b|, floor): a norm-wise relative error against the reference b.
 template <typename DA, typename DB>
@@ -240,9 +206,7 @@ const char* scalar_name() {
 
 /// For double with N fixed (`fixed_double`): `got` equals the dynamic-N result `dyn` bit for bit (a fixed N changes
 /// no arithmetic).
-inline void check_bits(bool fixed_double, const MatX& got, const MatX& dyn) {
-  if (fixed_double) CHECK(got == dyn);
-}
+void check_bits(bool fixed_double, const MatX& got, const MatX& dyn);
 template <typename S, int N>
 void check_bits(const MatX& got, const MatX& dyn) {
   check_bits(std::is_same_v<S, double> && N != Eigen::Dynamic, got, dyn);
@@ -250,11 +214,8 @@ void check_bits(const MatX& got, const MatX& dyn) {
 
 /// The checks of one case: `got` within `tol` of the double reference route `ref` (norm-wise relative, floor as in
 /// rel_err; recorded under `label`), and check_bits against the dynamic-N result `dyn`.
-inline void check_case(const std::string& label, double tol, bool fixed_double, const MatX& got, const MatX& dyn,
-                       const MatX& ref, double floor) {
-  CHECK(close(got, ref, tol, label, floor));
-  check_bits(fixed_double, got, dyn);
-}
+void check_case(const std::string& label, double tol, bool fixed_double, const MatX& got, const MatX& dyn,
+                const MatX& ref, double floor);
 /// check_case for the (Scalar, N) case <S, N>: `got` computed in S with N joints and cast to double, within
 /// tol<S>(growth) of `ref`, recorded under "<what> <scalar>".
 template <typename S, int N>
@@ -337,20 +298,8 @@ S potential_energy(const M& model, const Q& q) {
 /// d/dt of the material point of link k that is at p when the joints are at q, moving with q + t dir, by AutoDiff
 /// through the link-by-link kinematics above: p(q) = joint_k(q) + R(phi_k(q)) R(phi_k(q0))^T (p - joint_k(q0)).
 /// dir = qd gives its velocity (an independent route to J_p qd), dir = e_j the column j of its Jacobian.
-inline Eigen::Vector2d material_rate(const nrplanar::Modeld& model, const VecX& q, const VecX& dir, int k,
-                                     const Eigen::Vector2d& p) {
-  using std::cos;
-  using std::sin;
-  const auto qa = along(q, dir);
-  const Eigen::Vector2d jk = joint<double>(model, q, k);
-  const double phi = q.head(k + 1).sum();
-  const Eigen::Vector2d local(cos(phi) * (p - jk).x() + sin(phi) * (p - jk).y(),
-                              -sin(phi) * (p - jk).x() + cos(phi) * (p - jk).y());
-  const Vec2<AD1> ja = joint<AD1>(model, qa, k);
-  const AD1 pa = angle<AD1>(qa, k);
-  return Eigen::Vector2d((ja(0) + cos(pa) * local.x() - sin(pa) * local.y()).derivatives()(0),
-                         (ja(1) + sin(pa) * local.x() + cos(pa) * local.y()).derivatives()(0));
-}
+Eigen::Vector2d material_rate(const nrplanar::Modeld& model, const VecX& q, const VecX& dir, int k,
+                              const Eigen::Vector2d& p);
 
 // ---- the catalog's parameter structs, filled briefly -----------------------------------------------------------
 

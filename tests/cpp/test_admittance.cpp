@@ -16,9 +16,10 @@
 #include <nrplanar/task.hpp>
 
 #include "harness.hpp"
-#include "tight_options.hpp"
+#include "harness_sim.hpp"
 
 using namespace nrplanar;
+using harness::tight;
 using Eigen::Vector2d;
 using Eigen::VectorXd;
 

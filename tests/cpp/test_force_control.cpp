@@ -15,9 +15,11 @@
 #include <nrplanar/task.hpp>
 
 #include "harness.hpp"
-#include "tight_options.hpp"
+#include "harness_sim.hpp"
 
 using namespace nrplanar;
+using harness::tight;
+using harness::wrap;
 using Eigen::Vector2d;
 using Eigen::VectorXd;
 
@@ -26,12 +28,6 @@ namespace {
 /// The tip by the reference's link-by-link kinematics.
 Vector2d tip(const Modeld& model, const VectorXd& q) { return harness::joint<double>(model, q, model.n()); }
 
-template <typename C>
-sim::ControllerFunction wrap(C c) {
-  return [c](double t, const VectorXd& q, const VectorXd& qd, const sim::Reference& r, VectorXd& tau) mutable {
-    c.compute(t, q, qd, r, tau);
-  };
-}
 
 /// The tip acceleration that tau and an external tip force F produce: J qdd + Jd qd, qdd by the articulated-body
 /// algorithm from tau + J^T F, J and Jd qd by finite differences of the reference's tip position.

@@ -14,8 +14,11 @@
 #include <nrplanar/task.hpp>
 
 #include "harness.hpp"
+#include "harness_sim.hpp"
 
 using namespace nrplanar;
+using harness::wrap;
+using harness::wrap_task;
 using sim::Options;
 using sim::Reference;
 using sim::Result;
@@ -34,17 +37,6 @@ sim::ControllerFunction passive() {
   return [](double, const VectorXd&, const VectorXd&, const Reference&, VectorXd& tau) { tau.setZero(); };
 }
 
-/// Wraps a controller class of include/nrplanar/control/ as the driver's function (the class is copied in).
-template <typename C>
-sim::ControllerFunction wrap(C c) {
-  return [c](double t, const VectorXd& q, const VectorXd& qd, const Reference& r, VectorXd& tau) mutable {
-    c.compute(t, q, qd, r, tau);
-  };
-}
-template <typename T>
-sim::TaskFunction wrap_task(T task) {
-  return [task](double t, Reference& r) { task(t, r); };
-}
 
 /// Joint angles of a 5-R arm whose tip is at a given distance: the initial configuration of the line tests.
 VectorXd q5() {

@@ -12,20 +12,16 @@
 #include <nrplanar/task.hpp>
 
 #include "harness.hpp"
-#include "tight_options.hpp"
+#include "harness_sim.hpp"
 
 using namespace nrplanar;
+using harness::tight;
+using harness::wrap;
 using Eigen::Vector2d;
 using Eigen::VectorXd;
 
 namespace {
 
-template <typename C>
-sim::ControllerFunction wrap(C c) {
-  return [c](double t, const VectorXd& q, const VectorXd& qd, const sim::Reference& r, VectorXd& tau) mutable {
-    c.compute(t, q, qd, r, tau);
-  };
-}
 
 /// A 3-R arm whose tip ball starts 5 mm from a vertical wall, and an impedance reference 1 cm into it.
 struct Press {

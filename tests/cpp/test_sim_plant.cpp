@@ -12,20 +12,16 @@
 #include <nrplanar/task.hpp>
 
 #include "harness.hpp"
+#include "harness_sim.hpp"
 
 using namespace nrplanar;
+using harness::wrap;
 using Eigen::Vector2d;
 using Eigen::VectorXd;
 using sim::Event;
 
 namespace {
 
-template <typename C>
-sim::ControllerFunction wrap(C c) {
-  return [c](double t, const VectorXd& q, const VectorXd& qd, const sim::Reference& r, VectorXd& tau) mutable {
-    c.compute(t, q, qd, r, tau);
-  };
-}
 const sim::ControllerFunction passive = [](double, const VectorXd&, const VectorXd&, const sim::Reference&,
                                            VectorXd& tau) { tau.setZero(); };
 
