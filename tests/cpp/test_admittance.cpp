@@ -15,16 +15,17 @@
 #include <nrplanar/sim/simulator.hpp>
 #include <nrplanar/task.hpp>
 
-#include "reference.hpp"
-#include "tight_options.hpp"
+#include "harness.hpp"
+#include "harness_sim.hpp"
 
 using namespace nrplanar;
+using harness::tight;
 using Eigen::Vector2d;
 using Eigen::VectorXd;
 
 namespace {
 
-Vector2d tip(const Modeld& model, const VectorXd& q) { return ref::joint<double>(model, q, model.n()); }
+Vector2d tip(const Modeld& model, const VectorXd& q) { return harness::joint<double>(model, q, model.n()); }
 
 /// J qdd + Jd qd for tau and the environment's tip force F: qdd by aba from tau + J^T F, the second derivative
 /// of the reference tip along q + s qd + s^2/2 qdd by central differences.

@@ -9,7 +9,7 @@
 #include <nrplanar/control.hpp>
 #include <nrplanar/criteria.hpp>
 
-#include "reference.hpp"
+#include "harness.hpp"
 
 using namespace nrplanar;
 using Eigen::MatrixXd;
@@ -24,10 +24,10 @@ struct State {
 };
 
 State random_state(int n, std::mt19937& rng) {
-  State s{ref::random_vector(n, rng, 1.5), ref::random_vector(n, rng, 1.0), {}};
-  s.ref.x = ref::random_vector(2, rng, 1.0);
-  s.ref.xd = ref::random_vector(2, rng, 1.0);
-  s.ref.xdd = ref::random_vector(2, rng, 1.0);
+  State s{harness::random_vector(n, rng, 1.5), harness::random_vector(n, rng, 1.0), {}};
+  s.ref.x = harness::random_vector(2, rng, 1.0);
+  s.ref.xd = harness::random_vector(2, rng, 1.0);
+  s.ref.xdd = harness::random_vector(2, rng, 1.0);
   return s;
 }
 
@@ -42,17 +42,8 @@ VectorXd arm_qdd(const Modeld& model, const State& s, const VectorXd& tau) {
 Vector2d task_accel(const Modeld& model, const State& s, double kp, double kv) {
   Data<double> d(model);
   kinmodel(model, d, s.q, s.qd);
-  const Vector2d x = ref::joint<double>(model, s.q, model.n());
+  const Vector2d x = harness::joint<double>(model, s.q, model.n());
   return s.ref.xdd + kv * (s.ref.xd - d.J * s.qd) + kp * (s.ref.x - x) - d.Jd * s.qd;
-}
-
-/// The parameters of a task-space controller with the gains kp, kv (and the null-space term, where it has one).
-template <typename P>
-P with_gains(double kp, double kv) {
-  P p;
-  p.Kp = kp;
-  p.Kv = kv;
-  return p;
 }
 
 MatrixXd jacobian(const Modeld& model, const VectorXd& q) {
@@ -66,12 +57,12 @@ MatrixXd jacobian(const Modeld& model, const VectorXd& q) {
 TEST_CASE("control (16) realises the commanded task acceleration; the null-space term does not disturb it") {
   std::mt19937 rng(1);
   for (int n : {2, 3, 5, 8}) {
-    const Modeld model = ref::random_model(n, rng);
+    const Modeld model = harness::random_model(n, rng);
     const State s = random_state(n, rng);
     const Vector2d a = task_accel(model, s, 64, 16);
     const MatrixXd J = jacobian(model, s.q);
     VectorXd tau(n);
-    PseudoinverseControl<double> c(model, with_gains<PseudoinverseParams<double>>(64, 16));
+    PseudoinverseControl<double> c(model, harness::gains<PseudoinverseParams<double>>(64, 16));
     c.compute(0.0, s.q, s.qd, s.ref, tau);
     const VectorXd qdd = arm_qdd(model, s, tau);
     CHECK((J * qdd - a).norm() <= 1e-9 * (1 + a.norm()));
@@ -79,7 +70,7 @@ TEST_CASE("control (16) realises the commanded task acceleration; the null-space
     const MatrixXd Jpinv = J.completeOrthogonalDecomposition().pseudoInverse();
     CHECK((qdd - Jpinv * a).norm() <= 1e-8 * (1 + qdd.norm()));
 
-    auto ns = with_gains<PseudoinverseParams<double>>(64, 16);
+    auto ns = harness::gains<PseudoinverseParams<double>>(64, 16);
     ns.null_damping = 3.0;
     ns.criterion_gain = 0.7;
     ns.criterion = gradient_of(Manipulability<double>(model));
@@ -99,7 +90,7 @@ TEST_CASE("control (16) realises the commanded task acceleration; the null-space
 
 TEST_CASE("damped least squares equals (16) away from singularities and stays finite at one") {
   std::mt19937 rng(2);
-  const Modeld model = ref::random_model(4, rng);
+  const Modeld model = harness::random_model(4, rng);
   State s = random_state(4, rng);
   s.q << 0.3, 0.8, 0.9, 0.7;  // well away from a singularity
   VectorXd t1(4), t2(4);
@@ -121,14 +112,14 @@ TEST_CASE("damped least squares equals (16) away from singularities and stays fi
 TEST_CASE("operational-space control: the task is exact and qdd is the inertia-weighted least-norm solution") {
   std::mt19937 rng(3);
   for (int n : {3, 6}) {
-    const Modeld model = ref::random_model(n, rng);
+    const Modeld model = harness::random_model(n, rng);
     const State s = random_state(n, rng);
     const Vector2d a = task_accel(model, s, 50, 14);
     const MatrixXd J = jacobian(model, s.q);
     Data<double> d(model);
     dynmodel(model, d, s.q, s.qd);
     VectorXd tau(n);
-    OperationalSpaceControl<double>(model, with_gains<OperationalSpaceParams<double>>(50, 14))
+    OperationalSpaceControl<double>(model, harness::gains<OperationalSpaceParams<double>>(50, 14))
         .compute(0.0, s.q, s.qd, s.ref, tau);
     const VectorXd qdd = arm_qdd(model, s, tau);
     // KKT of min 1/2 qdd^T H qdd subject to J qdd = a.
@@ -141,7 +132,7 @@ TEST_CASE("operational-space control: the task is exact and qdd is the inertia-w
     const VectorXd sol = K.fullPivLu().solve(rhs);
     CHECK((qdd - sol.head(n)).norm() <= 1e-8 * (1 + qdd.norm()));
 
-    auto ns = with_gains<OperationalSpaceParams<double>>(50, 14);
+    auto ns = harness::gains<OperationalSpaceParams<double>>(50, 14);
     ns.null_damping = 2.0;
     VectorXd tau_n(n);
     OperationalSpaceControl<double>(model, ns).compute(0.0, s.q, s.qd, s.ref, tau_n);
@@ -153,14 +144,14 @@ TEST_CASE("operational-space control: the task is exact and qdd is the inertia-w
 TEST_CASE("minimum-torque control gives the least-norm torque that realises the task acceleration") {
   std::mt19937 rng(4);
   for (int n : {3, 5}) {
-    const Modeld model = ref::random_model(n, rng);
+    const Modeld model = harness::random_model(n, rng);
     const State s = random_state(n, rng);
     const Vector2d a = task_accel(model, s, 30, 11);
     const MatrixXd J = jacobian(model, s.q);
     Data<double> d(model);
     dynmodel(model, d, s.q, s.qd);
     VectorXd tau(n);
-    MinimumTorqueControl<double>(model, with_gains<MinimumTorqueParams<double>>(30, 11))
+    MinimumTorqueControl<double>(model, harness::gains<MinimumTorqueParams<double>>(30, 11))
         .compute(0.0, s.q, s.qd, s.ref, tau);
     CHECK((J * arm_qdd(model, s, tau) - a).norm() <= 1e-9 * (1 + a.norm()));
     // KKT of min 1/2 |tau|^2 subject to W tau = c, W = J H^{-1}, c = a + W (h + B qd + g).
@@ -175,7 +166,7 @@ TEST_CASE("minimum-torque control gives the least-norm torque that realises the 
     const VectorXd sol = K.fullPivLu().solve(rhs);
     CHECK((tau - sol.head(n)).norm() <= 1e-8 * (1 + tau.norm()));
     // The damped variant keeps the task.
-    auto damped = with_gains<MinimumTorqueParams<double>>(30, 11);
+    auto damped = harness::gains<MinimumTorqueParams<double>>(30, 11);
     damped.torque_damping = 2.0;
     MinimumTorqueControl<double>(model, damped).compute(0.0, s.q, s.qd, s.ref, tau);
     CHECK((J * arm_qdd(model, s, tau) - a).norm() <= 1e-9 * (1 + a.norm()));
@@ -184,9 +175,10 @@ TEST_CASE("minimum-torque control gives the least-norm torque that realises the 
 
 TEST_CASE("computed torque and PD + gravity in joint space") {
   std::mt19937 rng(5);
-  const Modeld model = ref::random_model(4, rng);
+  const Modeld model = harness::random_model(4, rng);
   const State s = random_state(4, rng);
-  const VectorXd q_r = ref::random_vector(4, rng), qd_r = ref::random_vector(4, rng), qdd_r = ref::random_vector(4, rng);
+  const VectorXd q_r = harness::random_vector(4, rng), qd_r = harness::random_vector(4, rng),
+      qdd_r = harness::random_vector(4, rng);
   ComputedTorqueParams<double> cp;
   cp.q_ref = q_r;
   cp.Kp = 25.0;
@@ -215,10 +207,10 @@ TEST_CASE("computed torque and PD + gravity in joint space") {
 
 TEST_CASE("closed-loop inverse kinematics commands J qd = xd_r + K e") {
   std::mt19937 rng(6);
-  const Modeld model = ref::random_model(5, rng);
+  const Modeld model = harness::random_model(5, rng);
   const State s = random_state(5, rng);
   const MatrixXd J = jacobian(model, s.q);
-  const Vector2d e = s.ref.x - ref::joint<double>(model, s.q, 5);
+  const Vector2d e = s.ref.x - harness::joint<double>(model, s.q, 5);
   VectorXd qd(5);
   JointLimitDistanceParams<double> limits;
   limits.q_min = VectorXd::Constant(5, -2.0);
@@ -241,7 +233,7 @@ TEST_CASE("closed-loop inverse kinematics commands J qd = xd_r + K e") {
 
 TEST_CASE("fixed-size controllers agree with the dynamic-size ones") {
   std::mt19937 rng(8);
-  const Modeld model = ref::random_model(3, rng);
+  const Modeld model = harness::random_model(3, rng);
   const Model<double, 3> fixed(model.L(), model.Lc(), model.m(), model.I(), model.B(), model.m_load(), model.g0());
   const State s = random_state(3, rng);
   VectorXd tau(3);
@@ -256,7 +248,7 @@ TEST_CASE("fixed-size controllers agree with the dynamic-size ones") {
 
 TEST_CASE("the controllers and criteria run on float as well") {
   std::mt19937 rng(9);
-  const Modeld model = ref::random_model(3, rng);
+  const Modeld model = harness::random_model(3, rng);
   const Model<float> mf = model.cast<float>();
   const State s = random_state(3, rng);
   TaskReference<float> rf;
@@ -283,9 +275,9 @@ TEST_CASE("the O(n) operational-space laws equal their dense formulas with H fro
   std::mt19937 rng(17);
   for (int n : {2, 3, 10, 30, 100}) {
     INFO("n = " << n);
-    const Modeld model = ref::random_model(n, rng);
+    const Modeld model = harness::random_model(n, rng);
     State s = random_state(n, rng);
-    s.ref.measured_force = ref::random_vector(2, rng, 5.0);
+    s.ref.measured_force = harness::random_vector(2, rng, 5.0);
     Data<double> d(model);
     dynmodel(model, d, s.q, s.qd);  // H, h, g by eqs. (8)-(15)
     const MatrixXd& H = d.H;
@@ -303,7 +295,7 @@ TEST_CASE("the O(n) operational-space laws equal their dense formulas with H fro
       CHECK((tau - expected).norm() <= std::max(tol, 1e-12) * (1 + expected.norm()));
     };
 
-    auto osc = with_gains<OperationalSpaceParams<double>>(50, 14);
+    auto osc = harness::gains<OperationalSpaceParams<double>>(50, 14);
     VectorXd tau(n), tau_null(n);
     OperationalSpaceControl<double>(model, osc).compute(0.0, s.q, s.qd, s.ref, tau);
     const VectorXd osc_tau = J.transpose() * (Lambda * task_accel(model, s, 50, 14)) + nle;

@@ -11,21 +11,17 @@
 #include <nrplanar/sim/simulator.hpp>
 #include <nrplanar/task.hpp>
 
-#include "reference.hpp"
-#include "tight_options.hpp"
+#include "harness.hpp"
+#include "harness_sim.hpp"
 
 using namespace nrplanar;
+using harness::tight;
+using harness::wrap;
 using Eigen::Vector2d;
 using Eigen::VectorXd;
 
 namespace {
 
-template <typename C>
-sim::ControllerFunction wrap(C c) {
-  return [c](double t, const VectorXd& q, const VectorXd& qd, const sim::Reference& r, VectorXd& tau) mutable {
-    c.compute(t, q, qd, r, tau);
-  };
-}
 
 /// A 3-R arm whose tip ball starts 5 mm from a vertical wall, and an impedance reference 1 cm into it.
 struct Press {
@@ -36,7 +32,7 @@ struct Press {
   sim::TaskFunction task;
   Press() : point(target(model, q0)) {
     ContactParams<double> contact;
-    const double x_wall = ref::joint<double>(model, q0, 3).x() + contact.radius + 0.005;
+    const double x_wall = harness::joint<double>(model, q0, 3).x() + contact.radius + 0.005;
     Segment<double> s;
     s.a << x_wall, -1;
     s.b << x_wall, 1;
@@ -46,7 +42,7 @@ struct Press {
   }
   static PointParams<double> target(const Modeld& model, const VectorXd& q0) {
     PointParams<double> p;
-    p.x = ref::joint<double>(model, q0, 3) + Vector2d(0.015, 0);
+    p.x = harness::joint<double>(model, q0, 3) + Vector2d(0.015, 0);
     return p;
   }
   sim::Result run(const sim::Options& o, const sim::Plant& with) const {
