@@ -63,6 +63,7 @@ bench: deps $(VENV)/.ready  ## the full bench: Table 1, Pinocchio and MuJoCo sid
 	cmake --preset bench >/dev/null && cmake --build --preset bench --target sim_loop sim_obstacles sim_snake
 	$(PY) bench/sim_compare.py --sim-loop build/bench/bench/sim_loop
 	$(PY) bench/sim_obstacles.py --sim-obstacles build/bench/bench/sim_obstacles
+	$(PY) bench/sensitivity.py
 	build/bench/bench/sim_snake
 	build/bench/bench/sim_snake --accuracy
 

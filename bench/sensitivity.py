@@ -6,7 +6,8 @@ control (16) on a line, 10 s), side by side in one run:
   p + 1 plain runs (one-sided finite differences of whole runs; their derivative checked by a central one)
   a stiff variant (Kp = 1e6, BDF): CVODE's difference-quotient Jacobian against the exact one (AutoDiff)
 
-Targets (issue 14): forward sensitivities <= 1 + 0.5 p plain runs. Best of --repeat runs; compare the ratios.
+Targets (issue 14): forward sensitivities <= 1 + 0.5 p plain runs. Best CPU time of --repeat runs; compare the
+ratios.
 
     python bench/sensitivity.py [--t-end 10] [--repeat 3]
 """
@@ -46,7 +47,7 @@ def main(argv=None):
     T = args.t_end
 
     for method in ("adams", "bdf"):
-        plain_wall, plain = best(lambda: run(T, method=method), args.repeat)
+        _, plain_cpu, plain = best(lambda: run(T, method=method), args.repeat)
         if method == "adams":  # the alternative computes the same thing: dy/dKp by differences of runs
             h = 1.0  # large: dy/dKp is small (1e-5), a small step differences the runs' own errors
             up, down = run(T, Kp=400.0 + h), run(T, Kp=400.0 - h)
@@ -54,23 +55,23 @@ def main(argv=None):
             sens = run(T, sensitivities=["Kp"]).sensitivity["Kp"][:, :, 0]
             agree = np.abs(fd - sens).max() / np.abs(sens).max()
             print(f"central difference (h = {h:g}) vs forward sensitivity for Kp: relative difference {agree:.2e}")
-        print(f"\nexample 1, {T:g} s, {method}, rtol {RTOL:g}: plain run {plain_wall * 1e3:.1f} ms, "
+        print(f"\nexample 1, {T:g} s, {method}, rtol {RTOL:g}: plain run {plain_cpu * 1e3:.1f} ms CPU, "
               f"{plain.stats['steps']} steps, {plain.stats['rhs_evals']} rhs")
         print(f"{'p':>3} {'forward [ms]':>13} {'/ plain':>8} {'target':>7} {'p+1 FD runs':>12} {'/ plain':>8} "
               f"{'steps':>6} {'sens rhs':>9}")
         for p, names in SETS.items():
-            wall, r = best(lambda: run(T, sensitivities=names, method=method), args.repeat)
+            _, cpu, r = best(lambda: run(T, sensitivities=names, method=method), args.repeat)
             got = sum(s.shape[2] for s in r.sensitivity.values())
             assert got == p, (p, got)
-            fd_wall = (p + 1) * plain_wall
-            print(f"{p:>3} {wall * 1e3:>13.1f} {wall / plain_wall:>8.2f} {1 + 0.5 * p:>7.1f} {fd_wall * 1e3:>12.1f} "
-                  f"{fd_wall / plain_wall:>8.2f} {r.stats['steps']:>6} {r.stats['sensitivity_rhs_evals']:>9}")
+            fd_cpu = (p + 1) * plain_cpu
+            print(f"{p:>3} {cpu * 1e3:>13.1f} {cpu / plain_cpu:>8.2f} {1 + 0.5 * p:>7.1f} {fd_cpu * 1e3:>12.1f} "
+                  f"{fd_cpu / plain_cpu:>8.2f} {r.stats['steps']:>6} {r.stats['sensitivity_rhs_evals']:>9}")
 
     print("\nstiff example 1 (Kp = 1e6, Kv = 2e3, BDF, Newton):")
     for exact in (False, True):
-        wall, r = best(lambda: run(T, Kp=1e6, Kv=2e3, method="bdf", exact_jacobian=exact), args.repeat)
+        _, cpu, r = best(lambda: run(T, Kp=1e6, Kv=2e3, method="bdf", exact_jacobian=exact), args.repeat)
         s = r.stats
-        print(f"  {'exact Jacobian      ' if exact else 'difference quotients'} {wall * 1e3:8.1f} ms  "
+        print(f"  {'exact Jacobian      ' if exact else 'difference quotients'} {cpu * 1e3:8.1f} ms CPU  "
               f"{s['steps']} steps, {s['rhs_evals']} rhs, {s['jacobian_evals']} Jacobians, "
               f"{s['error_test_failures']} error test failures, {s['nonlinear_conv_failures']} conv. failures")
 

@@ -1,5 +1,6 @@
 // Blueprints of the built-in controllers and tasks: found by the kind's name in the catalog's tuples, their
-// parameters converted back from the canonical dict (the one conversion every built object went through).
+// parameters converted back from the canonical dict (the one conversion every built object went through); and the
+// differentiated run, so that every Dual instantiation of the module is in this file.
 #include "blueprints.hpp"
 
 #include <tuple>
@@ -89,6 +90,12 @@ sim::TaskBlueprint task_blueprint_of(const py::object& task) {
   if (!find_task(task.cast<const PyTask&>(), out, static_cast<Tasks<double>*>(nullptr)))
     throw py::type_error("sensitivities: no blueprint for the task " + task.cast<const PyTask&>().description);
   return out;
+}
+
+sim::Result run_differentiated(const Modeld& model, const sim::ControllerBlueprint& controller,
+                               const sim::TaskBlueprint& task, const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0,
+                               const sim::Differentiation& d, const sim::Options& options, const sim::Plant& plant) {
+  return sim::simulate_differentiated(model, controller, task, q0, qd0, d, options, plant);
 }
 
 }  // namespace nrplanar::python

@@ -8,7 +8,6 @@
 #include "blueprints.hpp"
 #include "objects.hpp"
 
-#include <nrplanar/sim/sensitivity.hpp>
 
 #include <memory>
 #include <sstream>
@@ -235,7 +234,7 @@ sim::Result run_dynamic(PyModel& p, const py::object& controller, const py::obje
     const sim::TaskBlueprint tb = task_blueprint_of(task);
     const sim::Differentiation d{sensitivities, exact_jacobian};
     return run_released(python_involved, o, cancel,
-                        [&] { return sim::simulate_differentiated(p.model, cb, tb, q, qd, d, o, plant); });
+                        [&] { return run_differentiated(p.model, cb, tb, q, qd, d, o, plant); });
   }
   const sim::TaskFunction task_fn = task_from(task, p.model, q, python_involved);
   sim::ControllerFunction ctrl;

@@ -1,12 +1,5 @@
 // No heap allocation at call time in the controllers, criteria and tasks once they are built, fixed and dynamic N.
-// EIGEN_RUNTIME_NO_MALLOC reports through eigen_assert, which NDEBUG silences; a throwing eigen_assert keeps the
-// check alive in optimised builds. Both must come before any Eigen include.
-#define EIGEN_RUNTIME_NO_MALLOC
-#include <stdexcept>
-#define eigen_assert(x)                       \
-  do {                                        \
-    if (!(x)) throw std::runtime_error(#x);   \
-  } while (0)
+#include "no_malloc.hpp"  // first: before any Eigen include
 
 #include <catch2/catch.hpp>
 
@@ -18,11 +11,6 @@
 using namespace nrplanar;
 
 namespace {
-struct NoMalloc {
-  NoMalloc() { Eigen::internal::set_is_malloc_allowed(false); }
-  ~NoMalloc() { Eigen::internal::set_is_malloc_allowed(true); }
-};
-
 template <int N>
 void check_all(int n) {
   using Vector = Eigen::Matrix<double, N, 1>;

@@ -1,23 +1,9 @@
 // No heap allocation in kinmodel and dynmodel once Data exists, for fixed and dynamic N.
-// EIGEN_RUNTIME_NO_MALLOC reports through eigen_assert, which NDEBUG silences; a throwing eigen_assert keeps the
-// check alive in optimised builds. Both must come before any Eigen include.
-#define EIGEN_RUNTIME_NO_MALLOC
-#include <stdexcept>
-#define eigen_assert(x) \
-  do {                  \
-    if (!(x)) throw std::runtime_error(#x); \
-  } while (0)
+#include "no_malloc.hpp"  // first: before any Eigen include
 
 #include <catch2/catch.hpp>
 
 #include <nrplanar/nrplanar.hpp>
-
-namespace {
-struct NoMalloc {
-  NoMalloc() { Eigen::internal::set_is_malloc_allowed(false); }
-  ~NoMalloc() { Eigen::internal::set_is_malloc_allowed(true); }
-};
-}  // namespace
 
 TEST_CASE("the guard catches an allocation") {
   NoMalloc guard;

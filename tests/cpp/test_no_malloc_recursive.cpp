@@ -1,25 +1,10 @@
 // Every recursive algorithm runs without a heap allocation once Data is built, for fixed and dynamic N.
-// EIGEN_RUNTIME_NO_MALLOC reports through eigen_assert, which NDEBUG turns off, so eigen_assert throws here instead
-// (both before any Eigen include). That also turns any out-of-range Eigen index in the algorithms into a failure.
-#define EIGEN_RUNTIME_NO_MALLOC
-#include <stdexcept>
-#define eigen_assert(x)                                     \
-  do {                                                      \
-    if (!(x)) throw std::runtime_error("eigen_assert: " #x); \
-  } while (0)
+#include "no_malloc.hpp"  // first: before any Eigen include
 
 #include <catch2/catch.hpp>
 #include <nrplanar/nrplanar.hpp>
 
 namespace {
-/// Forbids heap allocation by Eigen while alive; re-enables it even when a check throws.
-struct NoMalloc {
-  NoMalloc() { Eigen::internal::set_is_malloc_allowed(false); }
-  ~NoMalloc() { Eigen::internal::set_is_malloc_allowed(true); }
-  NoMalloc(const NoMalloc&) = delete;
-  NoMalloc& operator=(const NoMalloc&) = delete;
-};
-
 template <typename Model, typename Data, typename Vec>
 void run_all(const Model& model, Data& data, const Vec& q, const Vec& qd, const Vec& qdd) {
   NoMalloc guard;

@@ -212,9 +212,9 @@ class TaskPriorityControl {
     ++levels_;
     if (primary) {  // kept for refine()
       m1_ = M;
-      G1_.leftCols(M) = w.G;
-      J1_.topRows(M) = J;
-      a1_.head(M) = a;
+      G1_.template leftCols<M>() = w.G;  // fixed-size blocks: M is the level's row count at compile time
+      J1_.template topRows<M>() = J;
+      a1_.template head<M>() = a;
     }
   }
 
