@@ -28,7 +28,7 @@ void check_calls(int n, bool links) {
   const Vector q = Vector::LinSpaced(n, 0.2, 0.7), qd = Vector::LinSpaced(n, -0.5, 0.5);
   const Eigen::VectorXd z = Eigen::VectorXd::Constant(contact.size(), 1e-5);
   Eigen::VectorXd g(contact.roots());
-  Vector grad(n), tau(n);
+  Vector grad = Vector::Zero(n), tau = Vector::Zero(n);  // set: GCC 12 cannot see joint_torques writes tau first
   Eigen::Vector2d s(1, 2), sd;
   long count = -1;
   bool threw = false;

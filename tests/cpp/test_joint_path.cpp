@@ -142,7 +142,8 @@ TEST_CASE("fixed N equals dynamic N, and the interval search equals a linear sea
 }
 
 TEST_CASE("a bad path is refused by name") {
-  const VecX s = (VecX(3) << 0.0, 1.0, 1.0).finished();
+  VecX s(3);  // not a comma-initialised temporary: GCC 12 then warns of an uninitialised copy
+  s << 0.0, 1.0, 1.0;
   const MatX Q = MatX::Zero(3, 2);
   CHECK_THROWS_WITH(JointPath<double>(s, Q), Catch::Contains("s[2]: must be > s[1]"));
   CHECK_THROWS_WITH(JointPath<double>(VecX::LinSpaced(4, 0, 1), Q), Catch::Contains("expected 4 rows"));
