@@ -9,7 +9,7 @@ target_link_libraries(_nrplanar PRIVATE nrplanar::nrplanar)
 target_compile_definitions(_nrplanar PRIVATE NRPLANAR_VERSION="${PROJECT_VERSION}")
 # Eigen's small kernels are EIGEN_STRONG_INLINE, a plain `inline` for GCC and Clang. In the dual-number code of the
 # sensitivities GCC then leaves each copy and sum of a derivative vector as a call, a third of a Dual pass; forced
-# inline there, a sensitivity run takes 0.65 of the time (bench/sensitivity.py). Only blueprints.cpp, which holds all
+# inline there, a sensitivity run takes 0.6-0.8 of the time (bench/sensitivity.py). Only blueprints.cpp, which holds all
 # of the module's Dual code: on the double code of the other files the same flag cost the plain run 6 %.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/blueprints.cpp PROPERTIES

@@ -8,7 +8,6 @@
 #include "blueprints.hpp"
 #include "objects.hpp"
 
-
 #include <memory>
 #include <sstream>
 
