@@ -3,11 +3,13 @@ control (16) on a line, 10 s), side by side in one run:
 
   a plain run (Adams with fixed-point iteration, the default, and BDF with Newton)
   the same run with CVODES forward sensitivities for p = 1, 5, 20 parameters (AutoDiff, 8 directions a pass)
+  the adjoint gradient of a cost (tracking 1e6, effort 1e-4) for the same sets and for all 27 arm parameters:
+    one forward run with checkpoints and one backward BDF integration of the adjoint system
   p + 1 plain runs (one-sided finite differences of whole runs; their derivative checked by a central one)
   a stiff variant (Kp = 1e6, BDF): CVODE's difference-quotient Jacobian against the exact one (AutoDiff)
 
-Targets (issue 14): forward sensitivities <= 1 + 0.5 p plain runs. Best CPU time of --repeat runs; compare the
-ratios.
+Targets (issue 14): forward sensitivities <= 1 + 0.5 p plain runs, the adjoint gradient <= 5 plain runs whatever
+p. Best CPU time of --repeat runs; compare the ratios.
 
     python bench/sensitivity.py [--t-end 10] [--repeat 3]
 """
@@ -18,6 +20,7 @@ import numpy as np
 from sim_compare import best  # the best-of-n timer of the simulation bench (bench/ is on the path of a script in it)
 
 import nrplanar as nr
+from nrplanar import _nrplanar
 
 RTOL, ATOL = 1e-8, 1e-10
 Q0 = np.array([1.4, -0.5, -0.6, -0.5, -0.4])
@@ -28,15 +31,32 @@ SETS = {
 }
 
 
-def run(t_end, Kp=400.0, Kv=40.0, sensitivities=None, **kw):
+ARM = ["L", "Lc", "m", "I", "B", "m_load", "g0"]  # all 27 of the arm's parameters
+
+
+def example1(Kp=400.0, Kv=40.0):
     plant = nr.Model.uniform(5, length=0.4, mass=2.0, friction=0.1, m_load=0.5)
     nominal = nr.Model.uniform(5, length=0.4, mass=2.2, friction=0.1, m_load=0.5)
     x0 = nr.kinmodel(plant, Q0, np.zeros(5))[0]
     ctrl = nr.PseudoinverseControl(nominal, Kp=Kp, Kv=Kv, null_damping=2.0)
-    line = nr.LineTask(x0, [0.75, 0.55], T=2.0, t0=0.25)
+    return plant, ctrl, nr.LineTask(x0, [0.75, 0.55], T=2.0, t0=0.25)
+
+
+def run(t_end, Kp=400.0, Kv=40.0, sensitivities=None, **kw):
+    plant, ctrl, line = example1(Kp, Kv)
     opts = dict(rtol=RTOL, atol=ATOL, dt=0.01)
     opts.update(kw)
     return nr.simulate(plant, ctrl, line, t_end, Q0, np.zeros(5), sensitivities=sensitivities, progress=False, **opts)
+
+
+def adjoint(t_end, wrt, method):
+    """The adjoint gradient of tracking 1e6 + effort 1e-4 on example 1 (the native call nrplanar.gradient makes)."""
+    plant, ctrl, line = example1()
+    opts = nr.SolverOptions(t_end=t_end, rtol=RTOL, atol=ATOL, dt=0.01, method=method)
+    out = _nrplanar.adjoint_gradient(plant, ctrl, line, Q0, np.zeros(5), opts, wrt,
+                                     _nrplanar.Cost(tracking=1e6, effort=1e-4))
+    assert out["result"].t[-1] == t_end and all(np.isfinite(g).all() for g in out["gradient"].values())
+    return out
 
 
 def main(argv=None):
@@ -66,6 +86,14 @@ def main(argv=None):
             fd_cpu = (p + 1) * plain_cpu
             print(f"{p:>3} {cpu * 1e3:>13.1f} {cpu / plain_cpu:>8.2f} {1 + 0.5 * p:>7.1f} {fd_cpu * 1e3:>12.1f} "
                   f"{fd_cpu / plain_cpu:>8.2f} {r.stats['steps']:>6} {r.stats['sensitivity_rhs_evals']:>9}")
+        print(f"{'p':>3} {'adjoint [ms]':>13} {'/ plain':>8} {'target':>7} {'fwd steps':>10} {'bwd steps':>10} "
+              f"{'bwd rhs':>8}")
+        for p, names in [*SETS.items(), (27, ARM)]:
+            _, cpu, out = best(lambda: adjoint(T, names, method), args.repeat)
+            assert sum(len(g) for g in out["gradient"].values()) == p
+            b = out["backward"]
+            print(f"{p:>3} {cpu * 1e3:>13.1f} {cpu / plain_cpu:>8.2f} {5.0:>7.1f} "
+                  f"{out['result'].stats['steps']:>10} {b['steps']:>10} {b['rhs_evals']:>8}")
 
     print("\nstiff example 1 (Kp = 1e6, Kv = 2e3, BDF, Newton):")
     for exact in (False, True):

@@ -1,6 +1,6 @@
 // Blueprints of the built-in controllers and tasks: found by the kind's name in the catalog's tuples, their
 // parameters converted back from the canonical dict (the one conversion every built object went through); and the
-// differentiated run, so that every Dual instantiation of the module is in this file.
+// differentiated run and the adjoint gradient, so that every Dual instantiation of the module is in this file.
 #include "blueprints.hpp"
 
 #include <tuple>
@@ -96,6 +96,13 @@ sim::Result run_differentiated(const Modeld& model, const sim::ControllerBluepri
                                const sim::TaskBlueprint& task, const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0,
                                const sim::Differentiation& d, const sim::Options& options, const sim::Plant& plant) {
   return sim::simulate_differentiated(model, controller, task, q0, qd0, d, options, plant);
+}
+
+sim::AdjointGradient run_adjoint(const Modeld& model, const sim::ControllerBlueprint& controller,
+                                 const sim::TaskBlueprint& task, const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0,
+                                 const std::vector<std::string>& wrt, const sim::Cost& cost,
+                                 const sim::Options& options, const sim::Plant& plant) {
+  return sim::adjoint_gradient(model, controller, task, q0, qd0, wrt, cost, options, plant);
 }
 
 }  // namespace nrplanar::python

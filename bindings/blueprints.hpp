@@ -5,6 +5,7 @@
 #pragma once
 
 #include <nrplanar/sim/blueprint.hpp>
+#include <nrplanar/sim/adjoint.hpp>
 #include <nrplanar/sim/sensitivity.hpp>
 
 #include "objects.hpp"
@@ -20,5 +21,10 @@ sim::TaskBlueprint task_blueprint_of(const py::object& task);
 sim::Result run_differentiated(const Modeld& model, const sim::ControllerBlueprint& controller,
                                const sim::TaskBlueprint& task, const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0,
                                const sim::Differentiation& d, const sim::Options& options, const sim::Plant& plant);
+/// sim::adjoint_gradient from the blueprints above (touches no Python object unless the cost's integrand does).
+sim::AdjointGradient run_adjoint(const Modeld& model, const sim::ControllerBlueprint& controller,
+                                 const sim::TaskBlueprint& task, const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0,
+                                 const std::vector<std::string>& wrt, const sim::Cost& cost,
+                                 const sim::Options& options, const sim::Plant& plant);
 
 }  // namespace nrplanar::python

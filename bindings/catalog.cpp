@@ -10,6 +10,7 @@
 
 #include <nrplanar/control.hpp>
 #include <nrplanar/criteria.hpp>
+#include <nrplanar/sim/cost.hpp>
 #include <nrplanar/task.hpp>
 #include <nrplanar/world/contact_law.hpp>
 #include <nrplanar/world/force_sensor.hpp>
@@ -612,6 +613,8 @@ states, if it has any, at their initial values).)doc",
   bind_settings<sim::Collision>(m, "collision", "\n\nKeywords: the fields of nrplanar.catalog.entry('collision', "
                                                 "'collision'); simulate(..., obstacles=[...], link_radius=...) "
                                                 "makes one.");
+  bind_settings<sim::Cost>(m, "cost", "\n\nKeywords: the fields of nrplanar.catalog.entry('cost', 'cost'), each 0 by "
+                                      "default; nrplanar.gradient(run, {'tracking': 1e6}, ...) makes one.");
   bind_settings<ForceSensorParams<double>>(m, "force_sensor",
                                            "\n\nKeywords: the fields of nrplanar.catalog.entry('force_sensor', "
                                            "'force_sensor'); simulate(..., contact=Contact(...), "

@@ -255,6 +255,69 @@ sim::Result run_dynamic(PyModel& p, const py::object& controller, const py::obje
                       [&] { return sim::simulate(p.model, ctrl, task_fn, q, qd, o, plant, signals, states); });
 }
 
+/// A Python integrand point(t, q, qd, tau, e) -> (l, dl/dq, dl/dqd, dl/dtau, dl/de) (arrays (n,), (n,), (n,), (2,))
+/// as the cost's sim::Integrand; the run keeps the GIL (python_involved), so the call takes it at no cost.
+sim::Integrand integrand_from(const py::object& f, long n) {
+  if (!PyCallable_Check(f.ptr()))
+    throw py::type_error("integrand: expected a callable (t, q, qd, tau, e) -> (l, dq, dqd, dtau, de), got " +
+                         describe(f));
+  py::function fn = py::reinterpret_borrow<py::function>(f);
+  return [fn, n](double t, const VectorXd& q, const VectorXd& qd, const VectorXd& tau, const Vector2d& e,
+                 sim::IntegrandPartials& d) {
+    py::gil_scoped_acquire gil;
+    const py::object out = fn(t, q, qd, tau, e);
+    if (!py::isinstance<py::tuple>(out) || py::len(out) != 5)
+      throw py::type_error("integrand: must return (l, dl/dq, dl/dqd, dl/dtau, dl/de), got " + describe(out));
+    const py::tuple parts = out.cast<py::tuple>();
+    d.q = returned_vector(parts[1], "integrand dl/dq", n);
+    d.qd = returned_vector(parts[2], "integrand dl/dqd", n);
+    d.tau = returned_vector(parts[3], "integrand dl/dtau", n);
+    d.e = returned_vector(parts[4], "integrand dl/de", 2);
+    return parts[0].cast<double>();
+  };
+}
+
+/// The cost of a dynamic run and its gradient by the adjoint method (sim::adjoint_gradient), as a dict.
+py::dict run_adjoint_gradient(PyModel& p, const py::object& controller, const py::object& task, const py::object& q0,
+                              const py::object& qd0, const py::object& options, const std::vector<std::string>& wrt,
+                              const sim::Cost& weights, const py::object& integrand, const py::object& obstacles,
+                              const py::object& collision, const py::object& cancel) {
+  const long n = p.model.n();
+  const VectorXd q = vector_of(q0, "q0", n), qd = vector_of(qd0, "qd0", n);
+  sim::Options o = options_of(options, py::none());
+  const sim::Plant plant = plant_of(py::none(), obstacles, collision, py::none(), py::none());
+  if (py::isinstance<PyController>(controller)) builtin(controller, n, false);
+  const sim::ControllerBlueprint cb = controller_blueprint_of(controller);
+  const sim::TaskBlueprint tb = task_blueprint_of(task);
+  sim::Cost cost = weights;
+  if (!integrand.is_none()) cost.integrand = integrand_from(integrand, n);
+  sim::AdjointGradient g;
+  run_released(!integrand.is_none(), o, cancel, [&] {
+    g = run_adjoint(p.model, cb, tb, q, qd, wrt, cost, o, plant);
+    return sim::Result();
+  });
+  py::dict out, terms, gradient, backward;
+  terms["tracking"] = g.tracking;
+  terms["effort"] = g.effort;
+  terms["terminal"] = g.terminal;
+  if (cost.integrand) terms["user"] = g.integral;
+  long j = 0;
+  for (const auto& [name, size] : g.parameters) {
+    gradient[name.c_str()] = VectorXd(g.gradient.segment(j, size));
+    j += size;
+  }
+  backward["steps"] = g.backward.steps;
+  backward["rhs_evals"] = g.backward.rhs_evals;
+  backward["jacobian_evals"] = g.backward.jacobian_evals;
+  backward["error_test_failures"] = g.backward.error_test_failures;
+  out["value"] = g.value;
+  out["terms"] = terms;
+  out["gradient"] = gradient;
+  out["backward"] = backward;
+  out["result"] = py::cast(std::move(g.run));
+  return out;
+}
+
 sim::Result run_kinematic(PyModel& p, const py::object& controller, const py::object& task, const py::object& q0,
                           const py::object& options, const py::object& observer, const py::object& limits,
                           const py::object& obstacles, const py::object& collision, const py::object& cancel,
@@ -446,6 +509,16 @@ force at the tip).)doc",
         py::arg("collision") = py::none(), py::arg("cancel") = py::none(), py::arg("contact") = py::none(),
         py::arg("sensitivities") = std::vector<std::string>{}, py::arg("exact_jacobian") = false,
         py::arg("force_sensor") = py::none());
+  m.def("adjoint_gradient", &run_adjoint_gradient, R"doc(A dynamic run's cost and its gradient by the adjoint method; returns a dict.
+
+nrplanar.gradient(run, cost, wrt, method="adjoint") is the function to call. Here: model, controller, task (built-in),
+q0, qd0, options (SolverOptions), wrt (parameter names, as simulate's sensitivities), weights (Cost), integrand (None
+or a callable (t, q, qd, tau, e) -> (l, dl/dq, dl/dqd, dl/dtau, dl/de) at one instant), obstacles, collision, cancel.
+The dict: value, terms (tracking, effort, terminal, user), gradient (by name, each (size,)), backward (the backward
+integration's counters), result (the forward run's record).)doc",
+        py::arg("model"), py::arg("controller"), py::arg("task"), py::arg("q0"), py::arg("qd0"), py::arg("options"),
+        py::arg("wrt"), py::arg("weights"), py::arg("integrand") = py::none(), py::arg("obstacles") = py::none(),
+        py::arg("collision") = py::none(), py::arg("cancel") = py::none());
   m.def("simulate_kinematic", &run_kinematic, R"doc(Kinematic closed-loop simulation (state q, input qd); returns the native record.
 
 controller: a kinematic built-in controller (ClikControl) or a callable (t, q) -> qd; the rest as for simulate.)doc",

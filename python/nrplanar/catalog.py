@@ -268,7 +268,7 @@ def stub() -> str:
 def typed_module_stub(text: str) -> str:
     """The compiled module's stub (as pybind11-stubgen writes it) with the catalog's typed keywords in place of
     the generic ``*args, **kwargs`` of Model, Model.uniform and the settings' classes (SolverOptions, Limits,
-    Collision, Contact, ForceSensor)."""
+    Collision, Cost, Contact, ForceSensor)."""
     arm, uniform = entry("arm", "links"), entry("arm", "uniform")
     array = "numpy.typing.ArrayLike"
     text = text.replace("def __init__(self, *args, **kwargs) -> None:",
@@ -279,6 +279,7 @@ def typed_module_stub(text: str) -> str:
     for e, generic, first in ((entry("solver", "solver"), "**kwargs", ["self", "*"]),
                               (entry("limits", "limits"), "**kwargs", ["self", "*"]),
                               (entry("collision", "collision"), "**kwargs", ["self", "*"]),
+                              (entry("cost", "cost"), "**kwargs", ["self", "*"]),
                               (entry("contact", "contact"), "*args, **kwargs", ["self"]),
                               (entry("force_sensor", "force_sensor"), "**kwargs", ["self", "*"])):
         head = f"class {e.title}:"

@@ -1,11 +1,13 @@
 """Exact gradients of whole closed-loop runs and gain tuning with them.
 
-:func:`gradient` simulates a checked run once with CVODES forward sensitivities for the parameters `wrt` and returns
-the cost of the run and its gradient. The cost is a weighted sum of the terms in :data:`COSTS`, each the sampled
-integral (trapezoidal rule on the run's output times) or end value of a quantity the run records; its gradient
-follows from the recorded sensitivities d[q, qd]/dp, d tau/dp and d(x_ref - x)/dp by the same rule, so that it is
-the exact derivative of the sampled cost (to CVODE's tolerances), from one differentiated run whatever the number
-of parameters. :func:`tune` minimises such a cost over controller or task parameters with scipy's L-BFGS-B.
+:func:`gradient` returns the cost of a checked run and its gradient by the parameters `wrt`, from one run whatever
+their number. The cost is a weighted sum of the terms in :data:`COSTS` (declared once, as the C++ Cost's fields).
+With method="forward" the run carries CVODES forward sensitivities and each term is the sampled integral
+(trapezoidal rule on the run's output times) or end value of a quantity the run records; its gradient follows from
+the recorded sensitivities d[q, qd]/dp, d tau/dp and d(x_ref - x)/dp by the same rule, the exact derivative of the
+sampled cost. With method="adjoint" the cost is the continuous integral (to CVODE's tolerances) and its gradient
+comes from one backward integration of the adjoint system (sim/adjoint.hpp), cheaper for many parameters.
+:func:`tune` minimises such a cost over controller or task parameters with scipy's L-BFGS-B.
 """
 
 from __future__ import annotations
@@ -16,17 +18,14 @@ import os
 
 import numpy as np
 
-from . import build, catalog, runfile
+from . import _nrplanar, build, catalog, runfile
 from .result import Result
 from .schema import Run
-from .simulation import simulate
+from .simulation import _convert_partial, describe, simulate
 
-# The cost terms by name: what each one integrates and its unit.
-COSTS = {
-    "tracking": ("the integral of |x_ref - x|^2 over the run", "m^2 s"),
-    "effort": ("the integral of |tau|^2 over the run (the commanded torques)", "N^2 m^2 s"),
-    "terminal": ("|x_ref - x|^2 at the run's end", "m^2"),
-}
+# The cost terms by name: what each one weighs and the unit of its weight (the C++ Cost's field table).
+COSTS = {f.name: (f.doc, f.unit) for f in catalog.entry("cost", "cost").fields}
+METHODS = ("forward", "adjoint")
 
 
 @dataclasses.dataclass
@@ -149,9 +148,49 @@ def as_run(run) -> Run:
     raise TypeError(f"run: expected a Run, a run file or an example name, got {type(run).__name__}")
 
 
-def gradient(run, cost="tracking", wrt=("Kp", "Kv")) -> Gradient:
-    """The cost of a run and its exact gradient with respect to the parameters `wrt`, from one run with forward
-    sensitivities.
+def _point_integrand(cost, n: int):
+    """A callable cost over all samples as the adjoint's integrand at one instant: called with arrays of one sample,
+    its l (1,) and partials (1, n) / (1, 2) returned as (l, dl/dq, dl/dqd, dl/dtau, dl/de)."""
+    shapes = {"q": n, "qd": n, "tau": n, "error": 2}
+
+    def point(t, q, qd, tau, e):
+        out = cost(np.array([t]), q[None], qd[None], tau[None], e[None])
+        if not (isinstance(out, tuple) and len(out) == 2 and isinstance(out[1], dict)):
+            raise ValueError("cost: a callable cost must return (l, partials): l of shape (T,) and a dict of its "
+                             "partial derivatives by 'q', 'qd', 'tau', 'error'")
+        for key in out[1]:
+            if key not in shapes:
+                raise ValueError(f"cost: unknown partial {key!r}; the partials are q, qd, tau, error")
+        l = np.asarray(out[0], dtype=float).reshape(-1)
+        if l.shape != (1,):
+            raise ValueError(f"cost: l has {l.size} values for one sample, expected 1")
+        parts = [np.asarray(out[1].get(k, np.zeros((1, m))), dtype=float).reshape(-1) for k, m in shapes.items()]
+        return (float(l[0]), *parts)
+    return point
+
+
+def _adjoint(o, cost, wrt) -> Gradient:
+    """The adjoint route of :func:`gradient` on built objects."""
+    integrand, weights_ = None, {}
+    if callable(cost):
+        integrand = _point_integrand(cost, o.model.n)
+    else:
+        weights_ = weights(cost)
+    meta = {"model": o.model.params(), "controller": describe(o.controller), "task": describe(o.task),
+            "kinematic": False, "options": o.options.to_dict()}
+    try:
+        out = _nrplanar.adjoint_gradient(o.model, o.controller, o.task, o.q0, o.qd0, o.options, list(wrt),
+                                         _nrplanar.Cost(**weights_), integrand, obstacles=o.obstacles or None)
+    except BaseException as exc:  # the forward run so far rides on the exception, as simulate's does
+        _convert_partial(exc, meta)
+        raise
+    result = Result.from_native(out["result"], meta)
+    result.meta["adjoint"] = out["backward"]
+    return Gradient(out["value"], out["terms"], out["gradient"], result)
+
+
+def gradient(run, cost="tracking", wrt=("Kp", "Kv"), *, method: str = "forward") -> Gradient:
+    """The cost of a run and its exact gradient with respect to the parameters `wrt`, from one run.
 
     run   a checked run (:class:`nrplanar.schema.Run`), a run file's path or an embedded example's name
     cost  a term of :data:`COSTS` ("tracking", "effort", "terminal"), a mapping of terms to weights, or a callable
@@ -160,11 +199,20 @@ def gradient(run, cost="tracking", wrt=("Kp", "Kv")) -> Gradient:
     wrt   parameter names as :func:`nrplanar.simulate` takes them for sensitivities: the controller's and the
           task's fields (Kp, Kv, null_damping, x1, T, ...), the arm's L, Lc, m, I, B, m_load, g0 (per-link names
           mean all the links), q0, qd0
+    method "forward": forward sensitivities, the cost the sampled integral (trapezoidal rule on the output times);
+          "adjoint": one backward integration of the adjoint system, the cost the continuous integral (cheaper
+          for many parameters; a callable cost is then called at every backward step with one sample)
     """
+    if method not in METHODS:
+        raise ValueError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
     checked = as_run(run)
     o = build.objects(checked)
     if o.kinematic:
         raise ValueError("run: a kinematic controller has no sensitivities; gradients need a dynamic run")
+    if method == "adjoint":
+        g = _adjoint(o, cost, wrt)
+        g.result.meta["run"] = checked.as_dict()
+        return g
     result = simulate(o.model, o.controller, o.task, None, o.q0, o.qd0, options=o.options,
                       obstacles=o.obstacles or None, sensitivities=list(wrt), progress=False)
     result.meta["run"] = checked.as_dict()

@@ -163,11 +163,14 @@ inline long parameter_count(const std::vector<Parameter>& ps) {
   return ps.empty() ? 0 : ps.back().offset + ps.back().size;
 }
 
-/// The Seeding of one group for the directions first .. first + size - 1 of the flat list.
-inline Seeding seeding_of(const std::vector<Parameter>& ps, Parameter::Group group, int first, int size) {
+/// The Seeding of one group for the parameters first .. first + size - 1 of the flat list, at the derivatives
+/// direction .. direction + size - 1.
+inline Seeding seeding_of(const std::vector<Parameter>& ps, Parameter::Group group, int first, int size,
+                          int direction = 0) {
   Seeding s;
   s.first = first;
   s.size = size;
+  s.direction = direction;
   for (const auto& p : ps)
     if (p.group == group) s.start[p.name] = static_cast<int>(p.offset);
   return s;

@@ -55,13 +55,16 @@ template <typename T, typename S>
 using rebind_t = typename rebind<T, S>::type;
 
 /// Which directions the entries of one group of parameters (a controller's, a task's, the arm's) carry: the field
-/// `name`'s entry e is parameter start.at(name) + e of the run's flat list; the directions of this evaluation are
-/// the parameters first .. first + size - 1 (size <= kMaxDirections; the directions beyond size stay zero).
+/// `name`'s entry e is parameter start.at(name) + e of the run's flat list; the parameters first .. first + size - 1
+/// are this evaluation's directions direction .. direction + size - 1 (direction + size <= kMaxDirections; the
+/// directions before are the caller's, e.g. the state's, and those beyond stay zero).
 struct Seeding {
-  /// The number of directions of this evaluation, 0..kMaxDirections.
+  /// The number of parameters seeded in this evaluation, 0..kMaxDirections - direction.
   int size = 0;
-  /// The index in the run's flat parameter list of this evaluation's first direction.
+  /// The index in the run's flat parameter list of this evaluation's first seeded parameter.
   int first = 0;
+  /// The derivative that parameter `first` is seeded along.
+  int direction = 0;
   /// For each field's name, the index in the run's flat parameter list of its first entry.
   std::map<std::string, int> start;
 
@@ -72,7 +75,7 @@ struct Seeding {
     const auto it = start.find(name);
     if (it != start.end()) {
       const long k = it->second + e - first;
-      if (k >= 0 && k < size) out.derivatives()(k) = 1.0;
+      if (k >= 0 && k < size) out.derivatives()(direction + k) = 1.0;
     }
     return out;
   }

@@ -65,6 +65,18 @@ class Integrable {
   /// Writes df/dy at (t, y) into J, column-major (dim() x dim()); called only when has_jacobian().
   virtual void jacobian(double /*t*/, const double* /*y*/, double* /*J*/) {}
 
+  /// Adjoint runs (sim/adjoint.hpp): the forward run keeps CVODES's checkpoints, every this many steps, for a
+  /// backward integration of the adjoint system afterwards (0: a plain forward run).
+  virtual int adjoint_steps() const { return 0; }
+  /// The adjoint system's right-hand side lambda_dot = fB(t, y, lambda), y the forward state interpolated at t.
+  virtual void adjoint_rhs(double /*t*/, const double* /*y*/, const double* /*lambda*/, double* /*lambda_dot*/) {}
+  /// The rates of the backward quadratures at (t, y, lambda) (adjoint_quadratures() entries).
+  virtual void adjoint_quadrature(double /*t*/, const double* /*y*/, const double* /*lambda*/, double* /*rate*/) {}
+  /// The number of backward quadratures.
+  virtual long adjoint_quadratures() const { return 0; }
+  /// d fB / d lambda at (t, y), column-major (dim x dim): Newton's Jacobian of BDF's backward steps.
+  virtual void adjoint_jacobian(double /*t*/, const double* /*y*/, double* /*JB*/) {}
+
   static constexpr int kMaxNonfinite = 100;  ///< non-finite right-hand sides tolerated before the run fails
   int nonfinite_count = 0;   ///< recoverable failures so far
   std::exception_ptr error;  ///< what a callback caught
@@ -207,6 +219,64 @@ inline int jac_callback(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix J,
   return 0;
 }
 
+inline int adjoint_rhs_callback(sunrealtype t, N_Vector y, N_Vector yB, N_Vector yBdot, void* user_data) {
+  auto* sys = static_cast<Integrable*>(user_data);
+  if (sys->dead) return -1;
+  try {
+    sys->adjoint_rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yB), N_VGetArrayPointer(yBdot));
+  }
+  NRPLANAR_PASS_FORCED_UNWIND
+  catch (...) {
+    return caught(sys);
+  }
+  const sunrealtype* d = N_VGetArrayPointer(yBdot);
+  for (sunindextype i = 0; i < N_VGetLength(yBdot); ++i)
+    if (!std::isfinite(d[i])) {
+      sys->error = nullptr;
+      sys->error_what = "the adjoint's derivative is not finite (component " + std::to_string(i) + ") at t = " +
+                        str17(t) + ": the cost or the closed loop is not finite there";
+      sys->dead = true;
+      return -1;
+    }
+  return 0;
+}
+
+inline int adjoint_quadrature_callback(sunrealtype t, N_Vector y, N_Vector yB, N_Vector qBdot, void* user_data) {
+  auto* sys = static_cast<Integrable*>(user_data);
+  if (sys->dead) return -1;
+  try {
+    sys->adjoint_quadrature(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yB), N_VGetArrayPointer(qBdot));
+  }
+  NRPLANAR_PASS_FORCED_UNWIND
+  catch (...) {
+    return caught(sys);
+  }
+  const sunrealtype* d = N_VGetArrayPointer(qBdot);
+  for (sunindextype i = 0; i < N_VGetLength(qBdot); ++i)
+    if (!std::isfinite(d[i])) {
+      sys->error = nullptr;
+      sys->error_what = "the cost's integrand or its gradient is not finite (quadrature " + std::to_string(i) +
+                        ") at t = " + str17(t);
+      sys->dead = true;
+      return -1;
+    }
+  return 0;
+}
+
+inline int adjoint_jac_callback(sunrealtype t, N_Vector y, N_Vector /*yB*/, N_Vector /*fyB*/, SUNMatrix JB,
+                                void* user_data, N_Vector, N_Vector, N_Vector) {
+  auto* sys = static_cast<Integrable*>(user_data);
+  if (sys->dead) return -1;
+  try {
+    sys->adjoint_jacobian(t, N_VGetArrayPointer(y), SM_DATA_D(JB));
+  }
+  NRPLANAR_PASS_FORCED_UNWIND
+  catch (...) {
+    return caught(sys);
+  }
+  return 0;
+}
+
 #if SUNDIALS_VERSION_MAJOR < 7
 inline void error_callback(int error_code, const char* module, const char* function, char* msg,
                            void* user_data) noexcept {
@@ -297,6 +367,11 @@ class Integrator {
       check(CVodeSetNoInactiveRootWarn(mem_.get()), "CVodeSetNoInactiveRootWarn");
       found_.assign(nr, 0);
     }
+    if (const int nd = sys.adjoint_steps(); nd > 0) {
+      // The forward steps' own polynomials: cubic Hermite pieces (C1 only) cost the backward steps twice as many.
+      check(CVodeAdjInit(mem_.get(), nd, CV_POLYNOMIAL), "CVodeAdjInit");
+      adjoint_ = true;
+    }
   }
 
   /// One internal step towards tstop (never past it); returns CVODE's flag (negative: failure; CV_ROOT_RETURN: an
@@ -307,7 +382,9 @@ class Integrator {
     if (tstop != tstop_) check(CVodeSetStopTime(mem_.get(), tstop), "CVodeSetStopTime");
     tstop_ = tstop;
     sunrealtype tret = t;
-    const int flag = CVode(mem_.get(), tstop, y_.get(), &tret, CV_ONE_STEP);
+    int checkpoints = 0;
+    const int flag = adjoint_ ? CVodeF(mem_.get(), tstop, y_.get(), &tret, CV_ONE_STEP, &checkpoints)
+                             : CVode(mem_.get(), tstop, y_.get(), &tret, CV_ONE_STEP);
     t = tret;
     started_ = true;
     if (flag == CV_ROOT_RETURN) check(CVodeGetRootInfo(mem_.get(), found_.data()), "CVodeGetRootInfo");
@@ -337,6 +414,9 @@ class Integrator {
   /// Restarts at (t, y): after a controller tick or an event the input or the state jumps, so the multistep
   /// history is void.
   void reinit(double t) {
+    if (adjoint_)  // CVODES's checkpoints hold one trajectory: a restart would break the backward integration
+      throw std::runtime_error("the adjoint gradient needs a run without restarts (events, controller ticks) at t = " +
+                               detail::str17(t));
     base_ = stats();
     if (s_ && started_) {  // the sensitivities go on from their values here (the right-hand side is continuous)
       sunrealtype ts = t;
@@ -392,6 +472,56 @@ class Integrator {
     return name ? std::string(name.get()) : "CVODE flag " + std::to_string(flag);
   }
 
+  /// After a forward run with checkpoints (Integrable::adjoint_steps()): integrates the adjoint system from
+  /// (t_end, lambda) back to t0, and the quadratures from `quadrature` (0 at t_end), in the error test: their
+  /// integrands jump where the reference does (the line's t0 + T), which a step must not straddle unchecked.
+  /// Always BDF with Newton's method on the exact Jacobian (Integrable::adjoint_jacobian): the adjoint is driven by
+  /// the cost's breakpoints and excites the closed loop's fast modes, which cost Adams three times the steps.
+  /// lambda and quadrature are overwritten with their values at t0; returns the backward integration's counters.
+  /// Throws on failure (the callback's own exception, if it threw).
+  Stats backward(double t_end, double t0, Eigen::VectorXd& lambda, Eigen::VectorXd& quadrature, double rtol,
+                 double atol) {
+    SUNContext ctx = ctx_.get();
+    const sunindextype n = lambda.size();
+    int which = -1;
+    check(CVodeCreateB(mem_.get(), CV_BDF, &which), "CVodeCreateB");
+    yB_.reset(N_VMake_Serial(n, lambda.data(), ctx));
+    qB_.reset(N_VMake_Serial(quadrature.size(), quadrature.data(), ctx));
+    if (!yB_ || !qB_) fail_alloc("N_VMake_Serial");
+    check(CVodeInitB(mem_.get(), which, detail::adjoint_rhs_callback, t_end, yB_.get()), "CVodeInitB");
+    check(CVodeSetUserDataB(mem_.get(), which, &sys_), "CVodeSetUserDataB");
+    check(CVodeSStolerancesB(mem_.get(), which, rtol, atol), "CVodeSStolerancesB");
+    check(CVodeSetMaxNumStepsB(mem_.get(), which, 100000000L), "CVodeSetMaxNumStepsB");
+    AB_.reset(SUNDenseMatrix(n, n, ctx));
+    if (!AB_) fail_alloc("SUNDenseMatrix");
+    LSB_.reset(SUNLinSol_Dense(yB_.get(), AB_.get(), ctx));
+    if (!LSB_) fail_alloc("SUNLinSol_Dense");
+    check(CVodeSetLinearSolverB(mem_.get(), which, LSB_.get(), AB_.get()), "CVodeSetLinearSolverB");
+    check(CVodeSetJacFnB(mem_.get(), which, detail::adjoint_jac_callback), "CVodeSetJacFnB");
+    check(CVodeQuadInitB(mem_.get(), which, detail::adjoint_quadrature_callback, qB_.get()), "CVodeQuadInitB");
+    check(CVodeQuadSStolerancesB(mem_.get(), which, rtol, atol), "CVodeQuadSStolerancesB");
+    check(CVodeSetQuadErrConB(mem_.get(), which, SUNTRUE), "CVodeSetQuadErrConB");
+    sys_.error = nullptr;  // the forward run's recovered failures are not the backward run's
+    sys_.error_what.clear();
+    if (const int flag = CVodeB(mem_.get(), t0, CV_NORMAL); flag < 0) {
+      if (sys_.error) std::rethrow_exception(sys_.error);
+      if (!sys_.error_what.empty()) throw std::runtime_error(sys_.error_what);
+      check(flag, "CVodeB");
+    }
+    sunrealtype t = t0;
+    check(CVodeGetB(mem_.get(), which, &t, yB_.get()), "CVodeGetB");
+    check(CVodeGetQuadB(mem_.get(), which, &t, qB_.get()), "CVodeGetQuadB");
+    void* memB = CVodeGetAdjCVodeBmem(mem_.get(), which);
+    Stats s;
+    check(CVodeGetNumSteps(memB, &s.steps), "CVodeGetNumSteps");
+    check(CVodeGetNumRhsEvals(memB, &s.rhs_evals), "CVodeGetNumRhsEvals");
+    check(CVodeGetNumErrTestFails(memB, &s.error_test_failures), "CVodeGetNumErrTestFails");
+    check(CVodeGetNumNonlinSolvIters(memB, &s.nonlinear_iterations), "CVodeGetNumNonlinSolvIters");
+    check(CVodeGetNumNonlinSolvConvFails(memB, &s.nonlinear_conv_failures), "CVodeGetNumNonlinSolvConvFails");
+    check(CVodeGetNumJacEvals(memB, &s.jacobian_evals), "CVodeGetNumJacEvals");
+    return s;
+  }
+
  private:
   /// CVODES's forward sensitivities, staggered (the state's corrector first, then the sensitivities' with the
   /// same iteration), with error weights from the state's tolerances and the parameters' magnitudes.
@@ -439,6 +569,10 @@ class Integrator {
   std::unique_ptr<N_Vector, detail::VectorArrayDeleter> s_, sout_;
   std::vector<double> pbar_;
   bool started_ = false;  // a step since the last (re)start
+  bool adjoint_ = false;  // a forward run with checkpoints (CVodeF)
+  std::unique_ptr<std::remove_pointer_t<N_Vector>, detail::VectorDeleter> yB_, qB_;
+  std::unique_ptr<std::remove_pointer_t<SUNMatrix>, detail::MatrixDeleter> AB_;
+  std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, detail::LinearSolverDeleter> LSB_;
   std::unique_ptr<void, detail::CvodeDeleter> mem_;
 };
 

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <nrplanar/aba.hpp>
+#include <nrplanar/kinematics.hpp>
 
 #include "blueprint.hpp"
 
@@ -34,17 +35,19 @@ struct Differentiation {
 
 namespace detail {
 
-/// The closed-loop right-hand side f(t, y) on Dual for `size` directions: the plant's arm, the controller and the
-/// task lifted with the parameters first .. first + size - 1 of `ps` seeded (none for an empty list), and y seeded
-/// by the caller.
+/// The closed-loop right-hand side f(t, y) on Dual for direction + size directions: the plant's arm, the
+/// controller and the task lifted with the parameters first .. first + size - 1 of `ps` seeded along the directions
+/// direction .. direction + size - 1 (none for an empty list), and y seeded by the caller (along all of them).
 class DualLoop {
  public:
   DualLoop(const Modeld& model, const ControllerBlueprint& c, const TaskBlueprint& t, const std::vector<Parameter>& ps,
-           int first, int size)
-      : size_(size), n_(model.n()), model_(lift_model(model, seeding_of(ps, Parameter::model, first, size))),
-        data_(model_), controller_(c.make_dual(seeding_of(ps, Parameter::controller, first, size))),
+           int first, int size, int direction = 0)
+      : size_(direction + size), n_(model.n()),
+        model_(lift_model(model, seeding_of(ps, Parameter::model, first, size, direction))), data_(model_),
+        kin_(model_, Storage::linear),
+        controller_(c.make_dual(seeding_of(ps, Parameter::controller, first, size, direction))),
         q_(n_), qd_(n_), tau_(n_) {
-    if (!t.empty()) task_ = t.make_dual(seeding_of(ps, Parameter::task, first, size));
+    if (!t.empty()) task_ = t.make_dual(seeding_of(ps, Parameter::task, first, size, direction));
   }
 
   /// Evaluates f at (t, y) with y_i's derivative k = dir(i, k); then derivative(i, k) = (df/dy dir_k + df/dp_k)_i.
@@ -69,18 +72,26 @@ class DualLoop {
   }
   /// Derivative k of the controller's torque tau_i at the last evaluation.
   double tau_derivative(long i, int k) const { return tau_(i).derivatives()(k); }
-  /// Derivative k of the reference position x_ref,i at the last evaluation (non-zero for the task's parameters).
-  double reference_derivative(long i, int k) const { return ref_.x(i).derivatives()(k); }
+  /// The joint angles, velocities and commanded torques of the last evaluation, with their derivatives.
+  const DualVector& q() const { return q_; }
+  const DualVector& qd() const { return qd_; }    ///< see q()
+  const DualVector& tau() const { return tau_; }  ///< see q()
+  /// The task error x_ref - x of the tip at the last evaluation, with its derivatives (computed on demand).
+  const DualReference::Vector2& error() {
+    e_ = ref_.x - fast_kinematics(model_, kin_, q_, qd_).x;
+    return e_;
+  }
 
  private:
   int size_;
   long n_;
   DualModel model_;
-  Data<Dual> data_;
+  Data<Dual> data_, kin_;
   DualController controller_;
   DualTask task_;
   DualVector q_, qd_, tau_;
   DualReference ref_;
+  DualReference::Vector2 e_;
   const DualVector* qdd_ = nullptr;
 };
 
@@ -125,7 +136,8 @@ class DifferentiatedLoop final : public DynamicLoop {
   long tau_sensitivity_columns() const override { return options_.record_torques ? n_ * count_ : 0; }
   long error_sensitivity_columns() const override { return task_ ? 2 * count_ : 0; }
   /// At an output sample: d tau / dp_j = tau_y s_j + dtau/dp_j from the sensitivities' Dual pass, read at tau, and
-  /// d error / dp_j = d x_ref / dp_j - J(q) (dq / dp_j) with J from record() of the same sample.
+  /// d error / dp_j = d x_ref / dp_j - J(q) (dq / dp_j) - dx/dp_j (the tip moves with the lengths L itself), from
+  /// the tip's kinematics on the same pass.
   void record_sensitivity(double t, const double* y, const double* s, Result& r, long row) override {
     const long d = dim();
     for (auto& [first, loop] : sens_) {
@@ -135,9 +147,8 @@ class DifferentiatedLoop final : public DynamicLoop {
         if (options_.record_torques)
           for (long i = 0; i < n_; ++i) r.tau_sensitivity(row, n_ * (f + k) + i) = loop->tau_derivative(i, k);
         if (task_) {
-          const Eigen::Map<const VectorXd> dq(s + d * (f + k), n_);
-          for (long i = 0; i < 2; ++i)
-            r.error_sensitivity(row, 2 * (f + k) + i) = loop->reference_derivative(i, k) - kin_.J.row(i).dot(dq);
+          const auto& e = loop->error();
+          for (long i = 0; i < 2; ++i) r.error_sensitivity(row, 2 * (f + k) + i) = e(i).derivatives()(k);
         }
       }
     }

@@ -787,9 +787,11 @@ inline void resize_rows(Result& r, long rows) {
       m->conservativeResize(rows, m->cols());
 }
 
-/// Integrates `sys` from y over the output times; on failure throws SimulationError (CollisionError for a
-/// collision) with everything recorded so far plus a last row at the time the solver reached.
-inline Result run(ClosedLoop& sys, VectorXd y, const Options& o) {
+/// Integrates `sys` from y over the output times, then calls `after` (if set) with the integrator at t_end; on
+/// failure throws SimulationError (CollisionError for a collision) with everything recorded so far plus a last row
+/// at the time the solver reached.
+inline Result run(ClosedLoop& sys, VectorXd y, const Options& o,
+                  const std::function<void(Integrator&, Result&)>& after = {}) {
   catalog::check(o);
   const std::vector<double> outs = output_times(o);
   const bool sampled = o.control_period > 0;
@@ -952,6 +954,7 @@ inline Result run(ClosedLoop& sys, VectorXd y, const Options& o) {
   }
   resize_rows(r, row);
   finish_stats();
+  if (after) guarded([&] { after(*cv, r); });
   return r;
 }
 

@@ -1,0 +1,96 @@
+"""Adjoint gradients of whole runs (nrplanar.gradient(..., method="adjoint")): against the forward sensitivities
+where both compute the same cost (a terminal one), against central differences of the adjoint's own continuous
+cost, a callable cost at one sample per call, the cost's one declaration, and the refusals."""
+import dataclasses
+
+import numpy as np
+import pytest
+
+import nrplanar as nr
+from nrplanar import _nrplanar, catalog
+from nrplanar.gradient import COSTS
+from test_gradient import central, short_run  # line5r shortened, its line off the tip; the fourth-order difference
+
+
+WRT = ["Kp", "Kv", "null_damping", "T", "x1", "L", "m", "I", "B", "g0", "q0", "qd0"]
+
+
+def test_a_terminal_cost_has_the_same_gradient_by_both_methods_for_every_kind_of_parameter():
+    """|e(T)|^2 needs no quadrature: the forward route's 2 e(T) . de/dp(T) is exact, and so must the adjoint be (at
+    t = 0.6 s, in the middle of the line, where the error is not yet gone)."""
+    fwd = nr.gradient(short_run(0.6), "terminal", wrt=WRT)
+    adj = nr.gradient(short_run(0.6), "terminal", wrt=WRT, method="adjoint")
+    assert list(adj.gradient) == WRT
+    assert adj.value == pytest.approx(fwd.value, rel=1e-9)
+    top = max(np.abs(g).max() for g in fwd.gradient.values())
+    for name in WRT:
+        assert adj.gradient[name].shape == fwd.gradient[name].shape
+        np.testing.assert_allclose(adj.gradient[name], fwd.gradient[name], rtol=1e-6, atol=1e-6 * top, err_msg=name)
+    assert adj.result.meta["adjoint"]["steps"] > 0 and adj.result.t[-1] == pytest.approx(0.6)
+
+
+def tight_run(**controller):
+    """short_run at rtol 1e-12: the differences of a cost need its runs' global errors far below their step."""
+    run = short_run(**controller)
+    return dataclasses.replace(run, solver={**run.solver, "rtol": 1e-12, "atol": 1e-14})
+
+
+def test_the_adjoint_gradient_of_an_integral_cost_equals_central_differences_of_that_cost():
+    cost = {"tracking": 1e6, "effort": 1e-4, "terminal": 1e3}
+    g = nr.gradient(tight_run(), cost, wrt=["Kp", "Kv", "T", "m"], method="adjoint")
+    assert set(g.terms) == set(cost)
+    assert g.value == pytest.approx(sum(cost[k] * v for k, v in g.terms.items()), rel=1e-14)
+    for name, p, h in (("Kp", 400.0, 4.0), ("Kv", 40.0, 0.4), ("T", 2.0, 3e-3)):
+        section = "task" if name == "T" else "controller"
+
+        def value(v):
+            run = tight_run()
+            return nr.gradient(dataclasses.replace(run, **{section: {**getattr(run, section), name: v}}), cost,
+                               wrt=["Kp"], method="adjoint").value
+
+        assert g.gradient[name][0] == pytest.approx(central(value, p, h), rel=1e-6), name
+    # the continuous integral against the sampled one of the forward route: close, not equal (dt = 0.01)
+    f = nr.gradient(tight_run(), cost, wrt=["Kp", "Kv", "T", "m"])
+    assert g.value == pytest.approx(f.value, rel=1e-3)
+    for name in g.gradient:
+        np.testing.assert_allclose(g.gradient[name], f.gradient[name], rtol=1e-2, err_msg=name)
+
+
+def test_a_callable_cost_is_called_per_sample_and_differentiated_exactly():
+    def cost(t, q, qd, tau, e):
+        e2 = np.sum(e ** 2, axis=1)
+        l = e2 ** 2 + 1e-6 * np.sum(tau ** 2, axis=1) + np.sum(qd ** 2, axis=1)
+        return l, {"error": 4 * e2[:, None] * e, "tau": 2e-6 * tau, "qd": 2 * qd}
+
+    g = nr.gradient(short_run(), cost, wrt=["Kp", "m"], method="adjoint")
+    assert set(g.terms) == {"tracking", "effort", "terminal", "user"} and g.value == g.terms["user"]
+    D = central(lambda v: nr.gradient(short_run(Kp=v), cost, wrt=["Kp"], method="adjoint").value, 400.0, 4.0)
+    assert g.gradient["Kp"][0] == pytest.approx(D, rel=1e-6)
+    f = nr.gradient(short_run(), cost, wrt=["Kp", "m"])  # the same callable, all samples at once
+    np.testing.assert_allclose(g.gradient["m"], f.gradient["m"], rtol=1e-2)
+
+
+def test_the_cost_terms_are_the_catalogs_one_declaration():
+    e = catalog.entry("cost", "cost")
+    assert list(COSTS) == [f.name for f in e.fields] == ["tracking", "effort", "terminal"]
+    assert _nrplanar.Cost(tracking=2.0).to_dict() == {"tracking": 2.0, "effort": 0.0, "terminal": 0.0}
+    with pytest.raises(ValueError, match="tracking"):
+        _nrplanar.Cost(tracking=-1.0)
+
+
+def test_bad_adjoint_requests_get_clear_errors():
+    with pytest.raises(ValueError, match="method: expected one of forward, adjoint"):
+        nr.gradient(short_run(), method="backward")
+    with pytest.raises(ValueError, match="unknown parameter 'mass'"):
+        nr.gradient(short_run(), wrt=["mass"], method="adjoint")
+    with pytest.raises(ValueError, match="unknown term 'speed'"):
+        nr.gradient(short_run(), "speed", method="adjoint")
+
+    def nan_late(t, q, qd, tau, e):
+        return np.where(t > 1.0, np.nan, 1.0), {}
+
+    with pytest.raises(nr.SimulationError, match="not finite") as info:
+        nr.gradient(short_run(), nan_late, wrt=["Kp"], method="adjoint")
+    assert info.value.partial_result.t[-1] == pytest.approx(1.5)  # the whole forward run is kept
+    with pytest.raises(ValueError, match="l has 3 values"):
+        nr.gradient(short_run(), lambda t, q, qd, tau, e: (np.zeros(3), {}), method="adjoint")
