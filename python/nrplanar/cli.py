@@ -86,7 +86,7 @@ def _tune(args) -> int:
     run = runfile.example(args.example) if args.example else runfile.load(args.file)
     wall = time.perf_counter()
     t = tune(run, _terms(args.cost), args.wrt, max_iterations=args.max_iterations,
-             penalty={k: 1.0 for k in args.wrt} if args.penalty else None)
+             penalty={k: 1.0 for k in args.wrt} if args.penalty else None, method=args.method)
     wall = time.perf_counter() - wall
     print(f"{run.source}: cost {t.cost_start:.6g} -> {t.cost_tuned:.6g} in {t.optimizer.nit} iterations, "
           f"{t.runs} differentiated runs, {wall:.2f} s ({t.optimizer.message})")
@@ -173,8 +173,13 @@ def main(argv=None) -> int:
     p.add_argument("file", nargs="?", help="the run file")
     p.add_argument("--example", choices=examples(), help="an embedded run instead of a file")
     p.add_argument("--wrt", nargs="+", default=["Kp", "Kv"], help="the scalar parameters to tune (default: Kp Kv)")
+    from .gradient import COSTS, METHODS
+
     p.add_argument("--cost", action="append", metavar="TERM[=WEIGHT]",
-                   help="a cost term and its weight, repeatable: tracking, effort, terminal (default: tracking)")
+                   help=f"a cost term and its weight, repeatable: {', '.join(COSTS)} (default: tracking)")
+    p.add_argument("--method", choices=METHODS, default=METHODS[0],
+                   help="the gradient's route: forward sensitivities (the sampled cost) or the adjoint (the "
+                        f"continuous cost; cheaper for many parameters) (default: {METHODS[0]})")
     p.add_argument("--penalty", action="store_true",
                    help="add (p / p_start)^2 for each parameter, so that the gains stay moderate")
     p.add_argument("--max-iterations", type=int, default=50, help="L-BFGS-B's iteration limit (default: 50)")

@@ -189,7 +189,7 @@ def _adjoint(o, cost, wrt) -> Gradient:
     return Gradient(out["value"], out["terms"], out["gradient"], result)
 
 
-def gradient(run, cost="tracking", wrt=("Kp", "Kv"), *, method: str = "forward") -> Gradient:
+def gradient(run, cost="tracking", wrt=("Kp", "Kv"), *, method: str = METHODS[0]) -> Gradient:
     """The cost of a run and its exact gradient with respect to the parameters `wrt`, from one run.
 
     run   a checked run (:class:`nrplanar.schema.Run`), a run file's path or an embedded example's name
@@ -246,9 +246,10 @@ class Tuning:
     optimizer: object
 
 
-def tune(run, cost="tracking", wrt=("Kp", "Kv"), *, max_iterations: int = 50, penalty=None) -> Tuning:
+def tune(run, cost="tracking", wrt=("Kp", "Kv"), *, max_iterations: int = 50, penalty=None,
+         method: str = METHODS[0]) -> Tuning:
     """Minimise the cost of a run over scalar controller or task parameters `wrt` with scipy's L-BFGS-B and the
-    exact gradient of :func:`gradient` (one differentiated run per evaluation). Each parameter keeps within its
+    exact gradient of :func:`gradient` by `method` (one differentiated run per evaluation). Each parameter keeps within its
     catalog range; the optimiser sees it relative to its start value. `penalty` (a mapping name -> weight) adds
     weight (p / p_start)^2 per parameter, so that the tuned gains stay moderate where the cost alone would drive them
     up. Needs scipy."""
@@ -284,7 +285,7 @@ def tune(run, cost="tracking", wrt=("Kp", "Kv"), *, max_iterations: int = 50, pe
 
     def objective(z):
         counter["runs"] += 1
-        g = gradient(with_values(z), cost, wrt)
+        g = gradient(with_values(z), cost, wrt, method=method)
         value = g.value + sum(penalty.get(k, 0.0) * zk ** 2 for k, zk in zip(wrt, z))
         grad = np.array([g.gradient[k][0] * p + 2 * penalty.get(k, 0.0) * zk for k, p, zk in zip(wrt, p0, z)])
         return value, grad

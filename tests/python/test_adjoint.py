@@ -40,7 +40,9 @@ def test_the_adjoint_gradient_of_an_integral_cost_equals_central_differences_of_
     g = nr.gradient(tight_run(), cost, wrt=["Kp", "Kv", "T", "m"], method="adjoint")
     assert set(g.terms) == set(cost)
     assert g.value == pytest.approx(sum(cost[k] * v for k, v in g.terms.items()), rel=1e-14)
-    for name, p, h in (("Kp", 400.0, 4.0), ("Kv", 40.0, 0.4), ("T", 2.0, 3e-3)):
+    # T's step is larger than the forward route's test takes: the continuous cost's value is a quadrature of the
+    # backward run, whose errors (4e-11 of the cost) divided by a step of 3e-3 would be 1e-6 of dG/dT
+    for name, p, h in (("Kp", 400.0, 4.0), ("Kv", 40.0, 0.4), ("T", 2.0, 1e-2)):
         section = "task" if name == "T" else "controller"
 
         def value(v):
@@ -94,3 +96,19 @@ def test_bad_adjoint_requests_get_clear_errors():
     assert info.value.partial_result.t[-1] == pytest.approx(1.5)  # the whole forward run is kept
     with pytest.raises(ValueError, match="l has 3 values"):
         nr.gradient(short_run(), lambda t, q, qd, tau, e: (np.zeros(3), {}), method="adjoint")
+
+
+def test_tune_and_the_command_line_take_the_adjoint_route(tmp_path, capsys):
+    from nrplanar import cli, runfile
+
+    run = short_run(Kp=100.0, Kv=10.0)
+    cost = {"tracking": 1e6, "effort": 1e-5}
+    t = nr.tune(run, cost, ["Kp", "Kv"], max_iterations=10, method="adjoint")
+    assert t.cost_tuned < 0.9 * t.cost_start
+    assert nr.gradient(t.run, cost, method="adjoint").value == pytest.approx(t.cost_tuned, rel=1e-9)
+    path = tmp_path / "run.toml"
+    path.write_text(runfile.dumps(run))
+    assert cli.main(["tune", str(path), "--cost", "tracking=1e6", "--cost", "effort=1e-5", "--max-iterations", "10",
+                     "--method", "adjoint", "--out", str(tmp_path)]) == 0
+    assert "Kp: 100 ->" in capsys.readouterr().out
+    assert runfile.load(tmp_path / "line5r.tuned.toml").controller["Kp"] == pytest.approx(t.tuned["Kp"], rel=1e-6)

@@ -48,6 +48,24 @@ def test_torque_and_error_sensitivities_equal_central_differences_of_whole_runs(
     assert close(r.tau_sensitivity["T"][:, :, 0], D_tau)
 
 
+def test_the_error_sensitivity_by_a_length_holds_the_tips_own_move():
+    """e = x_ref - x(q; L): a longer link moves the tip at a fixed q too, besides through q's response."""
+    base = nr.Model.uniform(5, length=0.4, mass=2.0, friction=0.1, m_load=0.5)
+    nominal = nr.Model.uniform(5, length=0.4, mass=2.2, friction=0.1, m_load=0.5)
+    x0 = nr.kinmodel(base, Q0, np.zeros(5))[0]
+
+    def run(L2, **kw):
+        p = base.params()
+        p["L"] = [0.4, L2, 0.4, 0.4, 0.4]
+        ctrl = nr.PseudoinverseControl(nominal, Kp=400.0, Kv=40.0, null_damping=2.0)
+        line = nr.LineTask(x0, [0.75, 0.55], T=2.0, t0=0.25)
+        return nr.simulate(nr.Model(**p), ctrl, line, 2.5, Q0, np.zeros(5), progress=False, **OPTS, **kw)
+
+    S = run(0.4, sensitivities=["L"]).error_sensitivity["L"][:, :, 1]
+    D = central(lambda v: run(v).error, 0.4, 1e-4)
+    assert close(S, D)
+
+
 def test_without_torques_or_task_the_extra_sensitivities_are_empty():
     r = example1(sensitivities=["Kp"], record_torques=False)
     assert r.tau_sensitivity == {} and r.error_sensitivity["Kp"].shape == (len(r.t), 2, 1)

@@ -211,6 +211,27 @@ class AdjointLoop final : public DynamicLoop {
 
 }  // namespace detail
 
+namespace detail {
+
+/// The cost's terms estimated from a run's samples (trapezoidal rule; 0 where the samples lack them) and their
+/// weighted sum with the terminal term (without the user's integrand, which only the backward run evaluates).
+struct Estimate {
+  double tracking = 0, effort = 0, value = 0;
+};
+inline Estimate estimate(const Result& r, const Cost& cost, double terminal) {
+  Estimate e;
+  const bool tracking = r.error.rows() == r.size() && r.error.allFinite(), effort = r.tau.cols() > 0;
+  for (long k = 1; k < r.size(); ++k) {
+    const double h = (r.t(k) - r.t(k - 1)) / 2;
+    if (tracking) e.tracking += h * (r.error.row(k).squaredNorm() + r.error.row(k - 1).squaredNorm());
+    if (effort) e.effort += h * (r.tau.row(k).squaredNorm() + r.tau.row(k - 1).squaredNorm());
+  }
+  e.value = cost.tracking * e.tracking + cost.effort * e.effort + cost.terminal * terminal;
+  return e;
+}
+
+}  // namespace detail
+
 /// \brief The cost of a dynamic closed-loop run (as simulate) and its exact gradient by the parameters `wrt` from
 /// one forward run with checkpoints and one backward adjoint integration, whatever their number. The cost is the
 /// continuous G = tracking int |e|^2 dt + effort int |tau|^2 dt + int l dt + terminal |e(T)|^2, e = x_ref - x of
@@ -246,14 +267,24 @@ inline AdjointGradient adjoint_gradient(const Modeld& model, const ControllerBlu
   detail::AdjointLoop sys(model, c, t, plant, options, controller, task, std::move(ps), cost);
   VectorXd y(2 * n);
   y << q0, qd0;
-  out.run = detail::run(sys, y, options, [&](Integrator& cv, Result&) {
+  out.run = detail::run(sys, y, options, [&](Integrator& cv, Result& r) {
     VectorXd yT(2 * n);
     cv.interpolate(options.t_end, yT);
     VectorXd lambda, phi_p;
     out.terminal = sys.terminal(options.t_end, yT.data(), lambda, phi_p);
-    VectorXd quadrature = VectorXd::Zero(sys.adjoint_quadratures());
-    out.backward = cv.backward(options.t_end, options.t0, lambda, quadrature, options.rtol, options.atol);
     const int p = sys.count();
+    // The error weights: lambda = dG/dy and the quadratures start at 0 at T, where an absolute tolerance of the
+    // state's would hold the first backward steps to its units. They are scaled by the cost instead, as CVODES
+    // scales the forward sensitivities by the parameters: G estimated from the samples, a gradient entry by
+    // G / |p_j|, each term by its own estimate (the state's atol where an estimate is 0).
+    const detail::Estimate est = detail::estimate(r, cost, out.terminal);
+    auto weight = [&](double magnitude) { return magnitude > 0 ? options.rtol * magnitude : options.atol; };
+    VectorXd quadrature = VectorXd::Zero(sys.adjoint_quadratures()), quadrature_atol(sys.adjoint_quadratures());
+    for (const auto& par : sys.parameters())
+      quadrature_atol.segment(par.offset, par.size).setConstant(weight(est.value / par.scale));
+    quadrature_atol.tail(3) << weight(est.tracking), weight(est.effort), options.atol;
+    out.backward = cv.backward(options.t_end, options.t0, lambda, quadrature, options.rtol, weight(est.value),
+                               quadrature_atol);
     out.gradient = quadrature.head(p) + phi_p;
     for (const auto& par : sys.parameters())
       if (par.group == Parameter::initial)

@@ -473,14 +473,15 @@ class Integrator {
   }
 
   /// After a forward run with checkpoints (Integrable::adjoint_steps()): integrates the adjoint system from
-  /// (t_end, lambda) back to t0, and the quadratures from `quadrature` (0 at t_end), in the error test: their
-  /// integrands jump where the reference does (the line's t0 + T), which a step must not straddle unchecked.
+  /// (t_end, lambda) back to t0 (tolerances rtol, atol), and the quadratures from `quadrature` (0 at t_end), in the
+  /// error test with rtol and quadrature_atol (one per quadrature): their integrands change fast where the
+  /// reference does (the line's t0 + T), which a step must not straddle unchecked.
   /// Always BDF with Newton's method on the exact Jacobian (Integrable::adjoint_jacobian): the adjoint is driven by
   /// the cost's breakpoints and excites the closed loop's fast modes, which cost Adams three times the steps.
   /// lambda and quadrature are overwritten with their values at t0; returns the backward integration's counters.
   /// Throws on failure (the callback's own exception, if it threw).
   Stats backward(double t_end, double t0, Eigen::VectorXd& lambda, Eigen::VectorXd& quadrature, double rtol,
-                 double atol) {
+                 double atol, Eigen::VectorXd& quadrature_atol) {
     SUNContext ctx = ctx_.get();
     const sunindextype n = lambda.size();
     int which = -1;
@@ -499,7 +500,9 @@ class Integrator {
     check(CVodeSetLinearSolverB(mem_.get(), which, LSB_.get(), AB_.get()), "CVodeSetLinearSolverB");
     check(CVodeSetJacFnB(mem_.get(), which, detail::adjoint_jac_callback), "CVodeSetJacFnB");
     check(CVodeQuadInitB(mem_.get(), which, detail::adjoint_quadrature_callback, qB_.get()), "CVodeQuadInitB");
-    check(CVodeQuadSStolerancesB(mem_.get(), which, rtol, atol), "CVodeQuadSStolerancesB");
+    qBtol_.reset(N_VMake_Serial(quadrature_atol.size(), quadrature_atol.data(), ctx));
+    if (!qBtol_) fail_alloc("N_VMake_Serial");
+    check(CVodeQuadSVtolerancesB(mem_.get(), which, rtol, qBtol_.get()), "CVodeQuadSVtolerancesB");
     check(CVodeSetQuadErrConB(mem_.get(), which, SUNTRUE), "CVodeSetQuadErrConB");
     sys_.error = nullptr;  // the forward run's recovered failures are not the backward run's
     sys_.error_what.clear();
@@ -570,7 +573,7 @@ class Integrator {
   std::vector<double> pbar_;
   bool started_ = false;  // a step since the last (re)start
   bool adjoint_ = false;  // a forward run with checkpoints (CVodeF)
-  std::unique_ptr<std::remove_pointer_t<N_Vector>, detail::VectorDeleter> yB_, qB_;
+  std::unique_ptr<std::remove_pointer_t<N_Vector>, detail::VectorDeleter> yB_, qB_, qBtol_;
   std::unique_ptr<std::remove_pointer_t<SUNMatrix>, detail::MatrixDeleter> AB_;
   std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, detail::LinearSolverDeleter> LSB_;
   std::unique_ptr<void, detail::CvodeDeleter> mem_;

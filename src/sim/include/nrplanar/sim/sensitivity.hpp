@@ -10,12 +10,12 @@
 
 #include <nrplanar/abi.hpp>
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include <nrplanar/aba.hpp>
-#include <nrplanar/kinematics.hpp>
 
 #include "blueprint.hpp"
 
@@ -44,7 +44,6 @@ class DualLoop {
            int first, int size, int direction = 0)
       : size_(direction + size), n_(model.n()),
         model_(lift_model(model, seeding_of(ps, Parameter::model, first, size, direction))), data_(model_),
-        kin_(model_, Storage::linear),
         controller_(c.make_dual(seeding_of(ps, Parameter::controller, first, size, direction))),
         q_(n_), qd_(n_), tau_(n_) {
     if (!t.empty()) task_ = t.make_dual(seeding_of(ps, Parameter::task, first, size, direction));
@@ -76,9 +75,18 @@ class DualLoop {
   const DualVector& q() const { return q_; }
   const DualVector& qd() const { return qd_; }    ///< see q()
   const DualVector& tau() const { return tau_; }  ///< see q()
-  /// The task error x_ref - x of the tip at the last evaluation, with its derivatives (computed on demand).
+  /// The task error x_ref - x of the tip at the last evaluation, with its derivatives (computed on demand): the
+  /// tip x = sum_i L_i (cos phi_i, sin phi_i), phi_i = q_1 + ... + q_i (eq. 1), alone, not fast_kinematics' J.
   const DualReference::Vector2& error() {
-    e_ = ref_.x - fast_kinematics(model_, kin_, q_, qd_).x;
+    e_ = ref_.x;
+    Dual phi(0.0, Derivatives::Zero());
+    for (long i = 0; i < n_; ++i) {
+      phi += q_(i);
+      const double c = std::cos(phi.value()), s = std::sin(phi.value());
+      const Dual cphi(c, -s * phi.derivatives()), sphi(s, c * phi.derivatives());
+      e_(0) -= model_.L()(i) * cphi;
+      e_(1) -= model_.L()(i) * sphi;
+    }
     return e_;
   }
 
@@ -86,7 +94,7 @@ class DualLoop {
   int size_;
   long n_;
   DualModel model_;
-  Data<Dual> data_, kin_;
+  Data<Dual> data_;
   DualController controller_;
   DualTask task_;
   DualVector q_, qd_, tau_;
