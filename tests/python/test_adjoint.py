@@ -112,3 +112,42 @@ def test_tune_and_the_command_line_take_the_adjoint_route(tmp_path, capsys):
                      "--method", "adjoint", "--out", str(tmp_path)]) == 0
     assert "Kp: 100 ->" in capsys.readouterr().out
     assert runfile.load(tmp_path / "line5r.tuned.toml").controller["Kp"] == pytest.approx(t.tuned["Kp"], rel=1e-6)
+
+
+@pytest.mark.parametrize("c, k", [(c, k) for c in range(6) for k in range(4) if c >= 2 or k == 0])
+def test_every_builtin_controller_and_task_has_the_forward_routes_terminal_gradient(c, k):
+    """The adjoint pass through each controller and task: |e(T)|^2 by q0 and Kp at t = 0.3 s, the arm started off
+    the task (its error still decaying then), against the forward sensitivities' exact 2 e(T) . de/dp(T)."""
+    from test_sensitivity import _controllers, _tasks
+
+    m = nr.Model.uniform(3, length=0.5, mass=1.0, friction=0.1, m_load=0.2)
+    q = np.array([0.4, 0.6, 0.5])
+    x0 = nr.kinmodel(m, q, np.zeros(3))[0]
+    ctrl, task = _controllers(m, q)[c], _tasks(x0)[k]
+    opts = dict(rtol=1e-12, atol=1e-14, dt=0.05)
+    start = q + [0.05, -0.05, 0.03]
+    r = nr.simulate(m, ctrl, task, 0.3, start, sensitivities=["q0", "Kp"], **opts)
+    e = r.error[-1]
+    assert e @ e > 1e-8
+    out = _nrplanar.adjoint_gradient(m, ctrl, task, start, np.zeros(3), nr.SolverOptions(t_end=0.3, **opts),
+                                     ["q0", "Kp"], _nrplanar.Cost(terminal=1.0))
+    assert out["value"] == pytest.approx(e @ e, rel=1e-9)
+    for name in ("q0", "Kp"):
+        fwd = 2 * e @ r.error_sensitivity[name][-1]
+        np.testing.assert_allclose(out["gradient"][name], fwd, rtol=1e-6, atol=1e-7 * np.abs(fwd).max(),
+                                   err_msg=name)
+
+
+def test_a_cost_near_zero_keeps_the_backward_steps_to_the_forward_runs():
+    """An arm that tracks its line leaves a terminal error of 1e-9, a cost of 1e-18: the error weights' floor (the
+    state's atol) keeps the backward run near the forward run's steps instead of crawling at rtol times that cost."""
+    from test_sensitivity import _controllers, _tasks
+
+    m = nr.Model.uniform(3, length=0.5, mass=1.0, friction=0.1, m_load=0.2)
+    q = np.array([0.4, 0.6, 0.5])
+    ctrl, task = _controllers(m, q)[2], _tasks(nr.kinmodel(m, q, np.zeros(3))[0])[1]
+    out = _nrplanar.adjoint_gradient(m, ctrl, task, q, np.zeros(3),
+                                     nr.SolverOptions(t_end=0.7, rtol=1e-12, atol=1e-14, dt=0.05), ["q0", "Kp"],
+                                     _nrplanar.Cost(terminal=1.0))
+    assert out["value"] < 1e-15
+    assert out["backward"]["steps"] <= 2 * out["result"].stats["steps"]

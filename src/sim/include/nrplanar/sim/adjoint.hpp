@@ -273,18 +273,19 @@ inline AdjointGradient adjoint_gradient(const Modeld& model, const ControllerBlu
     VectorXd lambda, phi_p;
     out.terminal = sys.terminal(options.t_end, yT.data(), lambda, phi_p);
     const int p = sys.count();
-    // The error weights: lambda = dG/dy and the quadratures start at 0 at T, where an absolute tolerance of the
-    // state's would hold the first backward steps to its units. They are scaled by the cost instead, as CVODES
-    // scales the forward sensitivities by the parameters: G estimated from the samples, a gradient entry by
-    // G / |p_j|, each term by its own estimate (the state's atol where an estimate is 0).
+    // The error weights: lambda = dG/dy and the quadratures start at 0 at T, where the state's absolute tolerance
+    // alone would hold the first backward steps to its units. They are scaled by the cost too, as CVODES scales
+    // the forward sensitivities by the parameters: G estimated from the samples (or lambda(T), if larger), a
+    // gradient entry by G / |p_j|, each term by its own estimate; never below the state's atol.
     const detail::Estimate est = detail::estimate(r, cost, out.terminal);
-    auto weight = [&](double magnitude) { return magnitude > 0 ? options.rtol * magnitude : options.atol; };
+    auto weight = [&](double magnitude) { return std::max(options.atol, options.rtol * magnitude); };
     VectorXd quadrature = VectorXd::Zero(sys.adjoint_quadratures()), quadrature_atol(sys.adjoint_quadratures());
     for (const auto& par : sys.parameters())
       quadrature_atol.segment(par.offset, par.size).setConstant(weight(est.value / par.scale));
     quadrature_atol.tail(3) << weight(est.tracking), weight(est.effort), options.atol;
-    out.backward = cv.backward(options.t_end, options.t0, lambda, quadrature, options.rtol, weight(est.value),
-                               quadrature_atol);
+    out.backward = cv.backward(options.t_end, options.t0, lambda, quadrature, options.rtol,
+                               weight(std::max(est.value, lambda.cwiseAbs().maxCoeff())), quadrature_atol,
+                               options.max_steps);
     out.gradient = quadrature.head(p) + phi_p;
     for (const auto& par : sys.parameters())
       if (par.group == Parameter::initial)

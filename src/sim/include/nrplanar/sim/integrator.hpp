@@ -475,13 +475,14 @@ class Integrator {
   /// After a forward run with checkpoints (Integrable::adjoint_steps()): integrates the adjoint system from
   /// (t_end, lambda) back to t0 (tolerances rtol, atol), and the quadratures from `quadrature` (0 at t_end), in the
   /// error test with rtol and quadrature_atol (one per quadrature): their integrands change fast where the
-  /// reference does (the line's t0 + T), which a step must not straddle unchecked.
+  /// reference does (the line's t0 + T), which a step must not straddle unchecked. At most max_steps steps
+  /// between two checkpoints.
   /// Always BDF with Newton's method on the exact Jacobian (Integrable::adjoint_jacobian): the adjoint is driven by
   /// the cost's breakpoints and excites the closed loop's fast modes, which cost Adams three times the steps.
   /// lambda and quadrature are overwritten with their values at t0; returns the backward integration's counters.
   /// Throws on failure (the callback's own exception, if it threw).
   Stats backward(double t_end, double t0, Eigen::VectorXd& lambda, Eigen::VectorXd& quadrature, double rtol,
-                 double atol, Eigen::VectorXd& quadrature_atol) {
+                 double atol, Eigen::VectorXd& quadrature_atol, long max_steps) {
     SUNContext ctx = ctx_.get();
     const sunindextype n = lambda.size();
     int which = -1;
@@ -492,7 +493,7 @@ class Integrator {
     check(CVodeInitB(mem_.get(), which, detail::adjoint_rhs_callback, t_end, yB_.get()), "CVodeInitB");
     check(CVodeSetUserDataB(mem_.get(), which, &sys_), "CVodeSetUserDataB");
     check(CVodeSStolerancesB(mem_.get(), which, rtol, atol), "CVodeSStolerancesB");
-    check(CVodeSetMaxNumStepsB(mem_.get(), which, 100000000L), "CVodeSetMaxNumStepsB");
+    check(CVodeSetMaxNumStepsB(mem_.get(), which, max_steps), "CVodeSetMaxNumStepsB");
     AB_.reset(SUNDenseMatrix(n, n, ctx));
     if (!AB_) fail_alloc("SUNDenseMatrix");
     LSB_.reset(SUNLinSol_Dense(yB_.get(), AB_.get(), ctx));
