@@ -98,7 +98,8 @@ std::pair<double, VectorXd> forward_cost(const sim::Result& r, const sim::Cost& 
   const Vector2d eT = r.error.row(T - 1).transpose();
   value += c.terminal * eT.squaredNorm();
   for (long j = 0; j < p; ++j)
-    grad(j) += 2 * c.terminal * (eT(0) * r.error_sensitivity(T - 1, 2 * j) + eT(1) * r.error_sensitivity(T - 1, 2 * j + 1));
+    grad(j) += 2 * c.terminal *
+               (eT(0) * r.error_sensitivity(T - 1, 2 * j) + eT(1) * r.error_sensitivity(T - 1, 2 * j + 1));
   return {value, grad};
 }
 
@@ -141,7 +142,8 @@ TEST_CASE("the adjoint gradient of example 1 equals the forward sensitivities' f
     // is O(dt) off there (T is differenced in the next test instead).
     for (long j = 0; j < grad.size(); ++j) {
       INFO("entry " << j << ": adjoint " << g.gradient(j) << ", forward " << grad(j));
-      const double tol = j == 5 ? 1e-3 * std::abs(grad(j)) : 1e-6 * std::abs(grad(j)) + 1e-9 * grad.cwiseAbs().maxCoeff();
+      const double tol =
+          j == 5 ? 1e-3 * std::abs(grad(j)) : 1e-6 * std::abs(grad(j)) + 1e-9 * grad.cwiseAbs().maxCoeff();
       CHECK(std::abs(g.gradient(j) - grad(j)) <= tol);
     }
     CHECK(g.tracking > 0);

@@ -1,7 +1,7 @@
 /// @file sim/adjoint.hpp
 /// Adjoint gradients of a run's cost G = int_t0^T l(t, y, p) dt + phi(y(T), p) by many parameters at once: one
-/// forward run that keeps CVODES's checkpoints (cubic Hermite interpolation of y), then one backward integration
-/// of the adjoint lambda' = -f_y^T lambda - l_y^T from lambda(T) = phi_y^T, with the quadrature
+/// forward run that keeps CVODES's checkpoints (y interpolated by the forward steps' polynomials), then one backward
+/// integration of the adjoint lambda' = -f_y^T lambda - l_y^T from lambda(T) = phi_y^T, with the quadrature
 /// dG/dp = phi_p + int_t0^T (l_p + lambda^T f_p) dt + lambda(t0)^T dy0/dp (Cao, Li, Petzold and Serban, SIAM J.
 /// Sci. Comput. 24, 2003; CVODES guide, adjoint sensitivity analysis). f_y, f_p, l_y and l_p come from the same
 /// forward-mode AutoDiff passes as the forward sensitivities (sim/sensitivity.hpp): (2n + p) / 8 passes at each
@@ -37,16 +37,17 @@ struct AdjointGradient {
   /// dG/dp, the parameters' entries one after the other in the order of `parameters`.
   VectorXd gradient;
   std::vector<std::pair<std::string, long>> parameters;  ///< the parameters' names and sizes
-  Stats backward;  ///< the backward integration's counters (its right-hand sides run f_y's AutoDiff passes)
+  Stats backward;  ///< the backward integration's counters (each new backward time runs the AutoDiff passes)
 };
 
 namespace detail {
 
-/// The dynamic closed loop of a forward run with checkpoints and its adjoint system: f_y, l_y at a backward time
-/// from DualLoops seeded along the unit directions of y; f_p, l_p from DualLoops seeded with the parameters.
+/// The dynamic closed loop of a forward run with checkpoints and its adjoint system: f_y, l_y, f_p and l_p at a
+/// backward time from DualLoops seeded along the unit directions of y and the parameters, 8 directions a pass.
 class AdjointLoop final : public DynamicLoop {
  public:
-  /// The checkpoint interval: every this many forward steps (each keeps y and ydot for the interpolation).
+  /// The checkpoint interval: every this many forward steps (each keeps its interpolation data), more than a run
+  /// such as example 1 takes, so that the backward run needs no forward recomputation.
   static constexpr int kCheckpointSteps = 2000;
   static constexpr int kTerms = 3;  ///< quadratures after the gradient's: tracking, effort, the user's integral
 

@@ -18,7 +18,7 @@ namespace sim {
 /// The partial derivatives of a user's integrand at one instant: by q, qd and the commanded tau (dim n each) and
 /// by the task error e = x_ref - x (dim 2).
 struct IntegrandPartials {
-  Eigen::VectorXd q;  ///< dl/dq (dim n)
+  Eigen::VectorXd q;    ///< dl/dq (dim n)
   Eigen::VectorXd qd;   ///< dl/dqd (dim n)
   Eigen::VectorXd tau;  ///< dl/dtau (dim n)
   Eigen::Vector2d e = Eigen::Vector2d::Zero();  ///< dl/de (dim 2)
@@ -27,8 +27,8 @@ struct IntegrandPartials {
 /// A user's term l(t, q, qd, tau, e) of the cost's integrand: returns l and writes its partial derivatives into d
 /// (each zero before the call). tau is the commanded torque [N m], e = x_ref - x the task error [m] (zero without
 /// a task). Its integral is added to the built-in terms with weight 1.
-using Integrand = std::function<double(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& tau,
-                                       const Eigen::Vector2d& e, IntegrandPartials& d)>;
+using Integrand = std::function<double(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                       const Eigen::VectorXd& tau, const Eigen::Vector2d& e, IntegrandPartials& d)>;
 
 /// What a run's cost weighs: the built-in terms by weight, and a user's integrand.
 struct Cost {

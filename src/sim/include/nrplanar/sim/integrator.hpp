@@ -368,7 +368,8 @@ class Integrator {
       found_.assign(nr, 0);
     }
     if (const int nd = sys.adjoint_steps(); nd > 0) {
-      // The forward steps' own polynomials: cubic Hermite pieces (C1 only) cost the backward steps twice as many.
+      // The forward steps' own polynomials: cubic Hermite pieces (C1 only) cost the backward run 25 % (BDF) to
+      // 100 % (Adams) more steps on example 1.
       check(CVodeAdjInit(mem_.get(), nd, CV_POLYNOMIAL), "CVodeAdjInit");
       adjoint_ = true;
     }
