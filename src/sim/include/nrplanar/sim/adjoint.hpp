@@ -135,9 +135,9 @@ class AdjointLoop final : public DynamicLoop {
     Dual l(0.0, Derivatives::Zero());
     terms_.fill(0.0);
     const bool user = static_cast<bool>(cost_.integrand);
-    if (cost_.tracking > 0 || user) {
-      const auto& e = loop.error();
-      const Dual tracking = e.squaredNorm();
+    const DualReference::Vector2* e = cost_.tracking > 0 || user ? &loop.error() : nullptr;
+    if (e) {
+      const Dual tracking = e->squaredNorm();
       terms_[0] = tracking.value();
       if (cost_.tracking > 0) l += cost_.tracking * tracking;
     }
@@ -151,8 +151,7 @@ class AdjointLoop final : public DynamicLoop {
       qd_value_(i) = loop.qd()(i).value();
       tau_value_(i) = loop.tau()(i).value();
     }
-    const auto& e = loop.error();
-    const Eigen::Vector2d e_value(e(0).value(), e(1).value());
+    const Eigen::Vector2d e_value((*e)(0).value(), (*e)(1).value());
     partials_.q.setZero();
     partials_.qd.setZero();
     partials_.tau.setZero();
@@ -167,7 +166,7 @@ class AdjointLoop final : public DynamicLoop {
       for (long i = 0; i < n_; ++i)
         s += partials_.q(i) * loop.q()(i).derivatives()(k) + partials_.qd(i) * loop.qd()(i).derivatives()(k) +
              partials_.tau(i) * loop.tau()(i).derivatives()(k);
-      if (has_task()) s += partials_.e(0) * e(0).derivatives()(k) + partials_.e(1) * e(1).derivatives()(k);
+      if (has_task()) s += partials_.e(0) * (*e)(0).derivatives()(k) + partials_.e(1) * (*e)(1).derivatives()(k);
       dl[k] += s;
     }
   }
@@ -247,20 +246,14 @@ inline AdjointGradient adjoint_gradient(const Modeld& model, const ControllerBlu
                                         const std::vector<std::string>& wrt, const Cost& cost,
                                         const Options& options = {}, const Plant& plant = {}) {
   const long n = model.n();
-  detail::check_vector("q0", q0, n);
-  detail::check_vector("qd0", qd0, n);
+  std::vector<Parameter> ps =
+      detail::differentiable_run("the adjoint gradient and its forward run", wrt, model, controller, task, q0, qd0,
+                                 options, plant);
   catalog::check(cost);
   if (!(cost.tracking > 0 || cost.effort > 0 || cost.terminal > 0 || cost.integrand))
     detail::fail("cost", "has no term: give tracking, effort or terminal a positive weight, or an integrand");
   if ((cost.tracking > 0 || cost.terminal > 0) && task.empty())
     detail::fail("cost", "tracking and terminal weigh the task error, and the run has no task");
-  if (plant.limits.saturates() || plant.limits.stops() || plant.contact)
-    detail::fail("plant", "the adjoint gradient needs a plant without torque limits, joint stops or contact (their "
-                          "switching is not differentiated yet)");
-  if (options.control_period > 0)
-    detail::fail("control_period", "the adjoint gradient needs a continuous controller (control_period = 0), got " +
-                                       detail::num(options.control_period));
-  std::vector<Parameter> ps = resolve_parameters(wrt, model, controller, task);
   AdjointGradient out;
   for (const auto& p : ps) out.parameters.emplace_back(p.name, p.size);
   const ControllerFunction c = controller.make();

@@ -151,13 +151,12 @@ class DifferentiatedLoop final : public DynamicLoop {
     for (auto& [first, loop] : sens_) {
       const int f = first;
       loop->evaluate(t, y, [&](long i, int k) { return s[d * (f + k) + i]; });
+      const DualReference::Vector2* e = task_ ? &loop->error() : nullptr;  // once for all the pass's directions
       for (int k = 0; k < kMaxDirections && f + k < count_; ++k) {
         if (options_.record_torques)
           for (long i = 0; i < n_; ++i) r.tau_sensitivity(row, n_ * (f + k) + i) = loop->tau_derivative(i, k);
-        if (task_) {
-          const auto& e = loop->error();
-          for (long i = 0; i < 2; ++i) r.error_sensitivity(row, 2 * (f + k) + i) = e(i).derivatives()(k);
-        }
+        if (e)
+          for (long i = 0; i < 2; ++i) r.error_sensitivity(row, 2 * (f + k) + i) = (*e)(i).derivatives()(k);
       }
     }
   }
@@ -183,6 +182,28 @@ class DifferentiatedLoop final : public DynamicLoop {
   std::vector<Chunk> sens_, jac_;
 };
 
+/// The checks of a differentiated run (`what`: the route, for the messages) and its flat parameter list, the
+/// initial state's scales set from q0 and qd0: sizes, names, and a plant and controller without switching.
+inline std::vector<Parameter> differentiable_run(const std::string& what, const std::vector<std::string>& names,
+                                                 const Modeld& model, const ControllerBlueprint& controller,
+                                                 const TaskBlueprint& task, const VectorXd& q0, const VectorXd& qd0,
+                                                 const Options& options, const Plant& plant) {
+  check_vector("q0", q0, model.n());
+  check_vector("qd0", qd0, model.n());
+  std::vector<Parameter> ps = resolve_parameters(names, model, controller, task);
+  for (auto& p : ps)  // the initial state's scales: known only here
+    if (p.group == Parameter::initial) p.scale = field_scale(p.name == "q0" ? q0 : qd0);
+  if (plant.limits.saturates() || plant.limits.stops())
+    fail("limits", what + " need a plant without torque limits or joint stops (their switching is not "
+                          "differentiated yet)");
+  if (plant.contact)
+    fail("contact", what + " need a plant without contact (its state and its switching are not differentiated yet)");
+  if (options.control_period > 0)
+    fail("control_period", what + " need a continuous controller (control_period = 0), got " +
+                               num(options.control_period));
+  return ps;
+}
+
 }  // namespace detail
 
 /// \brief A dynamic closed-loop run (as simulate) with its derivatives: Result::sensitivity holds d[q, qd](t)/dp
@@ -199,20 +220,9 @@ inline Result simulate_differentiated(const Modeld& model, const ControllerBluep
                                       const Differentiation& d, const Options& options = {},
                                       const Plant& plant = {}) {
   const long n = model.n();
-  detail::check_vector("q0", q0, n);
-  detail::check_vector("qd0", qd0, n);
-  std::vector<Parameter> ps = resolve_parameters(d.parameters, model, controller, task);
-  for (auto& p : ps)  // the initial state's scales: known only here
-    if (p.group == Parameter::initial) p.scale = field_scale(p.name == "q0" ? q0 : qd0);
-  if (plant.limits.saturates() || plant.limits.stops())
-    detail::fail("limits", "sensitivities and the exact Jacobian need a plant without torque limits or joint stops "
-                           "(their switching is not differentiated yet)");
-  if (plant.contact)
-    detail::fail("contact", "sensitivities and the exact Jacobian need a plant without contact (its state and its "
-                            "switching are not differentiated yet)");
-  if (options.control_period > 0)
-    detail::fail("control_period", "sensitivities and the exact Jacobian need a continuous controller "
-                                   "(control_period = 0), got " + detail::num(options.control_period));
+  std::vector<Parameter> ps =
+      detail::differentiable_run("sensitivities and the exact Jacobian", d.parameters, model, controller, task, q0,
+                                 qd0, options, plant);
   const ControllerFunction c = controller.make();
   const TaskFunction t = task.empty() ? TaskFunction() : task.make();
   std::vector<std::pair<std::string, long>> names;
