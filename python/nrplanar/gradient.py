@@ -21,7 +21,7 @@ import numpy as np
 from . import _nrplanar, build, catalog, runfile
 from .result import Result
 from .schema import Run
-from .simulation import _convert_partial, describe, simulate
+from .simulation import _convert_partial, run_meta, simulate
 
 # The cost terms by name: what each one weighs and the unit of its weight (the C++ Cost's field table).
 COSTS = {f.name: (f.doc, f.unit) for f in catalog.entry("cost", "cost").fields}
@@ -176,8 +176,7 @@ def _adjoint(o, cost, wrt) -> Gradient:
         integrand = _point_integrand(cost, o.model.n)
     else:
         weights_ = weights(cost)
-    meta = {"model": o.model.params(), "controller": describe(o.controller), "task": describe(o.task),
-            "kinematic": False, "options": o.options.to_dict()}
+    meta = run_meta(o.model, o.controller, o.task, False, o.options, obstacles=o.obstacles)
     try:
         out = _nrplanar.adjoint_gradient(o.model, o.controller, o.task, o.q0, o.qd0, o.options, list(wrt),
                                          _nrplanar.Cost(**weights_), integrand, obstacles=o.obstacles or None)
@@ -249,8 +248,8 @@ class Tuning:
 def tune(run, cost="tracking", wrt=("Kp", "Kv"), *, max_iterations: int = 50, penalty=None,
          method: str = METHODS[0]) -> Tuning:
     """Minimise the cost of a run over scalar controller or task parameters `wrt` with scipy's L-BFGS-B and the
-    exact gradient of :func:`gradient` by `method` (one differentiated run per evaluation). Each parameter keeps within its
-    catalog range; the optimiser sees it relative to its start value. `penalty` (a mapping name -> weight) adds
+    exact gradient of :func:`gradient` by `method` (one differentiated run per evaluation). Each parameter keeps
+    within its catalog range; the optimiser sees it relative to its start value. `penalty` (a mapping name -> weight) adds
     weight (p / p_start)^2 per parameter, so that the tuned gains stay moderate where the cost alone would drive them
     up. Needs scipy."""
     try:

@@ -131,6 +131,24 @@ def obstacle_meta(obstacles) -> list:
     return out
 
 
+def run_meta(model, controller, task, kinematic: bool, opts, limits=None, obstacles=None, collision=None,
+             contact=None, force_sensor=None) -> dict:
+    """What describes a run in its Result's metadata: the arm's parameters, the controller, the task, the options
+    and the plant's settings that were given."""
+    meta = {"model": model.params(), "controller": describe(controller), "task": describe(task),
+            "kinematic": kinematic, "options": opts.to_dict()}
+    if limits is not None:
+        meta["limits"] = limits.to_dict()
+    if obstacles:
+        meta["obstacles"] = obstacle_meta(obstacles)
+        meta["collision"] = (collision or _nrplanar.Collision()).to_dict()
+    if contact is not None:
+        meta["contact"] = contact.to_dict()
+    if force_sensor is not None:
+        meta["force_sensor"] = force_sensor.to_dict()
+    return meta
+
+
 def simulate(model, controller, task=None, t_end: float | None = None, q0=None, qd0=None, *, options=None,
              limits=None, obstacles=None, collision=None, contact=None, force_sensor=None, observer=None,
              progress: bool | None = None, kinematic: bool | None = None, cancel=None, sensitivities=None,
@@ -188,17 +206,7 @@ def simulate(model, controller, task=None, t_end: float | None = None, q0=None, 
     collision = _plant_setting(_nrplanar.Collision, "collision", collision, collision_keys)
     contact = _plant_setting(_nrplanar.Contact, "contact", contact)
     force_sensor = _plant_setting(_nrplanar.ForceSensor, "force_sensor", force_sensor)
-    meta = {"model": model.params(), "controller": describe(controller), "task": describe(task),
-            "kinematic": kinematic, "options": opts.to_dict()}
-    if plant is not None:
-        meta["limits"] = plant.to_dict()
-    if obstacles:
-        meta["obstacles"] = obstacle_meta(obstacles)
-        meta["collision"] = (collision or _nrplanar.Collision()).to_dict()
-    if contact is not None:
-        meta["contact"] = contact.to_dict()
-    if force_sensor is not None:
-        meta["force_sensor"] = force_sensor.to_dict()
+    meta = run_meta(model, controller, task, kinematic, opts, plant, obstacles, collision, contact, force_sensor)
     chained, bar = _progress_observer(opts.t0, opts.t_end, progress, _with_contact(observer))
     world = None if not obstacles else list(obstacles)
     try:
