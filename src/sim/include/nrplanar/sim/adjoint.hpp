@@ -4,8 +4,9 @@
 /// integration of the adjoint lambda' = -f_y^T lambda - l_y^T from lambda(T) = phi_y^T, with the quadrature
 /// dG/dp = phi_p + int_t0^T (l_p + lambda^T f_p) dt + lambda(t0)^T dy0/dp (Cao, Li, Petzold and Serban, SIAM J.
 /// Sci. Comput. 24, 2003; CVODES guide, adjoint sensitivity analysis). f_y, f_p, l_y and l_p come from the same
-/// forward-mode AutoDiff passes as the forward sensitivities (sim/sensitivity.hpp): (2n + p) / 8 passes at each
-/// backward time, shared by the right-hand side, the Newton matrix and the quadrature there.
+/// passes as the forward sensitivities (sim/sensitivity.hpp): (2n + p) / 8 of them at each backward time, shared by
+/// the right-hand side, the Newton matrix and the quadrature there; those that carry only the arm's parameters run
+/// the inverse dynamics on Dual alone, not the controller and the task.
 #pragma once
 
 #include <nrplanar/abi.hpp>
@@ -57,14 +58,26 @@ class AdjointLoop final : public DynamicLoop {
       : DynamicLoop(model, c, task, plant, o), ps_(std::move(ps)), count_(static_cast<int>(parameter_count(ps_))),
         cost_(cost), Fy_(MatrixXd::Zero(dim(), dim())), ly_(VectorXd::Zero(dim())),
         Fp_(MatrixXd::Zero(dim(), count_)), lp_(VectorXd::Zero(count_)) {
-    // The directions: y's 2n unit vectors, then the parameters, kMaxDirections a pass. Both are needed at every
+    // The passes' parameters: the controller's and the task's first, then the arm's, whose passes need neither the
+    // controller nor the task once y's are done (DualLoop::evaluate_parameters); not the initial state's, on which
+    // f and l do not depend (their f_p and l_p stay 0). column_[k]: the gradient entry of the passes' parameter k.
+    std::vector<Parameter> passes;
+    for (const bool arm : {false, true})
+      for (const auto& p : ps_)
+        if (p.group != Parameter::initial && (p.group == Parameter::model) == arm) {
+          passes.push_back(p);
+          passes.back().offset = static_cast<long>(column_.size());
+          for (long e = 0; e < p.size; ++e) column_.push_back(static_cast<int>(p.offset + e));
+        }
+    // The directions: y's 2n unit vectors, then those parameters, kMaxDirections a pass. Both are needed at every
     // backward time (the right-hand side and the Newton matrix there, the quadrature once the step is done), so a
     // pass may carry some of each.
-    const int d = static_cast<int>(dim()), total = d + count_;
+    const auto point = std::make_shared<PlantPoint>(model);
+    const int d = static_cast<int>(dim()), np = static_cast<int>(column_.size()), total = d + np;
     for (int g = 0; g < total; g += kMaxDirections) {
       const int ky = std::clamp(d - g, 0, kMaxDirections), pfirst = std::max(0, g - d);
-      const int psize = std::min(kMaxDirections - ky, count_ - pfirst);
-      chunks_.push_back({g, ky, pfirst, std::make_unique<DualLoop>(model, cb, tb, ps_, pfirst, psize, ky)});
+      const int psize = std::min(kMaxDirections - ky, np - pfirst);
+      chunks_.push_back({g, ky, pfirst, std::make_unique<DualLoop>(model, cb, tb, passes, point, pfirst, psize, ky)});
     }
     partials_.q = partials_.qd = partials_.tau = VectorXd::Zero(n_);
     q_value_ = qd_value_ = tau_value_ = VectorXd::Zero(n_);
@@ -77,14 +90,18 @@ class AdjointLoop final : public DynamicLoop {
   void adjoint_rhs(double t, const double* y, const double* lambda, double* rate) override {
     at(t, y);
     const Eigen::Map<const VectorXd> l(lambda, dim());
-    Eigen::Map<VectorXd>(rate, dim()).noalias() = -(Fy_.transpose() * l + ly_);
+    Eigen::Map<VectorXd> r(rate, dim());
+    r = -ly_;
+    r.noalias() -= Fy_.transpose() * l;  // in place: a product inside a sum would be a heap temporary
   }
   /// The gradient's rates -(l_p + f_p^T lambda), then the terms' -l: integrated from 0 at T back to t0, they give
   /// the integrals from t0 to T.
   void adjoint_quadrature(double t, const double* y, const double* lambda, double* rate) override {
     at(t, y);
     const Eigen::Map<const VectorXd> l(lambda, dim());
-    Eigen::Map<VectorXd>(rate, count_).noalias() = -(Fp_.transpose() * l + lp_);
+    Eigen::Map<VectorXd> r(rate, count_);
+    r = -lp_;
+    r.noalias() -= Fp_.transpose() * l;
     for (int k = 0; k < kTerms; ++k) rate[count_ + k] = -terms_[k];
   }
   /// d lambda' / d lambda = -f_y^T, column-major.
@@ -105,8 +122,8 @@ class AdjointLoop final : public DynamicLoop {
       const auto& e = c.loop->error();
       const Dual phi = cost_.terminal * e.squaredNorm();
       for (int k = 0; k < c.ky; ++k) lambda(c.first + k) = phi.derivatives()(k);
-      for (int k = c.ky; k < kMaxDirections && c.pfirst + k - c.ky < count_; ++k)
-        phi_p(c.pfirst + k - c.ky) = phi.derivatives()(k);
+      for (int k = c.ky; k < kMaxDirections && c.pfirst + k - c.ky < passes(); ++k)
+        phi_p(column_[c.pfirst + k - c.ky]) = phi.derivatives()(k);
       value = e.squaredNorm().value();
     }
     return value;
@@ -116,8 +133,8 @@ class AdjointLoop final : public DynamicLoop {
   int count() const { return count_; }
 
  private:
-  /// One pass: the directions first .. first + kMaxDirections - 1 of [y, p]; ky of them y's, then the parameters
-  /// from pfirst.
+  /// One pass: the directions first .. first + kMaxDirections - 1 of [y, p]; ky of them y's, then the passes'
+  /// parameters from pfirst.
   struct Chunk {
     int first, ky, pfirst;
     std::unique_ptr<DualLoop> loop;
@@ -126,8 +143,10 @@ class AdjointLoop final : public DynamicLoop {
 
   void evaluate(Chunk& c, double t, const double* y) {
     const int first = c.first, ky = c.ky;
+    if (ky == 0) return c.loop->evaluate_parameters(t, y);
     c.loop->evaluate(t, y, [&](long i, int k) { return k < ky && i == first + k ? 1.0 : 0.0; });
   }
+  int passes() const { return static_cast<int>(column_.size()); }  ///< the parameters the passes carry
 
   /// l's derivatives along the directions of `loop`'s last evaluation into dl (kMaxDirections entries), its
   /// unweighted terms' values into terms_.
@@ -186,9 +205,10 @@ class AdjointLoop final : public DynamicLoop {
         for (long i = 0; i < dim(); ++i) Fy_(i, c.first + k) = c.loop->derivative(i, k);
         ly_(c.first + k) = dl_[k];
       }
-      for (int k = c.ky; k < kMaxDirections && c.pfirst + k - c.ky < count_; ++k) {
-        for (long i = 0; i < dim(); ++i) Fp_(i, c.pfirst + k - c.ky) = c.loop->derivative(i, k);
-        lp_(c.pfirst + k - c.ky) = dl_[k];
+      for (int k = c.ky; k < kMaxDirections && c.pfirst + k - c.ky < passes(); ++k) {
+        const int j = column_[c.pfirst + k - c.ky];
+        for (long i = 0; i < dim(); ++i) Fp_(i, j) = c.loop->derivative(i, k);
+        lp_(j) = dl_[k];
       }
     }
   }
@@ -196,6 +216,7 @@ class AdjointLoop final : public DynamicLoop {
   std::vector<Parameter> ps_;
   int count_;
   Cost cost_;
+  std::vector<int> column_;
   std::vector<Chunk> chunks_;
   MatrixXd Fy_;  // f_y at (t_at_, y_at_)
   VectorXd ly_;  // l_y there

@@ -491,6 +491,8 @@ class Integrator {
     yB_.reset(N_VMake_Serial(n, lambda.data(), ctx));
     qB_.reset(N_VMake_Serial(quadrature.size(), quadrature.data(), ctx));
     if (!yB_ || !qB_) fail_alloc("N_VMake_Serial");
+    detail::use_inline_ops(yB_.get());  // before CVodeInitB and CVodeQuadInitB, whose work vectors are clones
+    detail::use_inline_ops(qB_.get());
     check(CVodeInitB(mem_.get(), which, detail::adjoint_rhs_callback, t_end, yB_.get()), "CVodeInitB");
     check(CVodeSetUserDataB(mem_.get(), which, &sys_), "CVodeSetUserDataB");
     check(CVodeSStolerancesB(mem_.get(), which, rtol, atol), "CVodeSStolerancesB");

@@ -2,20 +2,23 @@
 /// Differentiated dynamic runs: the forward sensitivities s_j = dy/dp_j of the state y = [q, qd] with respect to
 /// named parameters (controller gains, task parameters, the arm's L, Lc, m, I, B, m_load, g0, the initial state),
 /// integrated by CVODES beside the state (staggered corrector, in the error test), and the exact Jacobian df/dy for
-/// the Newton iteration of BDF runs. Both come from one forward-mode AutoDiff pass through the same model,
-/// controller and task the plain run uses, on Dual: seeding y with the directions s_j and the parameters with unit
-/// vectors gives sdot_j = f_y s_j + df/dp_j exactly (the sensitivity equations, Hindmarsh et al., CVODES guide
-/// eq. 5.1), with no difference quotient anywhere.
+/// the Newton iteration of BDF runs. Both come from forward-mode AutoDiff through the same controller and task the
+/// plain run uses, on Dual, and from the plant's analytic derivatives (aba_derivatives, with the inverse dynamics on
+/// Dual for the arm's own parameters): seeding y with the directions s_j and the parameters with unit vectors gives
+/// sdot_j = f_y s_j + df/dp_j exactly (the sensitivity equations, Hindmarsh et al., CVODES guide eq. 5.1), with no
+/// difference quotient anywhere.
 #pragma once
 
 #include <nrplanar/abi.hpp>
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include <nrplanar/aba.hpp>
+#include <nrplanar/derivatives.hpp>
+#include <nrplanar/rnea.hpp>
 
 #include "blueprint.hpp"
 
@@ -35,17 +38,73 @@ struct Differentiation {
 
 namespace detail {
 
+/// The plant's forward dynamics at one (t, y) with their analytic partial derivatives (aba_derivatives: qdd,
+/// d qdd / dq, d qdd / dqd, H^-1), shared by the passes of one loop there: every pass needs them, and they cost
+/// less once on double (O(n^2)) than the articulated-body algorithm on Dual in each pass. Also the torque and the
+/// reference's tip they were taken at, for the passes that seed only the arm's parameters.
+class PlantPoint {
+ public:
+  explicit PlantPoint(const Modeld& model)
+      : model_(model), data_(model_), W_(model.n(), 3 * model.n()), q_(model.n()), qd_(model.n()), tau_(model.n()),
+        y_(VectorXd::Constant(2 * model.n(), std::numeric_limits<double>::quiet_NaN())) {}
+
+  /// True when the point holds (t, y) (a NaN never matches: such a point is recomputed).
+  bool at(double t, const double* y) const {
+    return t == t_ && Eigen::Map<const VectorXd>(y, y_.size()) == y_;
+  }
+  /// Takes the plant's dynamics at (t, y) under the torque tau, with the reference's tip x_ref.
+  void update(double t, const double* y, const VectorXd& tau, const Eigen::Vector2d& x_ref) {
+    const long n = model_.n();
+    y_ = Eigen::Map<const VectorXd>(y, 2 * n);
+    q_ = y_.head(n);
+    qd_ = y_.tail(n);
+    tau_ = tau;
+    x_ref_ = x_ref;
+    t_ = t;
+    aba_derivatives(model_, data_, q_, qd_, tau_);
+    W_ << data_.dqdd_dq, data_.dqdd_dqd, data_.Minv;
+  }
+  const VectorXd& qdd() const { return data_.qdd; }  ///< the accelerations [rad/s^2] at the point
+  /// [d qdd / dq, d qdd / dqd, H^-1] at the point (n x 3n, rows contiguous: each derivative is a row times a
+  /// column of directions).
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& W() const { return W_; }
+  const VectorXd& tau() const { return tau_; }             ///< the torque [N m] at the point
+  const Eigen::Vector2d& x_ref() const { return x_ref_; }  ///< the reference's tip [m] at the point
+
+ private:
+  Modeld model_;
+  Data<double> data_;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> W_;
+  VectorXd q_, qd_, tau_, y_;
+  Eigen::Vector2d x_ref_ = Eigen::Vector2d::Zero();
+  double t_ = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// True when one of the parameters first .. first + size - 1 of the flat list `ps` belongs to `group`.
+inline bool seeds(const std::vector<Parameter>& ps, Parameter::Group group, int first, int size) {
+  for (const auto& p : ps)
+    if (p.group == group && p.offset < first + size && p.offset + p.size > first) return true;
+  return false;
+}
+
 /// The closed-loop right-hand side f(t, y) on Dual for direction + size directions: the plant's arm, the
 /// controller and the task lifted with the parameters first .. first + size - 1 of `ps` seeded along the directions
 /// direction .. direction + size - 1 (none for an empty list), and y seeded by the caller (along all of them).
+/// The controller and the task run on Dual; the plant's accelerations follow from its analytic derivatives at the
+/// shared PlantPoint, d qdd = A_q dq + A_qd dqd + H^-1 (d tau - d rnea / d theta), the last term (the arm's own
+/// parameters theta at fixed q, qd, qdd, from the inverse dynamics on Dual) only in a pass that seeds them.
 class DualLoop {
  public:
   DualLoop(const Modeld& model, const ControllerBlueprint& c, const TaskBlueprint& t, const std::vector<Parameter>& ps,
-           int first, int size, int direction = 0)
+           std::shared_ptr<PlantPoint> point, int first, int size, int direction = 0)
       : size_(direction + size), n_(model.n()),
         model_(lift_model(model, seeding_of(ps, Parameter::model, first, size, direction))), data_(model_),
         controller_(c.make_dual(seeding_of(ps, Parameter::controller, first, size, direction))),
-        q_(n_), qd_(n_), tau_(n_) {
+        point_(std::move(point)), arm_seeded_(seeds(ps, Parameter::model, first, size)),
+        parameters_only_(direction == 0 && !seeds(ps, Parameter::controller, first, size) &&
+                         !seeds(ps, Parameter::task, first, size)),
+        q_(n_), qd_(n_), tau_(n_), qc_(n_), qdc_(n_), qddc_(n_), tau_value_(n_), D_(3 * n_, kMaxDirections),
+        dqdd_(n_, kMaxDirections) {
     if (!t.empty()) task_ = t.make_dual(seeding_of(ps, Parameter::task, first, size, direction));
   }
 
@@ -57,18 +116,41 @@ class DualLoop {
       q_(i) = Dual(y[i], Derivatives::Zero());
       qd_(i) = Dual(y[n_ + i], Derivatives::Zero());
       for (int k = 0; k < size_; ++k) {
-        q_(i).derivatives()(k) = dir(i, k);
-        qd_(i).derivatives()(k) = dir(n_ + i, k);
+        q_(i).derivatives()(k) = D_(i, k) = dir(i, k);
+        qd_(i).derivatives()(k) = D_(n_ + i, k) = dir(n_ + i, k);
       }
     }
     if (task_) task_(time, ref_);
     controller_(time, q_, qd_, ref_, tau_);
-    qdd_ = &aba(model_, data_, q_, qd_, tau_);
+    for (long i = 0; i < n_; ++i) {
+      tau_value_(i) = tau_(i).value();
+      D_.row(2 * n_ + i) = tau_(i).derivatives().transpose();
+    }
+    if (!point_->at(t, y))
+      point_->update(t, y, tau_value_, task_ ? Eigen::Vector2d(ref_.x(0).value(), ref_.x(1).value())
+                                             : Eigen::Vector2d::Zero());
+    accelerations();
+  }
+  /// True when this pass seeds none of the controller's or the task's parameters and no direction of its own is
+  /// kept for y (direction 0): with y unseeded (evaluate_parameters), only the arm's parameters carry derivatives.
+  bool parameters_only() const { return parameters_only_; }
+  /// evaluate with y unseeded, for a pass that is parameters_only(): the controller and the task are not run
+  /// again when an earlier pass left the shared point at (t, y) (their values are the point's, their derivatives
+  /// zero).
+  void evaluate_parameters(double t, const double* y) {
+    if (!parameters_only_ || !point_->at(t, y)) return evaluate(t, y, [](long, int) { return 0.0; });
+    for (long i = 0; i < n_; ++i) {
+      q_(i) = Dual(y[i], Derivatives::Zero());
+      qd_(i) = Dual(y[n_ + i], Derivatives::Zero());
+      tau_(i) = Dual(point_->tau()(i), Derivatives::Zero());
+    }
+    if (task_)
+      for (int i = 0; i < 2; ++i) ref_.x(i) = Dual(point_->x_ref()(i), Derivatives::Zero());
+    D_.setZero();
+    accelerations();
   }
   /// Derivative k of component i of f = [qd, qdd] at the last evaluation.
-  double derivative(long i, int k) const {
-    return i < n_ ? qd_(i).derivatives()(k) : (*qdd_)(i - n_).derivatives()(k);
-  }
+  double derivative(long i, int k) const { return i < n_ ? qd_(i).derivatives()(k) : dqdd_(i - n_, k); }
   /// Derivative k of the controller's torque tau_i at the last evaluation.
   double tau_derivative(long i, int k) const { return tau_(i).derivatives()(k); }
   /// The joint angles, velocities and commanded torques of the last evaluation, with their derivatives.
@@ -91,33 +173,55 @@ class DualLoop {
   }
 
  private:
+  using Directions = Eigen::Matrix<double, Eigen::Dynamic, kMaxDirections>;
+
+  /// dqdd = W [dq; dqd; dtau] with the point's W (the class comment's equation); the arm's parameters enter
+  /// dtau through the inverse dynamics on Dual at the point's (q, qd, qdd), whose derivatives are d rnea / d theta.
+  void accelerations() {
+    if (arm_seeded_) {
+      for (long i = 0; i < n_; ++i) {
+        qc_(i) = Dual(q_(i).value(), Derivatives::Zero());
+        qdc_(i) = Dual(qd_(i).value(), Derivatives::Zero());
+        qddc_(i) = Dual(point_->qdd()(i), Derivatives::Zero());
+      }
+      const DualVector& r = rnea(model_, data_, qc_, qdc_, qddc_);
+      for (long i = 0; i < n_; ++i) D_.row(2 * n_ + i) -= r(i).derivatives().transpose();
+    }
+    dqdd_.noalias() = point_->W().lazyProduct(D_);
+  }
+
   int size_;
   long n_;
   DualModel model_;
   Data<Dual> data_;
   DualController controller_;
   DualTask task_;
-  DualVector q_, qd_, tau_;
+  std::shared_ptr<PlantPoint> point_;
+  bool arm_seeded_, parameters_only_;
+  DualVector q_, qd_, tau_, qc_, qdc_, qddc_;
+  VectorXd tau_value_;
+  Directions D_;  // the directions of [q, qd, tau] (3n x kMaxDirections)
+  Directions dqdd_;
   DualReference ref_;
   DualReference::Vector2 e_;
-  const DualVector* qdd_ = nullptr;
 };
 
 /// The dynamic closed loop with its derivatives: CVODES's sensitivity right-hand side and Newton's Jacobian from
-/// DualLoops, kMaxDirections directions per pass.
+/// DualLoops, kMaxDirections directions per pass, all sharing one PlantPoint.
 class DifferentiatedLoop final : public DynamicLoop {
  public:
   DifferentiatedLoop(const Modeld& model, const ControllerFunction& c, const TaskFunction& task, const Plant& plant,
                      const Options& o, const ControllerBlueprint& cb, const TaskBlueprint& tb,
                      std::vector<Parameter> ps, bool exact_jacobian)
       : DynamicLoop(model, c, task, plant, o), ps_(std::move(ps)), count_(static_cast<int>(parameter_count(ps_))) {
+    const auto point = std::make_shared<PlantPoint>(model);
     for (int first = 0; first < count_; first += kMaxDirections)
-      sens_.push_back({first, std::make_unique<DualLoop>(model, cb, tb, ps_, first,
+      sens_.push_back({first, std::make_unique<DualLoop>(model, cb, tb, ps_, point, first,
                                                          std::min(kMaxDirections, count_ - first))});
     const int d = static_cast<int>(dim());
     if (exact_jacobian)
       for (int first = 0; first < d; first += kMaxDirections)
-        jac_.push_back({first, std::make_unique<DualLoop>(model, cb, tb, std::vector<Parameter>{}, first,
+        jac_.push_back({first, std::make_unique<DualLoop>(model, cb, tb, std::vector<Parameter>{}, point, first,
                                                           std::min(kMaxDirections, d - first))});
   }
 

@@ -69,8 +69,34 @@ inline int scale_add_multi(int nvec, sunrealtype* a, N_Vector x, N_Vector* Y, N_
   return 0;
 }
 
+/// z = c (N_VConst), z = |x| (N_VAbs), z = 1 / x (N_VInv), z = x + b (N_VAddConst): the error weights of every
+/// step, 1 / (rtol |y| + atol).
+inline void constant(sunrealtype c, N_Vector z) {
+  sunrealtype* zd = NV_DATA_S(z);
+  for (sunindextype i = 0; i < NV_LENGTH_S(z); ++i) zd[i] = c;
+}
+inline void absolute(N_Vector x, N_Vector z) {  ///< see constant()
+  const sunrealtype* xd = NV_DATA_S(x);
+  sunrealtype* zd = NV_DATA_S(z);
+  for (sunindextype i = 0; i < NV_LENGTH_S(x); ++i) zd[i] = std::abs(xd[i]);
+}
+inline void inverse(N_Vector x, N_Vector z) {  ///< see constant()
+  const sunrealtype* xd = NV_DATA_S(x);
+  sunrealtype* zd = NV_DATA_S(z);
+  for (sunindextype i = 0; i < NV_LENGTH_S(x); ++i) zd[i] = 1 / xd[i];
+}
+inline void add_constant(N_Vector x, sunrealtype b, N_Vector z) {  ///< see constant()
+  const sunrealtype* xd = NV_DATA_S(x);
+  sunrealtype* zd = NV_DATA_S(z);
+  for (sunindextype i = 0; i < NV_LENGTH_S(x); ++i) zd[i] = xd[i] + b;
+}
+
 /// Puts the operations above into the table of the serial vector v; the vectors cloned from it inherit them.
 inline void use_inline_ops(N_Vector v) {
+  v->ops->nvconst = constant;
+  v->ops->nvabs = absolute;
+  v->ops->nvinv = inverse;
+  v->ops->nvaddconst = add_constant;
   v->ops->nvlinearsum = linear_sum;
   v->ops->nvscale = scale;
   v->ops->nvwrmsnorm = wrms_norm;
