@@ -116,8 +116,9 @@ def test_tune_and_the_command_line_take_the_adjoint_route(tmp_path, capsys):
 
 @pytest.mark.parametrize("c, k", [(c, k) for c in range(6) for k in range(4) if c >= 2 or k == 0])
 def test_every_builtin_controller_and_task_has_the_forward_routes_terminal_gradient(c, k):
-    """The adjoint pass through each controller and task: |e(T)|^2 by q0 and Kp at t = 0.3 s, the arm started off
-    the task (its error still decaying then), against the forward sensitivities' exact 2 e(T) . de/dp(T)."""
+    """The adjoint pass through each controller and task: |e(T)|^2 by q0, Kp, L and m at t = 0.3 s, the arm started
+    off the task (its error still decaying then), against the forward sensitivities' exact 2 e(T) . de/dp(T). The
+    arm's parameters fill a pass of their own, which skips the controller and the task."""
     from test_sensitivity import _controllers, _tasks
 
     m = nr.Model.uniform(3, length=0.5, mass=1.0, friction=0.1, m_load=0.2)
@@ -126,13 +127,14 @@ def test_every_builtin_controller_and_task_has_the_forward_routes_terminal_gradi
     ctrl, task = _controllers(m, q)[c], _tasks(x0)[k]
     opts = dict(rtol=1e-12, atol=1e-14, dt=0.05)
     start = q + [0.05, -0.05, 0.03]
-    r = nr.simulate(m, ctrl, task, 0.3, start, sensitivities=["q0", "Kp"], **opts)
+    wrt = ["q0", "Kp", "L", "m"]
+    r = nr.simulate(m, ctrl, task, 0.3, start, sensitivities=wrt, **opts)
     e = r.error[-1]
     assert e @ e > 1e-8
     out = _nrplanar.adjoint_gradient(m, ctrl, task, start, np.zeros(3), nr.SolverOptions(t_end=0.3, **opts),
-                                     ["q0", "Kp"], _nrplanar.Cost(terminal=1.0))
+                                     wrt, _nrplanar.Cost(terminal=1.0))
     assert out["value"] == pytest.approx(e @ e, rel=1e-9)
-    for name in ("q0", "Kp"):
+    for name in wrt:
         fwd = 2 * e @ r.error_sensitivity[name][-1]
         np.testing.assert_allclose(out["gradient"][name], fwd, rtol=1e-6, atol=1e-7 * np.abs(fwd).max(),
                                    err_msg=name)
