@@ -41,8 +41,9 @@ def test_the_adjoint_gradient_of_an_integral_cost_equals_central_differences_of_
     assert set(g.terms) == set(cost)
     assert g.value == pytest.approx(sum(cost[k] * v for k, v in g.terms.items()), rel=1e-14)
     # T's step is larger than the forward route's test takes: the continuous cost's value is a quadrature of the
-    # backward run, whose errors (4e-11 of the cost) divided by a step of 3e-3 would be 1e-6 of dG/dT
-    for name, p, h in (("Kp", 400.0, 4.0), ("Kv", 40.0, 0.4), ("T", 2.0, 1e-2)):
+    # backward run, whose errors (4e-11 of the cost) divided by a step of 1e-2 still scatter the difference by 1e-6
+    # of dG/dT (0.1982201, 0.1982198, 0.1982201 for h = 5e-3, 1e-2, 2e-2); at 2e-2 its truncation is 1e-7
+    for name, p, h in (("Kp", 400.0, 4.0), ("Kv", 40.0, 0.4), ("T", 2.0, 2e-2)):
         section = "task" if name == "T" else "controller"
 
         def value(v):
@@ -64,11 +65,12 @@ def test_a_callable_cost_is_called_per_sample_and_differentiated_exactly():
         l = e2 ** 2 + 1e-6 * np.sum(tau ** 2, axis=1) + np.sum(qd ** 2, axis=1)
         return l, {"error": 4 * e2[:, None] * e, "tau": 2e-6 * tau, "qd": 2 * qd}
 
-    g = nr.gradient(short_run(), cost, wrt=["Kp", "m"], method="adjoint")
+    # at rtol 1e-12: at 1e-11 the runs' errors scatter the difference by 1e-6 of dG/dKp
+    g = nr.gradient(tight_run(), cost, wrt=["Kp", "m"], method="adjoint")
     assert set(g.terms) == {"tracking", "effort", "terminal", "user"} and g.value == g.terms["user"]
-    D = central(lambda v: nr.gradient(short_run(Kp=v), cost, wrt=["Kp"], method="adjoint").value, 400.0, 4.0)
+    D = central(lambda v: nr.gradient(tight_run(Kp=v), cost, wrt=["Kp"], method="adjoint").value, 400.0, 4.0)
     assert g.gradient["Kp"][0] == pytest.approx(D, rel=1e-6)
-    f = nr.gradient(short_run(), cost, wrt=["Kp", "m"])  # the same callable, all samples at once
+    f = nr.gradient(tight_run(), cost, wrt=["Kp", "m"])  # the same callable, all samples at once
     np.testing.assert_allclose(g.gradient["m"], f.gradient["m"], rtol=1e-2)
 
 

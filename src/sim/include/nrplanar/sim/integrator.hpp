@@ -26,11 +26,11 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_config.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
-#include "options.hpp"
+#include "options.hpp"  // before the headers that open sim::detail: it names nrplanar::detail as detail
+#include "dense_solver.hpp"
 #include "vector_ops.hpp"
 
 namespace nrplanar {
@@ -346,8 +346,8 @@ class Integrator {
     if (newton) {
       A_.reset(SUNDenseMatrix(n, n, ctx));
       if (!A_) fail_alloc("SUNDenseMatrix");
-      LS_.reset(SUNLinSol_Dense(y_.get(), A_.get(), ctx));
-      if (!LS_) fail_alloc("SUNLinSol_Dense");
+      LS_.reset(detail::make_dense_solver(n, ctx));
+      if (!LS_) fail_alloc("make_dense_solver");
       check(CVodeSetLinearSolver(mem_.get(), LS_.get(), A_.get()), "CVodeSetLinearSolver");
       if (sys.has_jacobian()) check(CVodeSetJacFn(mem_.get(), detail::jac_callback), "CVodeSetJacFn");
     } else {
@@ -499,8 +499,8 @@ class Integrator {
     check(CVodeSetMaxNumStepsB(mem_.get(), which, max_steps), "CVodeSetMaxNumStepsB");
     AB_.reset(SUNDenseMatrix(n, n, ctx));
     if (!AB_) fail_alloc("SUNDenseMatrix");
-    LSB_.reset(SUNLinSol_Dense(yB_.get(), AB_.get(), ctx));
-    if (!LSB_) fail_alloc("SUNLinSol_Dense");
+    LSB_.reset(detail::make_dense_solver(n, ctx));
+    if (!LSB_) fail_alloc("make_dense_solver");
     check(CVodeSetLinearSolverB(mem_.get(), which, LSB_.get(), AB_.get()), "CVodeSetLinearSolverB");
     check(CVodeSetJacFnB(mem_.get(), which, detail::adjoint_jac_callback), "CVodeSetJacFnB");
     check(CVodeQuadInitB(mem_.get(), which, detail::adjoint_quadrature_callback, qB_.get()), "CVodeQuadInitB");
