@@ -45,7 +45,7 @@ namespace detail {
 class PlantPoint {
  public:
   explicit PlantPoint(const Modeld& model)
-      : model_(model), data_(model_), W_(model.n(), 3 * model.n()), q_(model.n()), qd_(model.n()), tau_(model.n()),
+      : model_(model), data_(model_), W_(model.n(), 3 * model.n()), tau_(model.n()),
         y_(VectorXd::Constant(2 * model.n(), std::numeric_limits<double>::quiet_NaN())) {}
 
   /// True when the point holds (t, y) (a NaN never matches: such a point is recomputed).
@@ -56,12 +56,10 @@ class PlantPoint {
   void update(double t, const double* y, const VectorXd& tau, const Eigen::Vector2d& x_ref) {
     const long n = model_.n();
     y_ = Eigen::Map<const VectorXd>(y, 2 * n);
-    q_ = y_.head(n);
-    qd_ = y_.tail(n);
     tau_ = tau;
     x_ref_ = x_ref;
     t_ = t;
-    aba_derivatives(model_, data_, q_, qd_, tau_);
+    aba_derivatives(model_, data_, y_.head(n), y_.tail(n), tau_);
     W_ << data_.dqdd_dq, data_.dqdd_dqd, data_.Minv;
   }
   const VectorXd& qdd() const { return data_.qdd; }  ///< the accelerations [rad/s^2] at the point
@@ -75,7 +73,7 @@ class PlantPoint {
   Modeld model_;
   Data<double> data_;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> W_;
-  VectorXd q_, qd_, tau_, y_;
+  VectorXd tau_, y_;
   Eigen::Vector2d x_ref_ = Eigen::Vector2d::Zero();
   double t_ = std::numeric_limits<double>::quiet_NaN();
 };
@@ -131,12 +129,10 @@ class DualLoop {
                                              : Eigen::Vector2d::Zero());
     accelerations();
   }
-  /// True when this pass seeds none of the controller's or the task's parameters and no direction of its own is
-  /// kept for y (direction 0): with y unseeded (evaluate_parameters), only the arm's parameters carry derivatives.
-  bool parameters_only() const { return parameters_only_; }
-  /// evaluate with y unseeded, for a pass that is parameters_only(): the controller and the task are not run
-  /// again when an earlier pass left the shared point at (t, y) (their values are the point's, their derivatives
-  /// zero).
+  /// evaluate with y unseeded. A pass that seeds none of the controller's or the task's parameters and keeps no
+  /// direction for y (direction 0) then carries only the arm's parameters: the controller and the task are not
+  /// run again when an earlier pass left the shared point at (t, y) (their values are the point's, their
+  /// derivatives zero).
   void evaluate_parameters(double t, const double* y) {
     if (!parameters_only_ || !point_->at(t, y)) return evaluate(t, y, [](long, int) { return 0.0; });
     for (long i = 0; i < n_; ++i) {
