@@ -2,7 +2,9 @@
 control (16) on a line, 10 s), side by side in one run:
 
   a plain run (Adams with fixed-point iteration, the default, and BDF with Newton)
-  the same run with CVODES forward sensitivities for p = 1, 5, 20 parameters (AutoDiff, 8 directions a pass)
+  the same run with forward sensitivities for p = 1, 5, 20 parameters (the state and its sensitivities one
+    augmented CVODES state; AutoDiff, 8 directions a pass), also without the torques' records
+    (record_torques=False, against the plain run without them)
   the adjoint gradient of a cost (tracking 1e6, effort 1e-4) for the same sets and for all 27 arm parameters:
     one forward run with checkpoints and one backward BDF integration of the adjoint system
   p + 1 plain runs (one-sided finite differences of whole runs; their derivative checked by a central one)
@@ -77,15 +79,20 @@ def main(argv=None):
             print(f"central difference (h = {h:g}) vs forward sensitivity for Kp: relative difference {agree:.2e}")
         print(f"\nexample 1, {T:g} s, {method}, rtol {RTOL:g}: plain run {plain_cpu * 1e3:.1f} ms CPU, "
               f"{plain.stats['steps']} steps, {plain.stats['rhs_evals']} rhs")
+        # without the torques' records (record_torques=False): the samples' AutoDiff pass runs the task alone
+        _, states_cpu, _ = best(lambda: run(T, method=method, record_torques=False), args.repeat)
         print(f"{'p':>3} {'forward [ms]':>13} {'/ plain':>8} {'target':>7} {'p+1 FD runs':>12} {'/ plain':>8} "
-              f"{'steps':>6} {'sens rhs':>9}")
+              f"{'steps':>6} {'sens rhs':>9} {'no tau: / plain':>16}")
         for p, names in SETS.items():
             _, cpu, r = best(lambda: run(T, sensitivities=names, method=method), args.repeat)
             got = sum(s.shape[2] for s in r.sensitivity.values())
             assert got == p, (p, got)
+            _, cpu_states, _ = best(lambda: run(T, sensitivities=names, method=method, record_torques=False),
+                                    args.repeat)
             fd_cpu = (p + 1) * plain_cpu
             print(f"{p:>3} {cpu * 1e3:>13.1f} {cpu / plain_cpu:>8.2f} {1 + 0.5 * p:>7.1f} {fd_cpu * 1e3:>12.1f} "
-                  f"{fd_cpu / plain_cpu:>8.2f} {r.stats['steps']:>6} {r.stats['sensitivity_rhs_evals']:>9}")
+                  f"{fd_cpu / plain_cpu:>8.2f} {r.stats['steps']:>6} {r.stats['sensitivity_rhs_evals']:>9} "
+                  f"{cpu_states / states_cpu:>16.2f}")
         print(f"{'p':>3} {'adjoint [ms]':>13} {'/ plain':>8} {'target':>7} {'fwd steps':>10} {'bwd steps':>10} "
               f"{'bwd rhs':>8}")
         for p, names in [*SETS.items(), (27, ARM)]:

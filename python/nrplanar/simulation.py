@@ -187,7 +187,8 @@ def simulate(model, controller, task=None, t_end: float | None = None, q0=None, 
                 ``L, Lc, m, I, B, m_load, g0`` (all links; the plant's, the controller keeps its own model) and
                 ``q0, qd0``; ``Result.sensitivity[name]`` is then d[q, qd](t)/dp, shape (T, 2n, size), integrated
                 by CVODES in its error test (built-in controller and task, no torque limits or stops)
-    exact_jacobian  Newton's Jacobian from AutoDiff instead of difference quotients (BDF runs)
+    exact_jacobian  Newton's Jacobian from AutoDiff instead of difference quotients (BDF runs; always with
+                sensitivities)
 
     A controller's own exception propagates as itself, a solver failure as :class:`SimulationError`, a collision
     as :class:`CollisionError`, Ctrl-C as KeyboardInterrupt; all carry ``partial_result``, the Result up to there.

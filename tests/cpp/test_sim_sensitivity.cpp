@@ -165,6 +165,72 @@ TEST_CASE("the sensitivities of a run start at d y0 / dp and leave the trajector
   CHECK((r.q - plain.q).cwiseAbs().maxCoeff() < 1e-9);
 }
 
+TEST_CASE("the sensitivities are as accurate as the run's tolerance asks, with Adams and with BDF") {
+  // The augmented state [y, s_1 .. s_p] in one error test, each block on its own: at rtol 1e-8 every sensitivity
+  // must be within 1e-6 of the tight run's (rtol 1e-12), relative to its own size, as the state is within 1e-7.
+  // BDF's Newton iteration solves the blocks with one factorisation of I - gamma J: a route of its own to the same
+  // sensitivities.
+  Example1 e;
+  ArmParams<double> nominal = e.model.params();
+  nominal.m *= 1.1;
+  e.nominal = Modeld(nominal);
+  sim::Differentiation d;
+  d.parameters = {"Kp", "Kv", "x1", "T", "m", "L", "g0", "q0"};
+  e.options.rtol = 1e-12;
+  e.options.atol = 1e-14;
+  const sim::Result tight = e.run(d);
+  const long n = e.model.n(), p = tight.sensitivity.cols() / (2 * n);
+  for (const sim::Method method : {sim::Method::adams, sim::Method::bdf}) {
+    Example1 loose = e;
+    loose.options.method = method;
+    loose.options.rtol = 1e-8;
+    loose.options.atol = 1e-10;
+    const sim::Result r = loose.run(d);
+    REQUIRE(r.size() == tight.size());
+    const double state = std::max((r.q - tight.q).cwiseAbs().maxCoeff(), (r.qd - tight.qd).cwiseAbs().maxCoeff()) /
+                         std::max(tight.q.cwiseAbs().maxCoeff(), tight.qd.cwiseAbs().maxCoeff());
+    double worst = 0;
+    for (long j = 0; j < p; ++j) {
+      const auto S = tight.sensitivity.middleCols(2 * n * j, 2 * n);
+      const double rel =
+          (r.sensitivity.middleCols(2 * n * j, 2 * n) - S).cwiseAbs().maxCoeff() / S.cwiseAbs().maxCoeff();
+      INFO((method == sim::Method::bdf ? "BDF" : "Adams") << ": sensitivity " << j << " relative error " << rel
+                                                          << ", the state's " << state);
+      CHECK(rel < 1e-6);
+      worst = std::max(worst, rel);
+    }
+    CHECK(state < 1e-7);
+    std::cout << (method == sim::Method::bdf ? "BDF" : "Adams") << " at rtol 1e-8: the state within " << state
+              << " of the tight run's, the " << p << " sensitivities within " << worst << "; " << r.stats.steps
+              << " steps\n";
+  }
+}
+
+TEST_CASE("the augmented state's rates are the plain right-hand side and the sensitivities' from one pass") {
+  Example1 e;
+  ArmParams<double> nominal = e.model.params();
+  nominal.m *= 1.1;
+  e.nominal = Modeld(nominal);
+  const sim::ControllerBlueprint cb = sim::controller_blueprint<Control>(e.nominal, e.control);
+  const sim::TaskBlueprint tb = sim::task_blueprint<Line>(e.line);
+  const sim::ControllerFunction c = cb.make();
+  const sim::TaskFunction task = tb.make();
+  const sim::Plant plant;
+  const auto ps = sim::resolve_parameters({"Kp", "x1", "m", "g0", "q0"}, e.model, cb, tb);
+  sim::detail::DifferentiatedLoop loop(e.model, c, task, plant, e.options, cb, tb, ps, false);
+  const int p = loop.sensitivity_count();
+  REQUIRE(p == 14);  // two passes
+  VectorXd Y(10 * (1 + p)), Ydot(10 * (1 + p)), ydot(10);
+  Y.setLinSpaced(-0.3, 0.4);
+  Y.head(5) = e.q0;
+  MatrixXd Sdot(10, p);
+  loop.augmented_rhs(0.9, Y.data(), Ydot.data());
+  loop.rhs(0.9, Y.data(), ydot.data());  // the controller and the plant on double
+  loop.sensitivity_rhs(0.9, Y.data(), Y.data() + 10, Sdot.data());
+  CHECK((Ydot.head(10) - ydot).norm() <= 1e-13 * ydot.norm());
+  CHECK(Ydot.tail(10 * p) == Eigen::Map<const VectorXd>(Sdot.data(), 10 * p));
+}
+
 TEST_CASE("a parameter a run does not have is refused, naming it and listing the run's parameters") {
   const Example1 e;
   sim::Differentiation d;
@@ -251,13 +317,7 @@ TEST_CASE("the parameter derivatives of the closed-loop right-hand side equal it
   const auto l = loop_of(e, names);
   const int p = l->loop->sensitivity_count();
   MatrixXd S = MatrixXd::Zero(10, p), Sdot(10, p);
-  std::vector<const double*> in(p);
-  std::vector<double*> out(p);
-  for (int j = 0; j < p; ++j) {
-    in[j] = S.col(j).data();
-    out[j] = Sdot.col(j).data();
-  }
-  l->loop->sensitivity_rhs(t, y.data(), in.data(), out.data());
+  l->loop->sensitivity_rhs(t, y.data(), S.data(), Sdot.data());
   const std::vector<long> entry{0, 0, 0, 1, 0, 2, 4, 1, 3, 0, 0, 0, 2, 4};
   const auto ps = sim::resolve_parameters(names, e.model, l->cb, l->tb);
   for (std::size_t a = 0; a < names.size(); ++a) {

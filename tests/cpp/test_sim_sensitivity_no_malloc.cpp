@@ -37,7 +37,7 @@ struct Scene {
 };
 }  // namespace
 
-TEST_CASE_METHOD(Scene, "the sensitivity right-hand side and the exact Jacobian allocate nothing") {
+TEST_CASE_METHOD(Scene, "the right-hand sides, the exact Jacobian and the samples' passes allocate nothing") {
   // 20 parameters: three passes of 8 directions
   const auto ps = sim::resolve_parameters({"Kp", "Kv", "x1", "m", "I", "g0", "q0"}, model, cb, tb);
   sim::detail::DifferentiatedLoop loop(model, c, task, plant, options, cb, tb, ps, true);
@@ -46,18 +46,28 @@ TEST_CASE_METHOD(Scene, "the sensitivity right-hand side and the exact Jacobian 
   VectorXd y(10), ydot(10);
   y << 1.4, -0.5, -0.6, -0.5, -0.4, 0.3, -0.2, 0.5, 0.1, -0.4;
   MatrixXd S = MatrixXd::Constant(10, p, 0.1), Sdot(10, p), J(10, 10);
-  std::vector<const double*> in(p);
-  std::vector<double*> out(p);
-  for (int j = 0; j < p; ++j) {
-    in[j] = S.col(j).data();
-    out[j] = Sdot.col(j).data();
-  }
+  VectorXd Y(10 * (1 + p)), Ydot(10 * (1 + p));
+  Y << y, Eigen::Map<const VectorXd>(S.data(), 10 * p);
+  sim::Options states_only = options;  // the samples' pass of the task alone
+  states_only.record_torques = false;
+  sim::detail::DifferentiatedLoop task_only(model, c, task, plant, states_only, cb, tb, ps, false);
+  sim::Result r, rs;
+  r.tau_sensitivity.resize(1, loop.tau_sensitivity_columns());
+  r.error_sensitivity.resize(1, loop.error_sensitivity_columns());
+  rs.error_sensitivity.resize(1, task_only.error_sensitivity_columns());
+  REQUIRE(task_only.tau_sensitivity_columns() == 0);
   {
     NoMalloc guard;
     loop.rhs(0.7, y.data(), ydot.data());
-    loop.sensitivity_rhs(0.7, y.data(), in.data(), out.data());
+    loop.sensitivity_rhs(0.7, y.data(), S.data(), Sdot.data());
     loop.jacobian(0.7, y.data(), J.data());
+    loop.augmented_rhs(0.8, Y.data(), Ydot.data());
+    loop.record_sensitivity(0.8, Y.data(), Y.data() + 10, r, 0);
+    task_only.record_sensitivity(0.8, Y.data(), Y.data() + 10, rs, 0);
   }
+  CHECK(Ydot.allFinite());
+  CHECK(r.tau_sensitivity.allFinite());
+  CHECK(rs.error_sensitivity == r.error_sensitivity);
   CHECK(Sdot.allFinite());
   CHECK(J.allFinite());
   // sdot_j = J s_j + df/dp_j: for the initial state's entries (no df/dp) exactly the Jacobian's product

@@ -129,6 +129,61 @@ TEST_CASE("the inline vector operations equal SUNDIALS's serial ones, also in pl
   }
 }
 
+TEST_CASE("the augmented state's norm is the largest of its blocks' norms, only while an integration sets it",
+          "[sim][solver]") {
+  Context c;
+  std::mt19937 rng(11);
+  const sunindextype d = 10, blocks = 4;
+  Vec x(d * blocks, rng, c.ctx), w(d * blocks, rng, c.ctx);
+  double largest = 0;
+  for (sunindextype b = 0; b < blocks; ++b) {  // each block's norm, by SUNDIALS's serial norm on a copy
+    Vec xb(d, rng, c.ctx), wb(d, rng, c.ctx);
+    for (sunindextype i = 0; i < d; ++i) {
+      NV_Ith_S(xb.v, i) = x[b * d + i];
+      NV_Ith_S(wb.v, i) = w[b * d + i];
+    }
+    largest = std::max(largest, N_VWrmsNorm_Serial(xb.v, wb.v));
+  }
+  const double whole = N_VWrmsNorm_Serial(x.v, w.v);
+  REQUIRE(largest > 1.1 * whole);  // the blocks differ: the two norms are told apart
+  CHECK(sim::detail::block_wrms_norm(x.v, w.v) == Approx(whole).epsilon(1e-14));  // no integration under way
+  {
+    const sim::detail::NormBlocks outer(d);
+    CHECK(sim::detail::block_wrms_norm(x.v, w.v) == Approx(largest).epsilon(1e-14));
+    {
+      const sim::detail::NormBlocks inner(0);  // a plain integration inside a right-hand side
+      CHECK(sim::detail::block_wrms_norm(x.v, w.v) == Approx(whole).epsilon(1e-14));
+    }
+    CHECK(sim::detail::block_wrms_norm(x.v, w.v) == Approx(largest).epsilon(1e-14));
+  }
+  CHECK(sim::detail::block_wrms_norm(x.v, w.v) == Approx(whole).epsilon(1e-14));
+}
+
+TEST_CASE("the block linear solver solves every block with the one factorisation of its matrix", "[sim][solver]") {
+  Context c;
+  const sunindextype d = 6;
+  const int blocks = 3;
+  Eigen::MatrixXd M = Eigen::MatrixXd::Random(d, d) + 4 * Eigen::MatrixXd::Identity(d, d);
+  SUNMatrix A = SUNDenseMatrix(d, d, c.ctx);
+  Eigen::Map<Eigen::MatrixXd>(SUNDenseMatrix_Data(A), d, d) = M;
+  SUNLinearSolver S = sim::detail::make_dense_solver(d, c.ctx);
+  REQUIRE(S);
+  std::mt19937 rng(3);
+  Vec b(d * blocks, rng, c.ctx), x(d * blocks, rng, c.ctx);
+  REQUIRE(SUNLinSolSetup(S, A) == SUNLS_SUCCESS);
+  REQUIRE(SUNLinSolSolve(S, A, x.v, b.v, 0.0) == SUNLS_SUCCESS);
+  const Eigen::Map<const Eigen::MatrixXd> B(NV_DATA_S(b.v), d, blocks), X(NV_DATA_S(x.v), d, blocks);
+  CHECK((M * X - B).norm() <= 1e-13 * B.norm());
+  Vec odd(d * blocks + 1, rng, c.ctx);  // not a whole number of blocks: refused, nothing written
+  CHECK(SUNLinSolSolve(S, A, odd.v, odd.v, 0.0) == SUNLS_ILL_INPUT);
+  M.col(2).setZero();  // singular: SUNDIALS's recoverable failure, naming the column
+  Eigen::Map<Eigen::MatrixXd>(SUNDenseMatrix_Data(A), d, d) = M;
+  CHECK(SUNLinSolSetup(S, A) == SUNLS_LUFACT_FAIL);
+  CHECK(SUNLinSolLastFlag(S) == 3);
+  SUNLinSolFree(S);
+  SUNMatDestroy(A);
+}
+
 TEST_CASE("record_torques = false records the same states and leaves tau, tau_applied, qdd empty", "[sim][solver]") {
   Line5r s;
   sim::Options o = ten_seconds();

@@ -69,6 +69,10 @@ def test_the_error_sensitivity_by_a_length_holds_the_tips_own_move():
 def test_without_torques_or_task_the_extra_sensitivities_are_empty():
     r = example1(sensitivities=["Kp"], record_torques=False)
     assert r.tau_sensitivity == {} and r.error_sensitivity["Kp"].shape == (len(r.t), 2, 1)
+    # the samples' pass then runs the task alone, not the controller: the error sensitivities stay the same
+    full = example1(sensitivities=["Kp"]).error_sensitivity["Kp"]
+    assert np.abs(full).max() > 0
+    np.testing.assert_allclose(r.error_sensitivity["Kp"], full, rtol=0, atol=1e-14 * np.abs(full).max())
     m = nr.Model.uniform(3, length=0.5, mass=1.0)
     q = np.array([0.4, 0.6, 0.5])
     r = nr.simulate(m, nr.PdGravityControl(m, q_ref=q + 0.1, Kp=50.0, Kd=10.0), None, 0.5, q,

@@ -45,11 +45,14 @@ inline int dense_lu_setup(SUNLinearSolver S, SUNMatrix A) {
   return SUNLS_SUCCESS;
 }
 
-/// x = A^-1 b with the factors of the last setup (x and b distinct, as CVODES passes them).
-inline int dense_lu_solve(SUNLinearSolver S, SUNMatrix /*A*/, N_Vector x, N_Vector b, sunrealtype /*tol*/) {
-  const sunindextype n = NV_LENGTH_S(b);
-  Eigen::Map<Eigen::VectorXd>(NV_DATA_S(x), n).noalias() =
-      dense_lu(S).lu.solve(Eigen::Map<const Eigen::VectorXd>(NV_DATA_S(b), n));
+/// x = A^-1 b with the factors of the last setup (x and b distinct, as CVODES passes them), block by block where
+/// b is a whole number of times A's rows long (an augmented state's Newton system, block-diagonal in A).
+inline int dense_lu_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sunrealtype /*tol*/) {
+  const sunindextype n = SUNDenseMatrix_Rows(A), length = NV_LENGTH_S(b);
+  if (length % n != 0 || NV_LENGTH_S(x) != length) return SUNLS_ILL_INPUT;
+  for (sunindextype k = 0; k < length; k += n)  // vector solves: Eigen's blocked matrix solve costs more here
+    Eigen::Map<Eigen::VectorXd>(NV_DATA_S(x) + k, n).noalias() =
+        dense_lu(S).lu.solve(Eigen::Map<const Eigen::VectorXd>(NV_DATA_S(b) + k, n));
   return SUNLS_SUCCESS;
 }
 
@@ -61,7 +64,9 @@ inline int dense_lu_free(SUNLinearSolver S) {
   return SUNLS_SUCCESS;
 }
 
-/// A dense direct SUNLinearSolver for n x n systems (free it with SUNLinSolFree); null when out of memory.
+/// A dense direct SUNLinearSolver for n x n systems (free it with SUNLinSolFree); null when out of memory. A
+/// right-hand side k n long is k blocks, each solved with the one factorisation of the n x n matrix CVODE sets up
+/// (the Newton matrix of an augmented state [y, s_1 .. s_p] is block-diagonal in it, sim/integrator.hpp).
 inline SUNLinearSolver make_dense_solver(sunindextype n, SUNContext ctx) {
   SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
   if (!S) return nullptr;

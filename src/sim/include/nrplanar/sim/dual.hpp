@@ -111,7 +111,7 @@ long field_size(const T& member) {
 }
 
 /// A differentiable field of a parameter struct: its name, number of entries and typical magnitude (the largest
-/// |entry|, 1 when all are zero: the scale of CVODES's error weights for its sensitivities).
+/// |entry|, 1 when all are zero: its sensitivities' absolute tolerance is the state's over it).
 struct FieldSize {
   /// The field's name, as in its field table.
   std::string name;

@@ -50,17 +50,26 @@ class Integrable {
   /// g_i(t, y) for the events; their zeros are the event times.
   virtual void roots(double /*t*/, const double* /*y*/, double* /*g*/) {}
 
-  /// Forward sensitivities s_j = dy/dp_j (sim/sensitivity.hpp), carried in CVODES's error control: their number
-  /// (0: none), typical magnitudes |p_j| of the parameters (the error weights of s_j are those of y times |p_j|),
-  /// the initial values s_j(t0) and the right-hand side sdot_j = f_y s_j + df/dp_j, all j in one call.
+  /// Forward sensitivities s_j = dy/dp_j (sim/sensitivity.hpp), integrated with y as one state [y, s_1 .. s_p]
+  /// in CVODE's error test: their number (0: none), typical magnitudes |p_j| of the parameters (the absolute
+  /// tolerance of s_j is that of y over |p_j|), the initial values s_j(t0) and the right-hand side
+  /// sdot_j = f_y s_j + df/dp_j. The s_j are the columns of a dim() x sensitivity_count() column-major array.
   virtual int sensitivity_count() const { return 0; }
   /// Writes the sensitivity_count() typical magnitudes |p_j| into pbar.
   virtual void sensitivity_scales(double* /*pbar*/) const {}
-  /// Writes s_j(t0) into s0[j] (dim() entries each), for j < sensitivity_count().
-  virtual void sensitivity_initial(double* const* /*s0*/) const {}
-  /// Writes sdot_j = f_y s_j + df/dp_j at (t, y, s) into sdot[j] (dim() entries each), for every j.
-  virtual void sensitivity_rhs(double /*t*/, const double* /*y*/, const double* const* /*s*/, double* const* /*sdot*/) {}
-  /// The exact Jacobian df/dy for Newton's method, column-major (dim x dim); false: CVODE differences f.
+  /// Writes s(t0) into s0 (dim() x sensitivity_count(), column-major).
+  virtual void sensitivity_initial(double* /*s0*/) const {}
+  /// Writes sdot = f_y s + df/dp at (t, y, s) into sdot (both dim() x sensitivity_count(), column-major).
+  virtual void sensitivity_rhs(double /*t*/, const double* /*y*/, const double* /*s*/, double* /*sdot*/) {}
+  /// [ydot, sdot] at the augmented state Y = [y, s] (Ydot likewise): rhs and sensitivity_rhs, or both from one
+  /// evaluation where the system can.
+  virtual void augmented_rhs(double t, const double* Y, double* Ydot) {
+    rhs(t, Y, Ydot);
+    sensitivity_rhs(t, Y, Y + dim(), Ydot + dim());
+  }
+  /// The exact Jacobian df/dy for Newton's method, column-major (dim x dim); false: CVODE differences f. Runs
+  /// with sensitivities and Newton's method must have it: CVODE's difference quotients would write columns of the
+  /// augmented state's length into the dim x dim matrix (the Integrator refuses such a run).
   virtual bool has_jacobian() const { return false; }
   /// Writes df/dy at (t, y) into J, column-major (dim() x dim()); called only when has_jacobian().
   virtual void jacobian(double /*t*/, const double* /*y*/, double* /*J*/) {}
@@ -82,9 +91,6 @@ class Integrable {
   std::exception_ptr error;  ///< what a callback caught
   std::string error_what;    ///< why it failed
   bool dead = false;         ///< an unrecoverable failure happened: the run cannot go on
-  std::vector<const double*> sens_in;  ///< the callbacks' views of the sensitivity vectors (sized by Integrator)
-  /// The callbacks' views of the sensitivities' rates sdot_j (sized by Integrator).
-  std::vector<double*> sens_out;
 };
 
 /// Thrown by a right-hand side whose inputs are not finite: CVODE may retry with a smaller step, which pins down
@@ -119,8 +125,12 @@ inline int rhs_callback(sunrealtype t, N_Vector y, N_Vector ydot, void* user_dat
   // After an unrecoverable failure CVODES's fixed-point iteration (6.4) keeps trying until max_steps instead of
   // returning CV_RHSFUNC_FAIL: answer those tries at once, and let the driver report the failure.
   if (sys->dead) return -1;
+  const sunindextype d = sys->dim();
   try {
-    sys->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+    if (NV_LENGTH_S(y) > d)  // the augmented state [y, s_1 .. s_p] of a run with sensitivities
+      sys->augmented_rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+    else
+      sys->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
   }
   NRPLANAR_PASS_FORCED_UNWIND
   catch (const Nonfinite& e) {
@@ -138,11 +148,14 @@ inline int rhs_callback(sunrealtype t, N_Vector y, N_Vector ydot, void* user_dat
     sys->dead = true;
     return -1;
   }
-  const sunrealtype* d = N_VGetArrayPointer(ydot);
-  for (sunindextype i = 0; i < N_VGetLength(ydot); ++i)
-    if (!std::isfinite(d[i])) {
+  const sunrealtype* f = N_VGetArrayPointer(ydot);
+  for (sunindextype i = 0; i < NV_LENGTH_S(ydot); ++i)  // the serial length, inline
+    if (!std::isfinite(f[i])) {
       sys->error = nullptr;
-      sys->error_what = "the state derivative is not finite (component " + std::to_string(i) + ") at t = " + str17(t);
+      sys->error_what = i < d ? "the state derivative is not finite (component " + std::to_string(i) + ") at t = " +
+                                    str17(t)
+                              : "the sensitivity derivative is not finite (parameter " + std::to_string(i / d - 1) +
+                                    ", component " + std::to_string(i % d) + ") at t = " + str17(t);
       return ++sys->nonfinite_count < Integrable::kMaxNonfinite ? 1 : -1;
     }
   return 0;
@@ -179,32 +192,6 @@ inline int caught(Integrable* sys) {
   return -1;
 }
 
-inline int sens_callback(int ns, sunrealtype t, N_Vector y, N_Vector /*ydot*/, N_Vector* s, N_Vector* sdot,
-                         void* user_data, N_Vector, N_Vector) {
-  auto* sys = static_cast<Integrable*>(user_data);
-  if (sys->dead) return -1;
-  try {
-    for (int j = 0; j < ns; ++j) {
-      sys->sens_in[j] = N_VGetArrayPointer(s[j]);
-      sys->sens_out[j] = N_VGetArrayPointer(sdot[j]);
-    }
-    sys->sensitivity_rhs(t, N_VGetArrayPointer(y), sys->sens_in.data(), sys->sens_out.data());
-  }
-  NRPLANAR_PASS_FORCED_UNWIND
-  catch (...) {
-    return caught(sys);
-  }
-  for (int j = 0; j < ns; ++j)
-    for (sunindextype i = 0; i < N_VGetLength(sdot[j]); ++i)
-      if (!std::isfinite(sys->sens_out[j][i])) {
-        sys->error = nullptr;
-        sys->error_what = "the sensitivity derivative is not finite (parameter " + std::to_string(j) +
-                          ", component " + std::to_string(i) + ") at t = " + str17(t);
-        return ++sys->nonfinite_count < Integrable::kMaxNonfinite ? 1 : -1;
-      }
-  return 0;
-}
-
 inline int jac_callback(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* user_data, N_Vector,
                         N_Vector, N_Vector) {
   auto* sys = static_cast<Integrable*>(user_data);
@@ -230,7 +217,7 @@ inline int adjoint_rhs_callback(sunrealtype t, N_Vector y, N_Vector yB, N_Vector
     return caught(sys);
   }
   const sunrealtype* d = N_VGetArrayPointer(yBdot);
-  for (sunindextype i = 0; i < N_VGetLength(yBdot); ++i)
+  for (sunindextype i = 0; i < NV_LENGTH_S(yBdot); ++i)  // the serial length, inline
     if (!std::isfinite(d[i])) {
       sys->error = nullptr;
       sys->error_what = "the adjoint's derivative is not finite (component " + std::to_string(i) + ") at t = " +
@@ -252,7 +239,7 @@ inline int adjoint_quadrature_callback(sunrealtype t, N_Vector y, N_Vector yB, N
     return caught(sys);
   }
   const sunrealtype* d = N_VGetArrayPointer(qBdot);
-  for (sunindextype i = 0; i < N_VGetLength(qBdot); ++i)
+  for (sunindextype i = 0; i < NV_LENGTH_S(qBdot); ++i)  // the serial length, inline
     if (!std::isfinite(d[i])) {
       sys->error = nullptr;
       sys->error_what = "the cost's integrand or its gradient is not finite (quadrature " + std::to_string(i) +
@@ -303,10 +290,6 @@ struct LinearSolverDeleter {
 struct NonlinearSolverDeleter {
   void operator()(SUNNonlinearSolver s) const { SUNNonlinSolFree(s); }
 };
-struct VectorArrayDeleter {
-  int count = 0;
-  void operator()(N_Vector* v) const { N_VDestroyVectorArray(v, count); }
-};
 struct CvodeDeleter {
   void operator()(void* mem) const { CVodeFree(&mem); }
 };
@@ -315,10 +298,19 @@ struct CvodeDeleter {
 
 /// One CVODES integrator over the state buffer `y` (not owned); members are destroyed in reverse order, so the
 /// integrator goes before the solvers, matrix, vector and context it uses.
+///
+/// A run with forward sensitivities integrates the augmented state Y = [y, s_1 .. s_p] (owned, y copied back after
+/// every step) as one CVODE state, which is CVODES's simultaneous corrector without its per-sensitivity vector
+/// operations: the error test and the corrector's convergence test take the largest of the blocks' weighted norms
+/// (detail::block_wrms_norm, as CVODES's cvSensNorm), s_j's absolute tolerance is atol / |p_j| (as
+/// CVodeSensEEtolerances), and Newton's matrix is I - gamma diag(J, .., J), one n x n factorisation for all blocks
+/// (it leaves out the blocks' coupling through J's dependence on y, as CVODES's simultaneous corrector does).
 class Integrator {
  public:
-  /// CVODES set up for `sys` from (t0, y) with the method, tolerances and limits of `o`; y is integrated in place.
-  Integrator(Integrable& sys, Eigen::VectorXd& y, const Options& o, double t0) : sys_(sys) {
+  /// CVODES set up for `sys` from (t0, y) with the method, tolerances and limits of `o`; y is integrated in place
+  /// (with sensitivities: copied back from the augmented state after every step).
+  Integrator(Integrable& sys, Eigen::VectorXd& y, const Options& o, double t0)
+      : sys_(sys), y_state_(y), ns_(sys.sensitivity_count()) {
     SUNContext ctx = nullptr;
 #if SUNDIALS_VERSION_MAJOR >= 7
     check(SUNContext_Create(SUN_COMM_NULL, &ctx), "SUNContext_Create");
@@ -327,10 +319,18 @@ class Integrator {
 #endif
     ctx_.reset(ctx);
     const sunindextype n = y.size();
-    y_.reset(N_VMake_Serial(n, y.data(), ctx));
+    if (ns_ > 0) {
+      Y_.resize(n * (1 + ns_));
+      Y_.head(n) = y;
+      sys.sensitivity_initial(Y_.data() + n);
+      Yout_.resize(Y_.size());
+    }
+    double* state = ns_ > 0 ? Y_.data() : y.data();
+    y_.reset(N_VMake_Serial(ns_ > 0 ? Y_.size() : n, state, ctx));
     if (!y_) fail_alloc("N_VMake_Serial");
-    detail::use_inline_ops(y_.get());  // before CVodeInit: its history and work vectors are clones of y
-    out_.reset(N_VMake_Serial(n, y.data(), ctx));  // re-pointed at the caller's buffer by interpolate()
+    detail::use_inline_ops(y_.get(), ns_ > 0);  // before CVodeInit: its history and work vectors are clones of y
+    // re-pointed at the caller's buffer by interpolate(); the augmented state's interpolations go to Yout_
+    out_.reset(N_VMake_Serial(ns_ > 0 ? Y_.size() : n, ns_ > 0 ? Yout_.data() : y.data(), ctx));
     if (!out_) fail_alloc("N_VMake_Serial");
     detail::use_inline_ops(out_.get());  // the interpolation's linear combination runs on its target's table
     mem_.reset(CVodeCreate(o.method == Method::bdf ? CV_BDF : CV_ADAMS, ctx));
@@ -340,15 +340,27 @@ class Integrator {
 #endif
     check(CVodeInit(mem_.get(), detail::rhs_callback, t0, y_.get()), "CVodeInit");
     check(CVodeSetUserData(mem_.get(), &sys_), "CVodeSetUserData");
-    check(CVodeSStolerances(mem_.get(), o.rtol, o.atol), "CVodeSStolerances");
-    const bool newton = o.iteration == Iteration::newton ||
-                        (o.iteration == Iteration::automatic && o.method == Method::bdf);
+    if (ns_ > 0) {
+      std::vector<double> pbar(ns_, 1.0);
+      sys.sensitivity_scales(pbar.data());
+      atol_.resize(Y_.size());
+      atol_.head(n).setConstant(o.atol);
+      for (int j = 0; j < ns_; ++j) atol_.segment(n * (1 + j), n).setConstant(o.atol / std::abs(pbar[j]));
+      atolv_.reset(N_VMake_Serial(atol_.size(), atol_.data(), ctx));
+      if (!atolv_) fail_alloc("N_VMake_Serial");
+      check(CVodeSVtolerances(mem_.get(), o.rtol, atolv_.get()), "CVodeSVtolerances");
+    } else {
+      check(CVodeSStolerances(mem_.get(), o.rtol, o.atol), "CVodeSStolerances");
+    }
+    const bool newton = o.newton();
     if (newton) {
       A_.reset(SUNDenseMatrix(n, n, ctx));
       if (!A_) fail_alloc("SUNDenseMatrix");
       LS_.reset(detail::make_dense_solver(n, ctx));
       if (!LS_) fail_alloc("make_dense_solver");
       check(CVodeSetLinearSolver(mem_.get(), LS_.get(), A_.get()), "CVodeSetLinearSolver");
+      if (ns_ > 0 && !sys.has_jacobian())
+        throw std::logic_error("a run with sensitivities and Newton's method needs the exact Jacobian");
       if (sys.has_jacobian()) check(CVodeSetJacFn(mem_.get(), detail::jac_callback), "CVodeSetJacFn");
     } else {
       NLS_.reset(SUNNonlinSol_FixedPoint(y_.get(), 0, ctx));
@@ -356,7 +368,6 @@ class Integrator {
       check(CVodeSetNonlinearSolver(mem_.get(), NLS_.get()), "CVodeSetNonlinearSolver");
       check(CVodeSetMaxNonlinIters(mem_.get(), static_cast<int>(o.fixed_point_iterations)), "CVodeSetMaxNonlinIters");
     }
-    if (sys.sensitivity_count() > 0) init_sensitivities(!newton);
     check(CVodeSetMaxNumSteps(mem_.get(), o.max_steps), "CVodeSetMaxNumSteps");
     if (o.max_step > 0) check(CVodeSetMaxStep(mem_.get(), o.max_step), "CVodeSetMaxStep");
     if (const int nr = sys.root_count(); nr > 0) {
@@ -384,8 +395,11 @@ class Integrator {
     tstop_ = tstop;
     sunrealtype tret = t;
     int checkpoints = 0;
+    const detail::NormBlocks blocks(ns_ > 0 ? y_state_.size() : 0);
+    Yout_t_ = std::numeric_limits<double>::quiet_NaN();  // a new step: the last interpolation is of the old one
     const int flag = adjoint_ ? CVodeF(mem_.get(), tstop, y_.get(), &tret, CV_ONE_STEP, &checkpoints)
                              : CVode(mem_.get(), tstop, y_.get(), &tret, CV_ONE_STEP);
+    if (ns_ > 0) y_state_ = Y_.head(y_state_.size());
     t = tret;
     started_ = true;
     if (flag == CV_ROOT_RETURN) check(CVodeGetRootInfo(mem_.get(), found_.data()), "CVodeGetRootInfo");
@@ -393,21 +407,24 @@ class Integrator {
   }
   /// The state at t within the last step, from CVODE's interpolating polynomial, into `out` (dim of the state).
   void interpolate(double t, Eigen::VectorXd& out) {
-    N_VSetArrayPointer(out.data(), out_.get());
+    if (ns_ == 0) N_VSetArrayPointer(out.data(), out_.get());
     check(CVodeGetDky(mem_.get(), t, 0, out_.get()), "CVodeGetDky");
+    if (ns_ > 0) {
+      out = Yout_.head(out.size());
+      Yout_t_ = t;  // interpolate_sensitivities at the same sample reads the same interpolation
+    }
   }
   /// The sensitivities at t within the last step into `out` (dim x count, column-major), from CVODES's
   /// interpolating polynomial (exact at the step's end); before the first step after a (re)start, their values
   /// there (CVODES has no step to interpolate in: its step size is still 0).
   void interpolate_sensitivities(double t, double* out) {
-    const int ns = sys_.sensitivity_count();
-    const sunindextype n = N_VGetLength(y_.get());
-    if (started_) check(CVodeGetSensDky(mem_.get(), t, 0, sout_.get()), "CVodeGetSensDky");
-    N_Vector* from = started_ ? sout_.get() : s_.get();
-    for (int j = 0; j < ns; ++j) std::copy_n(N_VGetArrayPointer(from[j]), n, out + j * n);
+    const long n = y_state_.size();
+    if (started_ && t != Yout_t_) check(CVodeGetDky(mem_.get(), t, 0, out_.get()), "CVodeGetDky");
+    const Eigen::VectorXd& from = started_ ? Yout_ : Y_;
+    std::copy_n(from.data() + n, n * ns_, out);
   }
   /// True when the run carries forward sensitivities (Integrable::sensitivity_count() > 0).
-  bool sensitivities() const { return static_cast<bool>(s_); }
+  bool sensitivities() const { return ns_ > 0; }
 
   /// After CV_ROOT_RETURN: for each event function, +1 or -1 if it crossed zero (rising, falling), else 0.
   const std::vector<int>& roots_found() const { return found_; }
@@ -419,13 +436,10 @@ class Integrator {
       throw std::runtime_error("the adjoint gradient needs a run without restarts (events, controller ticks) at t = " +
                                detail::str17(t));
     base_ = stats();
-    if (s_ && started_) {  // the sensitivities go on from their values here (the right-hand side is continuous)
-      sunrealtype ts = t;
-      check(CVodeGetSens(mem_.get(), &ts, s_.get()), "CVodeGetSens");
-    }
+    // the sensitivities go on from their values here, the last step's (the right-hand side is continuous)
+    if (ns_ > 0) Y_.head(y_state_.size()) = y_state_;
     check(CVodeReInit(mem_.get(), t, y_.get()), "CVodeReInit");
     started_ = false;
-    if (s_) check(CVodeSensReInit(mem_.get(), CV_STAGGERED, s_.get()), "CVodeSensReInit");
     tstop_ = std::numeric_limits<double>::quiet_NaN();  // set again at the next step
     ++base_.reinits;
   }
@@ -444,17 +458,7 @@ class Integrator {
       check(CVodeGetNumLinRhsEvals(mem_.get(), &nfeLS), "CVodeGetNumLinRhsEvals");
     }
     if (!found_.empty()) check(CVodeGetNumGEvals(mem_.get(), &nge), "CVodeGetNumGEvals");
-    if (s_) {
-      long nfS = 0, nfeS = 0, netfS = 0, nsetupsS = 0, nniS = 0, nncfS = 0;
-      check(CVodeGetSensStats(mem_.get(), &nfS, &nfeS, &netfS, &nsetupsS), "CVodeGetSensStats");
-      check(CVodeGetSensNumNonlinSolvIters(mem_.get(), &nniS), "CVodeGetSensNumNonlinSolvIters");
-      check(CVodeGetSensNumNonlinSolvConvFails(mem_.get(), &nncfS), "CVodeGetSensNumNonlinSolvConvFails");
-      s.sensitivity_rhs_evals += nfS;
-      s.rhs_evals += nfeS;
-      s.error_test_failures += netfS;
-      s.nonlinear_iterations += nniS;
-      s.nonlinear_conv_failures += nncfS;
-    }
+    if (ns_ > 0) s.sensitivity_rhs_evals += nfe + nfeLS;  // every right-hand side of the augmented state
     s.steps += nst;
     s.rhs_evals += nfe + nfeLS;
     s.error_test_failures += netf;
@@ -510,6 +514,7 @@ class Integrator {
     check(CVodeSetQuadErrConB(mem_.get(), which, SUNTRUE), "CVodeSetQuadErrConB");
     sys_.error = nullptr;  // the forward run's recovered failures are not the backward run's
     sys_.error_what.clear();
+    const detail::NormBlocks blocks(ns_ > 0 ? y_state_.size() : 0);  // CVodeB runs the forward problem again
     if (const int flag = CVodeB(mem_.get(), t0, CV_NORMAL); flag < 0) {
       if (sys_.error) std::rethrow_exception(sys_.error);
       if (!sys_.error_what.empty()) throw std::runtime_error(sys_.error_what);
@@ -530,32 +535,6 @@ class Integrator {
   }
 
  private:
-  /// CVODES's forward sensitivities, staggered (the state's corrector first, then the sensitivities' with the
-  /// same iteration), with error weights from the state's tolerances and the parameters' magnitudes.
-  void init_sensitivities(bool fixed_point) {
-    const int ns = sys_.sensitivity_count();
-    SUNContext ctx = ctx_.get();
-    s_ = {N_VCloneVectorArray(ns, y_.get()), detail::VectorArrayDeleter{ns}};
-    sout_ = {N_VCloneVectorArray(ns, y_.get()), detail::VectorArrayDeleter{ns}};
-    if (!s_ || !sout_) fail_alloc("N_VCloneVectorArray");
-    sys_.sens_in.assign(ns, nullptr);
-    sys_.sens_out.assign(ns, nullptr);
-    std::vector<double*> s0(ns);
-    for (int j = 0; j < ns; ++j) s0[j] = N_VGetArrayPointer(s_.get()[j]);
-    sys_.sensitivity_initial(s0.data());
-    pbar_.assign(ns, 1.0);
-    sys_.sensitivity_scales(pbar_.data());
-    check(CVodeSensInit(mem_.get(), ns, CV_STAGGERED, detail::sens_callback, s_.get()), "CVodeSensInit");
-    check(CVodeSetSensParams(mem_.get(), nullptr, pbar_.data(), nullptr), "CVodeSetSensParams");
-    check(CVodeSensEEtolerances(mem_.get()), "CVodeSensEEtolerances");
-    check(CVodeSetSensErrCon(mem_.get(), SUNTRUE), "CVodeSetSensErrCon");
-    if (fixed_point) {  // else CVODES makes a Newton solver for them with the state's linear solver
-      NLS_S_.reset(SUNNonlinSol_FixedPointSens(ns, y_.get(), 0, ctx));
-      if (!NLS_S_) fail_alloc("SUNNonlinSol_FixedPointSens");
-      check(CVodeSetNonlinearSolverSensStg(mem_.get(), NLS_S_.get()), "CVodeSetNonlinearSolverSensStg");
-    }
-  }
-
   static void fail_alloc(const char* what) { throw std::runtime_error(std::string(what) + " failed (out of memory?)"); }
   void check(int flag, const char* call) const {
     if (flag < 0)
@@ -564,17 +543,19 @@ class Integrator {
   }
 
   Integrable& sys_;
+  Eigen::VectorXd& y_state_;  // the caller's state
+  int ns_;                    // the number of sensitivities
+  Eigen::VectorXd Y_, Yout_, atol_;  // with sensitivities: the augmented state, its interpolation, its atol
+  double Yout_t_ = std::numeric_limits<double>::quiet_NaN();  // the time Yout_ holds within the last step
   std::string message_;
   Stats base_;
   std::vector<int> found_;
   double tstop_ = std::numeric_limits<double>::quiet_NaN();
   std::unique_ptr<std::remove_pointer_t<SUNContext>, detail::ContextDeleter> ctx_;
-  std::unique_ptr<std::remove_pointer_t<N_Vector>, detail::VectorDeleter> y_, out_;
+  std::unique_ptr<std::remove_pointer_t<N_Vector>, detail::VectorDeleter> y_, out_, atolv_;
   std::unique_ptr<std::remove_pointer_t<SUNMatrix>, detail::MatrixDeleter> A_;
   std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, detail::LinearSolverDeleter> LS_;
-  std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, detail::NonlinearSolverDeleter> NLS_, NLS_S_;
-  std::unique_ptr<N_Vector, detail::VectorArrayDeleter> s_, sout_;
-  std::vector<double> pbar_;
+  std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, detail::NonlinearSolverDeleter> NLS_;
   bool started_ = false;  // a step since the last (re)start
   bool adjoint_ = false;  // a forward run with checkpoints (CVodeF)
   std::unique_ptr<std::remove_pointer_t<N_Vector>, detail::VectorDeleter> yB_, qB_, qBtol_;

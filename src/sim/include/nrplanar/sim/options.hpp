@@ -178,6 +178,11 @@ struct Options {
     if (control_period > 0) check_interval("control_period", control_period);
   }
 
+  /// True when the implicit steps are solved by Newton's method: `iteration` newton, or automatic with BDF.
+  bool newton() const {
+    return iteration == Iteration::newton || (iteration == Iteration::automatic && method == Method::bdf);
+  }
+
   /// The smallest interval between two times this run can tell apart: 64 spacings of the doubles at its largest
   /// |t|, so that every output interval holds at least 64 representable times.
   double resolution() const {
@@ -206,8 +211,8 @@ struct Stats {
   long error_test_failures = 0;      ///< steps rejected by the local error test
   long nonlinear_iterations = 0;     ///< Newton or fixed-point iterations
   long nonlinear_conv_failures = 0;  ///< their convergence failures
-  long sensitivity_rhs_evals = 0;    ///< sensitivity right-hand sides (each one AutoDiff pass per 32 parameters)
-  long jacobian_evals = 0;           ///< finite-difference Jacobians of the dense linear solver
+  long sensitivity_rhs_evals = 0;    ///< sensitivity right-hand sides (each one AutoDiff pass per 8 parameters)
+  long jacobian_evals = 0;           ///< Jacobians of the dense linear solver (difference quotients or exact)
   long controller_calls = 0;         ///< controller evaluations (right-hand sides, ticks, outputs, root functions)
   long reinits = 0;                  ///< re-initialisations at controller ticks and events
   long root_evals = 0;               ///< evaluations of the event functions

@@ -1,12 +1,12 @@
 /// @file sim/sensitivity.hpp
 /// Differentiated dynamic runs: the forward sensitivities s_j = dy/dp_j of the state y = [q, qd] with respect to
 /// named parameters (controller gains, task parameters, the arm's L, Lc, m, I, B, m_load, g0, the initial state),
-/// integrated by CVODES beside the state (staggered corrector, in the error test), and the exact Jacobian df/dy for
-/// the Newton iteration of BDF runs. Both come from forward-mode AutoDiff through the same controller and task the
-/// plain run uses, on Dual, and from the plant's analytic derivatives (aba_derivatives, with the inverse dynamics on
-/// Dual for the arm's own parameters): seeding y with the directions s_j and the parameters with unit vectors gives
-/// sdot_j = f_y s_j + df/dp_j exactly (the sensitivity equations, Hindmarsh et al., CVODES guide eq. 5.1), with no
-/// difference quotient anywhere.
+/// integrated by CVODES with the state as one augmented state (in the error test, sim/integrator.hpp), and the
+/// exact Jacobian df/dy for the Newton iteration of BDF runs. Both come from forward-mode AutoDiff through the same
+/// controller and task the plain run uses, on Dual, and from the plant's analytic derivatives (aba_derivatives, with
+/// the inverse dynamics on Dual for the arm's own parameters): seeding y with the directions s_j and the parameters
+/// with unit vectors gives sdot_j = f_y s_j + df/dp_j exactly (the sensitivity equations, Hindmarsh et al., CVODES
+/// guide eq. 5.1), with no difference quotient anywhere.
 #pragma once
 
 #include <nrplanar/abi.hpp>
@@ -32,7 +32,8 @@ struct Differentiation {
   /// "m_load", "g0" (a per-link name means all its links) and "q0", "qd0". Result::sensitivity holds them in
   /// this order.
   std::vector<std::string> parameters;
-  /// Newton's Jacobian df/dy from AutoDiff instead of CVODE's difference quotients (runs with Newton iteration).
+  /// Newton's Jacobian df/dy from AutoDiff instead of CVODE's difference quotients (runs with Newton iteration;
+  /// always, with parameters: the Newton matrix of the state and its sensitivities is made of it).
   bool exact_jacobian = false;
 };
 
@@ -106,9 +107,14 @@ class DualLoop {
     if (!t.empty()) task_ = t.make_dual(seeding_of(ps, Parameter::task, first, size, direction));
   }
 
+  /// How far evaluate goes: the task (error()), the controller too (tau()), or the plant's accelerations too
+  /// (derivative()).
+  enum class Upto { task, controller, plant };
+
   /// Evaluates f at (t, y) with y_i's derivative k = dir(i, k); then derivative(i, k) = (df/dy dir_k + df/dp_k)_i.
+  /// `upto` stops earlier, for the output samples: what is not evaluated is left as it was.
   template <typename Dir>
-  void evaluate(double t, const double* y, Dir&& dir) {
+  void evaluate(double t, const double* y, Dir&& dir, Upto upto = Upto::plant) {
     const Dual time(t, Derivatives::Zero());
     for (long i = 0; i < n_; ++i) {
       q_(i) = Dual(y[i], Derivatives::Zero());
@@ -119,11 +125,13 @@ class DualLoop {
       }
     }
     if (task_) task_(time, ref_);
+    if (upto == Upto::task) return;
     controller_(time, q_, qd_, ref_, tau_);
     for (long i = 0; i < n_; ++i) {
       tau_value_(i) = tau_(i).value();
       D_.row(2 * n_ + i) = tau_(i).derivatives().transpose();
     }
+    if (upto == Upto::controller) return;
     if (!point_->at(t, y))
       point_->update(t, y, tau_value_, task_ ? Eigen::Vector2d(ref_.x(0).value(), ref_.x(1).value())
                                              : Eigen::Vector2d::Zero());
@@ -183,7 +191,7 @@ class DualLoop {
       const DualVector& r = rnea(model_, data_, qc_, qdc_, qddc_);
       for (long i = 0; i < n_; ++i) D_.row(2 * n_ + i) -= r(i).derivatives().transpose();
     }
-    dqdd_.noalias() = point_->W().lazyProduct(D_);
+    dqdd_.leftCols(size_).noalias() = point_->W().lazyProduct(D_.leftCols(size_));
   }
 
   int size_;
@@ -202,22 +210,22 @@ class DualLoop {
   DualReference::Vector2 e_;
 };
 
-/// The dynamic closed loop with its derivatives: CVODES's sensitivity right-hand side and Newton's Jacobian from
+/// The dynamic closed loop with its derivatives: the sensitivities' right-hand side and Newton's Jacobian from
 /// DualLoops, kMaxDirections directions per pass, all sharing one PlantPoint.
 class DifferentiatedLoop final : public DynamicLoop {
  public:
   DifferentiatedLoop(const Modeld& model, const ControllerFunction& c, const TaskFunction& task, const Plant& plant,
                      const Options& o, const ControllerBlueprint& cb, const TaskBlueprint& tb,
                      std::vector<Parameter> ps, bool exact_jacobian)
-      : DynamicLoop(model, c, task, plant, o), ps_(std::move(ps)), count_(static_cast<int>(parameter_count(ps_))) {
-    const auto point = std::make_shared<PlantPoint>(model);
+      : DynamicLoop(model, c, task, plant, o), ps_(std::move(ps)), count_(static_cast<int>(parameter_count(ps_))),
+        point_(std::make_shared<PlantPoint>(model)) {
     for (int first = 0; first < count_; first += kMaxDirections)
-      sens_.push_back({first, std::make_unique<DualLoop>(model, cb, tb, ps_, point, first,
+      sens_.push_back({first, std::make_unique<DualLoop>(model, cb, tb, ps_, point_, first,
                                                          std::min(kMaxDirections, count_ - first))});
     const int d = static_cast<int>(dim());
-    if (exact_jacobian)
+    if (exact_jacobian || (count_ > 0 && o.newton()))  // Newton's method on the augmented state needs it
       for (int first = 0; first < d; first += kMaxDirections)
-        jac_.push_back({first, std::make_unique<DualLoop>(model, cb, tb, std::vector<Parameter>{}, point, first,
+        jac_.push_back({first, std::make_unique<DualLoop>(model, cb, tb, std::vector<Parameter>{}, point_, first,
                                                           std::min(kMaxDirections, d - first))});
   }
 
@@ -227,30 +235,49 @@ class DifferentiatedLoop final : public DynamicLoop {
       for (long e = 0; e < p.size; ++e) pbar[p.offset + e] = p.scale;
   }
   /// s_j(t0) = d y0 / d p_j: unit vectors for the entries of q0 and qd0, zero for the rest.
-  void sensitivity_initial(double* const* s0) const override {
-    for (int j = 0; j < count_; ++j) std::fill_n(s0[j], dim(), 0.0);
+  void sensitivity_initial(double* s0) const override {
+    const long d = dim();
+    std::fill_n(s0, d * count_, 0.0);
     for (const auto& p : ps_)
       if (p.group == Parameter::initial)
-        for (long e = 0; e < p.size; ++e) s0[p.offset + e][(p.name == "qd0" ? n_ : 0) + e] = 1.0;
+        for (long e = 0; e < p.size; ++e) s0[d * (p.offset + e) + (p.name == "qd0" ? n_ : 0) + e] = 1.0;
   }
-  void sensitivity_rhs(double t, const double* y, const double* const* s, double* const* sdot) override {
+  void sensitivity_rhs(double t, const double* y, const double* s, double* sdot) override {
+    const long d = dim();
     for (auto& [first, loop] : sens_) {
       const int f = first;
-      loop->evaluate(t, y, [&](long i, int k) { return s[f + k][i]; });
+      loop->evaluate(t, y, [&](long i, int k) { return s[d * (f + k) + i]; });
       for (int k = 0; k < kMaxDirections && f + k < count_; ++k)
-        for (long i = 0; i < dim(); ++i) sdot[f + k][i] = loop->derivative(i, k);
+        for (long i = 0; i < d; ++i) sdot[d * (f + k) + i] = loop->derivative(i, k);
     }
+  }
+  /// The state's rates from the sensitivities' passes, whose values are the plain run's: qd, and the accelerations
+  /// of the plant's point there (the controller and the dynamics on double would only repeat them).
+  void augmented_rhs(double t, const double* y, double* ydot) override {
+    poll();
+    sensitivity_rhs(t, y, y + dim(), ydot + dim());
+    ++controller_calls;
+    const DualVector& tau = sens_.front().loop->tau();
+    for (long i = 0; i < n_; ++i)
+      if (!std::isfinite(tau(i).value()))
+        throw Nonfinite("the controller returned a non-finite torque tau[" + std::to_string(i) +
+                        "] = " + num(tau(i).value()) + " at t = " + str17(t));
+    std::copy_n(y + n_, n_, ydot);
+    Eigen::Map<VectorXd>(ydot + n_, n_) = point_->qdd();
   }
   long tau_sensitivity_columns() const override { return options_.record_torques ? n_ * count_ : 0; }
   long error_sensitivity_columns() const override { return task_ ? 2 * count_ : 0; }
   /// At an output sample: d tau / dp_j = tau_y s_j + dtau/dp_j from the sensitivities' Dual pass, read at tau, and
   /// d error / dp_j = d x_ref / dp_j - J(q) (dq / dp_j) - dx/dp_j (the tip moves with the lengths L itself), from
-  /// the tip's kinematics on the same pass.
+  /// the tip's kinematics on the same pass. The pass runs the controller and the task alone (a sample needs no
+  /// accelerations), and the task alone without record_torques.
   void record_sensitivity(double t, const double* y, const double* s, Result& r, long row) override {
+    if (!options_.record_torques && !task_) return;
     const long d = dim();
     for (auto& [first, loop] : sens_) {
       const int f = first;
-      loop->evaluate(t, y, [&](long i, int k) { return s[d * (f + k) + i]; });
+      loop->evaluate(t, y, [&](long i, int k) { return s[d * (f + k) + i]; },
+                     options_.record_torques ? DualLoop::Upto::controller : DualLoop::Upto::task);
       const DualReference::Vector2* e = task_ ? &loop->error() : nullptr;  // once for all the pass's directions
       for (int k = 0; k < kMaxDirections && f + k < count_; ++k) {
         if (options_.record_torques)
@@ -279,6 +306,7 @@ class DifferentiatedLoop final : public DynamicLoop {
   };
   std::vector<Parameter> ps_;
   int count_;
+  std::shared_ptr<PlantPoint> point_;  // shared by the passes
   std::vector<Chunk> sens_, jac_;
 };
 

@@ -11,6 +11,7 @@
 
 #include <nrplanar/abi.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include <nvector/nvector_serial.h>
@@ -43,6 +44,38 @@ inline sunrealtype wrms_norm(N_Vector x, N_Vector w) {
   sunrealtype sum = 0;
   for (sunindextype i = 0; i < n; ++i) sum += (xd[i] * wd[i]) * (xd[i] * wd[i]);
   return std::sqrt(sum / static_cast<sunrealtype>(n));
+}
+
+/// The length of one block of the augmented state [y, s_1 .. s_p] of the integration under way on this thread (0:
+/// none), for block_wrms_norm: CVODE's vector operations carry no data of their caller, and a vector's table is
+/// copied into its clones, so the integrator sets it for the duration of its CVode call (NormBlocks).
+inline thread_local sunindextype norm_block = 0;
+
+/// Sets norm_block for a scope and restores the previous value (a right-hand side may run an integration itself).
+class NormBlocks {
+ public:
+  explicit NormBlocks(sunindextype block) : previous_(norm_block) { norm_block = block; }
+  ~NormBlocks() { norm_block = previous_; }
+  NormBlocks(const NormBlocks&) = delete;
+  NormBlocks& operator=(const NormBlocks&) = delete;
+
+ private:
+  sunindextype previous_;
+};
+
+/// The largest wrms_norm of the blocks of norm_block entries (the whole vector when none is set): the error test
+/// and the corrector's convergence test of the augmented state hold for y and for every s_j on its own, as
+/// CVODES's test of the state and its sensitivities (cvSensNorm), instead of for their mean.
+inline sunrealtype block_wrms_norm(N_Vector x, N_Vector w) {
+  const sunindextype n = NV_LENGTH_S(x), b = norm_block > 0 && n % norm_block == 0 ? norm_block : n;
+  const sunrealtype *xd = NV_DATA_S(x), *wd = NV_DATA_S(w);
+  sunrealtype largest = 0;
+  for (sunindextype start = 0; start < n; start += b) {
+    sunrealtype sum = 0;
+    for (sunindextype i = start; i < start + b; ++i) sum += (xd[i] * wd[i]) * (xd[i] * wd[i]);
+    largest = std::max(largest, sum);
+  }
+  return std::sqrt(largest / static_cast<sunrealtype>(b));
 }
 
 /// z = sum_k c_k X_k (N_VLinearCombination; z may be X_0): the predictor's and the interpolation's sums.
@@ -92,14 +125,15 @@ inline void add_constant(N_Vector x, sunrealtype b, N_Vector z) {  ///< see cons
 }
 
 /// Puts the operations above into the table of the serial vector v; the vectors cloned from it inherit them.
-inline void use_inline_ops(N_Vector v) {
+/// `blocks`: v is an augmented state, whose norm is block_wrms_norm.
+inline void use_inline_ops(N_Vector v, bool blocks = false) {
   v->ops->nvconst = constant;
   v->ops->nvabs = absolute;
   v->ops->nvinv = inverse;
   v->ops->nvaddconst = add_constant;
   v->ops->nvlinearsum = linear_sum;
   v->ops->nvscale = scale;
-  v->ops->nvwrmsnorm = wrms_norm;
+  v->ops->nvwrmsnorm = blocks ? block_wrms_norm : wrms_norm;
   v->ops->nvlinearcombination = linear_combination;
   v->ops->nvscaleaddmulti = scale_add_multi;
 }
