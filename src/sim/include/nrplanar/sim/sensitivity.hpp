@@ -161,6 +161,8 @@ class DualLoop {
   const DualVector& q() const { return q_; }
   const DualVector& qd() const { return qd_; }    ///< see q()
   const DualVector& tau() const { return tau_; }  ///< see q()
+  /// The commanded torques' values [N m] of the last evaluation that ran the controller.
+  const VectorXd& tau_value() const { return tau_value_; }
   /// The task error x_ref - x of the tip at the last evaluation, with its derivatives (computed on demand): the
   /// tip x = sum_i L_i (cos phi_i, sin phi_i), phi_i = q_1 + ... + q_i (eq. 1), alone, not fast_kinematics' J.
   const DualReference::Vector2& error() {
@@ -257,11 +259,7 @@ class DifferentiatedLoop final : public DynamicLoop {
     poll();
     sensitivity_rhs(t, y, y + dim(), ydot + dim());
     ++controller_calls;
-    const DualVector& tau = sens_.front().loop->tau();
-    for (long i = 0; i < n_; ++i)
-      if (!std::isfinite(tau(i).value()))
-        throw Nonfinite("the controller returned a non-finite torque tau[" + std::to_string(i) +
-                        "] = " + num(tau(i).value()) + " at t = " + str17(t));
+    check_output(sens_.front().loop->tau_value(), "torque tau", t);
     std::copy_n(y + n_, n_, ydot);
     Eigen::Map<VectorXd>(ydot + n_, n_) = point_->qdd();
   }
