@@ -280,7 +280,8 @@ sim::Integrand integrand_from(const py::object& f, long n) {
 /// The cost of a dynamic run and its gradient by the adjoint method (sim::adjoint_gradient), as a dict.
 py::dict run_adjoint_gradient(PyModel& p, const py::object& controller, const py::object& task, const py::object& q0,
                               const py::object& qd0, const py::object& options, const std::vector<std::string>& wrt,
-                              const sim::Cost& weights, const py::object& integrand, const py::object& obstacles,
+                              const sim::Cost& weights, const py::object& integrand, const py::object& criterion,
+                              const py::object& obstacles,
                               const py::object& collision, const py::object& cancel) {
   const long n = p.model.n();
   const VectorXd q = vector_of(q0, "q0", n), qd = vector_of(qd0, "qd0", n);
@@ -291,6 +292,7 @@ py::dict run_adjoint_gradient(PyModel& p, const py::object& controller, const py
   const sim::TaskBlueprint tb = task_blueprint_of(task);
   sim::Cost cost = weights;
   if (!integrand.is_none()) cost.integrand = integrand_from(integrand, n);
+  cost.w = criterion_blueprint_of(criterion, py::cast(p, py::return_value_policy::reference));
   sim::AdjointGradient g;
   run_released(!integrand.is_none(), o, cancel, [&] {
     g = run_adjoint(p.model, cb, tb, q, qd, wrt, cost, o, plant);
@@ -299,6 +301,8 @@ py::dict run_adjoint_gradient(PyModel& p, const py::object& controller, const py
   py::dict out, terms, gradient, backward;
   terms["tracking"] = g.tracking;
   terms["effort"] = g.effort;
+  terms["energy"] = g.energy;
+  if (!cost.w.empty()) terms["criterion"] = g.criterion;
   terms["terminal"] = g.terminal;
   if (cost.integrand) terms["user"] = g.integral;
   long j = 0;
@@ -513,12 +517,21 @@ force at the tip).)doc",
 
 nrplanar.gradient(run, cost, wrt, method="adjoint") is the function to call. Here: model, controller, task (built-in),
 q0, qd0, options (SolverOptions), wrt (parameter names, as simulate's sensitivities), weights (Cost), integrand (None
-or a callable (t, q, qd, tau, e) -> (l, dl/dq, dl/dqd, dl/dtau, dl/de) at one instant), obstacles, collision, cancel.
-The dict: value, terms (tracking, effort, terminal, user), gradient (by name, each (size,)), backward (the backward
-integration's counters), result (the forward run's record).)doc",
+or a callable (t, q, qd, tau, e) -> (l, dl/dq, dl/dqd, dl/dtau, dl/de) at one instant), criterion (None or a built-in
+criterion w(q): its name, a table or a Criterion, whose integral the criterion weight weighs), obstacles, collision,
+cancel. The dict: value, terms (tracking, effort, energy, terminal, and criterion and user where given), gradient (by
+name, each (size,)), backward (the backward integration's counters), result (the forward run's record).)doc",
         py::arg("model"), py::arg("controller"), py::arg("task"), py::arg("q0"), py::arg("qd0"), py::arg("options"),
-        py::arg("wrt"), py::arg("weights"), py::arg("integrand") = py::none(), py::arg("obstacles") = py::none(),
+        py::arg("wrt"), py::arg("weights"), py::arg("integrand") = py::none(), py::arg("criterion") = py::none(),
+        py::arg("obstacles") = py::none(),
         py::arg("collision") = py::none(), py::arg("cancel") = py::none());
+  m.def("criterion_derivatives", &criterion_derivatives, R"doc(A criterion's w(q) and its exact derivatives at samples.
+
+Returns (w, dw/dq, {name: dw/dtheta}). criterion: a name, a table {kind = ..., ...} or a Criterion; model: the arm
+whose parameters theta enter w; q: (T, n) [rad]; wrt: names, of which the arm's (L, Lc, m, I, B, m_load, g0) get
+dw/dtheta (T, size) at fixed q. w: (T,), dw/dq: (T, n). The gradient's forward route uses it for the criterion
+term.)doc",
+        py::arg("criterion"), py::arg("model"), py::arg("q"), py::arg("wrt") = std::vector<std::string>{});
   m.def("simulate_kinematic", &run_kinematic, R"doc(Kinematic closed-loop simulation (state q, input qd); returns the native record.
 
 controller: a kinematic built-in controller (ClikControl) or a callable (t, q) -> qd; the rest as for simulate.)doc",

@@ -7,7 +7,7 @@ from nrplanar import ExcitationError
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Collision', 'CollisionError', 'Contact', 'Controller', 'Cost', 'Criterion', 'ExcitationError', 'ForceSensor', 'Identification', 'InfeasiblePathError', 'JointPath', 'Limits', 'Model', 'Obstacle', 'ParameterError', 'RedundantTiming', 'SimulationError', 'SimulationResult', 'SolverOptions', 'Task', 'TimeOptimalResult', 'TimedPath', 'aba', 'aba_derivatives', 'adjoint_gradient', 'base_map', 'base_parameters', 'center_of_mass', 'clearance', 'coriolis_matrix', 'crba', 'dynmodel', 'energy', 'forward_dynamics', 'gravity', 'identify', 'jacobian_com', 'joint_positions', 'joint_torques', 'kinematics', 'kinetic_energy', 'kinmodel', 'nonlinear_effects', 'parameter_names', 'potential_energy', 'regressor', 'rnea', 'rnea_derivatives', 'simulate', 'simulate_kinematic', 'standard_parameters', 'time_optimal', 'time_optimal_redundant']
+__all__: list[str] = ['Collision', 'CollisionError', 'Contact', 'Controller', 'Cost', 'Criterion', 'ExcitationError', 'ForceSensor', 'Identification', 'InfeasiblePathError', 'JointPath', 'Limits', 'Model', 'Obstacle', 'ParameterError', 'RedundantTiming', 'SimulationError', 'SimulationResult', 'SolverOptions', 'Task', 'TimeOptimalResult', 'TimedPath', 'aba', 'aba_derivatives', 'adjoint_gradient', 'base_map', 'base_parameters', 'center_of_mass', 'clearance', 'coriolis_matrix', 'crba', 'criterion_derivatives', 'dynmodel', 'energy', 'forward_dynamics', 'gravity', 'identify', 'jacobian_com', 'joint_positions', 'joint_torques', 'kinematics', 'kinetic_energy', 'kinmodel', 'nonlinear_effects', 'parameter_names', 'potential_energy', 'regressor', 'rnea', 'rnea_derivatives', 'simulate', 'simulate_kinematic', 'standard_parameters', 'time_optimal', 'time_optimal_redundant']
 class Model:
     """
     An n-R arm given link by link: link i has length L[i], its centre of mass at Lc[i] from joint i, mass m[i] and moment of inertia I[i] about its centre of mass; B is the viscous friction, m_load a point mass at the tip, g0 the gravity along -y.
@@ -536,14 +536,14 @@ class Collision:
         ...
 class Cost:
     """
-    The cost of a run that a gradient differentiates: the weights of the tracking error's and the torques' integrals and of the final tracking error.
+    The cost of a run that a gradient differentiates: the weights of the tracking error's, the torques' and the actuators' mechanical energy's integrals, of a criterion's integral and of the final tracking error.
     
     Keywords: the fields of nrplanar.catalog.entry('cost', 'cost'), each 0 by default; nrplanar.gradient(run, {'tracking': 1e6}, ...) makes one.
     """
     __hash__: typing.ClassVar[None] = None
     def __eq__(self, arg0: Cost) -> bool:
         ...
-    def __init__(self, *, tracking: float = 0.0, effort: float = 0.0, terminal: float = 0.0) -> None:
+    def __init__(self, *, tracking: float = 0.0, effort: float = 0.0, energy: float = 0.0, criterion: float = 0.0, terminal: float = 0.0) -> None:
         ...
     def __reduce__(self) -> tuple[typing.Any, tuple[str, str, None, dict]]:
         ...
@@ -554,12 +554,28 @@ class Cost:
         the settings as a dict of plain values (the keywords that rebuild them)
         """
     @property
+    def criterion(self) -> typing.Any:
+        """
+        weight of the integral of the run's criterion w(q) over the run [s [w]]; negative to climb w
+        """
+    @criterion.setter
+    def criterion(self, arg1: typing.Any) -> None:
+        ...
+    @property
     def effort(self) -> typing.Any:
         """
         weight of the integral of |tau|^2 over the run (the commanded torques) [N^2 m^2 s]
         """
     @effort.setter
     def effort(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def energy(self) -> typing.Any:
+        """
+        weight of the joints' mechanical work, the integral of sum_i |tau_i qd_i| over the run [J]
+        """
+    @energy.setter
+    def energy(self, arg1: typing.Any) -> None:
         ...
     @property
     def terminal(self) -> typing.Any:
@@ -999,14 +1015,15 @@ def aba_derivatives(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, nu
     q (n,) joint angles [rad]; qd (n,) joint velocities [rad/s]; tau (n,) joint torques [N m].
     Batch: any argument of shape (k, n) gives a leading axis of k on every output, computed in C++ without the GIL.
     """
-def adjoint_gradient(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, qd0: typing.Any, options: typing.Any, wrt: collections.abc.Sequence[str], weights: Cost, integrand: typing.Any = None, obstacles: typing.Any = None, collision: typing.Any = None, cancel: typing.Any = None) -> dict:
+def adjoint_gradient(model: Model, controller: typing.Any, task: typing.Any, q0: typing.Any, qd0: typing.Any, options: typing.Any, wrt: collections.abc.Sequence[str], weights: Cost, integrand: typing.Any = None, criterion: typing.Any = None, obstacles: typing.Any = None, collision: typing.Any = None, cancel: typing.Any = None) -> dict:
     """
     A dynamic run's cost and its gradient by the adjoint method; returns a dict.
     
     nrplanar.gradient(run, cost, wrt, method="adjoint") is the function to call. Here: model, controller, task (built-in),
     q0, qd0, options (SolverOptions), wrt (parameter names, as simulate's sensitivities), weights (Cost), integrand (None
-    or a callable (t, q, qd, tau, e) -> (l, dl/dq, dl/dqd, dl/dtau, dl/de) at one instant), obstacles, collision, cancel.
-    The dict: value, terms (tracking, effort, terminal, user), gradient (by name, each (size,)), backward (the backward
+    or a callable (t, q, qd, tau, e) -> (l, dl/dq, dl/dqd, dl/dtau, dl/de) at one instant), criterion (None or a built-in
+    criterion w(q): its name, a table or a Criterion, whose integral the criterion weight weighs), obstacles, collision,
+    cancel. The dict: value, terms (tracking, effort, energy, terminal, criterion, user), gradient (by name, each (size,)), backward (the backward
     integration's counters), result (the forward run's record).
     """
 def base_map(model: Model, *, friction: typing.Any = None) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
@@ -1055,6 +1072,14 @@ def crba(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64
     
     q (n,) joint angles [rad].
     Batch: any argument of shape (k, n) gives a leading axis of k on every output, computed in C++ without the GIL.
+    """
+def criterion_derivatives(criterion: typing.Any, model: typing.Any, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], wrt: collections.abc.Sequence[str] = []) -> tuple:
+    """
+    A criterion's w(q) and its exact derivatives at samples; returns (w, dw/dq, {name: dw/dtheta}).
+    
+    criterion: a name, a table {kind = ..., ...} or a Criterion; model: the arm whose parameters theta enter w; q: (T, n)
+    [rad]; wrt: names, of which the arm's (L, Lc, m, I, B, m_load, g0) get dw/dtheta (T, size) at fixed q. w: (T,), dw/dq:
+    (T, n). The gradient's forward route uses it for the criterion term.
     """
 def dynmodel(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
     """

@@ -86,7 +86,8 @@ def _tune(args) -> int:
     run = runfile.example(args.example) if args.example else runfile.load(args.file)
     wall = time.perf_counter()
     t = tune(run, _terms(args.cost), args.wrt, max_iterations=args.max_iterations,
-             penalty={k: 1.0 for k in args.wrt} if args.penalty else None, method=args.method)
+             penalty={k: 1.0 for k in args.wrt} if args.penalty else None, method=args.method,
+             criterion=args.criterion)
     wall = time.perf_counter() - wall
     print(f"{run.source}: cost {t.cost_start:.6g} -> {t.cost_tuned:.6g} in {t.optimizer.nit} iterations, "
           f"{t.runs} differentiated runs, {wall:.2f} s ({t.optimizer.message})")
@@ -173,10 +174,13 @@ def main(argv=None) -> int:
     p.add_argument("file", nargs="?", help="the run file")
     p.add_argument("--example", choices=examples(), help="an embedded run instead of a file")
     p.add_argument("--wrt", nargs="+", default=["Kp", "Kv"], help="the scalar parameters to tune (default: Kp Kv)")
+    from . import catalog
     from .gradient import COSTS, METHODS
 
     p.add_argument("--cost", action="append", metavar="TERM[=WEIGHT]",
                    help=f"a cost term and its weight, repeatable: {', '.join(COSTS)} (default: tracking)")
+    p.add_argument("--criterion", choices=[e.name for e in catalog.ENTRIES if e.group == "criterion"],
+                   help="the w(q) that --cost criterion=WEIGHT integrates (a negative weight climbs it)")
     p.add_argument("--method", choices=METHODS, default=METHODS[0],
                    help="the gradient's route: forward sensitivities (the sampled cost) or the adjoint (the "
                         f"continuous cost; cheaper for many parameters) (default: {METHODS[0]})")

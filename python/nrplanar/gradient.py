@@ -95,20 +95,38 @@ def _user_cost(result: Result, cost, w: np.ndarray) -> tuple:
     return float(w @ l), grad
 
 
-def cost_of(result: Result, cost="tracking") -> Gradient:
+def _criterion_weights(cost, criterion) -> dict:
+    """The weights of a cost with a criterion: a callable cost takes none, and a given criterion's term is reported
+    (with weight 0) when the cost does not weigh it."""
+    if callable(cost):
+        if criterion is not None:
+            raise ValueError("criterion: a callable cost takes no criterion; weigh it in a mapping cost "
+                             "{'criterion': weight, ...}")
+        return {}
+    ws = weights(cost)
+    if criterion is not None:
+        ws.setdefault("criterion", 0.0)
+    elif "criterion" in ws:
+        raise ValueError("cost: 'criterion' weighs the integral of a criterion w(q); give criterion= (a name such as "
+                         "'manipulability', a table {'kind': ...} or a Criterion)")
+    return ws
+
+
+def cost_of(result: Result, cost="tracking", criterion=None) -> Gradient:
     """The cost of a differentiated run (simulate(..., sensitivities=[...])) and its gradient by the parameters it
     was differentiated by; ValueError where the run lacks what a term needs or the cost is not finite. `cost` is a
     term of COSTS, a mapping of terms to weights, or a callable l(t, q, qd, tau, error) -> (l, partials) of the
-    arrays of all samples (see _user_cost), whose integral is the cost."""
+    arrays of all samples (see _user_cost), whose integral is the cost. `criterion` (a name, a table or a
+    Criterion) is the w(q) of the "criterion" term, differentiated by q and by the arm's parameters."""
     if not result.sensitivity:
         raise ValueError("result: the run carries no sensitivities; simulate it with sensitivities=[...]")
     w = _trapezoid(result.t)
+    ws = _criterion_weights(cost, criterion)
     if callable(cost):
         value, grad = _user_cost(result, cost, w)
         if not math.isfinite(value) or not all(np.isfinite(g).all() for g in grad.values()):
             raise ValueError(f"cost: the callable's integral or gradient is not finite ({value!r})")
         return Gradient(value, {"user": value}, grad, result)
-    ws = weights(cost)
     terms, grad = {}, {name: np.zeros(s.shape[2]) for name, s in result.sensitivity.items()}
     for term, weight in ws.items():
         if term in ("tracking", "terminal"):
@@ -121,11 +139,27 @@ def cost_of(result: Result, cost="tracking") -> Gradient:
             else:
                 terms[term] = float(np.sum(e[-1] ** 2))
                 parts = {k: 2 * e[-1] @ d[-1] for k, d in de.items()}
-        else:  # effort
+        elif term == "criterion":  # dw/dp = dw/dq dq/dp + dw/dtheta for the arm's parameters theta
+            n = result.q.shape[1]
+            wq, dwdq, by_arm = _nrplanar.criterion_derivatives(criterion, result.model(), result.q,
+                                                               list(result.sensitivity))
+            terms[term] = float(w @ wq)
+            parts = {k: np.einsum("t,ti,tis->s", w, dwdq, s[:, :n, :]) + (w @ by_arm[k] if k in by_arm else 0.0)
+                     for k, s in result.sensitivity.items()}
+        else:  # effort, energy
             if not result.tau_sensitivity:
-                raise ValueError("cost: 'effort' needs the torques' sensitivities (record_torques=True)")
-            terms[term] = float(w @ np.sum(result.tau ** 2, axis=1))
-            parts = {k: 2 * np.einsum("t,ti,tis->s", w, result.tau, d) for k, d in result.tau_sensitivity.items()}
+                raise ValueError(f"cost: {term!r} needs the torques' sensitivities (record_torques=True)")
+            tau, dtau = result.tau, result.tau_sensitivity
+            if term == "effort":
+                terms[term] = float(w @ np.sum(tau ** 2, axis=1))
+                parts = {k: 2 * np.einsum("t,ti,tis->s", w, tau, d) for k, d in dtau.items()}
+            else:  # each joint's |tau_i qd_i|, whose derivative is sign(tau_i qd_i) d(tau_i qd_i)
+                n = tau.shape[1]
+                qd, sign = result.qd, np.sign(tau * result.qd)
+                terms[term] = float(w @ np.sum(np.abs(tau * qd), axis=1))
+                parts = {k: np.einsum("t,ti,tis->s", w, sign * qd, d) +
+                         np.einsum("t,ti,tis->s", w, sign * tau, result.sensitivity[k][:, n:, :])
+                         for k, d in dtau.items()}
         for k, g in parts.items():
             grad[k] += weight * g
     value = sum(ws[k] * v for k, v in terms.items())
@@ -169,17 +203,15 @@ def _point_integrand(cost, n: int):
     return point
 
 
-def _adjoint(o, cost, wrt) -> Gradient:
+def _adjoint(o, cost, wrt, criterion) -> Gradient:
     """The adjoint route of :func:`gradient` on built objects."""
-    integrand, weights_ = None, {}
-    if callable(cost):
-        integrand = _point_integrand(cost, o.model.n)
-    else:
-        weights_ = weights(cost)
+    weights_ = _criterion_weights(cost, criterion)
+    integrand = _point_integrand(cost, o.model.n) if callable(cost) else None
     meta = run_meta(o.model, o.controller, o.task, False, o.options, obstacles=o.obstacles)
     try:
         out = _nrplanar.adjoint_gradient(o.model, o.controller, o.task, o.q0, o.qd0, o.options, list(wrt),
-                                         _nrplanar.Cost(**weights_), integrand, obstacles=o.obstacles or None)
+                                         _nrplanar.Cost(**weights_), integrand, criterion,
+                                         obstacles=o.obstacles or None)
     except BaseException as exc:  # the forward run so far rides on the exception, as simulate's does
         _convert_partial(exc, meta)
         raise
@@ -188,19 +220,23 @@ def _adjoint(o, cost, wrt) -> Gradient:
     return Gradient(out["value"], out["terms"], out["gradient"], result)
 
 
-def gradient(run, cost="tracking", wrt=("Kp", "Kv"), *, method: str = METHODS[0]) -> Gradient:
+def gradient(run, cost="tracking", wrt=("Kp", "Kv"), *, method: str = METHODS[0], criterion=None) -> Gradient:
     """The cost of a run and its exact gradient with respect to the parameters `wrt`, from one run.
 
     run   a checked run (:class:`nrplanar.schema.Run`), a run file's path or an embedded example's name
-    cost  a term of :data:`COSTS` ("tracking", "effort", "terminal"), a mapping of terms to weights, or a callable
-          l(t, q, qd, tau, error) -> (l, {"q": dl/dq, "qd": ..., "tau": ..., "error": ...}) over all the samples
-          (arrays (T,), (T, n), (T, 2)): the cost is the integral of l, its gradient exact through the chain rule
+    cost  a term of :data:`COSTS` (tracking, effort, energy, criterion, terminal), a mapping of terms to weights, or
+          a callable l(t, q, qd, tau, error) -> (l, {"q": dl/dq, "qd": ..., "tau": ..., "error": ...}) over all the
+          samples (arrays (T,), (T, n), (T, 2)): the cost is the integral of l, its gradient exact through the chain
+          rule
     wrt   parameter names as :func:`nrplanar.simulate` takes them for sensitivities: the controller's and the
           task's fields (Kp, Kv, null_damping, x1, T, ...), the arm's L, Lc, m, I, B, m_load, g0 (per-link names
           mean all the links), q0, qd0
     method "forward": forward sensitivities, the cost the sampled integral (trapezoidal rule on the output times);
           "adjoint": one backward integration of the adjoint system, the cost the continuous integral (cheaper
           for many parameters; a callable cost is then called at every backward step with one sample)
+    criterion the w(q) whose integral the "criterion" term weighs (any sign: negative climbs w): a built-in
+          criterion's name ("manipulability", ...), a table {"kind": ..., ...} or a Criterion; its derivatives by q
+          and by the arm's parameters are exact on both routes (obstacle_clearance is not differentiable yet)
     """
     if method not in METHODS:
         raise ValueError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
@@ -209,13 +245,13 @@ def gradient(run, cost="tracking", wrt=("Kp", "Kv"), *, method: str = METHODS[0]
     if o.kinematic:
         raise ValueError("run: a kinematic controller has no sensitivities; gradients need a dynamic run")
     if method == "adjoint":
-        g = _adjoint(o, cost, wrt)
+        g = _adjoint(o, cost, wrt, criterion)
         g.result.meta["run"] = checked.as_dict()
         return g
     result = simulate(o.model, o.controller, o.task, None, o.q0, o.qd0, options=o.options,
                       obstacles=o.obstacles or None, sensitivities=list(wrt), progress=False)
     result.meta["run"] = checked.as_dict()
-    return cost_of(result, cost)
+    return cost_of(result, cost, criterion)
 
 
 def _tunable(run: Run, name: str) -> tuple:
@@ -246,12 +282,12 @@ class Tuning:
 
 
 def tune(run, cost="tracking", wrt=("Kp", "Kv"), *, max_iterations: int = 50, penalty=None,
-         method: str = METHODS[0]) -> Tuning:
+         method: str = METHODS[0], criterion=None) -> Tuning:
     """Minimise the cost of a run over scalar controller or task parameters `wrt` with scipy's L-BFGS-B and the
     exact gradient of :func:`gradient` by `method` (one differentiated run per evaluation). Each parameter keeps
     within its catalog range; the optimiser sees it relative to its start value. `penalty` (a mapping name -> weight) adds
     weight (p / p_start)^2 per parameter, so that the tuned gains stay moderate where the cost alone would drive them
-    up. Needs scipy."""
+    up. `criterion` is the w(q) of the cost's "criterion" term, as for :func:`gradient`. Needs scipy."""
     try:
         from scipy.optimize import minimize
     except ImportError as e:  # an optional dependency: only tuning needs it
@@ -284,7 +320,7 @@ def tune(run, cost="tracking", wrt=("Kp", "Kv"), *, max_iterations: int = 50, pe
 
     def objective(z):
         counter["runs"] += 1
-        g = gradient(with_values(z), cost, wrt, method=method)
+        g = gradient(with_values(z), cost, wrt, method=method, criterion=criterion)
         value = g.value + sum(penalty.get(k, 0.0) * zk ** 2 for k, zk in zip(wrt, z))
         grad = np.array([g.gradient[k][0] * p + 2 * penalty.get(k, 0.0) * zk for k, p, zk in zip(wrt, p0, z)])
         return value, grad

@@ -7,6 +7,9 @@
 #include <iostream>
 
 #include <nrplanar/control/pseudoinverse.hpp>
+#include <nrplanar/criteria/joint_limit_distance.hpp>
+#include <nrplanar/criteria/manipulability.hpp>
+#include <nrplanar/criteria/obstacle_clearance.hpp>
 #include <nrplanar/kinematics.hpp>
 #include <nrplanar/sim/adjoint.hpp>
 #include <nrplanar/task/line.hpp>
@@ -189,6 +192,143 @@ TEST_CASE("a user's integrand: its gradient equals the forward route's and centr
   CHECK(g.gradient(0) == Approx(grad(0)).epsilon(1e-7));
   CHECK(g.gradient(1 + 2) == Approx(dm).epsilon(1e-7));
   CHECK(gT.gradient(0) == Approx(dT).epsilon(1e-7));
+}
+
+TEST_CASE("the energy term: the joints' |tau_i qd_i| by hand as a user's integrand, and central differences") {
+  Example1 e;
+  e.options.dt = 0.05;
+  sim::Cost cost;
+  cost.energy = 1.0;
+  // the same integrand with its partials by hand: d|tau_i qd_i| = sign(tau_i qd_i) (qd_i dtau_i + tau_i dqd_i)
+  sim::Cost by_hand;
+  by_hand.integrand = [](double, const VectorXd&, const VectorXd& qd, const VectorXd& tau, const Vector2d&,
+                         sim::IntegrandPartials& d) {
+    double l = 0;
+    for (long i = 0; i < qd.size(); ++i) {
+      const double sign = tau(i) * qd(i) < 0 ? -1.0 : 1.0;
+      l += sign * tau(i) * qd(i);
+      d.tau(i) = sign * qd(i);
+      d.qd(i) = sign * tau(i);
+    }
+    return l;
+  };
+  const std::vector<std::string> wrt{"Kv", "m", "x1", "q0"};
+  const sim::AdjointGradient g = e.adjoint(wrt, cost), h = e.adjoint(wrt, by_hand);
+  CHECK(g.energy > 1.0);  // [J]
+  CHECK(g.value == g.energy);
+  // the two quadratures have their own error weights, so their backward steps differ (by 5e-11 in the value)
+  CHECK(g.energy == Approx(h.integral).epsilon(1e-9));
+  CHECK((g.gradient - h.gradient).cwiseAbs().maxCoeff() <= 1e-9 * g.gradient.cwiseAbs().maxCoeff());
+  // the continuous integral against the trapezoidal rule on 1 ms samples of the forward run (O(dt^2) off)
+  e.options.dt = 1e-3;
+  const sim::Result r = e.forward({});
+  double sampled = 0;
+  for (long k = 1; k < r.size(); ++k)
+    sampled += (r.t(k) - r.t(k - 1)) / 2 *
+               (r.tau.row(k).cwiseProduct(r.qd.row(k)).cwiseAbs().sum() +
+                r.tau.row(k - 1).cwiseProduct(r.qd.row(k - 1)).cwiseAbs().sum());
+  CHECK(g.energy == Approx(sampled).epsilon(1e-5));
+  // fourth-order central differences of the cost by Kv and by m_3: each joint's power changes sign at isolated
+  // instants only, so the integral of its absolute value is differentiable
+  e.options.dt = 0.05;
+  auto cost_at = [&](double dKv, double dm) {
+    Example1 x = e;
+    x.control.Kv += dKv;
+    ArmParams<double> p = x.model.params();
+    p.m(2) += dm;
+    x.model = Modeld(p);
+    return x.adjoint({"Kv"}, cost).value;
+  };
+  auto central = [](auto f, double step) {
+    return (8 * (f(step) - f(-step)) - (f(2 * step) - f(-2 * step))) / (12 * step);
+  };
+  const double dKv = central([&](double step) { return cost_at(step, 0); }, 0.4);
+  const double dm = central([&](double step) { return cost_at(0, step); }, 1e-3);
+  std::cout << "energy " << g.energy << " J: Kv " << g.gradient(0) << " vs " << dKv << ", m_3 " << g.gradient(3)
+            << " vs " << dm << ", sampled " << sampled << ", " << g.backward.steps << " backward steps\n";
+  // dG/dKv is 1e-5 of G: the runs' global errors (1e-10 of G), divided by h, are 3e-5 of it
+  CHECK(g.gradient(0) == Approx(dKv).epsilon(1e-4));
+  CHECK(g.gradient(1 + 2) == Approx(dm).epsilon(1e-6));
+}
+
+TEST_CASE("the criterion term: manipulability by hand from its analytic gradient, and central differences by L") {
+  Example1 e;
+  e.options.dt = 0.05;
+  sim::Cost cost;
+  cost.criterion = -2.0;  // climbs the manipulability
+  cost.tracking = 1e3;
+  cost.w = sim::criterion_blueprint<Manipulability<double>>(e.model, {});
+  // the same term through a user's integrand: w(q) and the criterion's own analytic gradient (not AutoDiff)
+  sim::Cost by_hand;
+  by_hand.tracking = 1e3;
+  auto w = std::make_shared<Manipulability<double>>(e.model);
+  by_hand.integrand = [w](double, const VectorXd& q, const VectorXd&, const VectorXd&, const Vector2d&,
+                          sim::IntegrandPartials& d) {
+    VectorXd grad(q.size());
+    const double value = w->gradient(q, grad);
+    d.q = -2.0 * grad;
+    return -2.0 * value;
+  };
+  // by hand covers what w(q) depends on through q alone: the gains, the task, the initial state
+  const std::vector<std::string> wrt{"Kp", "null_damping", "x1", "q0"};
+  const sim::AdjointGradient g = e.adjoint(wrt, cost), h = e.adjoint(wrt, by_hand);
+  CHECK(g.criterion > 0.1);  // [m^2 s]
+  CHECK(g.value == Approx(1e3 * g.tracking - 2.0 * g.criterion).epsilon(1e-14));
+  CHECK(-2.0 * g.criterion == Approx(h.integral).epsilon(1e-9));
+  CHECK((g.gradient - h.gradient).cwiseAbs().maxCoeff() <= 1e-8 * g.gradient.cwiseAbs().maxCoeff());
+  // the arm's lengths enter w(q) itself: fourth-order central differences of the cost by L_2 and L_5, at a step
+  // of 1e-4 (the run is strongly nonlinear in L_2: at 1e-3 the differences are 3e-5 off, converging as h^4)
+  auto cost_at = [&](long i, double dL) {
+    Example1 x = e;
+    ArmParams<double> p = x.model.params();
+    p.L(i) += dL;
+    p.Lc(i) += dL / 2;  // the uniform arm's centres of mass stay at mid-link
+    x.model = Modeld(p);
+    sim::Cost c = cost;
+    c.w = sim::criterion_blueprint<Manipulability<double>>(x.model, {});
+    return x.adjoint({"Kp"}, c).value;
+  };
+  auto central = [](auto f, double step) {
+    return (8 * (f(step) - f(-step)) - (f(2 * step) - f(-2 * step))) / (12 * step);
+  };
+  const sim::AdjointGradient gL = e.adjoint({"L", "Lc"}, cost);
+  for (long i : {1L, 4L}) {
+    const double fd = central([&](double step) { return cost_at(i, step); }, 1e-4);
+    const double exact = gL.gradient(i) + gL.gradient(5 + i) / 2;
+    std::cout << "criterion term: dG/dL_" << i + 1 << " " << exact << " vs central differences " << fd << "\n";
+    CHECK(exact == Approx(fd).epsilon(1e-6));
+  }
+}
+
+TEST_CASE("the criterion term: joint-limit distance takes its limits as constants, obstacle clearance is refused") {
+  Example1 e;
+  e.options.dt = 0.05;
+  JointLimitDistance<double>::Params limits;
+  limits.q_min = VectorXd::Constant(5, -2.5);
+  limits.q_max = VectorXd::Constant(5, 2.5);
+  sim::Cost cost;
+  cost.criterion = 1.0;
+  cost.w = sim::criterion_blueprint<JointLimitDistance<double>>(e.model, limits);
+  sim::Cost by_hand;
+  auto w = std::make_shared<JointLimitDistance<double>>(e.model, limits);
+  by_hand.integrand = [w](double, const VectorXd& q, const VectorXd&, const VectorXd&, const Vector2d&,
+                          sim::IntegrandPartials& d) {
+    VectorXd grad(q.size());
+    const double value = w->gradient(q, grad);
+    d.q = grad;
+    return value;
+  };
+  const std::vector<std::string> wrt{"Kv", "m", "q0", "qd0"};
+  const sim::AdjointGradient g = e.adjoint(wrt, cost), h = e.adjoint(wrt, by_hand);
+  CHECK(g.criterion == Approx(h.integral).epsilon(1e-9));
+  CHECK((g.gradient - h.gradient).cwiseAbs().maxCoeff() <= 1e-8 * g.gradient.cwiseAbs().maxCoeff());
+  ObstacleClearance<double>::Params clearance;
+  clearance.obstacles.add(Circle<double>{Vector2d(0.5, 0.5), 0.1});
+  CHECK_THROWS_WITH(sim::criterion_blueprint<ObstacleClearance<double>>(e.model, clearance),
+                    Catch::Contains("obstacles"));
+  sim::Cost orphan;
+  orphan.criterion = 1.0;
+  CHECK_THROWS_WITH(e.adjoint({"Kp"}, orphan), Catch::Contains("no criterion"));
 }
 
 TEST_CASE("the adjoint gradient refuses what it cannot differentiate, with the forward run kept") {

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <nrplanar/control/pseudoinverse.hpp>
+#include <nrplanar/criteria/manipulability.hpp>
 #include <nrplanar/sim/adjoint.hpp>
 #include <nrplanar/sim/sensitivity.hpp>
 #include <nrplanar/task/line.hpp>
@@ -78,6 +79,9 @@ TEST_CASE_METHOD(Scene, "the adjoint right-hand side, quadrature and Newton matr
   sim::Cost cost;
   cost.tracking = 1e6;
   cost.effort = 1e-4;
+  cost.energy = 1e-2;
+  cost.criterion = -1.0;  // the criterion on Dual, on each pass's seeded arm
+  cost.w = sim::criterion_blueprint<Manipulability<double>>(model, {});
   // 10 state directions and 21 parameters: passes with y, with the controller's and the task's parameters, and
   // passes of the arm's parameters alone (which skip the controller)
   const auto ps = sim::resolve_parameters({"Kp", "x1", "m", "I", "L", "g0", "q0"}, model, cb, tb);

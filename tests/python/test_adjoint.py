@@ -38,8 +38,8 @@ def tight_run(**controller):
 def test_the_adjoint_gradient_of_an_integral_cost_equals_central_differences_of_that_cost():
     cost = {"tracking": 1e6, "effort": 1e-4, "terminal": 1e3}
     g = nr.gradient(tight_run(), cost, wrt=["Kp", "Kv", "T", "m"], method="adjoint")
-    assert set(g.terms) == set(cost)
-    assert g.value == pytest.approx(sum(cost[k] * v for k, v in g.terms.items()), rel=1e-14)
+    assert set(g.terms) == set(cost) | {"energy"}  # every built-in term, weighted or not
+    assert g.value == pytest.approx(sum(w * g.terms[k] for k, w in cost.items()), rel=1e-14)
     # T's step is larger than the forward route's test takes: the continuous cost's value is a quadrature of the
     # backward run, whose errors (4e-11 of the cost) divided by a step of 1e-2 still scatter the difference by 1e-6
     # of dG/dT (0.1982201, 0.1982198, 0.1982201 for h = 5e-3, 1e-2, 2e-2); at 2e-2 its truncation is 1e-7
@@ -67,7 +67,7 @@ def test_a_callable_cost_is_called_per_sample_and_differentiated_exactly():
 
     # at rtol 1e-12: at 1e-11 the runs' errors scatter the difference by 1e-6 of dG/dKp
     g = nr.gradient(tight_run(), cost, wrt=["Kp", "m"], method="adjoint")
-    assert set(g.terms) == {"tracking", "effort", "terminal", "user"} and g.value == g.terms["user"]
+    assert set(g.terms) == {"tracking", "effort", "energy", "terminal", "user"} and g.value == g.terms["user"]
     D = central(lambda v: nr.gradient(tight_run(Kp=v), cost, wrt=["Kp"], method="adjoint").value, 400.0, 4.0)
     assert g.gradient["Kp"][0] == pytest.approx(D, rel=1e-6)
     f = nr.gradient(tight_run(), cost, wrt=["Kp", "m"])  # the same callable, all samples at once
@@ -76,10 +76,12 @@ def test_a_callable_cost_is_called_per_sample_and_differentiated_exactly():
 
 def test_the_cost_terms_are_the_catalogs_one_declaration():
     e = catalog.entry("cost", "cost")
-    assert list(COSTS) == [f.name for f in e.fields] == ["tracking", "effort", "terminal"]
-    assert _nrplanar.Cost(tracking=2.0).to_dict() == {"tracking": 2.0, "effort": 0.0, "terminal": 0.0}
+    assert list(COSTS) == [f.name for f in e.fields] == ["tracking", "effort", "energy", "criterion", "terminal"]
+    assert _nrplanar.Cost(tracking=2.0).to_dict() == {"tracking": 2.0, "effort": 0.0, "energy": 0.0,
+                                                      "criterion": 0.0, "terminal": 0.0}
     with pytest.raises(ValueError, match="tracking"):
         _nrplanar.Cost(tracking=-1.0)
+    assert _nrplanar.Cost(criterion=-1.0).criterion == -1.0  # any sign: a negative weight climbs the criterion
 
 
 def test_bad_adjoint_requests_get_clear_errors():

@@ -8,6 +8,7 @@ import pytest
 
 import nrplanar as nr
 from nrplanar import build, cli, runfile
+from nrplanar.gradient import METHODS, cost_of
 
 Q0 = np.array([1.4, -0.5, -0.6, -0.5, -0.4])
 OPTS = dict(rtol=1e-12, atol=1e-14, dt=0.05)
@@ -111,6 +112,83 @@ def test_gradient_equals_central_differences_of_the_cost():
     assert g.terms["tracking"] == pytest.approx(np.sum((e2[1:] + e2[:-1]) / 2 * np.diff(r.t)), rel=1e-12)
 
 
+def test_the_energy_term_is_each_joints_absolute_work_and_its_gradient_central_differences():
+    routes = {m: nr.gradient(short_run(), "energy", wrt=["Kp", "Kv", "m"], method=m) for m in METHODS}
+    f = routes["forward"]
+    r = f.result
+    power = np.abs(r.tau * r.qd)  # (T, n): each joint's |tau_i qd_i| [W]
+    assert f.terms["energy"] > 0.1 and f.value == f.terms["energy"]
+    assert f.terms["energy"] == pytest.approx(np.sum((power[1:] + power[:-1]).sum(axis=1) / 2 * np.diff(r.t)),
+                                              rel=1e-12)
+    # each joint's power changes sign twice: a step of Kp >= 1 moves a sign change across a sample, where the
+    # sampled cost has a kink, so the steps stay below; dG/dKp is 1.4 % of G / Kp, and the runs' errors (1e-11 of
+    # G) over h make 3e-6 of it
+    for method, steps in (("forward", (0.1, 0.01)), ("adjoint", (1.0, 0.1))):
+        for name, p, h in (("Kp", 400.0, steps[0]), ("Kv", 40.0, steps[1])):
+            D = central(lambda v: nr.gradient(short_run(**{name: v}), "energy", wrt=["Kp"], method=method).value,
+                        p, h)
+            assert routes[method].gradient[name][0] == pytest.approx(D, rel=1e-5), (method, name)
+    # the adjoint's continuous integral against the sampled one (dt = 0.01): at the power's kinks the trapezoidal
+    # rule is only first-order, so the gradients differ by up to 3 %
+    a = routes["adjoint"]
+    assert a.terms["energy"] == pytest.approx(f.terms["energy"], rel=1e-4)
+    for name in a.gradient:
+        np.testing.assert_allclose(a.gradient[name], f.gradient[name], rtol=5e-2, err_msg=name)
+
+
+def test_the_criterion_term_integrates_w_and_is_differentiated_by_q_and_by_the_arms_lengths():
+    cost = {"tracking": 1e6, "criterion": -10.0}  # track the line, and climb the manipulability
+    g = nr.gradient(short_run(), cost, wrt=["Kp", "L"], criterion="manipulability")
+    r = g.result
+    w = nr.Manipulability(r.model())
+    wq = np.array([w.value(q) for q in r.q])  # [m^2]
+    assert g.terms["criterion"] > 0.01
+    assert g.terms["criterion"] == pytest.approx(np.sum((wq[1:] + wq[:-1]) / 2 * np.diff(r.t)), rel=1e-12)
+    assert g.value == pytest.approx(1e6 * g.terms["tracking"] - 10.0 * g.terms["criterion"], rel=1e-12)
+    D = central(lambda v: nr.gradient(short_run(Kp=v), cost, wrt=["Kp"], criterion="manipulability").value,
+                400.0, 4.0)
+    assert g.gradient["Kp"][0] == pytest.approx(D, rel=1e-6)
+
+    # w(q) itself changes with the lengths: the plant's L_2 and L_5 moved under the same controller (built on the
+    # unchanged arm, as the sensitivity by L is the plant's), by fourth-order central differences; the run is
+    # strongly nonlinear in L_2 (h = 1e-3 is 3 % off), so h = 1e-4
+    o = build.objects(short_run())
+
+    def at_length(i, v):
+        p = o.model.params()
+        p["L"] = np.array(p["L"], dtype=float)
+        p["L"][i] = v
+        r = nr.simulate(nr.Model(**p), o.controller, o.task, None, o.q0, o.qd0, options=o.options,
+                        sensitivities=["Kp"], progress=False)
+        return cost_of(r, cost, "manipulability").value
+
+    for i in (1, 4):
+        D = central(lambda v: at_length(i, v), 0.4, 1e-4)
+        assert g.gradient["L"][i] == pytest.approx(D, rel=1e-5), i
+    # the adjoint route: the continuous integral, close to the sampled one (dt = 0.01)
+    a = nr.gradient(short_run(), cost, wrt=["Kp", "L"], method="adjoint", criterion="manipulability")
+    assert a.terms["criterion"] == pytest.approx(g.terms["criterion"], rel=1e-3)
+    for name in a.gradient:
+        np.testing.assert_allclose(a.gradient[name], g.gradient[name], rtol=1e-2, err_msg=name)
+
+
+def test_the_criterion_term_is_reported_unweighted_and_refused_where_it_cannot_be_differentiated():
+    for method in ("forward", "adjoint"):
+        g = nr.gradient(short_run(), "tracking", wrt=["Kv"], method=method, criterion=nr.Manipulability(
+            build.model(short_run().arm)))
+        assert g.terms["criterion"] > 0.01 and g.value == pytest.approx(g.terms["tracking"], rel=1e-12)
+        with pytest.raises(ValueError, match="give criterion="):
+            nr.gradient(short_run(), {"criterion": 1.0}, wrt=["Kv"], method=method)
+        with pytest.raises(ValueError, match="obstacles"):
+            nr.gradient(short_run(), {"criterion": 1.0}, wrt=["Kv"], method=method,
+                        criterion={"kind": "obstacle_clearance",
+                                   "obstacles": [nr.Circle(center=[0.5, 0.5], radius=0.1)]})
+        with pytest.raises(ValueError, match="unknown criterion|no_such"):
+            nr.gradient(short_run(), {"criterion": 1.0}, wrt=["Kv"], method=method, criterion="no_such")
+    with pytest.raises(ValueError, match="a callable cost takes no criterion"):
+        nr.gradient(short_run(), lambda *a: None, criterion="manipulability")
+
+
 def test_sensitivities_survive_the_result_files(tmp_path):
     r = example1(sensitivities=["Kp", "m"])
     for name in ("r.npz", "r.csv"):
@@ -146,20 +224,27 @@ def test_tune_lowers_the_cost_within_the_ranges_and_the_command_line_writes_the_
     assert "Kp: 100 ->" in out and "differentiated runs" in out
     tuned = runfile.load(tmp_path / "line5r.tuned.toml")
     assert tuned.controller["Kp"] == pytest.approx(t.tuned["Kp"], rel=1e-6)
+    # a criterion term from the command line: the same tuning as tune(..., criterion=...)
+    assert cli.main(["tune", str(path), "--cost", "tracking=1e6", "--cost", "criterion=-10", "--criterion",
+                     "manipulability", "--max-iterations", "3", "--out", str(tmp_path)]) == 0
+    by_cli = runfile.load(tmp_path / "line5r.tuned.toml").controller["Kp"]
+    t = nr.tune(run, {"tracking": 1e6, "criterion": -10}, ["Kp", "Kv"], max_iterations=3, criterion="manipulability")
+    assert by_cli == pytest.approx(t.tuned["Kp"], rel=1e-6)
 
 
 def test_bad_gradient_requests_get_clear_errors():
-    with pytest.raises(ValueError, match="unknown term 'speed'.*tracking, effort, terminal"):
+    with pytest.raises(ValueError, match="unknown term 'speed'.*tracking, effort, energy, criterion, terminal"):
         nr.gradient(short_run(), "speed")
     with pytest.raises(ValueError, match="weight of 'tracking' must be a finite number"):
         nr.gradient(short_run(), {"tracking": float("nan")})
     with pytest.raises(ValueError, match="unknown parameter 'mass'"):
         nr.gradient(short_run(), wrt=["mass"])
-    from nrplanar.gradient import cost_of
     with pytest.raises(ValueError, match="no sensitivities"):
         cost_of(example1())
     with pytest.raises(ValueError, match="'effort' needs the torques' sensitivities"):
         cost_of(example1(sensitivities=["Kp"], record_torques=False), "effort")
+    with pytest.raises(ValueError, match="'energy' needs the torques' sensitivities"):
+        cost_of(example1(sensitivities=["Kp"], record_torques=False), "energy")
     with pytest.raises(ValueError, match="no controller or task parameter 'L'"):
         nr.tune(short_run(), wrt=["L"])
     with pytest.raises(ValueError, match="neither a run file nor an embedded example"):

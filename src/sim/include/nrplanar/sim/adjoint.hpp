@@ -31,8 +31,11 @@ namespace sim {
 struct AdjointGradient {
   Result run;          ///< the forward run, as simulate gives it
   double value = 0.0;  ///< G, the weighted sum of the terms below
+  // the terms' values, unweighted; a term of weight 0 is integrated without error control of its own
   double tracking = 0.0;  ///< int |x_ref - x|^2 dt [m^2 s] (unweighted)
   double effort = 0.0;    ///< int |tau|^2 dt [N^2 m^2 s] (unweighted)
+  double energy = 0.0;    ///< int sum_i |tau_i qd_i| dt [J] (unweighted)
+  double criterion = 0.0; ///< int w(q) dt of the cost's criterion [s [w]] (unweighted; 0 without one)
   double terminal = 0.0;  ///< |x_ref - x|^2 at t_end [m^2] (unweighted)
   double integral = 0.0;  ///< int l dt of the user's integrand (0 without one)
   /// dG/dp, the parameters' entries one after the other in the order of `parameters`.
@@ -50,7 +53,8 @@ class AdjointLoop final : public DynamicLoop {
   /// The checkpoint interval: every this many forward steps (each keeps its interpolation data), more than a run
   /// such as example 1 takes, so that the backward run needs no forward recomputation.
   static constexpr int kCheckpointSteps = 2000;
-  static constexpr int kTerms = 3;  ///< quadratures after the gradient's: tracking, effort, the user's integral
+  /// Quadratures after the gradient's: tracking, effort, energy, criterion, the user's integral.
+  static constexpr int kTerms = 5;
 
   AdjointLoop(const Modeld& model, const ControllerFunction& c, const TaskFunction& task, const Plant& plant,
               const Options& o, const ControllerBlueprint& cb, const TaskBlueprint& tb, std::vector<Parameter> ps,
@@ -77,7 +81,9 @@ class AdjointLoop final : public DynamicLoop {
     for (int g = 0; g < total; g += kMaxDirections) {
       const int ky = std::clamp(d - g, 0, kMaxDirections), pfirst = std::max(0, g - d);
       const int psize = std::min(kMaxDirections - ky, np - pfirst);
-      chunks_.push_back({g, ky, pfirst, std::make_unique<DualLoop>(model, cb, tb, passes, point, pfirst, psize, ky)});
+      auto loop = std::make_unique<DualLoop>(model, cb, tb, passes, point, pfirst, psize, ky);
+      DualCriterion w = cost.w.empty() ? DualCriterion() : cost.w.make_dual(loop->model());  // on the pass's arm
+      chunks_.push_back({g, ky, pfirst, std::move(loop), std::move(w)});
     }
     partials_.q = partials_.qd = partials_.tau = VectorXd::Zero(n_);
     q_value_ = qd_value_ = tau_value_ = VectorXd::Zero(n_);
@@ -138,6 +144,7 @@ class AdjointLoop final : public DynamicLoop {
   struct Chunk {
     int first, ky, pfirst;
     std::unique_ptr<DualLoop> loop;
+    DualCriterion w;  // the cost's criterion on the pass's arm (empty without one)
   };
   using Terms = std::array<double, kTerms>;
 
@@ -150,7 +157,8 @@ class AdjointLoop final : public DynamicLoop {
 
   /// l's derivatives along the directions of `loop`'s last evaluation into dl (kMaxDirections entries), its
   /// unweighted terms' values into terms_.
-  void integrand(double t, DualLoop& loop, double* dl) {
+  void integrand(double t, Chunk& c, double* dl) {
+    DualLoop& loop = *c.loop;
     Dual l(0.0, Derivatives::Zero());
     terms_.fill(0.0);
     const bool user = static_cast<bool>(cost_.integrand);
@@ -163,6 +171,18 @@ class AdjointLoop final : public DynamicLoop {
     const Dual effort = loop.tau().squaredNorm();
     terms_[1] = effort.value();
     if (cost_.effort > 0) l += cost_.effort * effort;
+    Dual energy(0.0, Derivatives::Zero());
+    for (long i = 0; i < n_; ++i) {  // each joint's |power|
+      const Dual power = loop.tau()(i) * loop.qd()(i);
+      energy += abs(power);
+    }
+    terms_[2] = energy.value();
+    if (cost_.energy > 0) l += cost_.energy * energy;
+    if (c.w) {
+      const Dual w = c.w(loop.q());
+      terms_[3] = w.value();
+      l += cost_.criterion * w;
+    }
     for (int k = 0; k < kMaxDirections; ++k) dl[k] = l.derivatives()(k);
     if (!user) return;
     for (long i = 0; i < n_; ++i) {
@@ -175,7 +195,7 @@ class AdjointLoop final : public DynamicLoop {
     partials_.qd.setZero();
     partials_.tau.setZero();
     partials_.e.setZero();
-    terms_[2] = cost_.integrand(t, q_value_, qd_value_, tau_value_, has_task() ? e_value : Eigen::Vector2d::Zero(),
+    terms_[4] = cost_.integrand(t, q_value_, qd_value_, tau_value_, has_task() ? e_value : Eigen::Vector2d::Zero(),
                                 partials_);
     if (partials_.q.size() != n_ || partials_.qd.size() != n_ || partials_.tau.size() != n_)
       throw std::invalid_argument("cost integrand: its partial derivatives must keep their sizes (n = " +
@@ -200,7 +220,7 @@ class AdjointLoop final : public DynamicLoop {
     y_at_ = v;
     for (auto& c : chunks_) {
       evaluate(c, t, y);
-      integrand(t, *c.loop, dl_.data());
+      integrand(t, c, dl_.data());
       for (int k = 0; k < c.ky; ++k) {
         for (long i = 0; i < dim(); ++i) Fy_(i, c.first + k) = c.loop->derivative(i, k);
         ly_(c.first + k) = dl_[k];
@@ -234,20 +254,33 @@ class AdjointLoop final : public DynamicLoop {
 
 namespace detail {
 
-/// The cost's terms estimated from a run's samples (trapezoidal rule; 0 where the samples lack them) and their
-/// weighted sum with the terminal term (without the user's integrand, which only the backward run evaluates).
+/// The cost's terms' magnitudes estimated from a run's samples (trapezoidal rule of their absolute values; 0 where
+/// the samples lack them) and the sum of their weighted magnitudes with the terminal term's (without the user's
+/// integrand, which only the backward run evaluates).
 struct Estimate {
-  double tracking = 0, effort = 0, value = 0;
+  double tracking = 0, effort = 0, energy = 0, criterion = 0, value = 0;
 };
 inline Estimate estimate(const Result& r, const Cost& cost, double terminal) {
   Estimate e;
+  if (!cost.w.empty()) {
+    const auto w = cost.w.make();
+    double before = std::abs(w(r.q.row(0).transpose()));
+    for (long k = 1; k < r.size(); ++k) {
+      const double now = std::abs(w(r.q.row(k).transpose()));
+      e.criterion += (r.t(k) - r.t(k - 1)) / 2 * (before + now);
+      before = now;
+    }
+  }
   const bool tracking = r.error.rows() == r.size() && r.error.allFinite(), effort = r.tau.cols() > 0;
+  auto power = [&](long k) { return r.tau.row(k).cwiseProduct(r.qd.row(k)).cwiseAbs().sum(); };
   for (long k = 1; k < r.size(); ++k) {
     const double h = (r.t(k) - r.t(k - 1)) / 2;
     if (tracking) e.tracking += h * (r.error.row(k).squaredNorm() + r.error.row(k - 1).squaredNorm());
     if (effort) e.effort += h * (r.tau.row(k).squaredNorm() + r.tau.row(k - 1).squaredNorm());
+    if (effort) e.energy += h * (power(k) + power(k - 1));
   }
-  e.value = cost.tracking * e.tracking + cost.effort * e.effort + cost.terminal * terminal;
+  e.value = cost.tracking * e.tracking + cost.effort * e.effort + cost.energy * e.energy +
+            std::abs(cost.criterion) * e.criterion + cost.terminal * terminal;
   return e;
 }
 
@@ -255,13 +288,15 @@ inline Estimate estimate(const Result& r, const Cost& cost, double terminal) {
 
 /// \brief The cost of a dynamic closed-loop run (as simulate) and its exact gradient by the parameters `wrt` from
 /// one forward run with checkpoints and one backward adjoint integration, whatever their number. The cost is the
-/// continuous G = tracking int |e|^2 dt + effort int |tau|^2 dt + int l dt + terminal |e(T)|^2, e = x_ref - x of
-/// the tip and tau the commanded torque, integrated to CVODE's tolerances.
+/// continuous G = tracking int |e|^2 dt + effort int |tau|^2 dt + energy int sum_i |tau_i qd_i| dt + criterion
+/// int w(q) dt + int l dt + terminal |e(T)|^2, e = x_ref - x of the tip, tau the commanded torque and w the cost's
+/// criterion (Cost::w), integrated to CVODE's tolerances.
 /// \param wrt parameter names as Differentiation::parameters (controller and task fields, L, Lc, m, I, B, m_load,
 ///        g0, q0, qd0)
 /// \throws ParameterError for an unknown parameter, a cost without a term, a tracking or terminal term without a
-///         task, and the plants simulate_differentiated refuses; SimulationError (with the forward run) when the
-///         forward or the backward integration fails, or the cost is not finite.
+///         task, a criterion weight without a criterion, and the plants simulate_differentiated refuses;
+///         SimulationError (with the forward run) when the forward or the backward integration fails, or the cost
+///         is not finite.
 inline AdjointGradient adjoint_gradient(const Modeld& model, const ControllerBlueprint& controller,
                                         const TaskBlueprint& task, const VectorXd& q0, const VectorXd& qd0,
                                         const std::vector<std::string>& wrt, const Cost& cost,
@@ -271,8 +306,12 @@ inline AdjointGradient adjoint_gradient(const Modeld& model, const ControllerBlu
       detail::differentiable_run("the adjoint gradient and its forward run", wrt, model, controller, task, q0, qd0,
                                  options, plant);
   catalog::check(cost);
-  if (!(cost.tracking > 0 || cost.effort > 0 || cost.terminal > 0 || cost.integrand))
-    detail::fail("cost", "has no term: give tracking, effort or terminal a positive weight, or an integrand");
+  if (!(cost.tracking > 0 || cost.effort > 0 || cost.energy > 0 || cost.criterion != 0 || cost.terminal > 0 ||
+        cost.integrand))
+    detail::fail("cost", "has no term: give tracking, effort, energy or terminal a positive weight, criterion a "
+                         "nonzero one, or an integrand");
+  if (cost.criterion != 0 && cost.w.empty())
+    detail::fail("cost", "criterion has weight " + detail::str17(cost.criterion) + " and the cost no criterion w");
   if ((cost.tracking > 0 || cost.terminal > 0) && task.empty())
     detail::fail("cost", "tracking and terminal weigh the task error, and the run has no task");
   AdjointGradient out;
@@ -291,13 +330,18 @@ inline AdjointGradient adjoint_gradient(const Modeld& model, const ControllerBlu
     // The error weights: lambda = dG/dy and the quadratures start at 0 at T, where the state's absolute tolerance
     // alone would hold the first backward steps to its units. They are scaled by the cost too, as CVODES scales
     // the forward sensitivities by the parameters: G estimated from the samples (or lambda(T), if larger), a
-    // gradient entry by G / |p_j|, each term by its own estimate; never below the state's atol.
+    // gradient entry by G / |p_j|, each term by its own estimate; never below the state's atol. A term the cost
+    // does not weigh is reported but leaves the steps to the rest (the kinks of |tau_i qd_i| would set them): an
+    // absolute tolerance no step exceeds.
     const detail::Estimate est = detail::estimate(r, cost, out.terminal);
     auto weight = [&](double magnitude) { return std::max(options.atol, options.rtol * magnitude); };
+    auto term = [&](double w, double magnitude) { return w != 0 ? weight(magnitude) : 1e100; };
     VectorXd quadrature = VectorXd::Zero(sys.adjoint_quadratures()), quadrature_atol(sys.adjoint_quadratures());
     for (const auto& par : sys.parameters())
       quadrature_atol.segment(par.offset, par.size).setConstant(weight(est.value / par.scale));
-    quadrature_atol.tail(3) << weight(est.tracking), weight(est.effort), options.atol;
+    quadrature_atol.tail(detail::AdjointLoop::kTerms) << term(cost.tracking, est.tracking),
+        term(cost.effort, est.effort), term(cost.energy, est.energy), term(cost.criterion, est.criterion),
+        options.atol;
     out.backward = cv.backward(options.t_end, options.t0, lambda, quadrature, options.rtol,
                                weight(std::max(est.value, lambda.cwiseAbs().maxCoeff())), quadrature_atol,
                                options.max_steps);
@@ -307,8 +351,11 @@ inline AdjointGradient adjoint_gradient(const Modeld& model, const ControllerBlu
         for (long e = 0; e < par.size; ++e) out.gradient(par.offset + e) += lambda((par.name == "qd0" ? n : 0) + e);
     out.tracking = quadrature(p);
     out.effort = quadrature(p + 1);
-    out.integral = quadrature(p + 2);
-    out.value = cost.tracking * out.tracking + cost.effort * out.effort + out.integral + cost.terminal * out.terminal;
+    out.energy = quadrature(p + 2);
+    out.criterion = quadrature(p + 3);
+    out.integral = quadrature(p + 4);
+    out.value = cost.tracking * out.tracking + cost.effort * out.effort + cost.energy * out.energy +
+                cost.criterion * out.criterion + out.integral + cost.terminal * out.terminal;
     if (!std::isfinite(out.value) || !out.gradient.allFinite())
       throw std::runtime_error("the cost or its gradient is not finite (cost " + detail::str17(out.value) + ")");
   });

@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <nrplanar/task/reference.hpp>
@@ -95,6 +96,43 @@ TaskBlueprint task_blueprint(const typename T::Params& params) {
   b.make_dual = [params](const Seeding& s) -> DualTask {
     auto task_dual = std::make_shared<const TD>(lift_params(params, s));
     return [task_dual](const Dual& t, DualReference& r) { (*task_dual)(t, r); };
+  };
+  return b;
+}
+
+/// w(q) on Dual: a criterion of a blueprint, built on one seeded arm (its derivatives carry the arm's).
+using DualCriterion = std::function<Dual(const DualVector& q)>;
+
+/// A built-in criterion w(q) as a term of a run's cost (sim/cost.hpp), built on double (its value at the samples)
+/// and on Dual for a pass's seeded arm (its exact derivatives by q and by the arm's parameters).
+struct CriterionBlueprint {
+  std::string title;  ///< the catalog class ("Manipulability"), for messages
+  std::function<std::function<double(const VectorXd& q)>()> make;  ///< a fresh double criterion's value w(q)
+  std::function<DualCriterion(const DualModel& arm)> make_dual;     ///< a fresh Dual criterion on `arm`
+  /// True without a criterion (no `make`).
+  bool empty() const { return !make; }
+};
+
+/// The blueprint of the catalog criterion C (C = Manipulability<double>, ...) built for `model` with parameters
+/// `params` (checked here). The Dual criterion takes the parameters as constants: ParameterError for those that do
+/// not lift (ObstacleClearance's obstacles).
+template <typename C>
+CriterionBlueprint criterion_blueprint(const Modeld& model, const typename C::Params& params) {
+  using CD = rebind_t<C, Dual>;
+  CriterionBlueprint b;
+  b.title = C::Params::kind.title;
+  static_cast<void>(C(model, params));  // checks the parameters
+  b.make = [model, params]() -> std::function<double(const VectorXd&)> {
+    auto c = std::make_shared<C>(model, params);
+    return [c](const VectorXd& q) { return c->value(q); };
+  };
+  auto lifted = [&] {
+    if constexpr (std::is_same_v<typename CD::Params, typename C::Params>) return params;
+    else return lift_params(params, Seeding{});
+  }();
+  b.make_dual = [lifted](const DualModel& arm) -> DualCriterion {
+    auto c = std::make_shared<CD>(arm, lifted);
+    return [c](const DualVector& q) { return c->value(q); };
   };
   return b;
 }

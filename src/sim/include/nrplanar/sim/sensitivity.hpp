@@ -161,6 +161,8 @@ class DualLoop {
   const DualVector& q() const { return q_; }
   const DualVector& qd() const { return qd_; }    ///< see q()
   const DualVector& tau() const { return tau_; }  ///< see q()
+  /// The plant's arm on Dual, seeded along this pass's directions of the arm's parameters.
+  const DualModel& model() const { return model_; }
   /// The commanded torques' values [N m] of the last evaluation that ran the controller.
   const VectorXd& tau_value() const { return tau_value_; }
   /// The task error x_ref - x of the tip at the last evaluation, with its derivatives (computed on demand): the
